@@ -1,0 +1,27 @@
+# kron_add_plugin(<name> SOURCES <files>...)
+#
+# Builds a kron plugin: a MODULE library that links kron::sdk, compiles as C++20 with
+# hidden visibility, exports only kron_plugin_entry, and installs into
+# <prefix>/lib/kron/plugins. First-party plugins use this very function.
+set(_KRON_PLUGIN_MAP ${CMAKE_CURRENT_LIST_DIR}/kron_plugin.map)
+
+function(kron_add_plugin name)
+  cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
+  if(NOT ARG_SOURCES)
+    message(FATAL_ERROR "kron_add_plugin(${name}): SOURCES is required")
+  endif()
+  add_library(${name} MODULE ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE kron::sdk)
+  target_compile_features(${name} PRIVATE cxx_std_20)
+  set_target_properties(${name} PROPERTIES
+    PREFIX "lib"
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  target_link_options(${name} PRIVATE "LINKER:--version-script=${_KRON_PLUGIN_MAP}"
+                                      "LINKER:--no-undefined")
+  if(DEFINED KRON_PLUGIN_OUTPUT_DIR)
+    set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${KRON_PLUGIN_OUTPUT_DIR})
+  endif()
+  include(GNUInstallDirs)
+  install(TARGETS ${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/kron/plugins)
+endfunction()

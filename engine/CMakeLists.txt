@@ -1,0 +1,36 @@
+find_package(Boost 1.74 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(KLU_LIBRARY klu REQUIRED)
+foreach(lib ida nvecserial sunmatrixsparse sunlinsolklu)
+  find_library(SUNDIALS_${lib} sundials_${lib} REQUIRED)
+  list(APPEND SUNDIALS_LIBRARIES ${SUNDIALS_${lib}})
+endforeach()
+find_path(SUNDIALS_INCLUDE_DIR ida/ida.h REQUIRED)
+
+add_library(kron_engine STATIC
+  src/network/network.cc
+  src/network/network_reader.cc
+  src/network/topology.cc
+  src/network/matrices.cc
+  src/network/feeder_generator.cc
+  src/plugins/abi_note.cc
+  src/plugins/plugin_registry.cc
+  src/io/expression.cc
+  src/io/scenario_reader.cc
+  src/io/output.cc
+  src/io/progress.cc
+  src/assembly/sparse_pattern.cc
+  src/assembly/system.cc
+  src/assembly/study.cc
+  src/solver/klu_solver.cc
+  src/solver/steady_state.cc
+  src/solver/simulation.cc)
+add_library(kron::engine ALIAS kron_engine)
+target_include_directories(kron_engine PUBLIC include PRIVATE src ${KLU_INCLUDE_DIR} ${SUNDIALS_INCLUDE_DIR})
+target_link_libraries(kron_engine
+  PUBLIC kron::sdk
+  PRIVATE Boost::headers Eigen3::Eigen nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
+          ${SUNDIALS_LIBRARIES} ${KLU_LIBRARY} ${CMAKE_DL_LIBS})

@@ -1,0 +1,93 @@
+/// @file
+/// The electrical network: buses, lines, per-unit base; its topology and matrices.
+///
+/// Read from the kron-network/1 JSON format (docs/formats.md). Per unit on the
+/// network's base; p_load > 0 is consumption; rating > 0 marks a bus that can host a
+/// source. Bus ids are strings.
+#ifndef KRON_ENGINE_NETWORK_H_
+#define KRON_ENGINE_NETWORK_H_
+
+#include <cstddef>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+namespace kron {
+
+/// Extra numeric keys of a bus or line beyond the fixed ones (for example "E").
+using Attributes = std::vector<std::pair<std::string, double>>;
+
+struct Bus {
+  std::string id;
+  double p_load = 0.0;  ///< pu, > 0 consumes
+  double q_load = 0.0;  ///< pu
+  double rating = 0.0;  ///< pu; > 0 can host a source
+  Attributes extra;
+};
+
+struct Line {
+  size_t from = 0;  ///< bus index
+  size_t to = 0;    ///< bus index
+  double r = 0.0;   ///< pu
+  double x = 0.0;   ///< pu, > 0
+  Attributes extra;
+};
+
+struct Network {
+  std::string name;
+  std::string source;  ///< file it was read from, for messages
+  double base_mva = 1.0;
+  double base_kv = 1.0;
+  double frequency_hz = 60.0;
+  std::vector<Bus> buses;
+  std::vector<Line> lines;
+  std::unordered_map<std::string, size_t> bus_index;
+
+  /// Index of the bus with this id; throws Error naming the id and `context`.
+  size_t BusIndex(const std::string& id, const std::string& context) const;
+  /// "701–702": the line's end ids, for messages.
+  std::string LineName(size_t line) const;
+  double TotalLoad() const;
+  double TotalRating() const;
+};
+
+/// Value of an attribute by name: the fixed keys (p_load, q_load, rating for buses;
+/// r, x for lines) or an extra key. Returns false when absent.
+bool FindAttribute(const Bus& bus, const std::string& key, double* value);
+bool FindAttribute(const Line& line, const std::string& key, double* value);
+
+/// Read a kron-network/1 file. Throws Error naming the file, the line (for syntax
+/// errors) or the element and what is wrong.
+Network ReadNetwork(const std::string& path);
+
+/// Write a kron-network/1 file (one bus or line per text line).
+void WriteNetwork(const Network& net, const std::string& path);
+
+/// Graph facts computed with Boost.Graph.
+struct Topology {
+  size_t n_islands = 0;
+  std::vector<int> island;       ///< island of each bus, 0-based
+  std::vector<size_t> island_size;
+  bool radial = false;           ///< a forest: no cycle
+  size_t n_cycles = 0;           ///< independent cycles: |E| − |V| + islands
+  /// Breadth-first order of each island from its first bus; parent_line[root] = -1.
+  std::vector<size_t> bfs_order;
+  std::vector<long> parent_line;
+  size_t max_depth = 0;
+};
+
+Topology AnalyzeTopology(const Network& net);
+
+/// Write the incidence matrix B (n × |E|, +1 at the from bus, −1 at the to bus) or
+/// the weighted Laplacian L = B A Bᵀ with a_ij = E_i E_j / x_ij (E from bus key "E",
+/// default 1) as a Matrix Market coordinate file.
+void ExportIncidence(const Network& net, const std::string& path);
+void ExportLaplacian(const Network& net, const std::string& path);
+
+/// Line weights a_ij = E_i E_j / x_ij of the inductive model (E = bus key "E" or 1).
+std::vector<double> LineWeights(const Network& net);
+
+}  // namespace kron
+
+#endif  // KRON_ENGINE_NETWORK_H_

@@ -1,0 +1,71 @@
+/// @file
+/// Finds, checks and loads plugin libraries; holds every model type they provide.
+///
+/// Search order: the folders of KRON_PLUGIN_PATH (colon-separated), then the plugin
+/// folder next to the running program (<prefix>/lib/kron/plugins, which is both the
+/// build tree's and the install's), then files given explicitly (--plugin FILE).
+/// Failures are collected with their reason and never stop the other plugins.
+#ifndef KRON_ENGINE_PLUGIN_REGISTRY_H_
+#define KRON_ENGINE_PLUGIN_REGISTRY_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "kron/abi/kron_plugin.h"
+
+namespace kron {
+
+struct ModelInfo {
+  const kron_model* model = nullptr;
+  std::string library;  ///< file it came from
+};
+
+struct LoadFailure {
+  std::string path;
+  std::string reason;
+};
+
+class PluginRegistry {
+ public:
+  PluginRegistry();
+  ~PluginRegistry();
+  PluginRegistry(const PluginRegistry&) = delete;
+  PluginRegistry& operator=(const PluginRegistry&) = delete;
+
+  /// KRON_PLUGIN_PATH, then the program's plugin folder, then `extra_files`.
+  void LoadDefault(const std::vector<std::string>& extra_files = {});
+  /// Every lib*.so in `dir` (sorted by name, for determinism).
+  void LoadDirectory(const std::string& dir);
+  /// One library. Returns false and records the reason on failure.
+  bool LoadFile(const std::string& path);
+
+  /// The model with this id, or nullptr.
+  const ModelInfo* Find(const std::string& id) const;
+  /// The model with this id; throws Error naming `context`, the id, and any load
+  /// failures that might explain its absence.
+  const kron_model& Require(const std::string& id, const std::string& context) const;
+
+  const std::vector<ModelInfo>& models() const { return models_; }
+  const std::vector<LoadFailure>& failures() const { return failures_; }
+
+ private:
+  struct Library;
+  std::vector<std::unique_ptr<Library>> libraries_;
+  std::vector<ModelInfo> models_;
+  std::vector<LoadFailure> failures_;
+  std::vector<std::string> loaded_paths_;
+};
+
+/// The plugin folder next to the running program: <exe dir>/../lib/kron/plugins.
+std::string ProgramPluginDirectory();
+
+/// Reads the ABI note (".note.kron") from a plugin file without loading it.
+/// Returns false with a reason when the file is not an ELF shared object or has no
+/// note; otherwise sets *major and *minor.
+bool ReadAbiNote(const std::string& path, uint32_t* major, uint32_t* minor,
+                 std::string* reason);
+
+}  // namespace kron
+
+#endif  // KRON_ENGINE_PLUGIN_REGISTRY_H_

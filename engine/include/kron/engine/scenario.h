@@ -1,0 +1,83 @@
+/// @file
+/// A study scenario (TOML, format kron-scenario/1, see docs/formats.md): which network,
+/// which models on which buses with which parameters, events, solver options and what
+/// to record. One network serves many scenarios: models are placed by selectors and
+/// parameters given as rules evaluated per bus, so a 10⁶-bus study stays a few lines.
+#ifndef KRON_ENGINE_SCENARIO_H_
+#define KRON_ENGINE_SCENARIO_H_
+
+#include <string>
+#include <vector>
+
+namespace kron {
+
+/// Which buses: "all", "sources" (rating > 0), "loaded" (p_load ≠ 0), "rest" (buses no
+/// other node block claims), or an explicit list of bus ids.
+struct Selector {
+  enum class Kind { kAll, kSources, kLoaded, kRest, kIds, kNone };
+  Kind kind = Kind::kNone;
+  std::vector<std::string> ids;
+  std::string text;  ///< as written, for messages
+};
+
+/// name = number | "expression over bus attributes and network totals".
+struct ParamRule {
+  std::string name;
+  std::string expression;
+  std::string where;  ///< file:line
+};
+
+struct NodeBlock {
+  std::string model;
+  Selector select;
+  std::vector<ParamRule> params;
+  std::string where;
+};
+
+struct LineBlock {
+  std::string model = "kron.line.inductive";
+  std::vector<ParamRule> params;
+  std::string where;
+};
+
+/// At time t, set or scale parameter `param` of the nodes on the selected buses.
+struct EventSpec {
+  double t = 0.0;
+  Selector select;
+  std::string param;
+  bool scale = true;   ///< true: multiply by value; false: set to value
+  double value = 1.0;
+  std::string where;
+};
+
+struct SolverOptions {
+  double t_end = 10.0;
+  double rtol = 1e-6;
+  double atol = 1e-8;
+  double max_step = 0.0;       ///< 0: no limit
+  std::string init = "steady"; ///< "steady" (synchronized state) or "flat" (θ = 0)
+};
+
+struct RecordOptions {
+  double interval = 0.01;
+  Selector buses;  ///< default: sources
+};
+
+struct Scenario {
+  std::string path;
+  std::string name;
+  std::string network_path;  ///< resolved against the scenario's folder
+  std::vector<NodeBlock> nodes;
+  LineBlock lines;
+  std::vector<EventSpec> events;
+  SolverOptions solver;
+  RecordOptions record;
+};
+
+/// Read a scenario. Throws Error with file:line for syntax errors and unknown or
+/// ill-typed keys.
+Scenario ReadScenario(const std::string& path);
+
+}  // namespace kron
+
+#endif  // KRON_ENGINE_SCENARIO_H_

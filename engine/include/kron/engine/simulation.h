@@ -1,0 +1,54 @@
+/// @file
+/// Time integration of a study with SUNDIALS IDA (variable-step BDF) and KLU.
+///
+/// The Jacobian pattern and KLU's symbolic analysis are built once; each Newton update
+/// refactors numerically. The initial state is the synchronized steady state
+/// (init = "steady") or the flat start θ = 0 made consistent by IDACalcIC
+/// (init = "flat"). At each event the engine stops, changes the parameters, checks
+/// feasibility again and re-initializes consistently (IDAReInit + IDACalcIC) on the
+/// same pattern.
+#ifndef KRON_ENGINE_SIMULATION_H_
+#define KRON_ENGINE_SIMULATION_H_
+
+#include <string>
+#include <vector>
+
+#include "kron/engine/steady_state.h"
+#include "kron/engine/study.h"
+
+namespace kron {
+
+struct SimulationOptions {
+  std::string out_dir;    ///< timeseries.csv and summary.json go here ("" = none)
+  bool progress = true;   ///< show progress on stderr when it is a terminal
+};
+
+struct SolverStats {
+  long steps = 0;
+  long newton_iters = 0;
+  long residual_evals = 0;
+  long jacobian_evals = 0;
+  double wall_s = 0.0;
+  long peak_rss_kb = 0;
+};
+
+struct SimulationResult {
+  bool ok = false;
+  std::string error;        ///< why the run stopped early (when !ok)
+  double t_reached = 0.0;
+  SolverStats stats;
+  Feasibility feasibility;  ///< at t = 0
+  std::vector<double> omega_sync;  ///< of the initial steady state, per island
+  std::vector<double> y, yp;       ///< final state
+  std::vector<double> theta, omega, p_e;  ///< final, per bus
+};
+
+/// Integrate. Refused inputs (Γ ≥ 1 at t = 0, ...) throw Error before anything is
+/// written. A solver failure returns ok = false with the time, step size and worst
+/// residual component in `error`; the output written so far stays, and summary.json
+/// says "status": "failed".
+SimulationResult Simulate(Study& study, const SimulationOptions& options);
+
+}  // namespace kron
+
+#endif  // KRON_ENGINE_SIMULATION_H_

@@ -1,0 +1,53 @@
+/// @file
+/// The synchronized steady state, without time integration.
+///
+/// In a synchronized state every angle grows at its island's frequency ω_sync and every
+/// other variable is constant:  y(t) = y* + ω_sync t · e_angles.  Substituting gives the
+/// shifted system  F(y*, ω_sync e_angles) = 0  with one reference angle fixed per island;
+/// it is solved by Newton's method with KLU.
+///
+/// Order of work (Theorem 3.2):
+///  1. the DC network (every line linearized at zero angle difference) gives ω_sync and
+///     the branch flows ξ; Γ = max_ij |ξ_ij| / a_ij, where a_ij is the line's slope;
+///  2. Γ ≥ 1 is refused, naming Γ and the binding line;
+///  3. on a tree the angles follow in closed form, sin(θ_i − θ_j) = ξ_ij / a_ij, and
+///     Newton on the full network only polishes them; on a meshed network Newton starts
+///     from the DC angles and Γ is reported as the DC approximation it is.
+#ifndef KRON_ENGINE_STEADY_STATE_H_
+#define KRON_ENGINE_STEADY_STATE_H_
+
+#include <string>
+#include <vector>
+
+#include "kron/engine/study.h"
+
+namespace kron {
+
+struct Feasibility {
+  double gamma = 0.0;      ///< Γ = ‖A⁻¹ξ‖∞
+  long binding_line = -1;  ///< line attaining Γ
+  double flow = 0.0;       ///< ξ on that line, pu (from → to)
+  double capacity = 0.0;   ///< a_ij of that line, pu
+  bool exact = true;       ///< false on meshed networks (DC approximation)
+};
+
+struct SteadyState {
+  std::vector<double> omega;  ///< ω_sync of each island, rad/s
+  Feasibility feasibility;
+  std::vector<double> theta;  ///< per bus, rad; 0 at each island's first bus
+  std::vector<double> p_e;    ///< network injection per bus, pu
+  std::vector<double> y, yp;  ///< full DAE state, consistent
+  int newton_iterations = 0;
+  double residual_norm = 0.0;  ///< ‖F‖∞ at the solution
+};
+
+/// Solve for the synchronized state. Throws Error when Γ ≥ 1, an island has no unit
+/// with droop, or Newton does not converge (naming the worst residual component).
+SteadyState SolveSteadyState(Study& study, double t = 0.0);
+
+/// Human-readable feasibility line: "Γ = 0.123 (binding line 701–702, ξ = ..., a = ...)".
+std::string DescribeFeasibility(const Study& study, const Feasibility& f);
+
+}  // namespace kron
+
+#endif  // KRON_ENGINE_STEADY_STATE_H_

@@ -1,0 +1,56 @@
+/// @file
+/// A study: a scenario bound to its network and to plugin model types, assembled into
+/// one DAE F(t, y, y') = 0 with a fixed sparse Jacobian pattern.
+#ifndef KRON_ENGINE_STUDY_H_
+#define KRON_ENGINE_STUDY_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "kron/engine/network.h"
+#include "kron/engine/plugin_registry.h"
+#include "kron/engine/scenario.h"
+
+namespace kron {
+
+namespace assembly {
+class System;
+}
+
+class Study {
+ public:
+  /// Read the network, place the models, evaluate parameter rules, check bounds and
+  /// bind everything. Throws Error naming the file and element on any problem.
+  static std::unique_ptr<Study> Build(const Scenario& scenario, const PluginRegistry& registry);
+  ~Study();
+
+  const Scenario& scenario() const;
+  const Network& network() const;
+  const Topology& topology() const;
+
+  /// Model id of the node on a bus.
+  std::string NodeModel(size_t bus) const;
+  /// A parameter of the node on a bus; false when its model has no such parameter.
+  bool NodeParam(size_t bus, const std::string& name, double* value) const;
+  /// Set a parameter of the node on a bus (checked against the model's bounds).
+  void SetNodeParam(size_t bus, const std::string& name, double value);
+  /// Number of DAE variables.
+  size_t size() const;
+
+  assembly::System& system();
+  const assembly::System& system() const;
+
+ private:
+  Study();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The buses a selector picks (kRest is not allowed here). Throws Error naming
+/// `context` when an id is unknown or nothing matches.
+std::vector<size_t> SelectBuses(const Network& net, const Selector& s, const std::string& context);
+
+}  // namespace kron
+
+#endif  // KRON_ENGINE_STUDY_H_

@@ -1,0 +1,352 @@
+/// @file
+/// The C++ SDK: write a model as an ordinary C++ struct, get the C ABI tables for free.
+///
+/// A node model is a struct with static members
+///
+///   kId, kVersion, kDoc                      strings
+///   kParams   std::array<sdk::Param, P>      parameter schema (units, defaults, bounds)
+///   kVars     std::array<sdk::Var, V>        variables; row i belongs to variable i
+///   kInputs   std::array<sdk::Input, I>      inputs wired to other nodes' outputs
+///   kOutputs  std::array<sdk::Output, O>     published outputs
+///   kLayer    const char*                    the layer of its port ("electrical")
+///   kPort     std::array<sdk::PortQuantity, Q>
+///   template <class T>
+///   static void Residual(const double* p, const T* y, const T* yp, const T* in, T* r);
+///
+/// and optionally  static const char* Validate(const double* p)  (nullptr when valid).
+///
+/// An edge model has kId, kVersion, kDoc, kParams, kLayer, kQuantities
+/// (std::array<const char*, Q>: the potentials it reads at each end) and
+///
+///   template <class T>
+///   static void Flows(const double* p, const T* from, const T* to,
+///                     T* flow_from, T* flow_to);
+///
+/// Residual and Flows are written once; the SDK evaluates them with double for the
+/// residual and with Dual<N> for the Jacobian blocks. Export the models with
+///
+///   KRON_SDK_PLUGIN("my_plugin", MyModelA, MyModelB)
+///
+/// which defines the one entry symbol and stamps the ABI note.
+#ifndef KRON_SDK_MODEL_H_
+#define KRON_SDK_MODEL_H_
+
+#include <array>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+
+#include "kron/abi/kron_plugin.h"
+#include "kron/sdk/dual.h"
+
+namespace kron::sdk {
+
+inline constexpr double kInf = HUGE_VAL;
+
+/// A parameter of a model type; see kron_param_spec.
+struct Param {
+  const char* name;
+  const char* unit;
+  const char* doc;
+  double default_value;
+  double min_value;
+  double max_value;
+  uint32_t flags;
+};
+
+/// A required parameter (no default).
+constexpr Param Required(const char* name, const char* unit, const char* doc,
+                         double min_value = -kInf, double max_value = kInf,
+                         uint32_t flags = 0) {
+  return {name, unit, doc, 0.0, min_value, max_value, flags | KRON_PARAM_REQUIRED};
+}
+/// An optional parameter with a default.
+constexpr Param Optional(const char* name, const char* unit, const char* doc,
+                         double default_value, double min_value = -kInf,
+                         double max_value = kInf, uint32_t flags = 0) {
+  return {name, unit, doc, default_value, min_value, max_value, flags};
+}
+
+/// A variable; see kron_var_spec.
+struct Var {
+  const char* name;
+  const char* unit;
+  int32_t kind;
+  uint32_t flags;
+};
+/// An input; see kron_input_spec.
+struct Input {
+  const char* name;
+  const char* unit;
+  const char* doc;
+  double unconnected_value;
+};
+/// An output; see kron_output_spec.
+struct Output {
+  const char* name;
+  const char* unit;
+  int32_t var;
+  int32_t derivative;
+};
+/// A port quantity of a node; see kron_port_quantity.
+struct PortQuantity {
+  const char* potential;
+  int32_t potential_var;
+  int32_t flow_row;
+  double flow_coef;
+};
+
+namespace detail {
+
+template <std::size_t N>
+std::array<kron_param_spec, N> ToAbi(const std::array<Param, N>& in) {
+  std::array<kron_param_spec, N> out{};
+  for (std::size_t i = 0; i < N; ++i) {
+    const Param& p = in[i];
+    out[i] = {sizeof(kron_param_spec), p.name,      p.unit,      p.doc,
+              p.default_value,         p.min_value, p.max_value, p.flags};
+  }
+  return out;
+}
+template <std::size_t N>
+std::array<kron_var_spec, N> ToAbi(const std::array<Var, N>& in) {
+  std::array<kron_var_spec, N> out{};
+  for (std::size_t i = 0; i < N; ++i)
+    out[i] = {sizeof(kron_var_spec), in[i].name, in[i].unit, in[i].kind, in[i].flags};
+  return out;
+}
+template <std::size_t N>
+std::array<kron_input_spec, N> ToAbi(const std::array<Input, N>& in) {
+  std::array<kron_input_spec, N> out{};
+  for (std::size_t i = 0; i < N; ++i)
+    out[i] = {sizeof(kron_input_spec), in[i].name, in[i].unit, in[i].doc,
+              in[i].unconnected_value};
+  return out;
+}
+template <std::size_t N>
+std::array<kron_output_spec, N> ToAbi(const std::array<Output, N>& in) {
+  std::array<kron_output_spec, N> out{};
+  for (std::size_t i = 0; i < N; ++i)
+    out[i] = {sizeof(kron_output_spec), in[i].name, in[i].unit, in[i].var,
+              in[i].derivative};
+  return out;
+}
+template <std::size_t N>
+std::array<kron_port_quantity, N> ToAbi(const std::array<PortQuantity, N>& in) {
+  std::array<kron_port_quantity, N> out{};
+  for (std::size_t i = 0; i < N; ++i)
+    out[i] = {sizeof(kron_port_quantity), in[i].potential, in[i].potential_var,
+              in[i].flow_row, in[i].flow_coef};
+  return out;
+}
+template <std::size_t N>
+std::array<kron_port_quantity, N> ToAbi(const std::array<const char*, N>& in) {
+  std::array<kron_port_quantity, N> out{};
+  for (std::size_t i = 0; i < N; ++i)
+    out[i] = {sizeof(kron_port_quantity), in[i], -1, -1, 0.0};
+  return out;
+}
+
+inline void CopyMessage(const char* msg, char* err, size_t err_len) {
+  if (err != nullptr && err_len > 0) std::snprintf(err, err_len, "%s", msg);
+}
+
+template <class M>
+concept HasValidate = requires(const double* p) {
+  { M::Validate(p) } -> std::same_as<const char*>;
+};
+
+template <class M>
+int Validate(void*, const double* params, size_t count, size_t* bad, char* err,
+             size_t err_len) {
+  if constexpr (HasValidate<M>) {
+    constexpr std::size_t np = M::kParams.size();
+    for (size_t k = 0; k < count; ++k) {
+      if (const char* msg = M::Validate(params + k * np)) {
+        *bad = k;
+        CopyMessage(msg, err, err_len);
+        return 1;
+      }
+    }
+  }
+  return 0;
+}
+
+// Node models --------------------------------------------------------------------
+
+template <class M>
+struct NodeTables {
+  static constexpr std::size_t nv = M::kVars.size();
+  static constexpr std::size_t ni = M::kInputs.size();
+  static constexpr std::size_t np = M::kParams.size();
+  std::array<kron_param_spec, np> params = ToAbi(M::kParams);
+  std::array<kron_var_spec, nv> vars = ToAbi(M::kVars);
+  std::array<kron_input_spec, ni> inputs = ToAbi(M::kInputs);
+  std::array<kron_output_spec, M::kOutputs.size()> outputs = ToAbi(M::kOutputs);
+  std::array<kron_port_quantity, M::kPort.size()> quantities = ToAbi(M::kPort);
+  kron_port_spec port{sizeof(kron_port_spec), M::kLayer,
+                      static_cast<uint32_t>(M::kPort.size()), quantities.data()};
+
+  static NodeTables& Get() {
+    static NodeTables tables;
+    return tables;
+  }
+};
+
+template <class M>
+int BindNode(void*, kron_layout* layout, char*, size_t) {
+  auto& t = NodeTables<M>::Get();
+  layout->n_vars = static_cast<uint32_t>(t.vars.size());
+  layout->vars = t.vars.data();
+  layout->n_inputs = static_cast<uint32_t>(t.inputs.size());
+  layout->inputs = t.inputs.data();
+  layout->n_outputs = static_cast<uint32_t>(t.outputs.size());
+  layout->outputs = t.outputs.data();
+  layout->n_ports = M::kPort.empty() ? 0u : 1u;
+  layout->ports = &t.port;
+  return 0;
+}
+
+template <class M>
+int NodeResidual(void*, const kron_batch* b, double t, double* res) {
+  (void)t;
+  using Tb = NodeTables<M>;
+  constexpr std::size_t nv = Tb::nv, ni = Tb::ni, np = Tb::np;
+  for (size_t k = 0; k < b->count; ++k) {
+    M::template Residual<double>(b->params + k * np, b->y + k * nv, b->yp + k * nv,
+                                 b->inputs + k * ni, res + k * nv);
+  }
+  return 0;
+}
+
+template <class M>
+int NodeJacobian(void*, const kron_batch* b, double t, double* d_y, double* d_yp,
+                 double* d_in) {
+  (void)t;
+  using Tb = NodeTables<M>;
+  constexpr int nv = static_cast<int>(Tb::nv), ni = static_cast<int>(Tb::ni);
+  constexpr std::size_t np = Tb::np;
+  // Directions: [0, nv) the variables, [nv, 2nv) their derivatives, then the inputs.
+  constexpr int N = 2 * nv + ni;
+  using D = Dual<N>;
+  std::array<D, nv> y{}, yp{}, r{};
+  std::array<D, ni> in{};
+  for (size_t k = 0; k < b->count; ++k) {
+    for (int j = 0; j < nv; ++j) {
+      y[j] = D::Seed(b->y[k * nv + j], j);
+      yp[j] = D::Seed(b->yp[k * nv + j], nv + j);
+    }
+    for (int j = 0; j < ni; ++j) in[j] = D::Seed(b->inputs[k * ni + j], 2 * nv + j);
+    M::template Residual<D>(b->params + k * np, y.data(), yp.data(), in.data(), r.data());
+    for (int i = 0; i < nv; ++i) {
+      for (int j = 0; j < nv; ++j) {
+        d_y[(k * nv + i) * nv + j] = r[i].d[j];
+        d_yp[(k * nv + i) * nv + j] = r[i].d[nv + j];
+      }
+      for (int j = 0; j < ni; ++j) d_in[(k * nv + i) * ni + j] = r[i].d[2 * nv + j];
+    }
+  }
+  return 0;
+}
+
+// Edge models --------------------------------------------------------------------
+
+template <class M>
+struct EdgeTables {
+  static constexpr std::size_t nq = M::kQuantities.size();
+  static constexpr std::size_t np = M::kParams.size();
+  std::array<kron_param_spec, np> params = ToAbi(M::kParams);
+  std::array<kron_port_quantity, nq> quantities = ToAbi(M::kQuantities);
+  kron_port_spec port{sizeof(kron_port_spec), M::kLayer, static_cast<uint32_t>(nq),
+                      quantities.data()};
+
+  static EdgeTables& Get() {
+    static EdgeTables tables;
+    return tables;
+  }
+};
+
+template <class M>
+int BindEdge(void*, kron_layout* layout, char*, size_t) {
+  auto& t = EdgeTables<M>::Get();
+  *layout = kron_layout{};
+  layout->struct_size = sizeof(kron_layout);
+  layout->n_ports = 1;
+  layout->ports = &t.port;
+  return 0;
+}
+
+template <class M>
+int EdgeResidual(void*, const kron_batch* b, double t, double* res) {
+  (void)t;
+  constexpr std::size_t nq = EdgeTables<M>::nq, np = EdgeTables<M>::np;
+  for (size_t k = 0; k < b->count; ++k) {
+    const double* pot = b->y + k * 2 * nq;
+    double* flow = res + k * 2 * nq;
+    M::template Flows<double>(b->params + k * np, pot, pot + nq, flow, flow + nq);
+  }
+  return 0;
+}
+
+template <class M>
+int EdgeJacobian(void*, const kron_batch* b, double t, double* d_y, double*, double*) {
+  (void)t;
+  constexpr int nq = static_cast<int>(EdgeTables<M>::nq);
+  constexpr std::size_t np = EdgeTables<M>::np;
+  constexpr int N = 2 * nq;
+  using D = Dual<N>;
+  std::array<D, N> pot{}, flow{};
+  for (size_t k = 0; k < b->count; ++k) {
+    for (int j = 0; j < N; ++j) pot[j] = D::Seed(b->y[k * N + j], j);
+    M::template Flows<D>(b->params + k * np, pot.data(), pot.data() + nq, flow.data(),
+                         flow.data() + nq);
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) d_y[(k * N + i) * N + j] = flow[i].d[j];
+  }
+  return 0;
+}
+
+template <class M>
+concept EdgeModel = requires { M::kQuantities; };
+
+template <class M>
+kron_model MakeModel() {
+  if constexpr (EdgeModel<M>) {
+    auto& t = EdgeTables<M>::Get();
+    return {sizeof(kron_model), M::kId, M::kVersion, M::kDoc, KRON_MODEL_EDGE,
+            static_cast<uint32_t>(t.params.size()), t.params.data(), nullptr,
+            &BindEdge<M>, &Validate<M>, &EdgeResidual<M>, &EdgeJacobian<M>};
+  } else {
+    auto& t = NodeTables<M>::Get();
+    return {sizeof(kron_model), M::kId, M::kVersion, M::kDoc, KRON_MODEL_NODE,
+            static_cast<uint32_t>(t.params.size()), t.params.data(), nullptr,
+            &BindNode<M>, &Validate<M>, &NodeResidual<M>, &NodeJacobian<M>};
+  }
+}
+
+}  // namespace detail
+
+/// The plugin table for models Ms..., or nullptr when the host's ABI major differs.
+template <class... Ms>
+const kron_plugin* PluginTable(const char* name, uint32_t host_abi_major) {
+  if (host_abi_major != KRON_ABI_MAJOR) return nullptr;
+  static const std::array<kron_model, sizeof...(Ms)> models{detail::MakeModel<Ms>()...};
+  static const kron_plugin plugin{sizeof(kron_plugin), KRON_ABI_MAJOR, KRON_ABI_MINOR,
+                                  name, static_cast<uint32_t>(models.size()),
+                                  models.data()};
+  return &plugin;
+}
+
+}  // namespace kron::sdk
+
+/// Define the plugin's entry symbol and ABI note for the listed model structs.
+#define KRON_SDK_PLUGIN(plugin_name, ...)                                      \
+  KRON_PLUGIN_ABI_NOTE;                                                        \
+  extern "C" KRON_PLUGIN_EXPORT const kron_plugin* kron_plugin_entry(          \
+      uint32_t host_abi_major) {                                               \
+    return ::kron::sdk::PluginTable<__VA_ARGS__>(plugin_name, host_abi_major); \
+  }
+
+#endif  // KRON_SDK_MODEL_H_

@@ -1,0 +1,319 @@
+// Binds a scenario to its network and plugins: places node models by selector,
+// evaluates parameter rules per bus, checks every value against the model's schema,
+// and hands the filled blocks to System::Finalize.
+#include "kron/engine/study.h"
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <set>
+
+#include "../io/expression.h"
+#include "kron/engine/error.h"
+#include "system.h"
+
+namespace kron {
+
+struct Study::Impl {
+  Scenario scenario;
+  Network network;
+  Topology topology;
+  assembly::System system;
+  std::vector<long> bus_block, bus_instance;  // node block and instance on each bus
+};
+
+namespace {
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// Refuses NaN and values outside the declared bounds, naming the element.
+void CheckParam(const kron_param_spec& s, double v, const std::string& context) {
+  const std::string head = context + ": parameter " + s.name + " = " + Num(v);
+  if (!std::isfinite(v)) throw Error(head + " is not a finite number");
+  const bool lo_x = s.flags & KRON_PARAM_MIN_EXCLUSIVE, hi_x = s.flags & KRON_PARAM_MAX_EXCLUSIVE;
+  if (lo_x ? !(v > s.min_value) : !(v >= s.min_value))
+    throw Error(head + " is out of bounds: must be " + (lo_x ? "> " : ">= ") + Num(s.min_value) +
+                " " + s.unit);
+  if (hi_x ? !(v < s.max_value) : !(v <= s.max_value))
+    throw Error(head + " is out of bounds: must be " + (hi_x ? "< " : "<= ") + Num(s.max_value) +
+                " " + s.unit);
+}
+
+std::string KnownParams(const kron_model& m) {
+  std::string s;
+  for (uint32_t k = 0; k < m.n_params; ++k) s += (k ? ", " : "") + std::string(m.params[k].name);
+  return s.empty() ? "none" : s;
+}
+
+// Every rule must name a parameter of the model.
+void CheckRuleNames(const kron_model& m, const std::vector<ParamRule>& rules) {
+  for (const ParamRule& r : rules) {
+    bool found = false;
+    for (uint32_t k = 0; k < m.n_params; ++k) found |= r.name == m.params[k].name;
+    if (!found)
+      throw Error(r.where + ": " + m.id + " has no parameter '" + r.name + "' (parameters: " +
+                  KnownParams(m) + ")");
+  }
+}
+
+const ParamRule* FindRule(const std::vector<ParamRule>& rules, const std::string& name) {
+  for (const ParamRule& r : rules)
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
+kron_layout Bind(const kron_model& m, const std::string& where) {
+  kron_layout layout{};
+  layout.struct_size = sizeof(kron_layout);
+  char err[512] = {0};
+  if (m.bind(m.model_data, &layout, err, sizeof err) != 0)
+    throw Error(where + ": " + m.id + " refused to bind: " + err);
+  return layout;
+}
+
+void CheckNodeLayout(const kron_model& m, const kron_layout& l, const std::string& where) {
+  const std::string head = where + ": " + m.id + ": ";
+  if (l.n_vars == 0) throw Error(head + "a node model must declare at least one variable");
+  if (l.n_ports != 1 || std::string(l.ports[0].layer) != "electrical")
+    throw Error(head + "a node on the electrical layer needs exactly one port on layer 'electrical'");
+  for (uint32_t q = 0; q < l.ports[0].n_quantities; ++q) {
+    const kron_port_quantity& pq = l.ports[0].quantities[q];
+    if (pq.potential_var < 0 || pq.potential_var >= int32_t(l.n_vars) || pq.flow_row < 0 ||
+        pq.flow_row >= int32_t(l.n_vars))
+      throw Error(head + "port quantity '" + pq.potential + "' names a variable out of range");
+  }
+  for (uint32_t o = 0; o < l.n_outputs; ++o)
+    if (l.outputs[o].var < 0 || l.outputs[o].var >= int32_t(l.n_vars))
+      throw Error(head + "output '" + l.outputs[o].name + "' names a variable out of range");
+}
+
+void Validate(const kron_model& m, const std::vector<double>& params, size_t count,
+              const std::function<std::string(size_t)>& name) {
+  if (!m.validate) return;
+  size_t bad = 0;
+  char err[512] = {0};
+  if (m.validate(m.model_data, params.data(), count, &bad, err, sizeof err) != 0)
+    throw Error(name(bad) + ": " + m.id + " refused its parameters: " + err);
+}
+
+}  // namespace
+
+std::vector<size_t> SelectBuses(const Network& net, const Selector& s, const std::string& context) {
+  std::vector<size_t> out;
+  switch (s.kind) {
+    case Selector::Kind::kIds: {
+      std::set<size_t> seen;
+      for (const std::string& id : s.ids) {
+        const size_t b = net.BusIndex(id, context);
+        if (!seen.insert(b).second) throw Error(context + ": bus '" + id + "' is listed twice");
+        out.push_back(b);
+      }
+      break;
+    }
+    case Selector::Kind::kAll:
+      for (size_t b = 0; b < net.buses.size(); ++b) out.push_back(b);
+      break;
+    case Selector::Kind::kSources:
+      for (size_t b = 0; b < net.buses.size(); ++b)
+        if (net.buses[b].rating > 0) out.push_back(b);
+      break;
+    case Selector::Kind::kLoaded:
+      for (size_t b = 0; b < net.buses.size(); ++b)
+        if (net.buses[b].p_load != 0) out.push_back(b);
+      break;
+    default:
+      throw Error(context + ": selector \"" + s.text + "\" cannot be used here");
+  }
+  if (out.empty()) throw Error(context + ": selector \"" + s.text + "\" matches no bus");
+  return out;
+}
+
+Study::Study() : impl_(std::make_unique<Impl>()) {}
+Study::~Study() = default;
+
+std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& registry) {
+  std::unique_ptr<Study> study(new Study());
+  Impl& s = *study->impl_;
+  s.scenario = sc;
+  s.network = ReadNetwork(sc.network_path);
+  s.topology = AnalyzeTopology(s.network);
+  const Network& net = s.network;
+  const size_t n_buses = net.buses.size();
+  const double total_load = net.TotalLoad(), total_rating = net.TotalRating();
+
+  // Node placement: explicit selectors first, then "rest" takes what is left.
+  std::vector<long> owner(n_buses, -1);
+  std::vector<std::vector<size_t>> chosen(sc.nodes.size());
+  for (int pass = 0; pass < 2; ++pass) {
+    for (size_t i = 0; i < sc.nodes.size(); ++i) {
+      const NodeBlock& nb = sc.nodes[i];
+      const bool rest = nb.select.kind == Selector::Kind::kRest;
+      if (rest != (pass == 1)) continue;
+      if (rest) {
+        for (size_t b = 0; b < n_buses; ++b)
+          if (owner[b] < 0) chosen[i].push_back(b);
+        if (chosen[i].empty()) throw Error(nb.where + ": selector \"rest\" matches no bus");
+      } else {
+        chosen[i] = SelectBuses(net, nb.select, nb.where);
+      }
+      for (size_t b : chosen[i]) {
+        if (owner[b] >= 0)
+          throw Error(nb.where + ": bus '" + net.buses[b].id + "' already has a node model from the "
+                      "[[node]] block at " + sc.nodes[owner[b]].where + " (one node per bus)");
+        owner[b] = static_cast<long>(i);
+      }
+    }
+  }
+  for (size_t b = 0; b < n_buses; ++b)
+    if (owner[b] < 0)
+      throw Error(sc.path + ": bus '" + net.buses[b].id + "' has no node model; add a [[node]] "
+                  "block that selects it (select = \"rest\" takes every remaining bus)");
+
+  // Node blocks: one per [[node]] entry, in scenario order.
+  s.bus_block.assign(n_buses, -1);
+  s.bus_instance.assign(n_buses, -1);
+  auto& blocks = s.system.nodes();
+  for (size_t i = 0; i < sc.nodes.size(); ++i) {
+    const NodeBlock& nb = sc.nodes[i];
+    const kron_model& m = registry.Require(nb.model, nb.where);
+    if (m.kind != KRON_MODEL_NODE) throw Error(nb.where + ": " + nb.model + " is not a node model");
+    CheckRuleNames(m, nb.params);
+    assembly::NodeBlock blk;
+    blk.model = &m;
+    blk.layout = Bind(m, nb.where);
+    CheckNodeLayout(m, blk.layout, nb.where);
+    blk.nv = blk.layout.n_vars;
+    blk.ni = blk.layout.n_inputs;
+    blk.np = m.n_params;
+    blk.count = chosen[i].size();
+    blk.bus = chosen[i];
+    blk.params.resize(blk.count * blk.np);
+    std::vector<io::Expression> exprs;
+    std::vector<long> rule_of(blk.np, -1);
+    for (uint32_t p = 0; p < m.n_params; ++p) {
+      if (const ParamRule* r = FindRule(nb.params, m.params[p].name)) {
+        rule_of[p] = static_cast<long>(exprs.size());
+        exprs.emplace_back(r->expression, r->where);
+      } else if (m.params[p].flags & KRON_PARAM_REQUIRED) {
+        throw Error(nb.where + ": " + nb.model + " needs parameter '" + m.params[p].name + "' (" +
+                    m.params[p].unit + ", " + m.params[p].doc + ")");
+      }
+    }
+    for (size_t k = 0; k < blk.count; ++k) {
+      const Bus& bus = net.buses[blk.bus[k]];
+      auto lookup = [&](const std::string& name, double* v) {
+        if (name == "total_load") return *v = total_load, true;
+        if (name == "total_rating") return *v = total_rating, true;
+        return FindAttribute(bus, name, v);
+      };
+      for (uint32_t p = 0; p < m.n_params; ++p) {
+        const double v = rule_of[p] >= 0 ? exprs[rule_of[p]].Evaluate(lookup) : m.params[p].default_value;
+        CheckParam(m.params[p], v, nb.where + ": bus " + bus.id + " (" + nb.model + ")");
+        blk.params[k * blk.np + p] = v;
+      }
+      s.bus_block[blk.bus[k]] = static_cast<long>(blocks.size());
+      s.bus_instance[blk.bus[k]] = static_cast<long>(k);
+    }
+    Validate(m, blk.params, blk.count,
+             [&](size_t k) { return nb.where + ": bus " + net.buses[blk.bus[k]].id; });
+    // Inputs stay unconnected until a controller is wired to them.
+    blk.input_src.assign(blk.count * blk.ni, -1);
+    blk.input_dot.assign(blk.count * blk.ni, 0);
+    blocks.push_back(std::move(blk));
+  }
+
+  // The lines: one edge model for every line of the network.
+  if (!net.lines.empty()) {
+    const LineBlock& lb = sc.lines;
+    const std::string where = lb.where.empty() ? sc.path + ": [lines]" : lb.where;
+    const kron_model& m = registry.Require(lb.model, where);
+    if (m.kind != KRON_MODEL_EDGE) throw Error(where + ": " + lb.model + " is not an edge model");
+    CheckRuleNames(m, lb.params);
+    assembly::EdgeBlock e;
+    e.model = &m;
+    e.layout = Bind(m, where);
+    if (e.layout.n_ports != 1 || std::string(e.layout.ports[0].layer) != "electrical")
+      throw Error(where + ": " + lb.model + " must connect the 'electrical' layer");
+    e.nq = e.layout.ports[0].n_quantities;
+    e.np = m.n_params;
+    e.count = net.lines.size();
+    e.params.resize(e.count * e.np);
+    std::vector<io::Expression> exprs;
+    for (const ParamRule& r : lb.params) exprs.emplace_back(r.expression, r.where);
+    for (size_t k = 0; k < e.count; ++k) {
+      const Line& line = net.lines[k];
+      e.line.push_back(k);
+      e.from_bus.push_back(line.from);
+      e.to_bus.push_back(line.to);
+      const std::string ctx = net.source + ": line " + net.LineName(k) + " (" + lb.model + ")";
+      auto lookup = [&](const std::string& name, double* v) { return FindAttribute(line, name, v); };
+      for (uint32_t p = 0; p < m.n_params; ++p) {
+        const kron_param_spec& ps = m.params[p];
+        const std::string name = ps.name;
+        double v = ps.default_value;
+        bool given = false;
+        for (size_t r = 0; r < lb.params.size(); ++r)
+          if (lb.params[r].name == name) v = exprs[r].Evaluate(lookup), given = true;
+        if (!given) given = FindAttribute(line, name, &v);
+        // E_from / E_to and the like: the bus attribute at that end.
+        for (const auto& [suffix, bus] : {std::pair{std::string("_from"), line.from},
+                                          std::pair{std::string("_to"), line.to}}) {
+          if (given || name.size() <= suffix.size() ||
+              name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+            continue;
+          given = FindAttribute(net.buses[bus], name.substr(0, name.size() - suffix.size()), &v);
+          if (!given) v = ps.default_value, given = !(ps.flags & KRON_PARAM_REQUIRED);
+        }
+        if (!given && (ps.flags & KRON_PARAM_REQUIRED))
+          throw Error(ctx + ": needs parameter '" + name + "' (not in the network line or [lines])");
+        CheckParam(ps, v, ctx);
+        e.params[k * e.np + p] = v;
+      }
+    }
+    Validate(m, e.params, e.count,
+             [&](size_t k) { return net.source + ": line " + net.LineName(k); });
+    s.system.edges().push_back(std::move(e));
+  }
+
+  std::vector<std::string> ids(n_buses);
+  for (size_t b = 0; b < n_buses; ++b) ids[b] = net.buses[b].id;
+  s.system.Finalize(ids, net.lines.size());
+  return study;
+}
+
+const Scenario& Study::scenario() const { return impl_->scenario; }
+const Network& Study::network() const { return impl_->network; }
+const Topology& Study::topology() const { return impl_->topology; }
+size_t Study::size() const { return impl_->system.size(); }
+assembly::System& Study::system() { return impl_->system; }
+const assembly::System& Study::system() const { return impl_->system; }
+
+std::string Study::NodeModel(size_t bus) const {
+  return impl_->system.nodes()[impl_->bus_block[bus]].model->id;
+}
+
+bool Study::NodeParam(size_t bus, const std::string& name, double* value) const {
+  const assembly::NodeBlock& b = impl_->system.nodes()[impl_->bus_block[bus]];
+  for (uint32_t p = 0; p < b.np; ++p)
+    if (name == b.model->params[p].name) return *value = b.params[impl_->bus_instance[bus] * b.np + p], true;
+  return false;
+}
+
+void Study::SetNodeParam(size_t bus, const std::string& name, double value) {
+  assembly::NodeBlock& b = impl_->system.nodes()[impl_->bus_block[bus]];
+  for (uint32_t p = 0; p < b.np; ++p) {
+    if (name != b.model->params[p].name) continue;
+    CheckParam(b.model->params[p], value, "bus " + impl_->network.buses[bus].id);
+    b.params[impl_->bus_instance[bus] * b.np + p] = value;
+    return;
+  }
+  throw Error("bus " + impl_->network.buses[bus].id + ": " + b.model->id + " has no parameter '" +
+              name + "' (parameters: " + KnownParams(*b.model) + ")");
+}
+
+}  // namespace kron

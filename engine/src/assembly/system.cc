@@ -1,0 +1,248 @@
+#include "system.h"
+
+#include <algorithm>
+#include <cstring>
+#include <map>
+
+#include "kron/engine/error.h"
+
+namespace kron::assembly {
+
+void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
+  bus_ids_ = bus_ids;
+  const size_t n_buses = bus_ids.size();
+
+  // Variables: block after block, instance-major.
+  n_ = 0;
+  for (NodeBlock& b : nodes_) {
+    b.var0 = n_;
+    n_ += b.count * b.nv;
+  }
+  differential_.assign(n_, 0);
+  angle_.assign(n_, 0);
+  var_bus_.assign(n_, -1);
+  var_block_.assign(n_, -1);
+
+  // Port quantities per bus, by potential name.
+  struct Port {
+    std::vector<long> pot, row;
+    std::vector<double> coef;
+  };
+  std::map<std::string, Port> ports;
+  for (size_t bi = 0; bi < nodes_.size(); ++bi) {
+    NodeBlock& b = nodes_[bi];
+    for (size_t k = 0; k < b.count; ++k) {
+      for (size_t v = 0; v < b.nv; ++v) {
+        const size_t g = b.var0 + k * b.nv + v;
+        differential_[g] = b.layout.vars[v].kind == KRON_VAR_DIFFERENTIAL;
+        angle_[g] = (b.layout.vars[v].flags & KRON_VAR_ANGLE) != 0;
+        var_bus_[g] = static_cast<long>(b.bus[k]);
+        var_block_[g] = static_cast<long>(bi);
+      }
+      for (uint32_t p = 0; p < b.layout.n_ports; ++p) {
+        const kron_port_spec& ps = b.layout.ports[p];
+        for (uint32_t q = 0; q < ps.n_quantities; ++q) {
+          const kron_port_quantity& pq = ps.quantities[q];
+          Port& port = ports[pq.potential];
+          if (port.pot.empty()) {
+            port.pot.assign(n_buses, -1);
+            port.row.assign(n_buses, -1);
+            port.coef.assign(n_buses, 0.0);
+          }
+          port.pot[b.bus[k]] = static_cast<long>(b.var0 + k * b.nv + pq.potential_var);
+          port.row[b.bus[k]] = static_cast<long>(b.var0 + k * b.nv + pq.flow_row);
+          port.coef[b.bus[k]] = pq.flow_coef;
+        }
+      }
+    }
+  }
+  bus_pot_ = ports.count("theta") ? ports["theta"].pot : std::vector<long>(n_buses, -1);
+
+  // Edges: gather potentials from, and scatter flows into, the node ports.
+  line_block_.assign(n_lines, -1);
+  line_instance_.assign(n_lines, -1);
+  for (size_t ei = 0; ei < edges_.size(); ++ei) {
+    EdgeBlock& e = edges_[ei];
+    const size_t w = 2 * e.nq;
+    e.pot.assign(e.count * w, -1);
+    e.row.assign(e.count * w, -1);
+    e.coef.assign(e.count * w, 0.0);
+    for (size_t k = 0; k < e.count; ++k) {
+      line_block_[e.line[k]] = static_cast<long>(ei);
+      line_instance_[e.line[k]] = static_cast<long>(k);
+      for (size_t q = 0; q < e.nq; ++q) {
+        const std::string name = e.layout.ports[0].quantities[q].potential;
+        auto it = ports.find(name);
+        for (int end = 0; end < 2; ++end) {
+          const size_t bus = end == 0 ? e.from_bus[k] : e.to_bus[k];
+          if (it == ports.end() || it->second.pot[bus] < 0)
+            throw Error(std::string(e.model->id) + " on line " + bus_ids_[e.from_bus[k]] + "–" +
+                        bus_ids_[e.to_bus[k]] + ": the node at bus " + bus_ids_[bus] +
+                        " has no port quantity '" + name + "'");
+          e.pot[k * w + end * e.nq + q] = it->second.pot[bus];
+          e.row[k * w + end * e.nq + q] = it->second.row[bus];
+          e.coef[k * w + end * e.nq + q] = it->second.coef[bus];
+        }
+      }
+    }
+    e.pots.assign(e.count * w, 0.0);
+    e.flows.assign(e.count * w, 0.0);
+    e.d.assign(e.count * w * w, 0.0);
+    // Linearization at zero potentials, for the DC network.
+    kron_batch batch{sizeof(kron_batch), e.count, e.params.data(), e.pots.data(), nullptr, nullptr};
+    e.flow0.assign(e.count * w, 0.0);
+    e.d0.assign(e.count * w * w, 0.0);
+    if (e.model->residual(e.model->model_data, &batch, 0.0, e.flow0.data()) != 0 ||
+        e.model->jacobian(e.model->model_data, &batch, 0.0, e.d0.data(), nullptr, nullptr) != 0)
+      throw Error(std::string(e.model->id) + ": evaluation at zero potentials failed");
+  }
+
+  // Contributions: node local blocks and input blocks, then edge blocks.
+  contrib_row_.clear();
+  contrib_col_.clear();
+  for (NodeBlock& b : nodes_) {
+    b.contrib0 = contrib_row_.size();
+    for (size_t k = 0; k < b.count; ++k)
+      for (size_t i = 0; i < b.nv; ++i)
+        for (size_t j = 0; j < b.nv; ++j) {
+          contrib_row_.push_back(static_cast<long>(b.var0 + k * b.nv + i));
+          contrib_col_.push_back(static_cast<long>(b.var0 + k * b.nv + j));
+        }
+    for (size_t k = 0; k < b.count; ++k)
+      for (size_t i = 0; i < b.nv; ++i)
+        for (size_t j = 0; j < b.ni; ++j) {
+          contrib_row_.push_back(static_cast<long>(b.var0 + k * b.nv + i));
+          contrib_col_.push_back(b.input_src[k * b.ni + j]);  // -1: not in the pattern
+        }
+    b.inputs.assign(b.count * b.ni, 0.0);
+    b.d_in.assign(b.count * b.nv * b.ni, 0.0);
+  }
+  for (EdgeBlock& e : edges_) {
+    e.contrib0 = contrib_row_.size();
+    const size_t w = 2 * e.nq;
+    for (size_t k = 0; k < e.count; ++k)
+      for (size_t i = 0; i < w; ++i)
+        for (size_t j = 0; j < w; ++j) {
+          contrib_row_.push_back(e.row[k * w + i]);
+          contrib_col_.push_back(e.pot[k * w + j]);
+        }
+  }
+  dy_.assign(contrib_row_.size(), 0.0);
+  dyp_.assign(contrib_row_.size(), 0.0);
+}
+
+void System::GatherInputs(NodeBlock& b, const double* y, const double* yp) {
+  for (size_t k = 0; k < b.count; ++k)
+    for (size_t j = 0; j < b.ni; ++j) {
+      const long src = b.input_src[k * b.ni + j];
+      b.inputs[k * b.ni + j] = src < 0 ? b.layout.inputs[j].unconnected_value
+                                       : (b.input_dot[k * b.ni + j] ? yp[src] : y[src]);
+    }
+}
+
+int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian) {
+  const size_t w = 2 * e.nq;
+  for (size_t k = 0; k < e.count * w; ++k) e.pots[k] = y[e.pot[k]];
+  if (linear_edges_) {
+    // flow = flow0 + d0 · potentials
+    for (size_t k = 0; k < e.count; ++k)
+      for (size_t i = 0; i < w; ++i) {
+        double f = e.flow0[k * w + i];
+        for (size_t j = 0; j < w; ++j) f += e.d0[(k * w + i) * w + j] * e.pots[k * w + j];
+        e.flows[k * w + i] = f;
+      }
+    if (jacobian) std::copy(e.d0.begin(), e.d0.end(), e.d.begin());
+    return 0;
+  }
+  kron_batch batch{sizeof(kron_batch), e.count, e.params.data(), e.pots.data(), nullptr, nullptr};
+  if (jacobian) return e.model->jacobian(e.model->model_data, &batch, t, e.d.data(), nullptr, nullptr);
+  return e.model->residual(e.model->model_data, &batch, t, e.flows.data());
+}
+
+int System::Residual(double t, const double* y, const double* yp, double* res) {
+  for (NodeBlock& b : nodes_) {
+    GatherInputs(b, y, yp);
+    kron_batch batch{sizeof(kron_batch), b.count, b.params.data(), y + b.var0, yp + b.var0,
+                     b.inputs.data()};
+    if (int rc = b.model->residual(b.model->model_data, &batch, t, res + b.var0)) return rc;
+  }
+  for (EdgeBlock& e : edges_) {
+    if (int rc = EvaluateEdges(e, t, y, false)) return rc;
+    for (size_t k = 0; k < e.count * 2 * e.nq; ++k) res[e.row[k]] += e.coef[k] * e.flows[k];
+  }
+  return 0;
+}
+
+int System::Jacobian(double t, const double* y, const double* yp) {
+  for (NodeBlock& b : nodes_) {
+    GatherInputs(b, y, yp);
+    kron_batch batch{sizeof(kron_batch), b.count, b.params.data(), y + b.var0, yp + b.var0,
+                     b.inputs.data()};
+    // The local blocks land in place; the input block goes to dy or dyp by source.
+    if (int rc = b.model->jacobian(b.model->model_data, &batch, t, dy_.data() + b.contrib0,
+                                   dyp_.data() + b.contrib0, b.d_in.data()))
+      return rc;
+    const size_t in0 = b.contrib0 + b.count * b.nv * b.nv;
+    for (size_t k = 0; k < b.count; ++k)
+      for (size_t i = 0; i < b.nv; ++i)
+        for (size_t j = 0; j < b.ni; ++j) {
+          const size_t c = in0 + (k * b.nv + i) * b.ni + j;
+          const double d = b.d_in[(k * b.nv + i) * b.ni + j];
+          const bool dot = b.input_dot[k * b.ni + j];
+          dy_[c] = dot ? 0.0 : d;
+          dyp_[c] = dot ? d : 0.0;
+        }
+  }
+  for (EdgeBlock& e : edges_) {
+    if (int rc = EvaluateEdges(e, t, y, true)) return rc;
+    const size_t w = 2 * e.nq;
+    for (size_t k = 0; k < e.count; ++k)
+      for (size_t i = 0; i < w; ++i)
+        for (size_t j = 0; j < w; ++j) {
+          const size_t local = (k * w + i) * w + j;
+          dy_[e.contrib0 + local] = e.coef[k * w + i] * e.d[local];
+          dyp_[e.contrib0 + local] = 0.0;
+        }
+  }
+  return 0;
+}
+
+void System::LineFlows(const double* y, double* flow) {
+  for (EdgeBlock& e : edges_) {
+    EvaluateEdges(e, 0.0, y, false);
+    for (size_t k = 0; k < e.count; ++k) flow[e.line[k]] = e.flows[k * 2 * e.nq];
+  }
+}
+
+void System::BusInjections(const double* y, double* p_e) {
+  std::fill(p_e, p_e + bus_ids_.size(), 0.0);
+  for (EdgeBlock& e : edges_) {
+    EvaluateEdges(e, 0.0, y, false);
+    for (size_t k = 0; k < e.count; ++k) {
+      p_e[e.from_bus[k]] += e.flows[k * 2 * e.nq];
+      p_e[e.to_bus[k]] += e.flows[k * 2 * e.nq + e.nq];
+    }
+  }
+}
+
+std::vector<double> System::LineSlopes() const {
+  std::vector<double> a(line_block_.size(), 0.0);
+  for (size_t l = 0; l < a.size(); ++l) {
+    if (line_block_[l] < 0) continue;
+    const EdgeBlock& e = edges_[line_block_[l]];
+    const size_t w = 2 * e.nq, k = line_instance_[l];
+    // d flow_from / d theta_from: row 0, column 0 of the instance's block.
+    a[l] = e.d0[(k * w) * w];
+  }
+  return a;
+}
+
+std::string System::VariableName(size_t g) const {
+  if (g >= n_) return "variable " + std::to_string(g);
+  const NodeBlock& b = nodes_[var_block_[g]];
+  const size_t local = (g - b.var0) % b.nv;
+  return std::string(b.layout.vars[local].name) + " of " + b.model->id + " at bus " +
+         bus_ids_[var_bus_[g]];
+}
+
+}  // namespace kron::assembly

@@ -1,0 +1,122 @@
+// The assembled DAE  F(t, y, y') = 0  of a study.
+//
+// Layout: the variables of all instances of one node model type are contiguous
+// (instance-major), so a batched plugin callback reads y, y' and writes its rows in
+// place, with no copy. Row i of the DAE belongs to variable i.
+//
+// Residual:  F = [node rows from the batched node callbacks]
+//              + Σ_edges flow_coef · flow   scattered into the port rows,
+// where the edge potentials are gathered from the bus potential variables.
+//
+// Jacobian:  dF/dy + cj dF/dy' is assembled from "contributions": one per entry of
+// every instance's dense local blocks (node: nv×nv for y and y', nv×ni for inputs;
+// edge: 2nq×2nq). Their (row, column) lists are fixed when the study is bound; the
+// sparse pattern and the map from contribution to nonzero are built once from them
+// (sparse_pattern.h) and reused by every evaluation and by the KLU symbolic analysis.
+#ifndef KRON_ENGINE_SRC_ASSEMBLY_SYSTEM_H_
+#define KRON_ENGINE_SRC_ASSEMBLY_SYSTEM_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kron/abi/kron_plugin.h"
+
+namespace kron::assembly {
+
+/// All instances of one node model type.
+struct NodeBlock {
+  const kron_model* model = nullptr;
+  kron_layout layout{};
+  size_t nv = 0, ni = 0, np = 0, count = 0;
+  std::vector<size_t> bus;        // bus of each instance
+  std::vector<double> params;     // count × np
+  size_t var0 = 0;                // first global variable
+  std::vector<long> input_src;    // count × ni: global variable, or -1 if unconnected
+  std::vector<uint8_t> input_dot; // count × ni: 1 when the input is that variable's y'
+  std::vector<double> inputs;     // count × ni, gathered before each call
+  std::vector<double> d_in;       // count × nv × ni, Jacobian scratch
+  size_t contrib0 = 0;            // first contribution: count × nv × nv local, then inputs
+};
+
+/// All instances of one edge model type.
+struct EdgeBlock {
+  const kron_model* model = nullptr;
+  kron_layout layout{};
+  size_t nq = 0, np = 0, count = 0;
+  std::vector<size_t> line;     // network line of each instance
+  std::vector<size_t> from_bus, to_bus;
+  std::vector<double> params;   // count × np
+  std::vector<long> pot;        // count × 2nq: global potential variables
+  std::vector<long> row;        // count × 2nq: global rows receiving the flows
+  std::vector<double> coef;     // count × 2nq: flow coefficients of those rows
+  std::vector<double> pots, flows, d;  // scratch
+  std::vector<double> flow0, d0;       // flows and Jacobian at zero potentials
+  size_t contrib0 = 0;                 // count × 2nq × 2nq contributions
+};
+
+class System {
+ public:
+  size_t size() const { return n_; }
+
+  /// F(t, y, y'). Returns 0, or the first non-zero plugin return code.
+  int Residual(double t, const double* y, const double* yp, double* res);
+
+  /// Evaluate every Jacobian contribution at (t, y, y') into dy() and dyp().
+  int Jacobian(double t, const double* y, const double* yp);
+
+  /// Replace every edge by its linearization at zero potentials (the "DC" network);
+  /// used for the feasibility test of Theorem 3.2 and the steady-state start.
+  void set_linear_edges(bool on) { linear_edges_ = on; }
+
+  /// Flow into the network at each bus, P_e,i = Σ_lines flow (first port quantity).
+  void BusInjections(const double* y, double* p_e);
+  /// Flow leaving the from end of each line.
+  void LineFlows(const double* y, double* flow);
+  /// Slope of each line's from-end flow with respect to its angle difference, at
+  /// zero (a_ij for kron.line.inductive).
+  std::vector<double> LineSlopes() const;
+
+  /// "theta of kron.inverter.droop at bus 712".
+  std::string VariableName(size_t k) const;
+
+  // Fixed structure.
+  const std::vector<long>& contrib_row() const { return contrib_row_; }
+  const std::vector<long>& contrib_col() const { return contrib_col_; }
+  const std::vector<double>& dy() const { return dy_; }
+  const std::vector<double>& dyp() const { return dyp_; }
+  const std::vector<uint8_t>& differential() const { return differential_; }
+  const std::vector<uint8_t>& angle() const { return angle_; }
+  const std::vector<long>& bus_of_variable() const { return var_bus_; }
+  const std::vector<long>& bus_potential() const { return bus_pot_; }
+
+  std::vector<NodeBlock>& nodes() { return nodes_; }
+  const std::vector<NodeBlock>& nodes() const { return nodes_; }
+  std::vector<EdgeBlock>& edges() { return edges_; }
+
+  /// Called once by the study builder after the blocks are filled: lays out the
+  /// variables, wires edges to the node ports, builds the contribution lists and the
+  /// edge linearizations. Throws Error when an edge end has no matching port.
+  void Finalize(const std::vector<std::string>& bus_ids, size_t n_lines);
+
+ private:
+  void GatherInputs(NodeBlock& b, const double* y, const double* yp);
+  int EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian);
+
+  size_t n_ = 0;
+  bool linear_edges_ = false;
+  std::vector<NodeBlock> nodes_;
+  std::vector<EdgeBlock> edges_;
+  std::vector<long> contrib_row_, contrib_col_;
+  std::vector<double> dy_, dyp_;
+  std::vector<uint8_t> differential_, angle_;
+  std::vector<long> var_bus_, var_block_;
+  std::vector<long> bus_pot_;   // θ variable of each bus
+  std::vector<long> line_block_, line_instance_;  // edge block and instance of each line
+  std::vector<std::string> bus_ids_;
+};
+
+}  // namespace kron::assembly
+
+#endif  // KRON_ENGINE_SRC_ASSEMBLY_SYSTEM_H_

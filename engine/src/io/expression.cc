@@ -1,0 +1,128 @@
+#include "expression.h"
+
+#include <cctype>
+#include <cstdlib>
+
+#include "kron/engine/error.h"
+
+namespace kron::io {
+
+struct Expression::Node {
+  char op = 0;  // 'n' number, 'v' name, '~' negate, or + - * /
+  double number = 0;
+  std::string name;
+  std::shared_ptr<const Node> a, b;
+};
+
+namespace {
+
+using NodePtr = std::shared_ptr<const Expression::Node>;
+
+class Parser {
+ public:
+  Parser(const std::string& s, const std::string& where) : s_(s), where_(where) {}
+  NodePtr Parse() {
+    NodePtr n = Sum();
+    Skip();
+    if (i_ != s_.size()) Fail("unexpected '" + s_.substr(i_, 1) + "'");
+    return n;
+  }
+
+ private:
+  void Skip() {
+    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+  }
+  [[noreturn]] void Fail(const std::string& what) {
+    throw Error(where_ + ": bad expression \"" + s_ + "\" at column " + std::to_string(i_ + 1) +
+                ": " + what);
+  }
+  static NodePtr Make(char op, NodePtr a, NodePtr b) {
+    auto n = std::make_shared<Expression::Node>();
+    n->op = op;
+    n->a = std::move(a);
+    n->b = std::move(b);
+    return n;
+  }
+  NodePtr Sum() {
+    NodePtr n = Product();
+    for (Skip(); i_ < s_.size() && (s_[i_] == '+' || s_[i_] == '-'); Skip()) {
+      const char op = s_[i_++];
+      n = Make(op, n, Product());
+    }
+    return n;
+  }
+  NodePtr Product() {
+    NodePtr n = Unary();
+    for (Skip(); i_ < s_.size() && (s_[i_] == '*' || s_[i_] == '/'); Skip()) {
+      const char op = s_[i_++];
+      n = Make(op, n, Unary());
+    }
+    return n;
+  }
+  NodePtr Unary() {
+    Skip();
+    if (i_ >= s_.size()) Fail("expression ends too early");
+    const char c = s_[i_];
+    if (c == '-' || c == '+') {
+      ++i_;
+      NodePtr u = Unary();
+      return c == '-' ? Make('~', u, nullptr) : u;
+    }
+    if (c == '(') {
+      ++i_;
+      NodePtr n = Sum();
+      Skip();
+      if (i_ >= s_.size() || s_[i_] != ')') Fail("missing ')'");
+      ++i_;
+      return n;
+    }
+    auto n = std::make_shared<Expression::Node>();
+    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
+      char* end = nullptr;
+      n->op = 'n';
+      n->number = std::strtod(s_.c_str() + i_, &end);
+      i_ = static_cast<size_t>(end - s_.c_str());
+      return n;
+    }
+    if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
+      n->op = 'v';
+      while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_'))
+        n->name += s_[i_++];
+      return n;
+    }
+    Fail("unexpected '" + std::string(1, c) + "'");
+  }
+
+  const std::string& s_;
+  const std::string& where_;
+  size_t i_ = 0;
+};
+
+double Eval(const Expression::Node& n, const std::function<bool(const std::string&, double*)>& lookup,
+            const std::string& text, const std::string& where) {
+  switch (n.op) {
+    case 'n': return n.number;
+    case 'v': {
+      double v;
+      if (!lookup(n.name, &v))
+        throw Error(where + ": expression \"" + text + "\" uses unknown name '" + n.name + "'");
+      return v;
+    }
+    case '~': return -Eval(*n.a, lookup, text, where);
+    case '+': return Eval(*n.a, lookup, text, where) + Eval(*n.b, lookup, text, where);
+    case '-': return Eval(*n.a, lookup, text, where) - Eval(*n.b, lookup, text, where);
+    case '*': return Eval(*n.a, lookup, text, where) * Eval(*n.b, lookup, text, where);
+    default: return Eval(*n.a, lookup, text, where) / Eval(*n.b, lookup, text, where);
+  }
+}
+
+}  // namespace
+
+Expression::Expression(const std::string& text, const std::string& where)
+    : text_(text), where_(where), root_(Parser(text_, where_).Parse()) {}
+
+double Expression::Evaluate(const std::function<bool(const std::string&, double*)>& lookup) const {
+  return Eval(*root_, lookup, text_, where_);
+}
+
+}  // namespace kron::io

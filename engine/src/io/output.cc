@@ -1,0 +1,69 @@
+#include "output.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "kron/engine/error.h"
+
+namespace kron::io {
+
+TimeseriesWriter::TimeseriesWriter(const std::string& dir, const std::vector<std::string>& ids) {
+  if (dir.empty()) return;
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/timeseries.csv";
+  f_ = std::fopen(path.c_str(), "w");
+  if (!f_) throw Error(path + ": cannot write");
+  std::fprintf(f_, "t");
+  for (const std::string& id : ids) std::fprintf(f_, ",omega:%s", id.c_str());
+  for (const std::string& id : ids) std::fprintf(f_, ",P_e:%s", id.c_str());
+  std::fprintf(f_, "\n");
+}
+
+TimeseriesWriter::~TimeseriesWriter() {
+  if (f_) std::fclose(f_);
+}
+
+void TimeseriesWriter::Row(double t, const std::vector<double>& omega, const std::vector<double>& p_e) {
+  if (!f_) return;
+  std::fprintf(f_, "%.10g", t);
+  for (double w : omega) std::fprintf(f_, ",%.12g", w);
+  for (double p : p_e) std::fprintf(f_, ",%.12g", p);
+  std::fprintf(f_, "\n");
+  std::fflush(f_);  // what was written survives a failure
+}
+
+void WriteSummary(const std::string& dir, const Study& study, const SimulationResult& r,
+                  const std::vector<size_t>& buses) {
+  if (dir.empty()) return;
+  const Network& net = study.network();
+  nlohmann::ordered_json j;
+  j["status"] = r.ok ? "completed" : "failed";
+  if (!r.ok) j["error"] = r.error;
+  j["scenario"] = study.scenario().path;
+  j["t_end"] = study.scenario().solver.t_end;
+  j["t_reached"] = r.t_reached;
+  j["omega_sync_initial"] = r.omega_sync;
+  j["gamma_initial"] = r.feasibility.gamma;
+  nlohmann::ordered_json omega, p_e, theta;
+  if (!r.theta.empty()) {
+    for (size_t b : buses) {
+      omega[net.buses[b].id] = r.omega[b];
+      p_e[net.buses[b].id] = r.p_e[b];
+      theta[net.buses[b].id] = r.theta[b];
+    }
+  }
+  j["final"] = {{"omega", omega}, {"P_e", p_e}, {"theta", theta}};
+  j["solver"] = {{"steps", r.stats.steps},
+                 {"newton_iters", r.stats.newton_iters},
+                 {"residual_evals", r.stats.residual_evals},
+                 {"jacobian_evals", r.stats.jacobian_evals},
+                 {"wall_s", r.stats.wall_s},
+                 {"peak_rss_mb", double(r.stats.peak_rss_kb) / 1024.0}};
+  std::ofstream out(dir + "/summary.json");
+  out << j.dump(2) << "\n";
+  if (!out) throw Error(dir + "/summary.json: cannot write");
+}
+
+}  // namespace kron::io

@@ -1,0 +1,219 @@
+// Reads kron-scenario/1 TOML files with toml++. Every unknown key is refused with its
+// line, so a typo never silently falls back to a default.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include <toml++/toml.h>
+
+#include "kron/engine/error.h"
+#include "kron/engine/scenario.h"
+
+namespace kron {
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  std::string Where(const toml::node& n) const {
+    return path_ + ":" + std::to_string(n.source().begin.line);
+  }
+
+  [[noreturn]] void Fail(const toml::node& n, const std::string& what) const {
+    throw Error(Where(n) + ": " + what);
+  }
+
+  double Number(const toml::node& n, const std::string& key) const {
+    if (auto v = n.value<double>()) {
+      if (!std::isfinite(*v)) Fail(n, "'" + key + "' must be finite");
+      return *v;
+    }
+    Fail(n, "'" + key + "' must be a number");
+  }
+
+  double Positive(const toml::node& n, const std::string& key) const {
+    const double v = Number(n, key);
+    if (!(v > 0)) Fail(n, "'" + key + "' must be > 0, got " + std::to_string(v));
+    return v;
+  }
+
+  std::string Text(const toml::node& n, const std::string& key) const {
+    if (auto v = n.value<std::string>()) return *v;
+    Fail(n, "'" + key + "' must be a string");
+  }
+
+  Selector ReadSelector(const toml::node& n, const std::string& key) const {
+    Selector s;
+    if (const toml::array* a = n.as_array()) {
+      s.kind = Selector::Kind::kIds;
+      for (const toml::node& id : *a) s.ids.push_back(Text(id, key + " entry"));
+      s.text = "[list of " + std::to_string(s.ids.size()) + " ids]";
+      return s;
+    }
+    s.text = Text(n, key);
+    if (s.text == "all") s.kind = Selector::Kind::kAll;
+    else if (s.text == "sources") s.kind = Selector::Kind::kSources;
+    else if (s.text == "loaded") s.kind = Selector::Kind::kLoaded;
+    else if (s.text == "rest") s.kind = Selector::Kind::kRest;
+    else
+      Fail(n, "'" + key + "' must be \"all\", \"sources\", \"loaded\", \"rest\" or a list of bus "
+              "ids, got \"" + s.text + "\"");
+    return s;
+  }
+
+  // A parameter rule: a number, or a string holding an expression.
+  ParamRule Rule(const std::string& key, const toml::node& n) const {
+    ParamRule r{key, "", Where(n)};
+    if (auto v = n.value<double>()) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", *v);
+      r.expression = buf;
+      if (!std::isfinite(*v)) Fail(n, "parameter '" + key + "' must be finite");
+    } else if (auto s = n.value<std::string>()) {
+      r.expression = *s;
+    } else {
+      Fail(n, "parameter '" + key + "' must be a number or an expression string");
+    }
+    return r;
+  }
+
+  const toml::table& Table(const toml::node& n, const std::string& key) const {
+    if (const toml::table* t = n.as_table()) return *t;
+    Fail(n, "'" + key + "' must be a table");
+  }
+
+  Scenario Read() {
+    toml::table root;
+    try {
+      root = toml::parse_file(path_);
+    } catch (const toml::parse_error& e) {
+      throw Error(path_ + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
+                  std::string(e.description()));
+    }
+    Scenario sc;
+    sc.path = path_;
+    sc.record.buses.kind = Selector::Kind::kSources;
+    sc.record.buses.text = "sources";
+    bool has_format = false;
+    for (auto&& [k, v] : root) {
+      const std::string key(k.str());
+      if (key == "format") {
+        has_format = true;
+        if (Text(v, key) != "kron-scenario/1")
+          Fail(v, "'format' must be \"kron-scenario/1\"");
+      } else if (key == "name") {
+        sc.name = Text(v, key);
+      } else if (key == "network") {
+        const std::filesystem::path p = Text(v, key);
+        sc.network_path = p.is_absolute() ? p.string()
+                                          : (std::filesystem::path(path_).parent_path() / p).string();
+      } else if (key == "lines") {
+        ReadLines(Table(v, key), &sc.lines);
+      } else if (key == "node") {
+        const toml::array* a = v.as_array();
+        if (!a) Fail(v, "'node' must be an array of tables: write [[node]]");
+        for (const toml::node& n : *a) sc.nodes.push_back(ReadNode(Table(n, "node")));
+      } else if (key == "event") {
+        const toml::array* a = v.as_array();
+        if (!a) Fail(v, "'event' must be an array of tables: write [[event]]");
+        for (const toml::node& n : *a) sc.events.push_back(ReadEvent(Table(n, "event")));
+      } else if (key == "solver") {
+        ReadSolver(Table(v, key), &sc.solver);
+      } else if (key == "record") {
+        ReadRecord(Table(v, key), &sc.record);
+      } else {
+        Fail(v, "unknown key '" + key + "'");
+      }
+    }
+    if (!has_format) throw Error(path_ + ": missing format = \"kron-scenario/1\"");
+    if (sc.network_path.empty()) throw Error(path_ + ": missing 'network' (path of the network file)");
+    if (sc.nodes.empty()) throw Error(path_ + ": no [[node]] block: every bus needs a node model");
+    for (const EventSpec& e : sc.events)
+      if (e.t < 0 || e.t > sc.solver.t_end)
+        throw Error(e.where + ": event time " + std::to_string(e.t) + " is outside [0, t_end = " +
+                    std::to_string(sc.solver.t_end) + "]");
+    return sc;
+  }
+
+ private:
+  void ReadLines(const toml::table& t, LineBlock* b) const {
+    b->where = Where(t);
+    for (auto&& [k, v] : t) {
+      const std::string key(k.str());
+      if (key == "model") b->model = Text(v, key);
+      else b->params.push_back(Rule(key, v));
+    }
+  }
+
+  NodeBlock ReadNode(const toml::table& t) const {
+    NodeBlock b;
+    b.where = Where(t);
+    for (auto&& [k, v] : t) {
+      const std::string key(k.str());
+      if (key == "model") b.model = Text(v, key);
+      else if (key == "select") b.select = ReadSelector(v, key);
+      else b.params.push_back(Rule(key, v));
+    }
+    if (b.model.empty()) throw Error(b.where + ": [[node]] needs 'model'");
+    if (b.select.kind == Selector::Kind::kNone) throw Error(b.where + ": [[node]] needs 'select'");
+    return b;
+  }
+
+  EventSpec ReadEvent(const toml::table& t) const {
+    EventSpec e;
+    e.where = Where(t);
+    bool has_t = false, has_value = false;
+    for (auto&& [k, v] : t) {
+      const std::string key(k.str());
+      if (key == "t") { e.t = Number(v, key); has_t = true; }
+      else if (key == "select") e.select = ReadSelector(v, key);
+      else if (key == "param") e.param = Text(v, key);
+      else if (key == "scale" || key == "set") {
+        if (has_value) Fail(v, "give either 'scale' or 'set', not both");
+        e.scale = key == "scale";
+        e.value = Number(v, key);
+        has_value = true;
+      } else Fail(v, "unknown key '" + key + "' in [[event]]");
+    }
+    if (!has_t || e.param.empty() || !has_value || e.select.kind == Selector::Kind::kNone)
+      throw Error(e.where + ": [[event]] needs t, select, param and scale or set");
+    return e;
+  }
+
+  void ReadSolver(const toml::table& t, SolverOptions* s) const {
+    for (auto&& [k, v] : t) {
+      const std::string key(k.str());
+      if (key == "t_end") s->t_end = Positive(v, key);
+      else if (key == "rtol") s->rtol = Positive(v, key);
+      else if (key == "atol") s->atol = Positive(v, key);
+      else if (key == "max_step") s->max_step = Positive(v, key);
+      else if (key == "init") {
+        s->init = Text(v, key);
+        if (s->init != "steady" && s->init != "flat")
+          Fail(v, "'init' must be \"steady\" or \"flat\"");
+      } else Fail(v, "unknown key '" + key + "' in [solver]");
+    }
+  }
+
+  void ReadRecord(const toml::table& t, RecordOptions* r) const {
+    for (auto&& [k, v] : t) {
+      const std::string key(k.str());
+      if (key == "interval") r->interval = Positive(v, key);
+      else if (key == "buses") r->buses = ReadSelector(v, key);
+      else Fail(v, "unknown key '" + key + "' in [record]");
+    }
+  }
+
+  std::string path_;
+};
+
+}  // namespace
+
+Scenario ReadScenario(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw Error(path + ": no such scenario file");
+  return Reader(path).Read();
+}
+
+}  // namespace kron

@@ -1,0 +1,84 @@
+// Network accessors and the kron-network/1 writer.
+#include <cstdio>
+#include <memory>
+
+#include "kron/engine/error.h"
+#include "kron/engine/network.h"
+
+namespace kron {
+
+size_t Network::BusIndex(const std::string& id, const std::string& context) const {
+  auto it = bus_index.find(id);
+  if (it == bus_index.end()) throw Error(context + ": unknown bus '" + id + "'");
+  return it->second;
+}
+
+std::string Network::LineName(size_t line) const {
+  return buses[lines[line].from].id + "–" + buses[lines[line].to].id;
+}
+
+double Network::TotalLoad() const {
+  double s = 0;
+  for (const Bus& b : buses) s += b.p_load;
+  return s;
+}
+
+double Network::TotalRating() const {
+  double s = 0;
+  for (const Bus& b : buses) s += b.rating;
+  return s;
+}
+
+namespace {
+bool FindExtra(const Attributes& extra, const std::string& key, double* value) {
+  for (const auto& [k, v] : extra) {
+    if (k == key) {
+      *value = v;
+      return true;
+    }
+  }
+  return false;
+}
+}  // namespace
+
+bool FindAttribute(const Bus& bus, const std::string& key, double* value) {
+  if (key == "p_load") return *value = bus.p_load, true;
+  if (key == "q_load") return *value = bus.q_load, true;
+  if (key == "rating") return *value = bus.rating, true;
+  return FindExtra(bus.extra, key, value);
+}
+
+bool FindAttribute(const Line& line, const std::string& key, double* value) {
+  if (key == "r") return *value = line.r, true;
+  if (key == "x") return *value = line.x, true;
+  return FindExtra(line.extra, key, value);
+}
+
+void WriteNetwork(const Network& net, const std::string& path) {
+  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
+  if (!f) throw Error(path + ": cannot write network file");
+  FILE* o = f.get();
+  std::fprintf(o, "{\"format\": \"kron-network/1\", \"name\": \"%s\",\n", net.name.c_str());
+  std::fprintf(o, " \"base_mva\": %.17g, \"base_kv\": %.17g, \"frequency_hz\": %.17g,\n",
+               net.base_mva, net.base_kv, net.frequency_hz);
+  std::fprintf(o, " \"buses\": [\n");
+  for (size_t i = 0; i < net.buses.size(); ++i) {
+    const Bus& b = net.buses[i];
+    std::fprintf(o, "  {\"id\": \"%s\", \"p_load\": %.17g, \"q_load\": %.17g, \"rating\": %.17g",
+                 b.id.c_str(), b.p_load, b.q_load, b.rating);
+    for (const auto& [k, v] : b.extra) std::fprintf(o, ", \"%s\": %.17g", k.c_str(), v);
+    std::fprintf(o, "}%s\n", i + 1 < net.buses.size() ? "," : "");
+  }
+  std::fprintf(o, " ],\n \"lines\": [\n");
+  for (size_t i = 0; i < net.lines.size(); ++i) {
+    const Line& l = net.lines[i];
+    std::fprintf(o, "  {\"from\": \"%s\", \"to\": \"%s\", \"r\": %.17g, \"x\": %.17g",
+                 net.buses[l.from].id.c_str(), net.buses[l.to].id.c_str(), l.r, l.x);
+    for (const auto& [k, v] : l.extra) std::fprintf(o, ", \"%s\": %.17g", k.c_str(), v);
+    std::fprintf(o, "}%s\n", i + 1 < net.lines.size() ? "," : "");
+  }
+  std::fprintf(o, " ]}\n");
+  if (std::ferror(o)) throw Error(path + ": write failed");
+}
+
+}  // namespace kron

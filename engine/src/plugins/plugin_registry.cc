@@ -1,0 +1,129 @@
+// Loads plugin libraries with dlopen(RTLD_NOW | RTLD_LOCAL) after checking their ABI
+// note; collects failures with reasons (OpenMM's loadPluginsFromDirectory habit).
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "kron/engine/error.h"
+#include "kron/engine/plugin_registry.h"
+
+namespace kron {
+
+namespace fs = std::filesystem;
+
+struct PluginRegistry::Library {
+  void* handle = nullptr;
+  ~Library() {
+    if (handle) dlclose(handle);
+  }
+};
+
+PluginRegistry::PluginRegistry() = default;
+PluginRegistry::~PluginRegistry() {
+  models_.clear();
+  libraries_.clear();
+}
+
+std::string ProgramPluginDirectory() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  return (exe.parent_path().parent_path() / "lib" / "kron" / "plugins").string();
+}
+
+void PluginRegistry::LoadDefault(const std::vector<std::string>& extra_files) {
+  if (const char* env = std::getenv("KRON_PLUGIN_PATH")) {
+    std::stringstream ss(env);
+    std::string dir;
+    while (std::getline(ss, dir, ':'))
+      if (!dir.empty()) LoadDirectory(dir);
+  }
+  const std::string own = ProgramPluginDirectory();
+  if (!own.empty() && fs::is_directory(own)) LoadDirectory(own);
+  for (const std::string& f : extra_files) LoadFile(f);
+}
+
+void PluginRegistry::LoadDirectory(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    failures_.push_back({dir, "not a directory"});
+    return;
+  }
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() && name.rfind("lib", 0) == 0 && entry.path().extension() == ".so")
+      files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::string& f : files) LoadFile(f);
+}
+
+bool PluginRegistry::LoadFile(const std::string& path) {
+  std::error_code ec;
+  const std::string canonical = fs::weakly_canonical(path, ec).string();
+  if (std::find(loaded_paths_.begin(), loaded_paths_.end(), canonical) != loaded_paths_.end())
+    return true;  // the same file through two search paths
+  auto fail = [&](const std::string& reason) {
+    failures_.push_back({path, reason});
+    return false;
+  };
+  if (!fs::exists(path, ec)) return fail("no such file");
+
+  // Refuse another ABI major before dlopen runs any of the plugin's code.
+  uint32_t major = 0, minor = 0;
+  std::string reason;
+  if (!ReadAbiNote(path, &major, &minor, &reason)) return fail(reason);
+  if (major != KRON_ABI_MAJOR)
+    return fail("built for kron ABI " + std::to_string(major) + "." + std::to_string(minor) +
+                ", this kron speaks ABI " + std::to_string(KRON_ABI_MAJOR) + ".x");
+
+  auto lib = std::make_unique<Library>();
+  lib->handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!lib->handle) return fail(std::string("dlopen failed: ") + dlerror());
+  auto entry = reinterpret_cast<kron_plugin_entry_fn>(dlsym(lib->handle, KRON_PLUGIN_ENTRY_SYMBOL));
+  if (!entry) return fail("missing entry symbol " KRON_PLUGIN_ENTRY_SYMBOL);
+  const kron_plugin* table = entry(KRON_ABI_MAJOR);
+  if (!table) return fail("plugin declined ABI major " + std::to_string(KRON_ABI_MAJOR));
+  if (table->struct_size < sizeof(kron_plugin) || table->abi_major != KRON_ABI_MAJOR)
+    return fail("plugin table has ABI major " + std::to_string(table->abi_major) +
+                " or an unknown layout");
+
+  // Check every model before accepting any, so a plugin is taken whole or not at all.
+  for (uint32_t k = 0; k < table->n_models; ++k) {
+    const kron_model& m = table->models[k];
+    const std::string id = m.id ? m.id : "";
+    if (m.struct_size < sizeof(kron_model) || id.empty() || !m.bind || !m.residual)
+      return fail("model " + std::to_string(k) + " ('" + id +
+                  "') is incomplete: needs an id, bind and residual");
+    if (const ModelInfo* other = Find(id))
+      return fail("duplicate model id '" + id + "' (already provided by " + other->library + ")");
+    for (uint32_t j = 0; j < k; ++j)
+      if (id == table->models[j].id) return fail("duplicate model id '" + id + "' in one plugin");
+  }
+  for (uint32_t k = 0; k < table->n_models; ++k) models_.push_back({&table->models[k], path});
+  libraries_.push_back(std::move(lib));
+  loaded_paths_.push_back(canonical);
+  return true;
+}
+
+const ModelInfo* PluginRegistry::Find(const std::string& id) const {
+  for (const ModelInfo& m : models_)
+    if (id == m.model->id) return &m;
+  return nullptr;
+}
+
+const kron_model& PluginRegistry::Require(const std::string& id, const std::string& context) const {
+  if (const ModelInfo* m = Find(id)) return *m->model;
+  std::string msg = context + ": unknown model id '" + id + "'; known:";
+  for (const ModelInfo& m : models_) msg += std::string(" ") + m.model->id;
+  if (models_.empty()) msg += " none (no plugin found; set KRON_PLUGIN_PATH or use --plugin)";
+  for (const LoadFailure& f : failures_) msg += "\n  plugin not loaded: " + f.path + ": " + f.reason;
+  throw Error(msg);
+}
+
+}  // namespace kron

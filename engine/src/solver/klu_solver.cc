@@ -1,0 +1,54 @@
+#include "klu_solver.h"
+
+#include <klu.h>
+
+#include "kron/engine/error.h"
+
+namespace kron::solver {
+
+struct KluSolver::Impl {
+  const assembly::SparsePattern& p;
+  klu_l_common common;
+  klu_l_symbolic* symbolic = nullptr;
+  klu_l_numeric* numeric = nullptr;
+  explicit Impl(const assembly::SparsePattern& pattern) : p(pattern) {}
+};
+
+KluSolver::KluSolver(const assembly::SparsePattern& pattern) : impl_(new Impl(pattern)) {
+  klu_l_defaults(&impl_->common);
+  auto* ap = const_cast<int64_t*>(pattern.colptr.data());
+  auto* ai = const_cast<int64_t*>(pattern.rowind.data());
+  impl_->symbolic = klu_l_analyze(pattern.n, ap, ai, &impl_->common);
+  if (!impl_->symbolic) {
+    const int status = impl_->common.status;
+    delete impl_;
+    throw Error("KLU symbolic analysis failed (status " + std::to_string(status) + ")");
+  }
+}
+
+KluSolver::~KluSolver() {
+  if (impl_->numeric) klu_l_free_numeric(&impl_->numeric, &impl_->common);
+  klu_l_free_symbolic(&impl_->symbolic, &impl_->common);
+  delete impl_;
+}
+
+bool KluSolver::Factor(const std::vector<double>& values) {
+  auto* ap = const_cast<int64_t*>(impl_->p.colptr.data());
+  auto* ai = const_cast<int64_t*>(impl_->p.rowind.data());
+  auto* ax = const_cast<double*>(values.data());
+  if (impl_->numeric) {
+    // Same pivots as before; redo the full factorization if they went bad.
+    if (klu_l_refactor(ap, ai, ax, impl_->symbolic, impl_->numeric, &impl_->common) &&
+        klu_l_rcond(impl_->symbolic, impl_->numeric, &impl_->common) && impl_->common.rcond > 1e-14)
+      return true;
+    klu_l_free_numeric(&impl_->numeric, &impl_->common);
+  }
+  impl_->numeric = klu_l_factor(ap, ai, ax, impl_->symbolic, &impl_->common);
+  return impl_->numeric != nullptr && impl_->common.status == KLU_OK;
+}
+
+void KluSolver::Solve(double* b) {
+  klu_l_solve(impl_->symbolic, impl_->numeric, impl_->p.n, 1, b, &impl_->common);
+}
+
+}  // namespace kron::solver

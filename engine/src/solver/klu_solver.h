@@ -1,0 +1,32 @@
+// KLU (SuiteSparse) on a fixed pattern: symbolic analysis once, then numeric
+// factorization and cheap refactorizations with the same pivot sequence.
+#ifndef KRON_ENGINE_SRC_SOLVER_KLU_SOLVER_H_
+#define KRON_ENGINE_SRC_SOLVER_KLU_SOLVER_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "../assembly/sparse_pattern.h"
+
+namespace kron::solver {
+
+class KluSolver {
+ public:
+  explicit KluSolver(const assembly::SparsePattern& pattern);
+  ~KluSolver();
+  KluSolver(const KluSolver&) = delete;
+  KluSolver& operator=(const KluSolver&) = delete;
+
+  /// Factor the matrix with these values (in pattern order). False when singular.
+  bool Factor(const std::vector<double>& values);
+  /// Overwrite b with A⁻¹ b.
+  void Solve(double* b);
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+}  // namespace kron::solver
+
+#endif  // KRON_ENGINE_SRC_SOLVER_KLU_SOLVER_H_

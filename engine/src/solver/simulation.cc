@@ -1,0 +1,277 @@
+// IDA (SUNDIALS) with SUNLinSol_KLU on the study's fixed pattern.
+#include "kron/engine/simulation.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include <ida/ida.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "../assembly/sparse_pattern.h"
+#include "../assembly/system.h"
+#include "../io/output.h"
+#include "../io/progress.h"
+#include "kron/engine/error.h"
+
+namespace kron {
+namespace {
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+struct Context {
+  assembly::System* sys;
+  assembly::SparsePattern pattern;
+  std::string last_ida_message;
+};
+
+int ResidualFn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
+  auto* c = static_cast<Context*>(data);
+  return c->sys->Residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), N_VGetArrayPointer(r));
+}
+
+// J = dF/dy + cj dF/dy', from the contributions through the fixed slot map.
+int JacobianFn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector, SUNMatrix J,
+               void* data, N_Vector, N_Vector, N_Vector) {
+  auto* c = static_cast<Context*>(data);
+  if (int rc = c->sys->Jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp))) return rc;
+  const auto& p = c->pattern;
+  // IDA zeroes the whole matrix, pattern included, before each call.
+  std::memcpy(SUNSparseMatrix_IndexPointers(J), p.colptr.data(), p.colptr.size() * sizeof(int64_t));
+  std::memcpy(SUNSparseMatrix_IndexValues(J), p.rowind.data(), p.rowind.size() * sizeof(int64_t));
+  double* v = SUNSparseMatrix_Data(J);
+  std::fill(v, v + p.nnz(), 0.0);
+  const auto& dy = c->sys->dy();
+  const auto& dyp = c->sys->dyp();
+  for (size_t q = 0; q < dy.size(); ++q)
+    if (p.slot[q] >= 0) v[p.slot[q]] += dy[q] + cj * dyp[q];
+  return 0;
+}
+
+void ErrorHandler(int, const char*, const char*, char* msg, void* data) {
+  static_cast<Context*>(data)->last_ida_message = msg;
+}
+
+// Owns the SUNDIALS objects.
+struct Ida {
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr, yp = nullptr, id = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver ls = nullptr;
+  void* mem = nullptr;
+  ~Ida() {
+    if (mem) IDAFree(&mem);
+    if (ls) SUNLinSolFree(ls);
+    if (A) SUNMatDestroy(A);
+    for (N_Vector v : {y, yp, id})
+      if (v) N_VDestroy(v);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+};
+
+void Check(int flag, const char* what, const Context& c) {
+  if (flag < 0)
+    throw Error(std::string("IDA ") + what + " failed (flag " + std::to_string(flag) + "): " +
+                c.last_ida_message);
+}
+
+long PeakRssKb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+}  // namespace
+
+SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
+  const Scenario& sc = study.scenario();
+  const Network& net = study.network();
+  assembly::System& sys = study.system();
+  const size_t n = sys.size();
+  io::Progress progress(opt.progress, sc.solver.t_end);
+  SimulationResult res;
+
+  // Refuse an infeasible start (Theorem 3.2) before writing anything.
+  SteadyState steady = SolveSteadyState(study, 0.0);
+  res.feasibility = steady.feasibility;
+  res.omega_sync = steady.omega;
+  std::vector<double> y0 = steady.y, yp0 = steady.yp;
+  if (sc.solver.init == "flat") {
+    std::fill(y0.begin(), y0.end(), 0.0);
+    std::fill(yp0.begin(), yp0.end(), 0.0);
+  }
+
+  // Events, resolved to buses, in time order.
+  struct Event {
+    double t;
+    std::vector<size_t> buses;
+    const EventSpec* spec;
+  };
+  std::vector<Event> events;
+  for (const EventSpec& e : sc.events) {
+    Event ev{e.t, SelectBuses(net, e.select, e.where), &e};
+    for (size_t b : ev.buses) {
+      double v;
+      if (!study.NodeParam(b, e.param, &v))
+        throw Error(e.where + ": the node at bus " + net.buses[b].id + " (" + study.NodeModel(b) +
+                    ") has no parameter '" + e.param + "'");
+    }
+    events.push_back(std::move(ev));
+  }
+  std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
+
+  const Selector& rec_sel = sc.record.buses;
+  const std::vector<size_t> rec = rec_sel.kind == Selector::Kind::kIds && rec_sel.ids.empty()
+                                      ? std::vector<size_t>{}
+                                      : SelectBuses(net, rec_sel, sc.path + ": [record] buses");
+  std::vector<std::string> rec_ids;
+  for (size_t b : rec) rec_ids.push_back(net.buses[b].id);
+  io::TimeseriesWriter csv(opt.out_dir, rec_ids);
+
+  // SUNDIALS objects.
+  Context c{&sys, assembly::BuildPattern(long(n), sys.contrib_row(), sys.contrib_col()), {}};
+  Ida ida;
+  if (SUNContext_Create(nullptr, &ida.ctx) != 0) throw Error("SUNContext_Create failed");
+  ida.y = N_VNew_Serial(long(n), ida.ctx);
+  ida.yp = N_VNew_Serial(long(n), ida.ctx);
+  ida.id = N_VNew_Serial(long(n), ida.ctx);
+  double* y = N_VGetArrayPointer(ida.y);
+  double* yp = N_VGetArrayPointer(ida.yp);
+  std::copy(y0.begin(), y0.end(), y);
+  std::copy(yp0.begin(), yp0.end(), yp);
+  for (size_t k = 0; k < n; ++k) N_VGetArrayPointer(ida.id)[k] = sys.differential()[k] ? 1.0 : 0.0;
+  ida.mem = IDACreate(ida.ctx);
+  IDASetErrHandlerFn(ida.mem, &ErrorHandler, &c);
+  Check(IDAInit(ida.mem, &ResidualFn, 0.0, ida.y, ida.yp), "init", c);
+  Check(IDASStolerances(ida.mem, sc.solver.rtol, sc.solver.atol), "tolerances", c);
+  Check(IDASetUserData(ida.mem, &c), "user data", c);
+  Check(IDASetId(ida.mem, ida.id), "id", c);
+  Check(IDASetMaxNumSteps(ida.mem, 1000000), "max steps", c);
+  if (sc.solver.max_step > 0) Check(IDASetMaxStep(ida.mem, sc.solver.max_step), "max step", c);
+  ida.A = SUNSparseMatrix(long(n), long(n), std::max<long>(1, c.pattern.nnz()), CSC_MAT, ida.ctx);
+  ida.ls = SUNLinSol_KLU(ida.y, ida.A, ida.ctx);
+  if (!ida.A || !ida.ls) throw Error("could not create the KLU linear solver");
+  Check(IDASetLinearSolver(ida.mem, ida.ls, ida.A), "linear solver", c);
+  Check(IDASetJacFn(ida.mem, &JacobianFn), "Jacobian", c);
+
+  const double t_end = sc.solver.t_end;
+  auto consistent_ic = [&](double t) {
+    Check(IDACalcIC(ida.mem, IDA_YA_YDP_INIT, t + std::min(1e-3, 1e-4 * t_end)), "consistent initialization", c);
+    Check(IDAGetConsistentIC(ida.mem, ida.y, ida.yp), "consistent initialization", c);
+  };
+  if (sc.solver.init == "flat") consistent_ic(0.0);
+
+  std::vector<double> p_e(net.buses.size()), rec_w(rec.size()), rec_p(rec.size());
+  auto record = [&](double t) {
+    if (rec.empty()) return;
+    sys.BusInjections(y, p_e.data());
+    for (size_t i = 0; i < rec.size(); ++i) {
+      rec_w[i] = yp[sys.bus_potential()[rec[i]]];
+      rec_p[i] = p_e[rec[i]];
+    }
+    csv.Row(t, rec_w, rec_p);
+  };
+  auto stats = [&]() {
+    long v = 0;
+    IDAGetNumSteps(ida.mem, &v), res.stats.steps = v;
+    IDAGetNumNonlinSolvIters(ida.mem, &v), res.stats.newton_iters = v;
+    IDAGetNumResEvals(ida.mem, &v), res.stats.residual_evals = v;
+    IDAGetNumJacEvals(ida.mem, &v), res.stats.jacobian_evals = v;
+  };
+
+  // Integrate segment by segment between events, writing a row every interval.
+  const double dt = sc.record.interval;
+  long next_row = 0;
+  double t = 0.0;
+  record(0.0), ++next_row;
+  size_t next_event = 0;
+  try {
+    while (t < t_end) {
+      const double t_stop = next_event < events.size() ? events[next_event].t : t_end;
+      if (t_stop > t) {
+        Check(IDASetStopTime(ida.mem, t_stop), "stop time", c);
+        while (t < t_stop) {
+          const double t_row = double(next_row) * dt;
+          const double tout = std::min(t_row, t_stop);
+          double tret = t;
+          const int flag = IDASolve(ida.mem, tout, &tret, ida.y, ida.yp, IDA_NORMAL);
+          if (flag < 0) {
+            double tcur = t, h = 0;
+            IDAGetCurrentTime(ida.mem, &tcur);
+            IDAGetLastStep(ida.mem, &h);
+            N_Vector ycur = nullptr, ypcur = nullptr;
+            std::vector<double> f(n);
+            std::string worst;
+            if (IDAGetCurrentY(ida.mem, &ycur) == 0 && IDAGetCurrentYp(ida.mem, &ypcur) == 0 &&
+                sys.Residual(tcur, N_VGetArrayPointer(ycur), N_VGetArrayPointer(ypcur), f.data()) == 0 &&
+                n > 0) {
+              size_t at = 0;
+              for (size_t k = 1; k < n; ++k)
+                if (std::abs(f[k]) > std::abs(f[at])) at = k;
+              worst = "; worst residual " + Num(f[at]) + " in the row of " + sys.VariableName(at);
+            }
+            throw Error("solver failed at t = " + Num(tcur) + " s, step size h = " + Num(h) + " s: " +
+                        c.last_ida_message + worst);
+          }
+          t = tret;
+          if (t >= t_row * (1 - 1e-12)) record(t), ++next_row;
+          res.t_reached = t;
+          stats();
+          progress.Update(t, res.stats.steps);
+        }
+      }
+      // Apply every event due now, check feasibility, and re-initialize.
+      bool changed = false;
+      while (next_event < events.size() && events[next_event].t <= t) {
+        const Event& ev = events[next_event++];
+        for (size_t b : ev.buses) {
+          double v = 0;
+          study.NodeParam(b, ev.spec->param, &v);
+          study.SetNodeParam(b, ev.spec->param, ev.spec->scale ? v * ev.spec->value : ev.spec->value);
+        }
+        changed = true;
+      }
+      if (changed && t < t_end) {
+        try {
+          SolveSteadyState(study, t);
+        } catch (const Error& e) {
+          throw Error("after the event at t = " + Num(t) + " s: " + e.what());
+        }
+        Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
+        consistent_ic(t);
+      }
+    }
+    res.ok = true;
+  } catch (const Error& e) {
+    res.ok = false;
+    res.error = e.what();
+  }
+
+  stats();
+  res.stats.wall_s = progress.Elapsed();
+  res.stats.peak_rss_kb = PeakRssKb();
+  res.y.assign(y, y + n);
+  res.yp.assign(yp, yp + n);
+  res.theta.resize(net.buses.size());
+  res.omega.resize(net.buses.size());
+  for (size_t b = 0; b < net.buses.size(); ++b) {
+    res.theta[b] = y[sys.bus_potential()[b]];
+    res.omega[b] = yp[sys.bus_potential()[b]];
+  }
+  res.p_e.resize(net.buses.size());
+  sys.BusInjections(y, res.p_e.data());
+  io::WriteSummary(opt.out_dir, study, res, rec);
+  return res;
+}
+
+}  // namespace kron

@@ -1,0 +1,229 @@
+// Steady-state Newton with KLU on the shifted system (see steady_state.h).
+#include "kron/engine/steady_state.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "../assembly/sparse_pattern.h"
+#include "../assembly/system.h"
+#include "klu_solver.h"
+#include "kron/engine/error.h"
+
+namespace kron {
+namespace {
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// The shifted system: unknowns x = [y (n), ω (one per island)]; rows = the DAE rows
+// with y' = ω for angle variables and 0 otherwise, then one reference row per island.
+class ShiftedSystem {
+ public:
+  ShiftedSystem(Study& study, double t) : study_(study), sys_(study.system()), t_(t) {
+    const Topology& topo = study.topology();
+    n_ = sys_.size();
+    k_ = topo.n_islands;
+    const auto& bus = sys_.bus_of_variable();
+    island_of_var_.resize(n_);
+    for (size_t v = 0; v < n_; ++v) island_of_var_[v] = topo.island[bus[v]];
+
+    // Each island needs a unit whose angle is differential (a droop term).
+    std::vector<bool> has_droop(k_, false);
+    for (size_t v = 0; v < n_; ++v)
+      if (sys_.angle()[v] && sys_.differential()[v]) has_droop[island_of_var_[v]] = true;
+    ref_var_.assign(k_, -1);
+    for (size_t b : topo.bfs_order)
+      if (ref_var_[topo.island[b]] < 0) ref_var_[topo.island[b]] = sys_.bus_potential()[b];
+    for (size_t i = 0; i < k_; ++i) {
+      if (has_droop[i]) continue;
+      const long b = sys_.bus_of_variable()[ref_var_[i]];
+      throw Error("the island containing bus " + study.network().buses[b].id +
+                  " has no unit with droop (no differential angle): its frequency is undetermined");
+    }
+
+    // Pattern: dF/dy at (row, col); dF/dy' of angle columns at (row, n + island); refs.
+    const auto& rows = sys_.contrib_row();
+    const auto& cols = sys_.contrib_col();
+    const size_t m = rows.size();
+    std::vector<long> r(rows), c(cols);
+    r.reserve(2 * m + k_);
+    c.reserve(2 * m + k_);
+    for (size_t q = 0; q < m; ++q) {
+      const bool shifted = cols[q] >= 0 && sys_.angle()[cols[q]];
+      r.push_back(shifted ? rows[q] : -1);
+      c.push_back(shifted ? long(n_ + island_of_var_[cols[q]]) : -1);
+    }
+    for (size_t i = 0; i < k_; ++i) {
+      r.push_back(long(n_ + i));
+      c.push_back(ref_var_[i]);
+    }
+    pattern_ = assembly::BuildPattern(long(n_ + k_), r, c);
+    values_.resize(pattern_.nnz());
+    yp_.resize(n_);
+  }
+
+  size_t size() const { return n_ + k_; }
+  const assembly::SparsePattern& pattern() const { return pattern_; }
+  const std::vector<double>& values() const { return values_; }
+
+  const std::vector<double>& Derivatives(const double* x) {
+    for (size_t v = 0; v < n_; ++v) yp_[v] = sys_.angle()[v] ? x[n_ + island_of_var_[v]] : 0.0;
+    return yp_;
+  }
+
+  void Residual(const double* x, double* f) {
+    Derivatives(x);
+    if (sys_.Residual(t_, x, yp_.data(), f) != 0) throw Error("a plugin residual failed in the steady-state solve");
+    for (size_t i = 0; i < k_; ++i) f[n_ + i] = x[ref_var_[i]];
+  }
+
+  void Jacobian(const double* x) {
+    Derivatives(x);
+    if (sys_.Jacobian(t_, x, yp_.data()) != 0) throw Error("a plugin Jacobian failed in the steady-state solve");
+    std::fill(values_.begin(), values_.end(), 0.0);
+    const size_t m = sys_.contrib_row().size();
+    const auto& slot = pattern_.slot;
+    for (size_t q = 0; q < m; ++q) {
+      if (slot[q] >= 0) values_[slot[q]] += sys_.dy()[q];
+      if (slot[m + q] >= 0) values_[slot[m + q]] += sys_.dyp()[q];
+    }
+    for (size_t i = 0; i < k_; ++i) values_[slot[2 * m + i]] += 1.0;
+  }
+
+  std::string RowName(size_t r) const {
+    return r < n_ ? sys_.VariableName(r) : "reference angle of island " + std::to_string(r - n_);
+  }
+
+ private:
+  Study& study_;
+  assembly::System& sys_;
+  double t_;
+  size_t n_ = 0, k_ = 0;
+  std::vector<int> island_of_var_;
+  std::vector<long> ref_var_;
+  assembly::SparsePattern pattern_;
+  std::vector<double> values_, yp_;
+};
+
+double NormInf(const std::vector<double>& v, size_t* at = nullptr) {
+  double m = 0;
+  for (size_t i = 0; i < v.size(); ++i)
+    if (!(std::abs(v[i]) <= m)) {
+      m = std::abs(v[i]);
+      if (at) *at = i;
+    }
+  return m;
+}
+
+// Damped Newton: x ← x − λ J⁻¹F with λ halved until ‖F‖∞ decreases.
+int Newton(ShiftedSystem& s, solver::KluSolver& klu, std::vector<double>& x, const char* what) {
+  const size_t n = s.size();
+  std::vector<double> f(n), dx(n), trial(n), ft(n);
+  s.Residual(x.data(), f.data());
+  double norm = NormInf(f);
+  for (int it = 0; it < 50; ++it) {
+    if (norm < 1e-11) return it;
+    s.Jacobian(x.data());
+    if (!klu.Factor(s.values())) throw Error(std::string(what) + ": singular Jacobian in Newton");
+    dx = f;
+    klu.Solve(dx.data());
+    double lambda = 1.0, tnorm = HUGE_VAL;
+    for (int half = 0; half < 30; ++half, lambda *= 0.5) {
+      for (size_t i = 0; i < n; ++i) trial[i] = x[i] - lambda * dx[i];
+      s.Residual(trial.data(), ft.data());
+      tnorm = NormInf(ft);
+      if (tnorm < norm || tnorm < 1e-11) break;
+    }
+    x.swap(trial);
+    f.swap(ft);
+    norm = tnorm;
+    if (NormInf(dx) * lambda < 1e-15 && norm < 1e-9) return it + 1;
+  }
+  size_t worst = 0;
+  NormInf(f, &worst);
+  throw Error(std::string(what) + ": Newton did not converge; worst residual " + Num(f[worst]) +
+              " in the row of " + s.RowName(worst));
+}
+
+}  // namespace
+
+std::string DescribeFeasibility(const Study& study, const Feasibility& f) {
+  std::string s = "Γ = " + Num(f.gamma);
+  if (f.binding_line >= 0)
+    s += " (binding line " + study.network().LineName(f.binding_line) + ": ξ = " + Num(f.flow) +
+         " pu, a = " + Num(f.capacity) + " pu)";
+  if (!f.exact) s += ", DC approximation on a meshed network";
+  return s;
+}
+
+SteadyState SolveSteadyState(Study& study, double t) {
+  assembly::System& sys = study.system();
+  const Network& net = study.network();
+  const Topology& topo = study.topology();
+  ShiftedSystem shifted(study, t);
+  solver::KluSolver klu(shifted.pattern());  // one symbolic analysis for both solves
+  const size_t n = sys.size();
+  std::vector<double> x(shifted.size(), 0.0);
+  SteadyState out;
+
+  // 1. The DC network: ω_sync and the branch flows ξ.
+  sys.set_linear_edges(true);
+  try {
+    out.newton_iterations += Newton(shifted, klu, x, "steady state (DC network)");
+  } catch (...) {
+    sys.set_linear_edges(false);
+    throw;
+  }
+  std::vector<double> flow(net.lines.size());
+  sys.LineFlows(x.data(), flow.data());
+  sys.set_linear_edges(false);
+
+  // 2. Γ = max |ξ_ij| / a_ij (Theorem 3.2).
+  const std::vector<double> a = sys.LineSlopes();
+  Feasibility& fz = out.feasibility;
+  fz.exact = topo.radial;
+  for (size_t l = 0; l < flow.size(); ++l) {
+    const double g = std::abs(flow[l]) / a[l];
+    if (g > fz.gamma || fz.binding_line < 0) {
+      fz.gamma = g;
+      fz.binding_line = static_cast<long>(l);
+      fz.flow = flow[l];
+      fz.capacity = a[l];
+    }
+  }
+  if (!(fz.gamma < 1.0))
+    throw Error("infeasible operating point: " + DescribeFeasibility(study, fz) +
+                " ≥ 1, so no synchronized state exists (Theorem 3.2); reduce the loading by a "
+                "factor of at least " + Num(1.0 / fz.gamma));
+
+  // 3. On a tree, the angles in closed form: θ_i − θ_j = arcsin(ξ_ij / a_ij).
+  const auto& pot = sys.bus_potential();
+  if (topo.radial) {
+    for (size_t b : topo.bfs_order) {
+      const long l = topo.parent_line[b];
+      if (l < 0) continue;
+      const Line& line = net.lines[l];
+      const double d = std::asin(flow[l] / a[l]);  // θ_from − θ_to
+      x[pot[b]] = line.to == b ? x[pot[line.from]] - d : x[pot[line.to]] + d;
+    }
+  }
+  out.newton_iterations += Newton(shifted, klu, x, "steady state");
+
+  // Results.
+  std::vector<double> f(shifted.size());
+  shifted.Residual(x.data(), f.data());
+  out.residual_norm = NormInf(f);
+  out.y.assign(x.begin(), x.begin() + long(n));
+  out.yp = shifted.Derivatives(x.data());
+  out.omega.assign(x.begin() + long(n), x.end());
+  out.theta.resize(net.buses.size());
+  for (size_t b = 0; b < net.buses.size(); ++b) out.theta[b] = x[pot[b]];
+  out.p_e.resize(net.buses.size());
+  sys.BusInjections(out.y.data(), out.p_e.data());
+  return out;
+}
+
+}  // namespace kron

@@ -1,0 +1,10 @@
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+add_executable(kron
+  kron/main.cc
+  kron/cmd_run.cc
+  kron/cmd_network.cc
+  kron/cmd_plugins.cc
+  kron/cmd_generate.cc)
+target_link_libraries(kron PRIVATE kron::engine CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS kron RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

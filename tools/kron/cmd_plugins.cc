@@ -1,0 +1,53 @@
+// kron plugins list, kron plugins check.
+#include <cmath>
+#include <cstdio>
+
+#include "commands.h"
+#include "kron/engine/error.h"
+#include "kron/engine/plugin_registry.h"
+#include "kron/sdk/testkit.h"
+
+namespace kron::cli {
+
+int PluginsList(const Common& c) {
+  PluginRegistry registry;
+  registry.LoadDefault(c.plugins);
+  for (const ModelInfo& info : registry.models()) {
+    const kron_model& m = *info.model;
+    std::printf("%s %s  (%s)\n  %s\n  from %s\n", m.id, m.version,
+                m.kind == KRON_MODEL_NODE ? "node" : "edge", m.doc, info.library.c_str());
+    for (uint32_t k = 0; k < m.n_params; ++k) {
+      const kron_param_spec& p = m.params[k];
+      std::printf("    %-10s %-10s ", p.name, p.unit);
+      if (p.flags & KRON_PARAM_REQUIRED) std::printf("%-16s", "required");
+      else std::printf("default %-8g", p.default_value);
+      std::printf(" bounds %s%g, %g%s  %s\n", (p.flags & KRON_PARAM_MIN_EXCLUSIVE) ? "(" : "[",
+                  p.min_value, p.max_value, (p.flags & KRON_PARAM_MAX_EXCLUSIVE) ? ")" : "]", p.doc);
+    }
+  }
+  for (const LoadFailure& f : registry.failures())
+    std::printf("not loaded: %s: %s\n", f.path.c_str(), f.reason.c_str());
+  if (registry.models().empty()) {
+    std::fprintf(stderr, "kron: error: no plugin model found (set KRON_PLUGIN_PATH or use --plugin)\n");
+    return 1;
+  }
+  return 0;
+}
+
+int PluginsCheck(const Common& c, const std::string& id, int points, uint64_t seed, double tol) {
+  PluginRegistry registry;
+  registry.LoadDefault(c.plugins);
+  const kron_model& m = registry.Require(id, "kron plugins check");
+  testkit::JacobianCheckOptions opt;
+  opt.points = points;
+  opt.seed = seed;
+  opt.tolerance = tol;
+  const testkit::JacobianCheckReport r = testkit::CheckJacobian(m, opt);
+  if (!r.error.empty()) throw Error(id + ": " + r.error);
+  std::printf("%s: Jacobian vs central finite differences at %d seeded points: worst entry error "
+              "%.3e (%s), tolerance %.1e: %s\n", id.c_str(), points, r.worst_error, r.where.c_str(),
+              tol, r.ok ? "ok" : "MISMATCH");
+  return r.ok ? 0 : 1;
+}
+
+}  // namespace kron::cli

@@ -1,0 +1,104 @@
+// kron simulate, kron steady.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "kron/engine/plugin_registry.h"
+#include "kron/engine/scenario.h"
+#include "kron/engine/simulation.h"
+#include "kron/engine/steady_state.h"
+#include "kron/engine/study.h"
+
+namespace kron::cli {
+namespace {
+
+std::unique_ptr<Study> Load(const Common& c, const std::string& path, PluginRegistry& registry) {
+  registry.LoadDefault(c.plugins);
+  const Scenario sc = ReadScenario(path);
+  return Study::Build(sc, registry);
+}
+
+void PrintFrequencies(const Network& net, const std::vector<double>& omega) {
+  for (size_t i = 0; i < omega.size(); ++i)
+    std::printf("ω_sync%s = %+.10f rad/s  (%+.6f Hz)\n",
+                omega.size() > 1 ? ("[island " + std::to_string(i) + "]").c_str() : "", omega[i],
+                omega[i] / (2 * M_PI));
+  (void)net;
+}
+
+}  // namespace
+
+int Simulate(const Common& c, const std::string& scenario, const std::string& out, bool quiet) {
+  PluginRegistry registry;
+  auto study = Load(c, scenario, registry);
+  const Network& net = study->network();
+  if (!quiet)
+    std::printf("kron simulate: %s on %s (%zu buses, %zu lines, %zu variables)\n",
+                study->scenario().name.c_str(), net.name.c_str(), net.buses.size(),
+                net.lines.size(), study->size());
+  SimulationOptions opt;
+  opt.out_dir = out;
+  opt.progress = !quiet;
+  const SimulationResult r = Simulate(*study, opt);
+  if (!r.ok) {
+    std::fprintf(stderr, "kron: error: %s\nkron: output up to t = %g s kept in %s (summary.json "
+                 "says \"status\": \"failed\")\n", r.error.c_str(), r.t_reached, out.c_str());
+    return 1;
+  }
+  if (quiet) return 0;
+  std::printf("%s\n", DescribeFeasibility(*study, r.feasibility).c_str());
+  // Final frequency and the injections of the sources (rating > 0).
+  std::printf("final frequency deviation θ̇ at t = %g s (max over buses): %+.10f rad/s\n",
+              r.t_reached, *std::max_element(r.omega.begin(), r.omega.end()));
+  std::printf("%-10s %-24s %12s %12s %10s\n", "bus", "model", "P_e [pu]", "rating [pu]", "P_e/rating");
+  size_t shown = 0;
+  for (size_t b = 0; b < net.buses.size() && shown < 40; ++b) {
+    if (net.buses[b].rating <= 0) continue;
+    ++shown;
+    std::printf("%-10s %-24s %12.6f %12.6f %10.6f\n", net.buses[b].id.c_str(),
+                study->NodeModel(b).c_str(), r.p_e[b], net.buses[b].rating, r.p_e[b] / net.buses[b].rating);
+  }
+  std::printf("solver: %ld steps, %ld Newton iterations, %ld residual and %ld Jacobian evaluations, "
+              "%.3f s, peak memory %.1f MB\n", r.stats.steps, r.stats.newton_iters,
+              r.stats.residual_evals, r.stats.jacobian_evals, r.stats.wall_s,
+              double(r.stats.peak_rss_kb) / 1024.0);
+  std::printf("wrote %s/timeseries.csv and %s/summary.json\n", out.c_str(), out.c_str());
+  return 0;
+}
+
+int Steady(const Common& c, const std::string& scenario, bool json) {
+  PluginRegistry registry;
+  auto study = Load(c, scenario, registry);
+  const Network& net = study->network();
+  const SteadyState s = SolveSteadyState(*study);
+  if (json) {
+    nlohmann::ordered_json j, theta, p_e;
+    j["omega_sync"] = s.omega;
+    j["gamma"] = s.feasibility.gamma;
+    j["binding_line"] = s.feasibility.binding_line >= 0 ? net.LineName(s.feasibility.binding_line) : "";
+    j["gamma_exact"] = s.feasibility.exact;
+    for (size_t b = 0; b < net.buses.size(); ++b) {
+      theta[net.buses[b].id] = s.theta[b];
+      p_e[net.buses[b].id] = s.p_e[b];
+    }
+    j["theta"] = theta;
+    j["P_e"] = p_e;
+    j["newton_iterations"] = s.newton_iterations;
+    j["residual_norm"] = s.residual_norm;
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  PrintFrequencies(net, s.omega);
+  std::printf("%s\n", DescribeFeasibility(*study, s.feasibility).c_str());
+  std::printf("Newton: %d iterations, ‖F‖∞ = %.2e\n", s.newton_iterations, s.residual_norm);
+  std::printf("%-10s %-26s %16s %14s\n", "bus", "model", "theta* [rad]", "P_e [pu]");
+  for (size_t b = 0; b < net.buses.size(); ++b)
+    std::printf("%-10s %-26s %16.10f %14.8f\n", net.buses[b].id.c_str(), study->NodeModel(b).c_str(),
+                s.theta[b], s.p_e[b]);
+  return 0;
+}
+
+}  // namespace kron::cli

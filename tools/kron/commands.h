@@ -1,0 +1,26 @@
+// The kron command-line program: one function per subcommand, each returning the
+// process exit code (0 ok, 1 refused input or failed run).
+#ifndef KRON_TOOLS_KRON_COMMANDS_H_
+#define KRON_TOOLS_KRON_COMMANDS_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace kron::cli {
+
+struct Common {
+  std::vector<std::string> plugins;  // --plugin FILE
+};
+
+int Simulate(const Common& c, const std::string& scenario, const std::string& out, bool quiet);
+int Steady(const Common& c, const std::string& scenario, bool json);
+int NetworkInfo(const std::string& file, bool json);
+int NetworkExport(const std::string& file, const std::string& incidence, const std::string& laplacian);
+int PluginsList(const Common& c);
+int PluginsCheck(const Common& c, const std::string& id, int points, uint64_t seed, double tol);
+int GenerateFeeder(size_t buses, uint64_t seed, const std::string& out);
+
+}  // namespace kron::cli
+
+#endif  // KRON_TOOLS_KRON_COMMANDS_H_

@@ -1,0 +1,76 @@
+// kron — dynamics and control of power networks. See README.md and docs/.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "commands.h"
+#include "kron/engine/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"kron: dynamics and control of islanded inverter microgrids"};
+  app.require_subcommand(1);
+  kron::cli::Common common;
+  app.add_option("--plugin", common.plugins, "load this plugin library as well (repeatable)");
+
+  std::string scenario, out, file, incidence, laplacian, model_id;
+  bool json = false, quiet = false;
+  int points = 20;
+  uint64_t seed = 1;
+  double tol = 1e-6;
+  size_t buses = 1000;
+
+  auto* sim = app.add_subcommand("simulate", "integrate a scenario in time");
+  sim->add_option("scenario", scenario, "scenario file (TOML)")->required();
+  sim->add_option("--out", out, "results folder (timeseries.csv, summary.json)")->required();
+  sim->add_flag("--quiet", quiet, "print nothing but errors");
+
+  auto* steady = app.add_subcommand("steady", "synchronized steady state, without integration");
+  steady->add_option("scenario", scenario, "scenario file (TOML)")->required();
+  steady->add_flag("--json", json, "print JSON");
+
+  auto* network = app.add_subcommand("network", "inspect a network file");
+  network->require_subcommand(1);
+  auto* info = network->add_subcommand("info", "buses, lines, topology, load");
+  info->add_option("file", file, "network file (kron-network/1)")->required();
+  info->add_flag("--json", json, "print JSON");
+  auto* exp = network->add_subcommand("export", "write B or L as Matrix Market");
+  exp->add_option("file", file, "network file (kron-network/1)")->required();
+  auto* inc_opt = exp->add_option("--incidence", incidence, "write the incidence matrix B here");
+  auto* lap_opt = exp->add_option("--laplacian", laplacian, "write the Laplacian L = B A Bᵀ here");
+  inc_opt->excludes(lap_opt);
+  exp->require_option(1);
+
+  auto* plugins = app.add_subcommand("plugins", "plugin models");
+  plugins->require_subcommand(1);
+  auto* list = plugins->add_subcommand("list", "every model found, and every load failure");
+  auto* check = plugins->add_subcommand("check", "Jacobian vs central finite differences");
+  check->add_option("model", model_id, "model id, e.g. kron.inverter.droop")->required();
+  check->add_option("--points", points, "random points")->capture_default_str();
+  check->add_option("--seed", seed, "seed")->capture_default_str();
+  check->add_option("--tol", tol, "largest acceptable entry error")->capture_default_str();
+
+  auto* gen = app.add_subcommand("generate", "synthetic networks");
+  gen->require_subcommand(1);
+  auto* feeder = gen->add_subcommand("feeder", "a radial distribution feeder");
+  feeder->add_option("--buses", buses, "number of buses")->required()->check(CLI::Range(size_t(2), size_t(100000000)));
+  feeder->add_option("--seed", seed, "seed")->capture_default_str();
+  feeder->add_option("--out", out, "network file to write")->required();
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*sim) return kron::cli::Simulate(common, scenario, out, quiet);
+    if (*steady) return kron::cli::Steady(common, scenario, json);
+    if (*info) return kron::cli::NetworkInfo(file, json);
+    if (*exp) return kron::cli::NetworkExport(file, incidence, laplacian);
+    if (*list) return kron::cli::PluginsList(common);
+    if (*check) return kron::cli::PluginsCheck(common, model_id, points, seed, tol);
+    if (*feeder) return kron::cli::GenerateFeeder(buses, seed, out);
+  } catch (const kron::Error& e) {
+    std::fprintf(stderr, "kron: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kron: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 1;
+}
