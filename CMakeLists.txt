@@ -22,6 +22,7 @@ set(KRON_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/kron/plugins)
 # The SDK: the C ABI header and the header-only C++ helpers. No Eigen, no Boost.
 add_library(kron_sdk INTERFACE)
 add_library(kron::sdk ALIAS kron_sdk)
+set_target_properties(kron_sdk PROPERTIES EXPORT_NAME sdk)
 target_include_directories(kron_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engine/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

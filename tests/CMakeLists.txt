@@ -1,1 +1,41 @@
+find_package(GTest REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(GoogleTest)
 
+# Deliberately broken plugins for the loader tests (not built with kron_add_plugin,
+# because each breaks one of its rules).
+set(KRON_BAD_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/bad_plugins)
+foreach(bad wrong_abi no_entry no_note duplicate_id ramping_load)
+  add_library(bad_${bad} MODULE plugins_bad/${bad}.cc)
+  target_link_libraries(bad_${bad} PRIVATE kron::sdk)
+  target_include_directories(bad_${bad} PRIVATE ${CMAKE_SOURCE_DIR}/plugins)
+  set_target_properties(bad_${bad} PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${KRON_BAD_PLUGIN_DIR})
+endforeach()
+
+add_executable(kron_tests
+  network_test.cc
+  generator_test.cc
+  scenario_test.cc
+  plugin_models_test.cc
+  loader_test.cc
+  assembly_test.cc
+  theory_primary_test.cc
+  feasibility_test.cc
+  simulation_test.cc
+  cli_test.cc)
+target_include_directories(kron_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_SOURCE_DIR}/plugins)
+target_link_libraries(kron_tests PRIVATE kron::engine GTest::gtest_main Eigen3::Eigen)
+target_compile_definitions(kron_tests PRIVATE
+  KRON_TEST_PLUGIN_DIR="${KRON_PLUGIN_OUTPUT_DIR}"
+  KRON_TEST_BAD_PLUGIN_DIR="${KRON_BAD_PLUGIN_DIR}"
+  KRON_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  KRON_TEST_BINARY="$<TARGET_FILE:kron>")
+add_dependencies(kron_tests kron kron_inverter_droop kron_load_constant_power kron_line_inductive
+  bad_wrong_abi bad_no_entry bad_no_note bad_duplicate_id bad_ramping_load)
+gtest_discover_tests(kron_tests DISCOVERY_TIMEOUT 60)
+
+# An outside plugin project built against a staged install with find_package(kron).
+add_test(NAME install_outside_plugin
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR}/docs/examples/outside_plugin)
+set_tests_properties(install_outside_plugin PROPERTIES TIMEOUT 600)

@@ -38,7 +38,6 @@ int main(int argc, char** argv) {
   auto* inc_opt = exp->add_option("--incidence", incidence, "write the incidence matrix B here");
   auto* lap_opt = exp->add_option("--laplacian", laplacian, "write the Laplacian L = B A Bᵀ here");
   inc_opt->excludes(lap_opt);
-  exp->require_option(1);
 
   auto* plugins = app.add_subcommand("plugins", "plugin models");
   plugins->require_subcommand(1);
@@ -61,7 +60,10 @@ int main(int argc, char** argv) {
     if (*sim) return kron::cli::Simulate(common, scenario, out, quiet);
     if (*steady) return kron::cli::Steady(common, scenario, json);
     if (*info) return kron::cli::NetworkInfo(file, json);
-    if (*exp) return kron::cli::NetworkExport(file, incidence, laplacian);
+    if (*exp) {
+      if (incidence.empty() && laplacian.empty()) throw kron::Error("network export: give --incidence OUT or --laplacian OUT");
+      return kron::cli::NetworkExport(file, incidence, laplacian);
+    }
     if (*list) return kron::cli::PluginsList(common);
     if (*check) return kron::cli::PluginsCheck(common, model_id, points, seed, tol);
     if (*feeder) return kron::cli::GenerateFeeder(buses, seed, out);

@@ -1,0 +1,52 @@
+/// acme.load.freqdep — a load whose demand rises with frequency.
+///
+///     0 = P*_i (1 + k_f θ̇_i) − P_e,i(θ)
+///
+/// With P*_i < 0 (a load) and k_f > 0 this is a damping term D_i = −P*_i k_f > 0, so the
+/// load takes part in frequency regulation: ω_sync = Σ P* / (Σ D_inverters + Σ D_loads).
+///
+/// | kind      | name   | unit  | meaning                                    |
+/// |-----------|--------|-------|--------------------------------------------|
+/// | variable  | theta  | rad   | bus angle, differential (θ̇ appears)        |
+/// | parameter | P_star | pu    | demand at nominal frequency (< 0 consumes) |
+/// | parameter | k_f    | s/rad | relative demand change per rad/s, ≥ 0      |
+#include <array>
+
+#include "kron/sdk/model.h"
+
+namespace acme {
+
+struct FreqDepLoad {
+  static constexpr const char* kId = "acme.load.freqdep";
+  static constexpr const char* kVersion = "0.1.0";
+  static constexpr const char* kDoc = "Frequency-dependent load: 0 = P* (1 + k_f dtheta/dt) - P_e.";
+
+  enum ParamIndex { kPStar, kKf };
+  static constexpr std::array<kron::sdk::Param, 2> kParams{{
+      kron::sdk::Required("P_star", "pu", "demand at nominal frequency (negative consumes)"),
+      kron::sdk::Optional("k_f", "s/rad", "relative demand change per rad/s", 0.02, 0.0),
+  }};
+  static constexpr std::array<kron::sdk::Var, 1> kVars{{
+      {"theta", "rad", KRON_VAR_DIFFERENTIAL, KRON_VAR_ANGLE},
+  }};
+  static constexpr std::array<kron::sdk::Input, 0> kInputs{};
+  static constexpr std::array<kron::sdk::Output, 1> kOutputs{{{"omega", "rad/s", 0, 1}}};
+  static constexpr const char* kLayer = "electrical";
+  static constexpr std::array<kron::sdk::PortQuantity, 1> kPort{{{"theta", 0, 0, +1.0}}};
+
+  // The engine adds + P_e to row 0 through the port.
+  template <class T>
+  static void Residual(const double* p, const T* y, const T* yp, const T* in, T* r) {
+    (void)y, (void)in;
+    r[0] = -p[kPStar] * (1.0 + p[kKf] * yp[0]);
+  }
+
+  static const char* Validate(const double* p) {
+    return p[kPStar] > 0 && p[kKf] > 0 ? "a source (P_star > 0) with k_f > 0 would be anti-damping"
+                                       : nullptr;
+  }
+};
+
+}  // namespace acme
+
+KRON_SDK_PLUGIN("acme_load_freqdep", acme::FreqDepLoad)

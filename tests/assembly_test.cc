@@ -1,0 +1,55 @@
+// The assembled Jacobian dF/dy + cj dF/dy' (contributions scattered through the fixed
+// pattern) against central finite differences of the assembled residual.
+#include <random>
+
+#include "assembly/sparse_pattern.h"
+#include "assembly/system.h"
+#include "test_util.h"
+
+namespace kron {
+namespace {
+
+TEST(Assembly, PatternHasTreeSparsity) {
+  test::TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37()));
+  assembly::System& sys = study->system();
+  const auto p = assembly::BuildPattern(long(sys.size()), sys.contrib_row(), sys.contrib_col());
+  // One diagonal entry per bus and two off-diagonal entries per line.
+  EXPECT_EQ(p.nnz(), long(study->network().buses.size() + 2 * study->network().lines.size()));
+}
+
+TEST(Assembly, JacobianMatchesFiniteDifferences) {
+  test::TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37()));
+  assembly::System& sys = study->system();
+  const size_t n = sys.size();
+  const auto p = assembly::BuildPattern(long(n), sys.contrib_row(), sys.contrib_col());
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::vector<double> y(n), yp(n), fp(n), fm(n), yy(n), yyp(n);
+  for (size_t k = 0; k < n; ++k) y[k] = u(rng), yp[k] = u(rng);
+  const double cj = 37.5;
+  ASSERT_EQ(sys.Jacobian(0.0, y.data(), yp.data()), 0);
+  std::vector<double> values(p.nnz(), 0.0);
+  for (size_t q = 0; q < sys.dy().size(); ++q)
+    if (p.slot[q] >= 0) values[p.slot[q]] += sys.dy()[q] + cj * sys.dyp()[q];
+  double worst = 0;
+  for (size_t j = 0; j < n; ++j) {
+    const double h = 1e-6;
+    yy = y, yyp = yp;
+    yy[j] += h, yyp[j] += cj * h;
+    sys.Residual(0.0, yy.data(), yyp.data(), fp.data());
+    yy[j] -= 2 * h, yyp[j] -= 2 * cj * h;
+    sys.Residual(0.0, yy.data(), yyp.data(), fm.data());
+    std::vector<double> column(n, 0.0);
+    for (long s = p.colptr[j]; s < p.colptr[j + 1]; ++s) column[p.rowind[s]] = values[s];
+    for (size_t i = 0; i < n; ++i) {
+      const double fd = (fp[i] - fm[i]) / (2 * h);
+      worst = std::max(worst, std::abs(fd - column[i]) / (1 + std::abs(fd)));
+    }
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+}  // namespace
+}  // namespace kron

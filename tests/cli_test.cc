@@ -1,0 +1,112 @@
+// The kron program as a user runs it: exit codes and what it prints.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "test_util.h"
+
+namespace kron {
+namespace {
+
+struct KronRun {
+  int code;
+  std::string out;  // stdout and stderr
+};
+
+KronRun Kron(const std::string& args) {
+  const std::string cmd = std::string(KRON_TEST_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+const std::string kPrimary = std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee37/primary.toml";
+
+TEST(Cli, NetworkInfo) {
+  const KronRun r = Kron("network info " + test::Ieee37());
+  EXPECT_EQ(r.code, 0) << r.out;
+  for (const char* s : {"buses        53", "lines        52", "radial, 1 island", "total load   2.457"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+}
+
+TEST(Cli, NetworkExport) {
+  test::TempDir dir;
+  const KronRun r = Kron("network export " + test::Ieee37() + " --laplacian " + dir.Path("L.mtx"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  std::ifstream in(dir.Path("L.mtx"));
+  std::string head;
+  std::getline(in, head);
+  EXPECT_NE(head.find("MatrixMarket"), std::string::npos);
+}
+
+TEST(Cli, PluginsListAndCheck) {
+  const KronRun list = Kron("plugins list");
+  EXPECT_EQ(list.code, 0) << list.out;
+  for (const char* s : {"kron.inverter.droop 1.0.0", "kron.load.constant_power", "kron.line.inductive", "pu*s/rad"})
+    EXPECT_NE(list.out.find(s), std::string::npos) << s;
+  const KronRun ok = Kron("plugins check kron.line.inductive");
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_NE(ok.out.find("worst entry error"), std::string::npos);
+  const KronRun bad = Kron("plugins check acme.none");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("unknown model id 'acme.none'"), std::string::npos);
+}
+
+TEST(Cli, ExplicitPluginFileAndItsFailure) {
+  const KronRun r = Kron("--plugin " + std::string(KRON_TEST_BAD_PLUGIN_DIR) + "/libbad_ramping_load.so --plugin "
+                     "/nonexistent.so plugins list");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("test.ramping_load"), std::string::npos);
+  EXPECT_NE(r.out.find("not loaded: /nonexistent.so: no such file"), std::string::npos);
+}
+
+TEST(Cli, SteadyJson) {
+  const KronRun r = Kron("steady " + kPrimary + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  // Σ P* = 0.6 · 3.8 − 2.457, Σ D = 3.8 / 3.7699111843.
+  EXPECT_NEAR(j["omega_sync"][0].get<double>(), (0.6 * 3.8 - 2.456999) / (3.8 / 3.7699111843), 1e-6);
+  EXPECT_EQ(j["binding_line"], "701–DG701");
+}
+
+TEST(Cli, SimulateWritesResults) {
+  test::TempDir dir;
+  const KronRun r = Kron("simulate " + kPrimary + " --out " + dir.Path("res"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("P_e/rating"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir.Path("res/timeseries.csv")));
+  EXPECT_TRUE(std::filesystem::exists(dir.Path("res/summary.json")));
+}
+
+TEST(Cli, RefusedInputExitsNonZeroWithMessage) {
+  test::TempDir dir;
+  const std::string s = dir.File("bad.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + test::Ieee37() +
+                                             "\"\n[[node]]\nmodel = \"kron.nope\"\nselect = \"all\"\n");
+  const KronRun r = Kron("simulate " + s + " --out " + dir.Path("res"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("kron: error: "), std::string::npos);
+  EXPECT_NE(r.out.find("bad.toml:3: unknown model id 'kron.nope'"), std::string::npos) << r.out;
+  EXPECT_EQ(Kron("network info /nonexistent.json").code, 1);
+  EXPECT_NE(Kron("steady").code, 0);  // usage error
+}
+
+TEST(Cli, GenerateFeeder) {
+  test::TempDir dir;
+  const KronRun g = Kron("generate feeder --buses 2000 --seed 3 --out " + dir.Path("f.json"));
+  ASSERT_EQ(g.code, 0) << g.out;
+  const KronRun i = Kron("network info " + dir.Path("f.json") + " --json");
+  ASSERT_EQ(i.code, 0) << i.out;
+  const auto j = nlohmann::json::parse(i.out);
+  EXPECT_EQ(j["buses"], 2000);
+  EXPECT_EQ(j["lines"], 1999);
+  EXPECT_EQ(j["radial"], true);
+}
+
+}  // namespace
+}  // namespace kron

@@ -1,0 +1,97 @@
+// Theorem 3.2: a synchronized state exists iff Γ = ‖A⁻¹ξ‖∞ < 1. On two buses,
+// g —(x = 0.5)— l with load L at l, the flow is ξ = L and a = 2, so Γ = L / 2.
+#include <cmath>
+#include <cstdio>
+
+#include "kron/engine/simulation.h"
+#include "kron/engine/steady_state.h"
+#include "test_util.h"
+
+namespace kron {
+namespace {
+
+using test::ExpectError;
+using test::TempDir;
+
+std::string TwoBus(const TempDir& dir, double load) {
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "{\"format\": \"kron-network/1\", \"buses\": [{\"id\": \"g\", \"rating\": 3}, "
+                "{\"id\": \"l\", \"p_load\": %.17g}], \"lines\": [{\"from\": \"g\", \"to\": \"l\", \"x\": 0.5}]}",
+                load);
+  return dir.File("two.json", buf);
+}
+
+TEST(Feasibility, GammaIsFlowOverCapacity) {
+  TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(dir, TwoBus(dir, 0.8), "1", "0.3"));
+  const SteadyState s = SolveSteadyState(*study);
+  EXPECT_NEAR(s.feasibility.gamma, 0.4, 1e-14);
+  EXPECT_NEAR(s.feasibility.flow, 0.8, 1e-14);
+  EXPECT_NEAR(s.feasibility.capacity, 2.0, 1e-14);
+  EXPECT_NEAR(s.omega[0], (0.3 - 0.8) / 1.0, 1e-14);
+  EXPECT_NEAR(std::sin(s.theta[0] - s.theta[1]), 0.4, 1e-12);
+}
+
+TEST(Feasibility, JustBelowOneSolves) {
+  TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(dir, TwoBus(dir, 1.998), "1", "0.3",
+                                                    "[solver]\nt_end = 1\n[record]\ninterval = 0.5\n"));
+  const SteadyState s = SolveSteadyState(*study);
+  EXPECT_NEAR(s.feasibility.gamma, 0.999, 1e-12);
+  EXPECT_NEAR(s.theta[0] - s.theta[1], std::asin(0.999), 1e-10);
+  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_NEAR(r.omega[0], 0.3 - 1.998, 1e-8);
+}
+
+TEST(Feasibility, AtOrAboveOneRefusedNamingGammaAndLine) {
+  TempDir dir;
+  for (double load : {2.0, 2.002, 5.0}) {
+    auto study = test::BuildStudy(test::DroopScenario(dir, TwoBus(dir, load), "1", "0.3"));
+    ExpectError([&] { SolveSteadyState(*study); }, {"infeasible", "Γ = ", "binding line g–l", "Theorem 3.2"});
+    ExpectError([&] { Simulate(*study, SimulationOptions{dir.Path("out"), false}); }, {"Γ = ", "binding line g–l"});
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.Path("out/summary.json")));  // refused before writing
+}
+
+TEST(Feasibility, MeshedNetworkReportsTheDcApproximation) {
+  TempDir dir;
+  const std::string net = dir.File("ring.json", "{\"format\": \"kron-network/1\", \"buses\": ["
+      "{\"id\": \"a\", \"rating\": 1}, {\"id\": \"b\", \"p_load\": 0.3}, {\"id\": \"c\", \"p_load\": 0.2}],"
+      "\"lines\": [{\"from\": \"a\", \"to\": \"b\", \"x\": 0.2}, {\"from\": \"b\", \"to\": \"c\", \"x\": 0.2},"
+      "{\"from\": \"c\", \"to\": \"a\", \"x\": 0.2}]}");
+  auto study = test::BuildStudy(test::DroopScenario(dir, net, "1", "0.5"));
+  const SteadyState s = SolveSteadyState(*study);
+  EXPECT_FALSE(s.feasibility.exact);
+  EXPECT_NE(DescribeFeasibility(*study, s.feasibility).find("DC approximation"), std::string::npos);
+  EXPECT_NEAR(s.omega[0], 0.0, 1e-12);  // P* = load
+  EXPECT_NEAR(s.p_e[1], -0.3, 1e-10);
+  EXPECT_LT(s.residual_norm, 1e-11);
+}
+
+TEST(Feasibility, EachIslandRunsAtItsOwnFrequency) {
+  TempDir dir;
+  const std::string net = dir.File("two_islands.json", "{\"format\": \"kron-network/1\", \"buses\": ["
+      "{\"id\": \"g1\", \"rating\": 1}, {\"id\": \"l1\", \"p_load\": 0.4},"
+      "{\"id\": \"g2\", \"rating\": 2}, {\"id\": \"l2\", \"p_load\": 0.1}],"
+      "\"lines\": [{\"from\": \"g1\", \"to\": \"l1\", \"x\": 0.1}, {\"from\": \"g2\", \"to\": \"l2\", \"x\": 0.1}]}");
+  auto study = test::BuildStudy(test::DroopScenario(dir, net, "rating", "0.2 * rating"));
+  const SteadyState s = SolveSteadyState(*study);
+  ASSERT_EQ(s.omega.size(), 2u);
+  EXPECT_NEAR(s.omega[0], (0.2 - 0.4) / 1.0, 1e-12);
+  EXPECT_NEAR(s.omega[1], (0.4 - 0.1) / 2.0, 1e-12);
+}
+
+TEST(Feasibility, IslandWithoutDroopIsRefused) {
+  TempDir dir;
+  const std::string net = dir.File("n.json", "{\"format\": \"kron-network/1\", \"buses\": ["
+      "{\"id\": \"g1\", \"rating\": 1}, {\"id\": \"l1\", \"p_load\": 0.4}, {\"id\": \"l2\", \"p_load\": 0.1},"
+      "{\"id\": \"l3\", \"p_load\": 0.1}], \"lines\": [{\"from\": \"g1\", \"to\": \"l1\", \"x\": 0.1},"
+      "{\"from\": \"l2\", \"to\": \"l3\", \"x\": 0.1}]}");
+  auto study = test::BuildStudy(test::DroopScenario(dir, net, "1", "0"));
+  ExpectError([&] { SolveSteadyState(*study); }, {"island containing bus l2", "no unit with droop"});
+}
+
+}  // namespace
+}  // namespace kron

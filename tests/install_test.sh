@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Stage an install of kron, build the outside plugin example against it with
+# find_package(kron), and load the result with --plugin and with KRON_PLUGIN_PATH.
+set -euo pipefail
+build_dir=$1
+example=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cmake --install "$build_dir" --prefix "$work/stage" > "$work/install.log"
+cmake -S "$example" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/stage" -DCMAKE_BUILD_TYPE=Release > "$work/configure.log"
+cmake --build "$work/build" -j2 > "$work/build.log"
+plugin=$(find "$work/build" -name 'libacme_*.so' | head -n 1)
+[ -n "$plugin" ] || { echo "no plugin was built"; exit 1; }
+kron="$work/stage/bin/kron"
+# The installed program finds its own plugins in <prefix>/lib/kron/plugins.
+"$kron" plugins list | grep -q "kron.inverter.droop"
+"$kron" --plugin "$plugin" plugins check acme.load.freqdep
+KRON_PLUGIN_PATH=$(dirname "$plugin") "$kron" plugins list | grep -q "acme.load.freqdep"
+# And it runs in a study.
+sed "s|@NETWORK@|$(cd "$(dirname "$0")/.." && pwd)/networks/ieee37/ieee37.json|" "$example/scenario.toml.in" > "$work/s.toml"
+KRON_PLUGIN_PATH=$(dirname "$plugin") "$kron" steady "$work/s.toml" | grep -q "acme.load.freqdep"
+echo "install test: ok"

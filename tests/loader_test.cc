@@ -1,0 +1,96 @@
+// The plugin loader: each way a library can be wrong gives a clear reason, and
+// never stops the other plugins from loading.
+#include <cstdio>
+
+#include "kron/engine/error.h"
+#include "test_util.h"
+
+namespace kron {
+namespace {
+
+const std::string kBad = KRON_TEST_BAD_PLUGIN_DIR;
+
+std::string Reason(const PluginRegistry& r, const std::string& path) {
+  for (const LoadFailure& f : r.failures())
+    if (f.path == path) return f.reason;
+  return "";
+}
+
+TEST(Loader, LoadsTheFirstPartyPlugins) {
+  PluginRegistry r;
+  r.LoadDirectory(KRON_TEST_PLUGIN_DIR);
+  EXPECT_TRUE(r.failures().empty());
+  for (const char* id : {"kron.inverter.droop", "kron.load.constant_power", "kron.line.inductive"})
+    EXPECT_NE(r.Find(id), nullptr) << id;
+}
+
+TEST(Loader, WrongAbiMajorRefusedBeforeAnyCodeRuns) {
+  uint32_t major = 0, minor = 0;
+  std::string why;
+  ASSERT_TRUE(ReadAbiNote(kBad + "/libbad_wrong_abi.so", &major, &minor, &why)) << why;
+  EXPECT_EQ(major, 99u);
+  PluginRegistry r;
+  // The library's entry traps if called; a pass here means it was never run.
+  EXPECT_FALSE(r.LoadFile(kBad + "/libbad_wrong_abi.so"));
+  EXPECT_NE(Reason(r, kBad + "/libbad_wrong_abi.so").find("built for kron ABI 99.0"), std::string::npos);
+}
+
+TEST(Loader, MissingEntrySymbol) {
+  PluginRegistry r;
+  EXPECT_FALSE(r.LoadFile(kBad + "/libbad_no_entry.so"));
+  EXPECT_NE(Reason(r, kBad + "/libbad_no_entry.so").find("missing entry symbol kron_plugin_entry"),
+            std::string::npos);
+}
+
+TEST(Loader, LibraryWithoutAbiNote) {
+  PluginRegistry r;
+  EXPECT_FALSE(r.LoadFile(kBad + "/libbad_no_note.so"));
+  EXPECT_NE(Reason(r, kBad + "/libbad_no_note.so").find("no .note.kron ABI note"), std::string::npos);
+}
+
+TEST(Loader, MissingFileAndNonElfFile) {
+  PluginRegistry r;
+  EXPECT_FALSE(r.LoadFile("/nonexistent/libx.so"));
+  EXPECT_EQ(Reason(r, "/nonexistent/libx.so"), "no such file");
+  test::TempDir dir;
+  const std::string text = dir.File("libtext.so", "not a library");
+  EXPECT_FALSE(r.LoadFile(text));
+  EXPECT_EQ(Reason(r, text), "not an ELF file");
+}
+
+TEST(Loader, DuplicateModelIdRefusedOthersKept) {
+  PluginRegistry r;
+  r.LoadDirectory(KRON_TEST_PLUGIN_DIR);
+  EXPECT_FALSE(r.LoadFile(kBad + "/libbad_duplicate_id.so"));
+  const std::string why = Reason(r, kBad + "/libbad_duplicate_id.so");
+  EXPECT_NE(why.find("duplicate model id 'kron.inverter.droop'"), std::string::npos) << why;
+  EXPECT_NE(why.find("libkron_inverter_droop.so"), std::string::npos) << why;
+  EXPECT_EQ(r.models().size(), 3u);
+}
+
+TEST(Loader, DirectoryWithBrokenPluginsLoadsTheGoodOnes) {
+  PluginRegistry r;
+  r.LoadDirectory(kBad);
+  EXPECT_NE(r.Find("test.ramping_load"), nullptr);
+  EXPECT_NE(r.Find("kron.inverter.droop"), nullptr);  // from duplicate_id, first come
+  EXPECT_GE(r.failures().size(), 3u);
+}
+
+TEST(Loader, UnknownModelErrorListsFailures) {
+  PluginRegistry r;
+  r.LoadFile(kBad + "/libbad_no_entry.so");
+  test::ExpectError([&] { r.Require("acme.bess", "scenario.toml:3"); },
+                    {"scenario.toml:3", "unknown model id 'acme.bess'", "libbad_no_entry.so", "missing entry symbol"});
+}
+
+TEST(Loader, KronPluginPathIsSearched) {
+  setenv("KRON_PLUGIN_PATH", (std::string("/nonexistent:") + kBad).c_str(), 1);
+  PluginRegistry r;
+  r.LoadDefault();
+  unsetenv("KRON_PLUGIN_PATH");
+  EXPECT_NE(r.Find("test.ramping_load"), nullptr);
+  EXPECT_EQ(Reason(r, "/nonexistent"), "not a directory");
+}
+
+}  // namespace
+}  // namespace kron

@@ -1,0 +1,159 @@
+// Network reader, topology (Boost.Graph) and matrices (Eigen) against hand-computed
+// values on small examples.
+#include <Eigen/SparseCore>
+#include <unsupported/Eigen/SparseExtra>
+
+#include "kron/engine/network.h"
+#include "test_util.h"
+
+namespace kron {
+namespace {
+
+using test::ExpectError;
+using test::TempDir;
+
+std::string Net(const std::string& buses, const std::string& lines) {
+  return "{\"format\": \"kron-network/1\", \"name\": \"t\", \"base_mva\": 1, \"base_kv\": 1,\n"
+         "\"frequency_hz\": 60,\n\"buses\": [" + buses + "],\n\"lines\": [" + lines + "]}\n";
+}
+
+const char* kFourBuses =
+    "{\"id\": \"1\", \"rating\": 1}, {\"id\": \"2\"}, {\"id\": \"3\", \"p_load\": 0.5, \"E\": 1.05},"
+    "{\"id\": \"4\", \"p_load\": 0.25, \"q_load\": 0.1}";
+const char* kFourLines =
+    "{\"from\": \"1\", \"to\": \"2\", \"x\": 0.1}, {\"from\": \"2\", \"to\": \"3\", \"x\": 0.2},"
+    "{\"from\": \"2\", \"to\": \"4\", \"x\": 0.5, \"r\": 0.1}";
+
+TEST(Network, ReadsBusesLinesAndTotals) {
+  TempDir dir;
+  const Network net = ReadNetwork(dir.File("n.json", Net(kFourBuses, kFourLines)));
+  ASSERT_EQ(net.buses.size(), 4u);
+  ASSERT_EQ(net.lines.size(), 3u);
+  EXPECT_DOUBLE_EQ(net.TotalLoad(), 0.75);
+  EXPECT_DOUBLE_EQ(net.TotalRating(), 1.0);
+  EXPECT_EQ(net.LineName(2), "2–4");
+  EXPECT_DOUBLE_EQ(net.lines[2].r, 0.1);
+  double e = 0;
+  ASSERT_TRUE(FindAttribute(net.buses[2], "E", &e));
+  EXPECT_DOUBLE_EQ(e, 1.05);
+}
+
+TEST(Network, IncidenceAndLaplacianEqualHandComputedMatrices) {
+  TempDir dir;
+  const Network net = ReadNetwork(dir.File("n.json", Net(kFourBuses, kFourLines)));
+  ExportIncidence(net, dir.Path("B.mtx"));
+  ExportLaplacian(net, dir.Path("L.mtx"));
+  Eigen::SparseMatrix<double> B, L;
+  ASSERT_TRUE(Eigen::loadMarket(B, dir.Path("B.mtx")));
+  ASSERT_TRUE(Eigen::loadMarket(L, dir.Path("L.mtx")));
+  Eigen::MatrixXd B_expected(4, 3);
+  B_expected << 1, 0, 0,  //
+      -1, 1, 1,           //
+      0, -1, 0,           //
+      0, 0, -1;
+  EXPECT_EQ(Eigen::MatrixXd(B), B_expected);
+  // a_12 = 1/0.1 = 10, a_23 = 1.05/0.2 = 5.25 (E_3 = 1.05), a_24 = 1/0.5 = 2.
+  Eigen::MatrixXd L_expected(4, 4);
+  L_expected << 10, -10, 0, 0,  //
+      -10, 17.25, -5.25, -2,    //
+      0, -5.25, 5.25, 0,        //
+      0, -2, 0, 2;
+  EXPECT_LT((Eigen::MatrixXd(L) - L_expected).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(Topology, RadialTreeHasOneIslandAndBfsParents) {
+  TempDir dir;
+  const Topology t = AnalyzeTopology(ReadNetwork(dir.File("n.json", Net(kFourBuses, kFourLines))));
+  EXPECT_TRUE(t.radial);
+  EXPECT_EQ(t.n_islands, 1u);
+  EXPECT_EQ(t.n_cycles, 0u);
+  EXPECT_EQ(t.parent_line[0], -1);
+  EXPECT_EQ(t.parent_line[3], 2);
+  EXPECT_EQ(t.max_depth, 2u);
+  EXPECT_EQ(t.bfs_order.front(), 0u);
+}
+
+TEST(Topology, DetectsMeshedNetwork) {
+  TempDir dir;
+  const Topology t = AnalyzeTopology(ReadNetwork(dir.File(
+      "n.json", Net("{\"id\": \"a\"}, {\"id\": \"b\"}, {\"id\": \"c\"}",
+                    "{\"from\": \"a\", \"to\": \"b\", \"x\": 1}, {\"from\": \"b\", \"to\": \"c\", \"x\": 1},"
+                    "{\"from\": \"c\", \"to\": \"a\", \"x\": 1}"))));
+  EXPECT_FALSE(t.radial);
+  EXPECT_EQ(t.n_cycles, 1u);
+  EXPECT_EQ(t.n_islands, 1u);
+}
+
+TEST(Topology, DetectsDisconnectedNetwork) {
+  TempDir dir;
+  const Topology t = AnalyzeTopology(ReadNetwork(dir.File(
+      "n.json", Net("{\"id\": \"a\"}, {\"id\": \"b\"}, {\"id\": \"c\"}, {\"id\": \"d\"}, {\"id\": \"e\"}",
+                    "{\"from\": \"a\", \"to\": \"b\", \"x\": 1}, {\"from\": \"c\", \"to\": \"d\", \"x\": 1},"
+                    "{\"from\": \"d\", \"to\": \"e\", \"x\": 1}"))));
+  EXPECT_EQ(t.n_islands, 2u);
+  EXPECT_EQ(t.island[0], t.island[1]);
+  EXPECT_NE(t.island[0], t.island[2]);
+  EXPECT_EQ(t.island_size[t.island[2]], 3u);
+  EXPECT_TRUE(t.radial);  // a forest
+}
+
+TEST(NetworkErrors, SyntaxErrorNamesFileAndLine) {
+  TempDir dir;
+  const std::string p = dir.File("bad.json", "{\"format\": \"kron-network/1\",\n\"buses\": [\n{\"id\": \"1\",}\n]}");
+  ExpectError([&] { ReadNetwork(p); }, {"bad.json:3:", "syntax error"});
+}
+
+TEST(NetworkErrors, NaNIsRefusedWithItsLine) {
+  TempDir dir;
+  const std::string p = dir.File("nan.json", Net("{\"id\": \"1\"},\n{\"id\": \"2\", \"p_load\": NaN}", ""));
+  ExpectError([&] { ReadNetwork(p); }, {"nan.json:4:"});
+}
+
+TEST(NetworkErrors, UnknownBusInLine) {
+  TempDir dir;
+  const std::string p = dir.File("n.json", Net("{\"id\": \"1\"}, {\"id\": \"2\"}",
+                                               "{\"from\": \"1\", \"to\": \"7\", \"x\": 1}"));
+  ExpectError([&] { ReadNetwork(p); }, {"n.json", "lines[0]", "unknown bus '7'"});
+}
+
+TEST(NetworkErrors, DuplicateBusId) {
+  TempDir dir;
+  const std::string p = dir.File("n.json", Net("{\"id\": \"1\"}, {\"id\": \"2\"}, {\"id\": \"1\"}", ""));
+  ExpectError([&] { ReadNetwork(p); }, {"n.json", "buses[2]", "duplicate bus id '1'"});
+}
+
+TEST(NetworkErrors, NonPositiveReactance) {
+  TempDir dir;
+  for (const char* x : {"0", "-0.1"}) {
+    const std::string p = dir.File("n.json", Net("{\"id\": \"1\"}, {\"id\": \"2\"}",
+                                                 std::string("{\"from\": \"1\", \"to\": \"2\", \"x\": ") + x + "}"));
+    ExpectError([&] { ReadNetwork(p); }, {"n.json", "lines[0] (1–2)", "reactance x must be > 0"});
+  }
+}
+
+TEST(NetworkErrors, NegativeRatingAndWrongFormat) {
+  TempDir dir;
+  ExpectError([&] { ReadNetwork(dir.File("a.json", Net("{\"id\": \"1\", \"rating\": -1}", ""))); },
+              {"a.json", "bus '1'", "rating must be >= 0"});
+  ExpectError([&] { ReadNetwork(dir.File("b.json", "{\"format\": \"other\", \"buses\": [{\"id\": \"1\"}]}")); },
+              {"b.json", "kron-network/1"});
+  ExpectError([&] { ReadNetwork(dir.Path("missing.json")); }, {"missing.json", "cannot open"});
+}
+
+TEST(Network, WriterRoundTrips) {
+  TempDir dir;
+  const Network a = ReadNetwork(dir.File("n.json", Net(kFourBuses, kFourLines)));
+  WriteNetwork(a, dir.Path("copy.json"));
+  const Network b = ReadNetwork(dir.Path("copy.json"));
+  ASSERT_EQ(b.buses.size(), a.buses.size());
+  ASSERT_EQ(b.lines.size(), a.lines.size());
+  for (size_t i = 0; i < a.buses.size(); ++i) {
+    EXPECT_EQ(b.buses[i].id, a.buses[i].id);
+    EXPECT_EQ(b.buses[i].p_load, a.buses[i].p_load);
+    EXPECT_EQ(b.buses[i].extra, a.buses[i].extra);
+  }
+  for (size_t i = 0; i < a.lines.size(); ++i) EXPECT_EQ(b.lines[i].x, a.lines[i].x);
+}
+
+}  // namespace
+}  // namespace kron

@@ -1,0 +1,141 @@
+// The first-party plugins, tested through the C ABI alone (as an outside author's
+// plugin would be): declarations, residual at a known equilibrium, Jacobian against
+// finite differences, bad parameters refused.
+#include <cmath>
+
+#include "kron/sdk/testkit.h"
+#include "test_util.h"
+
+namespace kron {
+namespace {
+
+using test::ExpectError;
+using test::Plugins;
+using test::TempDir;
+
+const kron_model& Model(const std::string& id) { return Plugins().Require(id, "test"); }
+
+kron_layout Layout(const kron_model& m) {
+  kron_layout l{};
+  l.struct_size = sizeof l;
+  char err[128];
+  EXPECT_EQ(m.bind(m.model_data, &l, err, sizeof err), 0);
+  return l;
+}
+
+TEST(DroopInverter, Declarations) {
+  const kron_model& m = Model("kron.inverter.droop");
+  EXPECT_EQ(m.kind, KRON_MODEL_NODE);
+  const kron_layout l = Layout(m);
+  ASSERT_EQ(l.n_vars, 1u);
+  EXPECT_STREQ(l.vars[0].name, "theta");
+  EXPECT_EQ(l.vars[0].kind, KRON_VAR_DIFFERENTIAL);
+  EXPECT_TRUE(l.vars[0].flags & KRON_VAR_ANGLE);
+  ASSERT_EQ(l.n_inputs, 1u);
+  EXPECT_STREQ(l.inputs[0].name, "u");
+  EXPECT_EQ(l.inputs[0].unconnected_value, 0.0);
+  ASSERT_EQ(l.n_outputs, 1u);
+  EXPECT_STREQ(l.outputs[0].name, "omega");
+  EXPECT_EQ(l.outputs[0].derivative, 1);
+  ASSERT_EQ(l.n_ports, 1u);
+  EXPECT_STREQ(l.ports[0].layer, "electrical");
+  ASSERT_EQ(l.ports[0].n_quantities, 1u);
+  EXPECT_EQ(l.ports[0].quantities[0].flow_coef, 1.0);
+  ASSERT_EQ(m.n_params, 3u);
+  EXPECT_TRUE(m.params[0].flags & KRON_PARAM_REQUIRED);
+  EXPECT_STREQ(m.params[0].unit, "pu*s/rad");
+}
+
+TEST(DroopInverter, ResidualVanishesAtEquilibrium) {
+  // D θ̇ = P* − P_e + u with D = 0.5, θ̇ = −0.25, P* = 0.75, u = 0.125 → P_e = 1.
+  const kron_model& m = Model("kron.inverter.droop");
+  const double params[3] = {0.5, 0.75, 1.0}, y = 0.3, yp = -0.25, u = 0.125, p_e = 1.0;
+  kron_batch b{sizeof b, 1, params, &y, &yp, &u};
+  double r = 99;
+  ASSERT_EQ(m.residual(m.model_data, &b, 0.0, &r), 0);
+  EXPECT_EQ(r + p_e, 0.0);
+  // The sign of each term: more setpoint, input or less injection accelerate.
+  const double yp2 = 0.0;
+  kron_batch b2{sizeof b2, 1, params, &y, &yp2, &u};
+  m.residual(m.model_data, &b2, 0.0, &r);
+  EXPECT_DOUBLE_EQ(r, -0.75 - 0.125);
+}
+
+TEST(DroopInverter, BatchOfManyInstances) {
+  const kron_model& m = Model("kron.inverter.droop");
+  std::vector<double> params, y(1000), yp(1000), u(1000), r(1000);
+  for (int k = 0; k < 1000; ++k) {
+    params.insert(params.end(), {1.0 + k, 0.01 * k, 0.0});
+    yp[k] = 0.5;
+    u[k] = -0.001 * k;
+  }
+  kron_batch b{sizeof b, 1000, params.data(), y.data(), yp.data(), u.data()};
+  ASSERT_EQ(m.residual(m.model_data, &b, 0.0, r.data()), 0);
+  for (int k = 0; k < 1000; ++k) EXPECT_DOUBLE_EQ(r[k], (1.0 + k) * 0.5 - 0.01 * k + 0.001 * k);
+}
+
+TEST(ConstantPowerLoad, DeclarationsAndEquilibrium) {
+  const kron_model& m = Model("kron.load.constant_power");
+  const kron_layout l = Layout(m);
+  ASSERT_EQ(l.n_vars, 1u);
+  EXPECT_EQ(l.vars[0].kind, KRON_VAR_ALGEBRAIC);
+  EXPECT_TRUE(l.vars[0].flags & KRON_VAR_ANGLE);
+  EXPECT_EQ(l.n_inputs, 0u);
+  // 0 = P* − P_e: a load of 0.5 pu (P* = −0.5) balances an injection of −0.5 pu.
+  const double p = -0.5, y = 0.1, yp = 7.0, p_e = -0.5;
+  kron_batch b{sizeof b, 1, &p, &y, &yp, nullptr};
+  double r = 99;
+  ASSERT_EQ(m.residual(m.model_data, &b, 0.0, &r), 0);
+  EXPECT_EQ(r + p_e, 0.0);
+}
+
+TEST(InductiveLine, DeclarationsAndFlows) {
+  const kron_model& m = Model("kron.line.inductive");
+  EXPECT_EQ(m.kind, KRON_MODEL_EDGE);
+  const kron_layout l = Layout(m);
+  EXPECT_EQ(l.n_vars, 0u);
+  ASSERT_EQ(l.n_ports, 1u);
+  ASSERT_EQ(l.ports[0].n_quantities, 1u);
+  EXPECT_STREQ(l.ports[0].quantities[0].potential, "theta");
+  // a = E_i E_j / x = 1.1 · 0.9 / 0.5; θ_i − θ_j = π/6 → P_ij = a / 2, P_ji = −P_ij.
+  const double params[3] = {0.5, 1.1, 0.9}, pot[2] = {0.2 + M_PI / 6, 0.2};
+  kron_batch b{sizeof b, 1, params, pot, nullptr, nullptr};
+  double flows[2];
+  ASSERT_EQ(m.residual(m.model_data, &b, 0.0, flows), 0);
+  EXPECT_NEAR(flows[0], 1.1 * 0.9 / 0.5 / 2, 1e-15);
+  EXPECT_EQ(flows[1], -flows[0]);
+  double d[4];
+  ASSERT_EQ(m.jacobian(m.model_data, &b, 0.0, d, nullptr, nullptr), 0);
+  const double a_cos = 1.1 * 0.9 / 0.5 * std::cos(M_PI / 6);
+  EXPECT_NEAR(d[0], a_cos, 1e-15);
+  EXPECT_NEAR(d[1], -a_cos, 1e-15);
+  EXPECT_NEAR(d[2], -a_cos, 1e-15);
+  EXPECT_NEAR(d[3], a_cos, 1e-15);
+}
+
+class JacobianCheck : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(JacobianCheck, MatchesCentralFiniteDifferences) {
+  testkit::JacobianCheckOptions opt;
+  opt.points = 50;
+  const testkit::JacobianCheckReport r = testkit::CheckJacobian(Model(GetParam()), opt);
+  EXPECT_TRUE(r.error.empty()) << r.error;
+  EXPECT_TRUE(r.ok) << r.where << " error " << r.worst_error;
+  EXPECT_LT(r.worst_error, 1e-8);
+}
+
+INSTANTIATE_TEST_SUITE_P(FirstParty, JacobianCheck,
+                         ::testing::Values("kron.inverter.droop", "kron.load.constant_power",
+                                           "kron.line.inductive"));
+
+TEST(InductiveLine, NonPositiveVoltageRefusedNamingTheLine) {
+  TempDir dir;
+  const std::string net = dir.File("n.json", "{\"format\": \"kron-network/1\", \"buses\": ["
+      "{\"id\": \"g\", \"rating\": 1}, {\"id\": \"l\", \"p_load\": 0.1, \"E\": 0}],"
+      "\"lines\": [{\"from\": \"g\", \"to\": \"l\", \"x\": 0.1}]}");
+  ExpectError([&] { test::BuildStudy(test::DroopScenario(dir, net)); },
+              {"n.json", "line g–l", "parameter E_to = 0", "must be > 0"});
+}
+
+}  // namespace
+}  // namespace kron

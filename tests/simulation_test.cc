@@ -1,0 +1,87 @@
+// Output files, consistent starts, and what a failed run leaves behind.
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "kron/engine/simulation.h"
+#include "test_util.h"
+
+namespace kron {
+namespace {
+
+using test::TempDir;
+
+std::vector<std::string> Lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+TEST(Simulation, WritesTimeseriesAndSummary) {
+  TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(
+      dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+      "[solver]\nt_end = 2\n[record]\ninterval = 0.1\nbuses = [\"DG799\", \"701\"]\n"));
+  const SimulationResult r = Simulate(*study, SimulationOptions{dir.Path("out"), false});
+  ASSERT_TRUE(r.ok) << r.error;
+  const auto rows = Lines(dir.Path("out/timeseries.csv"));
+  ASSERT_EQ(rows.size(), 1u + 21u);  // header, t = 0, 0.1, ..., 2
+  EXPECT_EQ(rows[0], "t,omega:DG799,omega:701,P_e:DG799,P_e:701");
+  EXPECT_EQ(rows.back().substr(0, 2), "2,");
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir.Path("out/summary.json")));
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["t_end"], 2.0);
+  EXPECT_NEAR(j["final"]["omega"]["DG799"].get<double>(), r.omega_sync[0], 1e-7);
+  EXPECT_NEAR(j["final"]["P_e"]["701"].get<double>(), -0.63, 1e-7);
+  EXPECT_TRUE(j["final"]["theta"].contains("701"));
+  for (const char* k : {"steps", "newton_iters", "residual_evals", "jacobian_evals", "wall_s"})
+    EXPECT_TRUE(j["solver"].contains(k)) << k;
+  EXPECT_GT(j["solver"]["steps"].get<long>(), 0);
+}
+
+TEST(Simulation, SteadyStartStaysPut) {
+  TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+                                                    "[solver]\nt_end = 3\n"));
+  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  ASSERT_TRUE(r.ok) << r.error;
+  for (double w : r.omega) EXPECT_NEAR(w, r.omega_sync[0], 1e-9);
+  // The angles rotate at ω_sync: θ(3) − θ*(0) = 3 ω_sync at the reference bus.
+  EXPECT_NEAR(r.theta[0], 3 * r.omega_sync[0], 1e-7);
+}
+
+TEST(Simulation, SolverFailureReportsAndKeepsOutput) {
+  TempDir dir;
+  PluginRegistry reg;
+  reg.LoadDirectory(KRON_TEST_PLUGIN_DIR);
+  reg.LoadFile(std::string(KRON_TEST_BAD_PLUGIN_DIR) + "/libbad_ramping_load.so");
+  const std::string p = dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + test::Ieee37() + "\"\n"
+      "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nD = \"rating\"\nP_star = \"rating\"\n"
+      "[[node]]\nmodel = \"test.ramping_load\"\nselect = \"rest\"\nP_star = \"-p_load\"\n"
+      "[solver]\nt_end = 10\n[record]\ninterval = 0.1\n");
+  auto study = Study::Build(ReadScenario(p), reg);
+  const SimulationResult r = Simulate(*study, SimulationOptions{dir.Path("out"), false});
+  ASSERT_FALSE(r.ok);
+  for (const char* part : {"solver failed at t = ", "step size h = ", "worst residual", " in the row of ", " at bus "})
+    EXPECT_NE(r.error.find(part), std::string::npos) << r.error;
+  EXPECT_GT(r.t_reached, 0.5);
+  EXPECT_LT(r.t_reached, 10.0);
+  const auto rows = Lines(dir.Path("out/timeseries.csv"));
+  EXPECT_GT(rows.size(), 6u);  // t = 0 ... 0.5 at least
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir.Path("out/summary.json")));
+  EXPECT_EQ(j["status"], "failed");
+  EXPECT_NE(j["error"].get<std::string>().find("solver failed"), std::string::npos);
+}
+
+TEST(Simulation, EventOnAParameterTheModelLacks) {
+  TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), "1", "0",
+      "[[event]]\nt = 1\nselect = \"all\"\nparam = \"D\"\nscale = 2\n"));
+  test::ExpectError([&] { Simulate(*study, SimulationOptions{"", false}); },
+                    {"scenario.toml:", "bus 701", "kron.load.constant_power", "no parameter 'D'"});
+}
+
+}  // namespace
+}  // namespace kron
