@@ -4,7 +4,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(KLU_LIBRARY klu REQUIRED)
-foreach(lib ida nvecserial sunmatrixsparse sunlinsolklu)
+foreach(lib ida nvecserial sunmatrixsparse)
   find_library(SUNDIALS_${lib} sundials_${lib} REQUIRED)
   list(APPEND SUNDIALS_LIBRARIES ${SUNDIALS_${lib}})
 endforeach()
@@ -26,6 +26,7 @@ add_library(kron_engine STATIC
   src/assembly/system.cc
   src/assembly/study.cc
   src/solver/klu_solver.cc
+  src/solver/klu_linear_solver.cc
   src/solver/steady_state.cc
   src/solver/simulation.cc)
 add_library(kron::engine ALIAS kron_engine)

@@ -8,3 +8,4 @@ add_executable(kron
   kron/cmd_generate.cc)
 target_link_libraries(kron PRIVATE kron::engine CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS kron RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_subdirectory(bench)

@@ -32,10 +32,10 @@ KluSolver::~KluSolver() {
   delete impl_;
 }
 
-bool KluSolver::Factor(const std::vector<double>& values) {
+bool KluSolver::Factor(const double* values) {
   auto* ap = const_cast<int64_t*>(impl_->p.colptr.data());
   auto* ai = const_cast<int64_t*>(impl_->p.rowind.data());
-  auto* ax = const_cast<double*>(values.data());
+  auto* ax = const_cast<double*>(values);
   if (impl_->numeric) {
     // Same pivots as before; redo the full factorization if they went bad.
     if (klu_l_refactor(ap, ai, ax, impl_->symbolic, impl_->numeric, &impl_->common) &&

@@ -17,8 +17,10 @@ class KluSolver {
   KluSolver(const KluSolver&) = delete;
   KluSolver& operator=(const KluSolver&) = delete;
 
-  /// Factor the matrix with these values (in pattern order). False when singular.
-  bool Factor(const std::vector<double>& values);
+  /// Factor the matrix with these values (in pattern order): the first call factors,
+  /// later calls refactor with the same pivot order (and factor afresh only when the
+  /// pivots have gone bad). False when singular.
+  bool Factor(const double* values);
   /// Overwrite b with A⁻¹ b.
   void Solve(double* b);
 

@@ -11,13 +11,14 @@
 #include <ida/ida.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "../assembly/sparse_pattern.h"
 #include "../assembly/system.h"
 #include "../io/output.h"
 #include "../io/progress.h"
+#include "klu_linear_solver.h"
+#include "klu_solver.h"
 #include "kron/engine/error.h"
 
 namespace kron {
@@ -101,14 +102,17 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   io::Progress progress(opt.progress, sc.solver.t_end);
   SimulationResult res;
 
-  // Refuse an infeasible start (Theorem 3.2) before writing anything.
-  SteadyState steady = SolveSteadyState(study, 0.0);
-  res.feasibility = steady.feasibility;
-  res.omega_sync = steady.omega;
-  std::vector<double> y0 = steady.y, yp0 = steady.yp;
-  if (sc.solver.init == "flat") {
-    std::fill(y0.begin(), y0.end(), 0.0);
-    std::fill(yp0.begin(), yp0.end(), 0.0);
+  // Refuse an infeasible start (Theorem 3.2) before writing anything; start from the
+  // synchronized state, or from θ = 0 (made consistent below).
+  std::vector<double> y0(n, 0.0), yp0(n, 0.0);
+  if (sc.solver.init == "steady") {
+    SteadyState steady = SolveSteadyState(study, 0.0);
+    res.feasibility = steady.feasibility;
+    res.omega_sync = steady.omega;
+    y0 = std::move(steady.y);
+    yp0 = std::move(steady.yp);
+  } else {
+    res.feasibility = CheckFeasibility(study, 0.0);
   }
 
   // Events, resolved to buses, in time order.
@@ -156,10 +160,14 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   Check(IDASStolerances(ida.mem, sc.solver.rtol, sc.solver.atol), "tolerances", c);
   Check(IDASetUserData(ida.mem, &c), "user data", c);
   Check(IDASetId(ida.mem, ida.id), "id", c);
+  // Index 1: the algebraic variables follow the differential ones; keeping them out of
+  // the local error test lets the step size follow the dynamics.
+  Check(IDASetSuppressAlg(ida.mem, SUNTRUE), "suppress algebraic", c);
   Check(IDASetMaxNumSteps(ida.mem, 1000000), "max steps", c);
   if (sc.solver.max_step > 0) Check(IDASetMaxStep(ida.mem, sc.solver.max_step), "max step", c);
   ida.A = SUNSparseMatrix(long(n), long(n), std::max<long>(1, c.pattern.nnz()), CSC_MAT, ida.ctx);
-  ida.ls = SUNLinSol_KLU(ida.y, ida.A, ida.ctx);
+  solver::KluSolver klu(c.pattern);  // one symbolic analysis for the whole run
+  ida.ls = solver::MakeKluLinearSolver(&klu, ida.ctx);
   if (!ida.A || !ida.ls) throw Error("could not create the KLU linear solver");
   Check(IDASetLinearSolver(ida.mem, ida.ls, ida.A), "linear solver", c);
   Check(IDASetJacFn(ida.mem, &JacobianFn), "Jacobian", c);
@@ -243,7 +251,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
       }
       if (changed && t < t_end) {
         try {
-          SolveSteadyState(study, t);
+          CheckFeasibility(study, t);
         } catch (const Error& e) {
           throw Error("after the event at t = " + Num(t) + " s: " + e.what());
         }

@@ -127,7 +127,7 @@ int Newton(ShiftedSystem& s, solver::KluSolver& klu, std::vector<double>& x, con
   for (int it = 0; it < 50; ++it) {
     if (norm < 1e-11) return it;
     s.Jacobian(x.data());
-    if (!klu.Factor(s.values())) throw Error(std::string(what) + ": singular Jacobian in Newton");
+    if (!klu.Factor(s.values().data())) throw Error(std::string(what) + ": singular Jacobian in Newton");
     dx = f;
     klu.Solve(dx.data());
     double lambda = 1.0, tnorm = HUGE_VAL;
@@ -159,38 +159,36 @@ std::string DescribeFeasibility(const Study& study, const Feasibility& f) {
   return s;
 }
 
-SteadyState SolveSteadyState(Study& study, double t) {
+namespace {
+
+// Steps 1 and 2: solve the DC network from x = 0 and test Γ; leaves the DC solution
+// in x and the DC line flows in *flow.
+Feasibility DcFeasibility(Study& study, ShiftedSystem& shifted, solver::KluSolver& klu,
+                          std::vector<double>& x, std::vector<double>* flow, int* iterations) {
   assembly::System& sys = study.system();
   const Network& net = study.network();
-  const Topology& topo = study.topology();
-  ShiftedSystem shifted(study, t);
-  solver::KluSolver klu(shifted.pattern());  // one symbolic analysis for both solves
-  const size_t n = sys.size();
-  std::vector<double> x(shifted.size(), 0.0);
-  SteadyState out;
-
-  // 1. The DC network: ω_sync and the branch flows ξ.
+  std::fill(x.begin(), x.end(), 0.0);
   sys.set_linear_edges(true);
   try {
-    out.newton_iterations += Newton(shifted, klu, x, "steady state (DC network)");
+    *iterations += Newton(shifted, klu, x, "steady state (DC network)");
   } catch (...) {
     sys.set_linear_edges(false);
     throw;
   }
-  std::vector<double> flow(net.lines.size());
-  sys.LineFlows(x.data(), flow.data());
+  flow->resize(net.lines.size());
+  sys.LineFlows(x.data(), flow->data());
   sys.set_linear_edges(false);
 
-  // 2. Γ = max |ξ_ij| / a_ij (Theorem 3.2).
+  // Γ = max |ξ_ij| / a_ij (Theorem 3.2).
   const std::vector<double> a = sys.LineSlopes();
-  Feasibility& fz = out.feasibility;
-  fz.exact = topo.radial;
-  for (size_t l = 0; l < flow.size(); ++l) {
-    const double g = std::abs(flow[l]) / a[l];
+  Feasibility fz;
+  fz.exact = study.topology().radial;
+  for (size_t l = 0; l < flow->size(); ++l) {
+    const double g = std::abs((*flow)[l]) / a[l];
     if (g > fz.gamma || fz.binding_line < 0) {
       fz.gamma = g;
       fz.binding_line = static_cast<long>(l);
-      fz.flow = flow[l];
+      fz.flow = (*flow)[l];
       fz.capacity = a[l];
     }
   }
@@ -198,6 +196,30 @@ SteadyState SolveSteadyState(Study& study, double t) {
     throw Error("infeasible operating point: " + DescribeFeasibility(study, fz) +
                 " ≥ 1, so no synchronized state exists (Theorem 3.2); reduce the loading by a "
                 "factor of at least " + Num(1.0 / fz.gamma));
+  return fz;
+}
+
+}  // namespace
+
+Feasibility CheckFeasibility(Study& study, double t) {
+  ShiftedSystem shifted(study, t);
+  solver::KluSolver klu(shifted.pattern());
+  std::vector<double> x(shifted.size()), flow;
+  int iterations = 0;
+  return DcFeasibility(study, shifted, klu, x, &flow, &iterations);
+}
+
+SteadyState SolveSteadyState(Study& study, double t) {
+  assembly::System& sys = study.system();
+  const Network& net = study.network();
+  const Topology& topo = study.topology();
+  ShiftedSystem shifted(study, t);
+  solver::KluSolver klu(shifted.pattern());  // one symbolic analysis for both solves
+  const size_t n = sys.size();
+  std::vector<double> x(shifted.size(), 0.0), flow;
+  SteadyState out;
+  out.feasibility = DcFeasibility(study, shifted, klu, x, &flow, &out.newton_iterations);
+  const std::vector<double> a = sys.LineSlopes();
 
   // 3. On a tree, the angles in closed form: θ_i − θ_j = arcsin(ξ_ij / a_ij).
   const auto& pot = sys.bus_potential();

@@ -38,7 +38,7 @@ struct SimulationResult {
   double t_reached = 0.0;
   SolverStats stats;
   Feasibility feasibility;  ///< at t = 0
-  std::vector<double> omega_sync;  ///< of the initial steady state, per island
+  std::vector<double> omega_sync;  ///< of the initial steady state, per island (init = "steady")
   std::vector<double> y, yp;       ///< final state
   std::vector<double> theta, omega, p_e;  ///< final, per bus
 };

@@ -1,0 +1,87 @@
+#!/usr/bin/python3
+"""Benchmark: primary droop on generated feeders of 10^3 ... 10^6 buses.
+
+    tools/bench/feeders.py [--kron build/bin/kron] [--sizes 1000,10000,100000,1000000]
+
+Per size: `kron generate feeder` (30 % of buses are droop inverters, loads elsewhere),
+then `kron simulate` of 10 s from the synchronized state with a 10 % step of every load
+at t = 1 s, rtol 1e-6, atol 1e-8. Prints wall time (integration only, and the whole
+command including reading the network), steps, Newton iterations, Jacobian evaluations,
+time per step per bus, and peak memory (RSS). Figures go to docs/performance.md by hand,
+with the command line that produced them.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+SCENARIO = """format = "kron-scenario/1"
+name = "bench-{n}"
+network = "feeder.json"
+
+[[node]]
+model = "kron.inverter.droop"
+select = "sources"
+rating = "rating"
+D = "rating / 3.7699111843"
+P_star = "0.6 * rating"
+
+[[node]]
+model = "kron.load.constant_power"
+select = "rest"
+P_star = "-p_load"
+
+[[event]]
+t = 1.0
+select = "loaded"
+param = "P_star"
+scale = 1.1
+
+[solver]
+t_end = 10.0
+rtol = 1e-6
+atol = 1e-8
+init = "steady"
+
+[record]
+interval = 0.1
+buses = ["1"]
+"""
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--kron", default=os.path.join(here, "..", "..", "build", "bin", "kron"))
+    ap.add_argument("--sizes", default="1000,10000,100000,1000000")
+    ap.add_argument("--seed", type=int, default=1)
+    args = ap.parse_args()
+    print(f"{'buses':>9} {'vars':>9} {'gen s':>7} {'run s':>7} {'solve s':>8} {'steps':>6} "
+          f"{'newton':>7} {'jac':>5} {'us/step/kbus':>13} {'peak MB':>8}")
+    for n in [int(s) for s in args.sizes.split(",")]:
+        with tempfile.TemporaryDirectory() as d:
+            t0 = time.perf_counter()
+            subprocess.run([args.kron, "generate", "feeder", "--buses", str(n), "--seed", str(args.seed),
+                            "--out", os.path.join(d, "feeder.json")], check=True, stdout=subprocess.DEVNULL)
+            t_gen = time.perf_counter() - t0
+            with open(os.path.join(d, "s.toml"), "w") as f:
+                f.write(SCENARIO.format(n=n))
+            t0 = time.perf_counter()
+            r = subprocess.run([args.kron, "simulate", os.path.join(d, "s.toml"), "--out", os.path.join(d, "out"),
+                                "--quiet"])
+            t_run = time.perf_counter() - t0
+            if r.returncode != 0:
+                sys.exit(f"kron simulate failed for {n} buses")
+            with open(os.path.join(d, "out", "summary.json")) as f:
+                s = json.load(f)["solver"]
+            per = 1e6 * s["wall_s"] / max(1, s["steps"]) / (n / 1000)
+            print(f"{n:>9} {n:>9} {t_gen:>7.2f} {t_run:>7.2f} {s['wall_s']:>8.3f} {s['steps']:>6} "
+                  f"{s['newton_iters']:>7} {s['jacobian_evals']:>5} {per:>13.1f} {s['peak_rss_mb']:>8.1f}",
+                  flush=True)
+
+
+if __name__ == "__main__":
+    main()

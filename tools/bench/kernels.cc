@@ -1,0 +1,84 @@
+// Benchmark of the engine's hot kernels on generated feeders: residual, Jacobian
+// (batched plugin calls plus scatter), one KLU refactorization and one solve, per
+// evaluation and per bus. Shows that each is linear in the number of buses.
+//
+//   build/bin/kron_bench_kernels [sizes...]      (default 10000 100000 1000000)
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+
+#include "assembly/sparse_pattern.h"
+#include "assembly/system.h"
+#include "kron/engine/generator.h"
+#include "kron/engine/plugin_registry.h"
+#include "kron/engine/scenario.h"
+#include "kron/engine/study.h"
+#include "solver/klu_solver.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+template <class F>
+double PerCall(F&& f, int reps) {
+  const auto t0 = Clock::now();
+  for (int r = 0; r < reps; ++r) f();
+  return std::chrono::duration<double>(Clock::now() - t0).count() / reps;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<size_t> sizes;
+  for (int i = 1; i < argc; ++i) sizes.push_back(std::strtoull(argv[i], nullptr, 10));
+  if (sizes.empty()) sizes = {10000, 100000, 1000000};
+  kron::PluginRegistry registry;
+  registry.LoadDefault();
+  const auto dir = std::filesystem::temp_directory_path() / "kron_bench_kernels";
+  std::filesystem::create_directories(dir);
+  std::printf("%9s %10s %10s %10s %10s %10s %10s   (ms per call; ns per bus in brackets)\n", "buses",
+              "build", "residual", "jacobian", "pattern", "refactor", "solve");
+  for (size_t n : sizes) {
+    kron::FeederSpec spec;
+    spec.buses = n;
+    kron::WriteNetwork(kron::GenerateFeeder(spec), (dir / "feeder.json").string());
+    std::FILE* f = std::fopen((dir / "s.toml").c_str(), "w");
+    std::fprintf(f, "format = \"kron-scenario/1\"\nnetwork = \"feeder.json\"\n"
+                    "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nD = \"rating\"\nP_star = \"rating\"\n"
+                    "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = \"-p_load\"\n");
+    std::fclose(f);
+    const auto t0 = Clock::now();
+    auto study = kron::Study::Build(kron::ReadScenario((dir / "s.toml").string()), registry);
+    const double build = std::chrono::duration<double>(Clock::now() - t0).count();
+    auto& sys = study->system();
+    const size_t m = sys.size();
+    std::vector<double> y(m), yp(m), r(m);
+    std::mt19937_64 rng(1);
+    std::uniform_real_distribution<double> u(-0.1, 0.1);
+    for (size_t k = 0; k < m; ++k) y[k] = u(rng), yp[k] = u(rng);
+    const int reps = n >= 1000000 ? 5 : 50;
+    const double res = PerCall([&] { sys.Residual(0, y.data(), yp.data(), r.data()); }, reps);
+    const double jac = PerCall([&] { sys.Jacobian(0, y.data(), yp.data()); }, reps);
+    kron::assembly::SparsePattern p;
+    const double pat = PerCall([&] { p = kron::assembly::BuildPattern(long(m), sys.contrib_row(), sys.contrib_col()); }, 1);
+    std::vector<double> v(p.nnz(), 0.0);
+    for (size_t q = 0; q < sys.dy().size(); ++q)
+      if (p.slot[q] >= 0) v[p.slot[q]] += sys.dy()[q] + 100.0 * sys.dyp()[q];
+    kron::solver::KluSolver klu(p);
+    klu.Factor(v.data());
+    const double refac = PerCall([&] { klu.Factor(v.data()); }, reps);
+    std::vector<double> b(r);
+    const double solve = PerCall([&] { b = r; klu.Solve(b.data()); }, reps);
+    auto col = [&](double s) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.2f [%.0f]", 1e3 * s, 1e9 * s / double(n));
+      return std::string(buf);
+    };
+    std::printf("%9zu %10s %10s %10s %10s %10s %10s\n", n, col(build).c_str(), col(res).c_str(),
+                col(jac).c_str(), col(pat).c_str(), col(refac).c_str(), col(solve).c_str());
+  }
+  std::filesystem::remove_all(dir);
+  return 0;
+}
