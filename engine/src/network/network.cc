@@ -59,22 +59,22 @@ void WriteNetwork(const Network& net, const std::string& path) {
   if (!f) throw Error(path + ": cannot write network file");
   FILE* o = f.get();
   std::fprintf(o, "{\"format\": \"kron-network/1\", \"name\": \"%s\",\n", net.name.c_str());
-  std::fprintf(o, " \"base_mva\": %.17g, \"base_kv\": %.17g, \"frequency_hz\": %.17g,\n",
+  std::fprintf(o, " \"base_mva\": %.12g, \"base_kv\": %.12g, \"frequency_hz\": %.12g,\n",
                net.base_mva, net.base_kv, net.frequency_hz);
   std::fprintf(o, " \"buses\": [\n");
   for (size_t i = 0; i < net.buses.size(); ++i) {
     const Bus& b = net.buses[i];
-    std::fprintf(o, "  {\"id\": \"%s\", \"p_load\": %.17g, \"q_load\": %.17g, \"rating\": %.17g",
+    std::fprintf(o, "  {\"id\": \"%s\", \"p_load\": %.12g, \"q_load\": %.12g, \"rating\": %.12g",
                  b.id.c_str(), b.p_load, b.q_load, b.rating);
-    for (const auto& [k, v] : b.extra) std::fprintf(o, ", \"%s\": %.17g", k.c_str(), v);
+    for (const auto& [k, v] : b.extra) std::fprintf(o, ", \"%s\": %.12g", k.c_str(), v);
     std::fprintf(o, "}%s\n", i + 1 < net.buses.size() ? "," : "");
   }
   std::fprintf(o, " ],\n \"lines\": [\n");
   for (size_t i = 0; i < net.lines.size(); ++i) {
     const Line& l = net.lines[i];
-    std::fprintf(o, "  {\"from\": \"%s\", \"to\": \"%s\", \"r\": %.17g, \"x\": %.17g",
+    std::fprintf(o, "  {\"from\": \"%s\", \"to\": \"%s\", \"r\": %.12g, \"x\": %.12g",
                  net.buses[l.from].id.c_str(), net.buses[l.to].id.c_str(), l.r, l.x);
-    for (const auto& [k, v] : l.extra) std::fprintf(o, ", \"%s\": %.17g", k.c_str(), v);
+    for (const auto& [k, v] : l.extra) std::fprintf(o, ", \"%s\": %.12g", k.c_str(), v);
     std::fprintf(o, "}%s\n", i + 1 < net.lines.size() ? "," : "");
   }
   std::fprintf(o, " ]}\n");

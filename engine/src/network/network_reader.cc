@@ -2,9 +2,7 @@
 // streamed into the Network without building a JSON document in memory.
 #include <cmath>
 #include <fstream>
-#include <sstream>
 #include <string>
-#include <variant>
 
 #include <nlohmann/json.hpp>
 
@@ -13,9 +11,6 @@
 
 namespace kron {
 namespace {
-
-using Value = std::variant<std::monostate, double, std::string, bool>;
-using Fields = std::vector<std::pair<std::string, Value>>;
 
 // Line number of a byte offset, for syntax errors.
 size_t LineOf(const std::string& path, size_t offset) {
@@ -31,21 +26,33 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
  public:
   NetworkSax(Network* net, const std::string& path) : net_(net), path_(path) {}
 
-  bool null() override { return Scalar(Value{}); }
-  bool boolean(bool v) override { return Scalar(v); }
-  bool number_integer(number_integer_t v) override { return Scalar(double(v)); }
-  bool number_unsigned(number_unsigned_t v) override { return Scalar(double(v)); }
-  bool number_float(number_float_t v, const string_t&) override { return Scalar(v); }
-  bool string(string_t& v) override { return Scalar(v); }
-  bool binary(binary_t&) override { return Scalar(Value{}); }
+  bool null() override { return Fail("null"); }
+  bool boolean(bool) override { return Fail("true/false"); }
+  bool number_integer(number_integer_t v) override { return Number(double(v)); }
+  bool number_unsigned(number_unsigned_t v) override { return Number(double(v)); }
+  bool number_float(number_float_t v, const string_t&) override { return Number(v); }
+  bool string(string_t& v) override {
+    if (depth_ == 1) {
+      if (key_ == "format") format_ = v;
+      else if (key_ == "name") net_->name = v;
+    } else if (InElement()) {
+      if (key_ == "id" && section_ == kBuses) bus_.id = v, has_id_ = true;
+      else if (key_ == "from" && section_ == kLines) from_ = v;
+      else if (key_ == "to" && section_ == kLines) to_ = v;
+      else if (key_ == "id" || key_ == "from" || key_ == "to" || !IsNumericKey()) return true;
+      else throw Error(Where() + ": '" + key_ + "' must be a number");
+    }
+    return true;
+  }
+  bool binary(binary_t&) override { return Fail("binary"); }
 
   bool start_object(std::size_t) override {
     ++depth_;
-    if (depth_ == 3 && in_array_) fields_.clear();
+    if (InElement()) StartElement();
     return true;  // nested objects deeper down are skipped
   }
   bool end_object() override {
-    if (depth_ == 3 && in_array_) Element();
+    if (InElement()) EndElement();
     --depth_;
     return true;
   }
@@ -63,7 +70,7 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
     if (depth_ == 1) {
       key_ = k;
       section_ = k == "buses" ? kBuses : k == "lines" ? kLines : kOther;
-    } else if (depth_ == 3 && in_array_) {
+    } else if (InElement()) {
       key_ = k;
     }
     return true;
@@ -77,91 +84,87 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
   }
 
   const std::string& format() const { return format_; }
-  bool saw_buses() const { return saw_buses_; }
-  bool saw_lines() const { return saw_lines_; }
 
  private:
   enum Section { kNone, kBuses, kLines, kOther };
 
-  bool Scalar(const Value& v) {
-    if (depth_ == 1) Header(v);
-    else if (depth_ == 3 && in_array_) fields_.emplace_back(key_, v);
+  bool InElement() const { return depth_ == 3 && in_array_; }
+  bool IsNumericKey() const {
+    return key_ == "p_load" || key_ == "q_load" || key_ == "rating" || key_ == "r" || key_ == "x";
+  }
+  // A value the format does not allow where it matters.
+  bool Fail(const char* what) {
+    if (depth_ == 1 && (key_ == "base_mva" || key_ == "base_kv" || key_ == "frequency_hz"))
+      throw Error(path_ + ": top level: '" + key_ + "' must be a number, got " + what);
+    if (InElement() && (IsNumericKey() || key_ == "id" || key_ == "from" || key_ == "to"))
+      throw Error(Where() + ": '" + key_ + "' must not be " + what);
     return true;
   }
 
   std::string Where() const {
     const size_t i = section_ == kBuses ? net_->buses.size() : net_->lines.size();
-    return path_ + ": " + (section_ == kBuses ? "buses[" : "lines[") + std::to_string(i) +
-           "]";
+    std::string w = path_ + ": " + (section_ == kBuses ? "buses[" : "lines[") + std::to_string(i) + "]";
+    if (section_ == kBuses && has_id_) w += " (bus '" + bus_.id + "')";
+    if (section_ == kLines && !from_.empty() && !to_.empty()) w += " (" + from_ + "–" + to_ + ")";
+    return w;
   }
 
-  double Number(const Value& v, const std::string& key, const std::string& where) const {
-    if (const double* d = std::get_if<double>(&v)) {
-      if (!std::isfinite(*d)) throw Error(where + ": '" + key + "' is not a finite number");
-      return *d;
+  bool Number(double v) {
+    if (depth_ == 1) {
+      if (key_ == "base_mva") net_->base_mva = v;
+      else if (key_ == "base_kv") net_->base_kv = v;
+      else if (key_ == "frequency_hz") net_->frequency_hz = v;
+      return true;
     }
-    throw Error(where + ": '" + key + "' must be a number");
-  }
-  std::string Text(const Value& v, const std::string& key, const std::string& where) const {
-    if (const std::string* s = std::get_if<std::string>(&v)) return *s;
-    if (const double* d = std::get_if<double>(&v)) {
-      std::ostringstream o;
-      o << *d;
-      return o.str();
-    }
-    throw Error(where + ": '" + key + "' must be a string");
-  }
-
-  void Header(const Value& v) {
-    const std::string where = path_ + ": top level";
-    if (key_ == "format") format_ = Text(v, key_, where);
-    else if (key_ == "name") net_->name = Text(v, key_, where);
-    else if (key_ == "base_mva") net_->base_mva = Number(v, key_, where);
-    else if (key_ == "base_kv") net_->base_kv = Number(v, key_, where);
-    else if (key_ == "frequency_hz") net_->frequency_hz = Number(v, key_, where);
-  }
-
-  void Element() {
-    std::string where = Where();
+    if (!InElement()) return true;
+    if (!std::isfinite(v)) throw Error(Where() + ": '" + key_ + "' is not a finite number");
     if (section_ == kBuses) {
-      saw_buses_ = true;
-      Bus b;
-      bool has_id = false;
-      for (auto& [k, v] : fields_) {
-        if (k == "id") { b.id = Text(v, k, where); has_id = true; }
-        else if (k == "p_load") b.p_load = Number(v, k, where);
-        else if (k == "q_load") b.q_load = Number(v, k, where);
-        else if (k == "rating") b.rating = Number(v, k, where);
-        else if (std::holds_alternative<double>(v)) b.extra.emplace_back(k, Number(v, k, where));
-      }
-      if (!has_id) throw Error(where + ": bus has no 'id'");
-      where += " (bus '" + b.id + "')";
-      if (b.rating < 0) throw Error(where + ": rating must be >= 0, got " + std::to_string(b.rating));
-      const size_t index = net_->buses.size();
-      if (!net_->bus_index.emplace(b.id, index).second)
-        throw Error(where + ": duplicate bus id '" + b.id + "'");
-      net_->buses.push_back(std::move(b));
+      if (key_ == "p_load") bus_.p_load = v;
+      else if (key_ == "q_load") bus_.q_load = v;
+      else if (key_ == "rating") bus_.rating = v;
+      else if (key_ == "id") bus_.id = std::to_string(long(v)), has_id_ = true;
+      else bus_.extra.emplace_back(key_, v);
     } else {
-      saw_lines_ = true;
-      Line l;
-      std::string from, to;
-      bool has_x = false;
-      for (auto& [k, v] : fields_) {
-        if (k == "from") from = Text(v, k, where);
-        else if (k == "to") to = Text(v, k, where);
-        else if (k == "r") l.r = Number(v, k, where);
-        else if (k == "x") { l.x = Number(v, k, where); has_x = true; }
-        else if (std::holds_alternative<double>(v)) l.extra.emplace_back(k, Number(v, k, where));
-      }
-      where += " (" + from + "–" + to + ")";
-      if (from.empty() || to.empty()) throw Error(where + ": line needs 'from' and 'to'");
-      if (!has_x) throw Error(where + ": line has no reactance 'x'");
-      if (!(l.x > 0)) throw Error(where + ": reactance x must be > 0, got " + std::to_string(l.x));
-      if (l.r < 0) throw Error(where + ": resistance r must be >= 0, got " + std::to_string(l.r));
-      if (from == to) throw Error(where + ": line connects bus '" + from + "' to itself");
-      l.from = net_->BusIndex(from, where);
-      l.to = net_->BusIndex(to, where);
-      net_->lines.push_back(std::move(l));
+      if (key_ == "r") line_.r = v;
+      else if (key_ == "x") line_.x = v, has_x_ = true;
+      else if (key_ == "from" || key_ == "to") throw Error(Where() + ": '" + key_ + "' must be a bus id string");
+      else line_.extra.emplace_back(key_, v);
+    }
+    return true;
+  }
+
+  size_t Index(const std::string& id) const {
+    auto it = net_->bus_index.find(id);
+    if (it == net_->bus_index.end()) throw Error(Where() + ": unknown bus '" + id + "'");
+    return it->second;
+  }
+
+  void StartElement() {
+    bus_ = Bus{};
+    line_ = Line{};
+    from_.clear();
+    to_.clear();
+    has_id_ = has_x_ = false;
+  }
+
+  void EndElement() {
+    // Messages are built only on failure: this runs once per bus and line.
+    if (section_ == kBuses) {
+      if (!has_id_) throw Error(Where() + ": bus has no 'id'");
+      if (bus_.rating < 0) throw Error(Where() + ": rating must be >= 0, got " + std::to_string(bus_.rating));
+      const size_t index = net_->buses.size();
+      if (!net_->bus_index.emplace(bus_.id, index).second)
+        throw Error(Where() + ": duplicate bus id '" + bus_.id + "'");
+      net_->buses.push_back(std::move(bus_));
+    } else if (section_ == kLines) {
+      if (from_.empty() || to_.empty()) throw Error(Where() + ": line needs 'from' and 'to'");
+      if (!has_x_) throw Error(Where() + ": line has no reactance 'x'");
+      if (!(line_.x > 0)) throw Error(Where() + ": reactance x must be > 0, got " + std::to_string(line_.x));
+      if (line_.r < 0) throw Error(Where() + ": resistance r must be >= 0, got " + std::to_string(line_.r));
+      if (from_ == to_) throw Error(Where() + ": line connects bus '" + from_ + "' to itself");
+      line_.from = Index(from_);
+      line_.to = Index(to_);
+      net_->lines.push_back(std::move(line_));
     }
   }
 
@@ -171,8 +174,11 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
   Section section_ = kNone;
   bool in_array_ = false;
   std::string key_, format_;
-  Fields fields_;
-  bool saw_buses_ = false, saw_lines_ = false;
+  // The element being read.
+  Bus bus_;
+  Line line_;
+  std::string from_, to_;
+  bool has_id_ = false, has_x_ = false;
 };
 
 }  // namespace
@@ -183,9 +189,15 @@ Network ReadNetwork(const std::string& path) {
   Network net;
   net.source = path;
   NetworkSax sax(&net, path);
+  // Parse from memory: nlohmann's stream adapter reads one character at a time.
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // About 90 bytes per bus and per line in files written by kron.
+  net.buses.reserve(text.size() / 180);
+  net.lines.reserve(text.size() / 180);
+  net.bus_index.reserve(text.size() / 180);
   // Buses must come before lines (the writer and docs/formats.md say so); a line
   // naming a bus not yet read is reported as an unknown bus.
-  nlohmann::json::sax_parse(in, &sax);
+  nlohmann::json::sax_parse(text.begin(), text.end(), &sax);
   if (sax.format() != "kron-network/1")
     throw Error(path + ": 'format' must be \"kron-network/1\", got \"" + sax.format() + "\"");
   if (net.buses.empty()) throw Error(path + ": network has no buses");

@@ -105,14 +105,15 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   // Refuse an infeasible start (Theorem 3.2) before writing anything; start from the
   // synchronized state, or from θ = 0 (made consistent below).
   std::vector<double> y0(n, 0.0), yp0(n, 0.0);
+  SteadySolver steady_solver(study);
   if (sc.solver.init == "steady") {
-    SteadyState steady = SolveSteadyState(study, 0.0);
+    SteadyState steady = steady_solver.Solve(0.0);
     res.feasibility = steady.feasibility;
     res.omega_sync = steady.omega;
     y0 = std::move(steady.y);
     yp0 = std::move(steady.yp);
   } else {
-    res.feasibility = CheckFeasibility(study, 0.0);
+    res.feasibility = steady_solver.Check(0.0);
   }
 
   // Events, resolved to buses, in time order.
@@ -251,7 +252,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
       }
       if (changed && t < t_end) {
         try {
-          CheckFeasibility(study, t);
+          steady_solver.Check(t);
         } catch (const Error& e) {
           throw Error("after the event at t = " + Num(t) + " s: " + e.what());
         }

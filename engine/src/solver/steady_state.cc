@@ -22,7 +22,7 @@ std::string Num(double v) {
 // with y' = ω for angle variables and 0 otherwise, then one reference row per island.
 class ShiftedSystem {
  public:
-  ShiftedSystem(Study& study, double t) : study_(study), sys_(study.system()), t_(t) {
+  explicit ShiftedSystem(Study& study) : study_(study), sys_(study.system()) {
     const Topology& topo = study.topology();
     n_ = sys_.size();
     k_ = topo.n_islands;
@@ -66,6 +66,7 @@ class ShiftedSystem {
   }
 
   size_t size() const { return n_ + k_; }
+  void set_time(double t) { t_ = t; }
   const assembly::SparsePattern& pattern() const { return pattern_; }
   const std::vector<double>& values() const { return values_; }
 
@@ -100,7 +101,7 @@ class ShiftedSystem {
  private:
   Study& study_;
   assembly::System& sys_;
-  double t_;
+  double t_ = 0.0;
   size_t n_ = 0, k_ = 0;
   std::vector<int> island_of_var_;
   std::vector<long> ref_var_;
@@ -201,24 +202,38 @@ Feasibility DcFeasibility(Study& study, ShiftedSystem& shifted, solver::KluSolve
 
 }  // namespace
 
-Feasibility CheckFeasibility(Study& study, double t) {
-  ShiftedSystem shifted(study, t);
-  solver::KluSolver klu(shifted.pattern());
-  std::vector<double> x(shifted.size()), flow;
+struct SteadySolver::Impl {
+  Study& study;
+  ShiftedSystem shifted;
+  solver::KluSolver klu;  // one symbolic analysis for every solve
+  std::vector<double> x, flow;
+  explicit Impl(Study& s) : study(s), shifted(s), klu(shifted.pattern()), x(shifted.size()) {}
+};
+
+SteadySolver::SteadySolver(Study& study) : impl_(std::make_unique<Impl>(study)) {}
+SteadySolver::~SteadySolver() = default;
+
+Feasibility SteadySolver::Check(double t) {
+  Impl& m = *impl_;
+  m.shifted.set_time(t);
   int iterations = 0;
-  return DcFeasibility(study, shifted, klu, x, &flow, &iterations);
+  return DcFeasibility(m.study, m.shifted, m.klu, m.x, &m.flow, &iterations);
 }
 
-SteadyState SolveSteadyState(Study& study, double t) {
+SteadyState SteadySolver::Solve(double t) {
+  Impl& m = *impl_;
+  Study& study = m.study;
   assembly::System& sys = study.system();
   const Network& net = study.network();
   const Topology& topo = study.topology();
-  ShiftedSystem shifted(study, t);
-  solver::KluSolver klu(shifted.pattern());  // one symbolic analysis for both solves
+  ShiftedSystem& shifted = m.shifted;
+  shifted.set_time(t);
   const size_t n = sys.size();
-  std::vector<double> x(shifted.size(), 0.0), flow;
+  std::vector<double>& x = m.x;
+  const std::vector<double>& flow = m.flow;
+  solver::KluSolver& klu = m.klu;
   SteadyState out;
-  out.feasibility = DcFeasibility(study, shifted, klu, x, &flow, &out.newton_iterations);
+  out.feasibility = DcFeasibility(study, shifted, klu, x, &m.flow, &out.newton_iterations);
   const std::vector<double> a = sys.LineSlopes();
 
   // 3. On a tree, the angles in closed form: θ_i − θ_j = arcsin(ξ_ij / a_ij).
@@ -247,5 +262,9 @@ SteadyState SolveSteadyState(Study& study, double t) {
   sys.BusInjections(out.y.data(), out.p_e.data());
   return out;
 }
+
+SteadyState SolveSteadyState(Study& study, double t) { return SteadySolver(study).Solve(t); }
+
+Feasibility CheckFeasibility(Study& study, double t) { return SteadySolver(study).Check(t); }
 
 }  // namespace kron

@@ -61,7 +61,7 @@ bool FindAttribute(const Line& line, const std::string& key, double* value);
 /// errors) or the element and what is wrong.
 Network ReadNetwork(const std::string& path);
 
-/// Write a kron-network/1 file (one bus or line per text line).
+/// Write a kron-network/1 file (one bus or line per text line, 12 significant digits).
 void WriteNetwork(const Network& net, const std::string& path);
 
 /// Graph facts computed with Boost.Graph.

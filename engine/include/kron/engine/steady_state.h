@@ -16,6 +16,7 @@
 #ifndef KRON_ENGINE_STEADY_STATE_H_
 #define KRON_ENGINE_STEADY_STATE_H_
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,24 @@ struct SteadyState {
   std::vector<double> y, yp;  ///< full DAE state, consistent
   int newton_iterations = 0;
   double residual_norm = 0.0;  ///< ‖F‖∞ at the solution
+};
+
+/// The steady-state solver of one study, reusable: the shifted system's sparse pattern
+/// and KLU's symbolic analysis are built once, so a check after each event costs one
+/// numeric factorization.
+class SteadySolver {
+ public:
+  explicit SteadySolver(Study& study);
+  ~SteadySolver();
+  /// Steps 1 and 2 (the DC network): Γ and its binding line. Throws Error when Γ ≥ 1.
+  Feasibility Check(double t = 0.0);
+  /// All steps. Throws Error when Γ ≥ 1, an island has no unit with droop, or Newton
+  /// does not converge (naming the worst residual component).
+  SteadyState Solve(double t = 0.0);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Solve for the synchronized state. Throws Error when Γ ≥ 1, an island has no unit
