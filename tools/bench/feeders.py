@@ -5,9 +5,11 @@
 
 Per size: `kron generate feeder` (30 % of buses are droop inverters, loads elsewhere),
 then `kron simulate` of 10 s from the synchronized state with a 10 % step of every load
-at t = 1 s, rtol 1e-6, atol 1e-8. Prints wall time (integration only, and the whole
-command including reading the network), steps, Newton iterations, Jacobian evaluations,
-time per step per bus, and peak memory (RSS). Figures go to docs/performance.md by hand,
+at t = 1 s, rtol 1e-6, atol 1e-8. Prints the wall time of the whole command (run s:
+reading the network and binding the study included) and of the simulation (solve s),
+split into the steady-state solve and feasibility checks, the setup (pattern, KLU
+analysis, IDA) and the integration proper; steps, Newton iterations, Jacobian
+evaluations, integration time per step per 1000 buses, and peak memory (RSS). Figures go to docs/performance.md by hand,
 with the command line that produced them.
 """
 import argparse
@@ -59,8 +61,8 @@ def main():
     ap.add_argument("--sizes", default="1000,10000,100000,1000000")
     ap.add_argument("--seed", type=int, default=1)
     args = ap.parse_args()
-    print(f"{'buses':>9} {'vars':>9} {'gen s':>7} {'run s':>7} {'solve s':>8} {'steps':>6} "
-          f"{'newton':>7} {'jac':>5} {'us/step/kbus':>13} {'peak MB':>8}")
+    print(f"{'buses':>9} {'gen s':>7} {'run s':>7} {'solve s':>8} {'steady s':>9} {'setup s':>8} "
+          f"{'ida s':>7} {'steps':>6} {'newton':>7} {'jac':>5} {'ida us/step/kbus':>17} {'peak MB':>8}")
     for n in [int(s) for s in args.sizes.split(",")]:
         with tempfile.TemporaryDirectory() as d:
             t0 = time.perf_counter()
@@ -77,10 +79,11 @@ def main():
                 sys.exit(f"kron simulate failed for {n} buses")
             with open(os.path.join(d, "out", "summary.json")) as f:
                 s = json.load(f)["solver"]
-            per = 1e6 * s["wall_s"] / max(1, s["steps"]) / (n / 1000)
-            print(f"{n:>9} {n:>9} {t_gen:>7.2f} {t_run:>7.2f} {s['wall_s']:>8.3f} {s['steps']:>6} "
-                  f"{s['newton_iters']:>7} {s['jacobian_evals']:>5} {per:>13.1f} {s['peak_rss_mb']:>8.1f}",
-                  flush=True)
+            ida = s["wall_s"] - s["steady_s"] - s["setup_s"]
+            per = 1e6 * ida / max(1, s["steps"]) / (n / 1000)
+            print(f"{n:>9} {t_gen:>7.2f} {t_run:>7.2f} {s['wall_s']:>8.3f} {s['steady_s']:>9.3f} "
+                  f"{s['setup_s']:>8.3f} {ida:>7.3f} {s['steps']:>6} {s['newton_iters']:>7} "
+                  f"{s['jacobian_evals']:>5} {per:>17.1f} {s['peak_rss_mb']:>8.1f}", flush=True)
 
 
 if __name__ == "__main__":

@@ -61,10 +61,10 @@ int Simulate(const Common& c, const std::string& scenario, const std::string& ou
     std::printf("%-10s %-24s %12.6f %12.6f %10.6f\n", net.buses[b].id.c_str(),
                 study->NodeModel(b).c_str(), r.p_e[b], net.buses[b].rating, r.p_e[b] / net.buses[b].rating);
   }
-  std::printf("solver: %ld steps, %ld Newton iterations, %ld residual and %ld Jacobian evaluations, "
-              "%.3f s, peak memory %.1f MB\n", r.stats.steps, r.stats.newton_iters,
-              r.stats.residual_evals, r.stats.jacobian_evals, r.stats.wall_s,
-              double(r.stats.peak_rss_kb) / 1024.0);
+  std::printf("solver: %ld steps, %ld Newton iterations, %ld residual and %ld Jacobian evaluations; "
+              "%.3f s (steady state %.3f s, setup %.3f s), peak memory %.1f MB\n", r.stats.steps,
+              r.stats.newton_iters, r.stats.residual_evals, r.stats.jacobian_evals, r.stats.wall_s,
+              r.stats.steady_s, r.stats.setup_s, double(r.stats.peak_rss_kb) / 1024.0);
   std::printf("wrote %s/timeseries.csv and %s/summary.json\n", out.c_str(), out.c_str());
   return 0;
 }

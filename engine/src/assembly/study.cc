@@ -3,6 +3,7 @@
 // and hands the filled blocks to System::Finalize.
 #include "kron/engine/study.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -31,17 +32,22 @@ std::string Num(double v) {
   return buf;
 }
 
-// Refuses NaN and values outside the declared bounds, naming the element.
-void CheckParam(const kron_param_spec& s, double v, const std::string& context) {
-  const std::string head = context + ": parameter " + s.name + " = " + Num(v);
-  if (!std::isfinite(v)) throw Error(head + " is not a finite number");
+// Refuses NaN and values outside the declared bounds, naming the element; `context`
+// is called only to build the message.
+template <class Context>
+void CheckParam(const kron_param_spec& s, double v, const Context& context) {
   const bool lo_x = s.flags & KRON_PARAM_MIN_EXCLUSIVE, hi_x = s.flags & KRON_PARAM_MAX_EXCLUSIVE;
-  if (lo_x ? !(v > s.min_value) : !(v >= s.min_value))
+  const bool finite = std::isfinite(v);
+  const bool low = lo_x ? !(v > s.min_value) : !(v >= s.min_value);
+  const bool high = hi_x ? !(v < s.max_value) : !(v <= s.max_value);
+  if (finite && !low && !high) return;
+  const std::string head = std::string(context()) + ": parameter " + s.name + " = " + Num(v);
+  if (!finite) throw Error(head + " is not a finite number");
+  if (low)
     throw Error(head + " is out of bounds: must be " + (lo_x ? "> " : ">= ") + Num(s.min_value) +
                 " " + s.unit);
-  if (hi_x ? !(v < s.max_value) : !(v <= s.max_value))
-    throw Error(head + " is out of bounds: must be " + (hi_x ? "< " : "<= ") + Num(s.max_value) +
-                " " + s.unit);
+  throw Error(head + " is out of bounds: must be " + (hi_x ? "< " : "<= ") + Num(s.max_value) +
+              " " + s.unit);
 }
 
 std::string KnownParams(const kron_model& m) {
@@ -173,6 +179,7 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     if (owner[b] < 0)
       throw Error(sc.path + ": bus '" + net.buses[b].id + "' has no node model; add a [[node]] "
                   "block that selects it (select = \"rest\" takes every remaining bus)");
+  const std::vector<size_t>& dfs = s.topology.dfs_position;
 
   // Node blocks: one per [[node]] entry, in scenario order.
   s.bus_block.assign(n_buses, -1);
@@ -204,23 +211,37 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
                     m.params[p].unit + ", " + m.params[p].doc + ")");
       }
     }
+    const Bus* bus = nullptr;  // the bus whose rules are being evaluated
+    const std::function<bool(const std::string&, double*)> lookup = [&](const std::string& name, double* v) {
+      if (name == "total_load") return *v = total_load, true;
+      if (name == "total_rating") return *v = total_rating, true;
+      return FindAttribute(*bus, name, v);
+    };
     for (size_t k = 0; k < blk.count; ++k) {
-      const Bus& bus = net.buses[blk.bus[k]];
-      auto lookup = [&](const std::string& name, double* v) {
-        if (name == "total_load") return *v = total_load, true;
-        if (name == "total_rating") return *v = total_rating, true;
-        return FindAttribute(bus, name, v);
-      };
+      bus = &net.buses[blk.bus[k]];
       for (uint32_t p = 0; p < m.n_params; ++p) {
         const double v = rule_of[p] >= 0 ? exprs[rule_of[p]].Evaluate(lookup) : m.params[p].default_value;
-        CheckParam(m.params[p], v, nb.where + ": bus " + bus.id + " (" + nb.model + ")");
+        CheckParam(m.params[p], v, [&] { return nb.where + ": bus " + bus->id + " (" + nb.model + ")"; });
         blk.params[k * blk.np + p] = v;
       }
-      s.bus_block[blk.bus[k]] = static_cast<long>(blocks.size());
-      s.bus_instance[blk.bus[k]] = static_cast<long>(k);
     }
     Validate(m, blk.params, blk.count,
              [&](size_t k) { return nb.where + ": bus " + net.buses[blk.bus[k]].id; });
+    // Checked in file order (so the first bad bus reported is the first in the file);
+    // laid out in depth-first order: neighbours in the feeder are neighbours in memory.
+    std::vector<size_t> order(blk.count);
+    for (size_t k = 0; k < blk.count; ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return dfs[blk.bus[a]] < dfs[blk.bus[b]]; });
+    std::vector<size_t> buses(blk.count);
+    std::vector<double> params(blk.params.size());
+    for (size_t k = 0; k < blk.count; ++k) {
+      buses[k] = blk.bus[order[k]];
+      std::copy_n(blk.params.begin() + long(order[k] * blk.np), blk.np, params.begin() + long(k * blk.np));
+      s.bus_block[buses[k]] = static_cast<long>(blocks.size());
+      s.bus_instance[buses[k]] = static_cast<long>(k);
+    }
+    blk.bus = std::move(buses);
+    blk.params = std::move(params);
     // Inputs stay unconnected until a controller is wired to them.
     blk.input_src.assign(blk.count * blk.ni, -1);
     blk.input_dot.assign(blk.count * blk.ni, 0);
@@ -243,40 +264,66 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     e.np = m.n_params;
     e.count = net.lines.size();
     e.params.resize(e.count * e.np);
+    // Where each parameter comes from, decided once: a [lines] rule, else the line's own
+    // attribute of that name, else (for X_from / X_to) bus attribute X at that end, else
+    // the default.
+    struct Source {
+      long rule = -1;
+      std::string bus_key;  // non-empty: a bus attribute
+      int end = 0;          // 0 from, 1 to
+    };
     std::vector<io::Expression> exprs;
-    for (const ParamRule& r : lb.params) exprs.emplace_back(r.expression, r.where);
+    std::vector<Source> source(e.np);
+    for (uint32_t p = 0; p < m.n_params; ++p) {
+      const std::string name = m.params[p].name;
+      for (size_t r = 0; r < lb.params.size(); ++r)
+        if (lb.params[r].name == name) {
+          source[p].rule = long(exprs.size());
+          exprs.emplace_back(lb.params[r].expression, lb.params[r].where);
+        }
+      for (int end = 0; end < 2; ++end) {
+        const std::string suffix = end == 0 ? "_from" : "_to";
+        if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+          source[p].bus_key = name.substr(0, name.size() - suffix.size()), source[p].end = end;
+      }
+    }
+    const Line* line = nullptr;  // the line whose rules are being evaluated
+    const std::function<bool(const std::string&, double*)> lookup = [&](const std::string& name, double* v) {
+      return FindAttribute(*line, name, v);
+    };
     for (size_t k = 0; k < e.count; ++k) {
-      const Line& line = net.lines[k];
-      e.line.push_back(k);
-      e.from_bus.push_back(line.from);
-      e.to_bus.push_back(line.to);
-      const std::string ctx = net.source + ": line " + net.LineName(k) + " (" + lb.model + ")";
-      auto lookup = [&](const std::string& name, double* v) { return FindAttribute(line, name, v); };
+      line = &net.lines[k];
+      auto ctx = [&] { return net.source + ": line " + net.LineName(k) + " (" + lb.model + ")"; };
       for (uint32_t p = 0; p < m.n_params; ++p) {
         const kron_param_spec& ps = m.params[p];
-        const std::string name = ps.name;
+        const Source& src = source[p];
         double v = ps.default_value;
-        bool given = false;
-        for (size_t r = 0; r < lb.params.size(); ++r)
-          if (lb.params[r].name == name) v = exprs[r].Evaluate(lookup), given = true;
-        if (!given) given = FindAttribute(line, name, &v);
-        // E_from / E_to and the like: the bus attribute at that end.
-        for (const auto& [suffix, bus] : {std::pair{std::string("_from"), line.from},
-                                          std::pair{std::string("_to"), line.to}}) {
-          if (given || name.size() <= suffix.size() ||
-              name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
-            continue;
-          given = FindAttribute(net.buses[bus], name.substr(0, name.size() - suffix.size()), &v);
-          if (!given) v = ps.default_value, given = !(ps.flags & KRON_PARAM_REQUIRED);
-        }
+        bool given = src.rule >= 0;
+        if (given) v = exprs[src.rule].Evaluate(lookup);
+        if (!given) given = FindAttribute(*line, ps.name, &v);
+        if (!given && !src.bus_key.empty())
+          given = FindAttribute(net.buses[src.end == 0 ? line->from : line->to], src.bus_key, &v);
         if (!given && (ps.flags & KRON_PARAM_REQUIRED))
-          throw Error(ctx + ": needs parameter '" + name + "' (not in the network line or [lines])");
+          throw Error(ctx() + ": needs parameter '" + ps.name + "' (not in the network line or [lines])");
         CheckParam(ps, v, ctx);
         e.params[k * e.np + p] = v;
       }
     }
-    Validate(m, e.params, e.count,
-             [&](size_t k) { return net.source + ": line " + net.LineName(k); });
+    Validate(m, e.params, e.count, [&](size_t k) { return net.source + ": line " + net.LineName(k); });
+    // Laid out in depth-first order of their first end, like the nodes.
+    std::vector<size_t> order(e.count);
+    for (size_t k = 0; k < e.count; ++k) order[k] = k;
+    auto first_end = [&](size_t l) { return std::min(dfs[net.lines[l].from], dfs[net.lines[l].to]); };
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return first_end(a) < first_end(b); });
+    std::vector<double> params(e.params.size());
+    for (size_t i = 0; i < e.count; ++i) {
+      const size_t k = order[i];
+      e.line.push_back(k);
+      e.from_bus.push_back(net.lines[k].from);
+      e.to_bus.push_back(net.lines[k].to);
+      std::copy_n(e.params.begin() + long(k * e.np), e.np, params.begin() + long(i * e.np));
+    }
+    e.params = std::move(params);
     s.system.edges().push_back(std::move(e));
   }
 
@@ -308,7 +355,7 @@ void Study::SetNodeParam(size_t bus, const std::string& name, double value) {
   assembly::NodeBlock& b = impl_->system.nodes()[impl_->bus_block[bus]];
   for (uint32_t p = 0; p < b.np; ++p) {
     if (name != b.model->params[p].name) continue;
-    CheckParam(b.model->params[p], value, "bus " + impl_->network.buses[bus].id);
+    CheckParam(b.model->params[p], value, [&] { return "bus " + impl_->network.buses[bus].id; });
     b.params[impl_->bus_instance[bus] * b.np + p] = value;
     return;
   }

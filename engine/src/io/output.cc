@@ -60,6 +60,8 @@ void WriteSummary(const std::string& dir, const Study& study, const SimulationRe
                  {"residual_evals", r.stats.residual_evals},
                  {"jacobian_evals", r.stats.jacobian_evals},
                  {"wall_s", r.stats.wall_s},
+                 {"steady_s", r.stats.steady_s},
+                 {"setup_s", r.stats.setup_s},
                  {"peak_rss_mb", double(r.stats.peak_rss_kb) / 1024.0}};
   std::ofstream out(dir + "/summary.json");
   out << j.dump(2) << "\n";

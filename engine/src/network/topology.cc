@@ -3,6 +3,7 @@
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/breadth_first_search.hpp>
 #include <boost/graph/connected_components.hpp>
+#include <boost/graph/depth_first_search.hpp>
 
 #include "kron/engine/network.h"
 
@@ -32,6 +33,17 @@ class TreeRecorder : public boost::default_bfs_visitor {
   std::vector<long>* parent_line_;
   std::vector<size_t>* depth_;
   std::vector<size_t>* order_;
+};
+
+// Numbers the vertices in the order a depth-first search discovers them.
+class PreorderRecorder : public boost::default_dfs_visitor {
+ public:
+  explicit PreorderRecorder(std::vector<size_t>* position) : position_(position) {}
+  void discover_vertex(Graph::vertex_descriptor v, const Graph&) { (*position_)[v] = next_++; }
+
+ private:
+  std::vector<size_t>* position_;
+  size_t next_ = 0;
 };
 
 }  // namespace
@@ -65,6 +77,10 @@ Topology AnalyzeTopology(const Network& net) {
     boost::breadth_first_visit(g, v, boost::visitor(rec).color_map(color_map));
   }
   for (size_t d : depth) t.max_depth = std::max(t.max_depth, d);
+
+  t.dfs_position.assign(n, 0);
+  std::fill(color.begin(), color.end(), boost::white_color);
+  boost::depth_first_search(g, boost::visitor(PreorderRecorder(&t.dfs_position)).color_map(color_map));
   return t;
 }
 

@@ -106,15 +106,24 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   // synchronized state, or from θ = 0 (made consistent below).
   std::vector<double> y0(n, 0.0), yp0(n, 0.0);
   SteadySolver steady_solver(study);
+  // Time spent in `f`, added to *acc.
+  auto timed = [&progress](double* acc, auto&& f) {
+    const double t0 = progress.Elapsed();
+    f();
+    *acc += progress.Elapsed() - t0;
+  };
   if (sc.solver.init == "steady") {
-    SteadyState steady = steady_solver.Solve(0.0);
-    res.feasibility = steady.feasibility;
-    res.omega_sync = steady.omega;
-    y0 = std::move(steady.y);
-    yp0 = std::move(steady.yp);
+    timed(&res.stats.steady_s, [&] {
+      SteadyState steady = steady_solver.Solve(0.0);
+      res.feasibility = steady.feasibility;
+      res.omega_sync = steady.omega;
+      y0 = std::move(steady.y);
+      yp0 = std::move(steady.yp);
+    });
   } else {
-    res.feasibility = steady_solver.Check(0.0);
+    timed(&res.stats.steady_s, [&] { res.feasibility = steady_solver.Check(0.0); });
   }
+  const double setup_start = progress.Elapsed();
 
   // Events, resolved to buses, in time order.
   struct Event {
@@ -173,6 +182,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   Check(IDASetLinearSolver(ida.mem, ida.ls, ida.A), "linear solver", c);
   Check(IDASetJacFn(ida.mem, &JacobianFn), "Jacobian", c);
 
+  res.stats.setup_s = progress.Elapsed() - setup_start;
   const double t_end = sc.solver.t_end;
   auto consistent_ic = [&](double t) {
     Check(IDACalcIC(ida.mem, IDA_YA_YDP_INIT, t + std::min(1e-3, 1e-4 * t_end)), "consistent initialization", c);
@@ -252,7 +262,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
       }
       if (changed && t < t_end) {
         try {
-          steady_solver.Check(t);
+          timed(&res.stats.steady_s, [&] { steady_solver.Check(t); });
         } catch (const Error& e) {
           throw Error("after the event at t = " + Num(t) + " s: " + e.what());
         }

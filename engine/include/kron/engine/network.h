@@ -75,6 +75,9 @@ struct Topology {
   std::vector<size_t> bfs_order;
   std::vector<long> parent_line;
   size_t max_depth = 0;
+  /// Depth-first preorder position of each bus (a subtree is a contiguous range):
+  /// the engine lays out variables in this order for memory locality.
+  std::vector<size_t> dfs_position;
 };
 
 Topology AnalyzeTopology(const Network& net);

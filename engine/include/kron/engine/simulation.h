@@ -28,7 +28,9 @@ struct SolverStats {
   long newton_iters = 0;
   long residual_evals = 0;
   long jacobian_evals = 0;
-  double wall_s = 0.0;
+  double wall_s = 0.0;       ///< the whole Simulate call
+  double steady_s = 0.0;     ///< of which steady state and feasibility checks
+  double setup_s = 0.0;      ///< of which pattern, KLU analysis and IDA setup
   long peak_rss_kb = 0;
 };
 
