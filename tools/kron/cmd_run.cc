@@ -51,8 +51,9 @@ int Simulate(const Common& c, const std::string& scenario, const std::string& ou
   if (quiet) return 0;
   std::printf("%s\n", DescribeFeasibility(*study, r.feasibility).c_str());
   // Final frequency and the injections of the sources (rating > 0).
-  std::printf("final frequency deviation θ̇ at t = %g s (max over buses): %+.10f rad/s\n",
-              r.t_reached, *std::max_element(r.omega.begin(), r.omega.end()));
+  const auto [w_lo, w_hi] = std::minmax_element(r.omega.begin(), r.omega.end());
+  std::printf("frequency deviation at t = %g s: θ̇ = %+.10f rad/s (%+.6f Hz), spread over buses %.1e\n",
+              r.t_reached, *w_hi, *w_hi / (2 * M_PI), *w_hi - *w_lo);
   std::printf("%-10s %-24s %12s %12s %10s\n", "bus", "model", "P_e [pu]", "rating [pu]", "P_e/rating");
   size_t shown = 0;
   for (size_t b = 0; b < net.buses.size() && shown < 40; ++b) {

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Install kron's build and run dependencies from Debian packages (Debian 12).
+# Idempotent: does nothing when everything is already installed.
+set -euo pipefail
+packages=(
+  cmake g++ make ccache
+  libboost-graph-dev libeigen3-dev libsuitesparse-dev libsundials-dev
+  libgtest-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
+  python3 python3-matplotlib
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all dependencies are installed"
+  exit 0
+fi
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo="sudo"
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -q
+$sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
