@@ -127,7 +127,8 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
     } else {
       if (key_ == "r") line_.r = v;
       else if (key_ == "x") line_.x = v, has_x_ = true;
-      else if (key_ == "from" || key_ == "to") throw Error(Where() + ": '" + key_ + "' must be a bus id string");
+      else if (key_ == "from") from_ = std::to_string(long(v));
+      else if (key_ == "to") to_ = std::to_string(long(v));
       else line_.extra.emplace_back(key_, v);
     }
     return true;
