@@ -92,5 +92,22 @@ TEST(Loader, KronPluginPathIsSearched) {
   EXPECT_EQ(Reason(r, "/nonexistent"), "not a directory");
 }
 
+TEST(Loader, EachFirstPartyPluginExportsOnlyItsEntrySymbol) {
+  for (const char* lib : {"libkron_inverter_droop.so", "libkron_load_constant_power.so",
+                          "libkron_line_inductive.so"}) {
+    const std::string cmd = std::string("nm -D --defined-only ") + KRON_TEST_PLUGIN_DIR + "/" + lib;
+    FILE* p = popen(cmd.c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    std::vector<std::string> symbols;
+    char line[512];
+    while (fgets(line, sizeof line, p)) {
+      std::string s(line);
+      symbols.push_back(s.substr(s.rfind(' ') + 1, s.size() - s.rfind(' ') - 2));
+    }
+    ASSERT_EQ(pclose(p), 0) << cmd;
+    EXPECT_EQ(symbols, std::vector<std::string>{"kron_plugin_entry"}) << lib;
+  }
+}
+
 }  // namespace
 }  // namespace kron

@@ -3,7 +3,7 @@
 # Idempotent: does nothing when everything is already installed.
 set -euo pipefail
 packages=(
-  cmake g++ make ccache
+  cmake g++ make ccache binutils
   libboost-graph-dev libeigen3-dev libsuitesparse-dev libsundials-dev
   libgtest-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   python3 python3-matplotlib
