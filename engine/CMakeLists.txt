@@ -27,6 +27,7 @@ add_library(kron_engine STATIC
   src/assembly/study.cc
   src/solver/klu_solver.cc
   src/solver/klu_linear_solver.cc
+  src/solver/fast_norms.cc
   src/solver/steady_state.cc
   src/solver/simulation.cc)
 add_library(kron::engine ALIAS kron_engine)

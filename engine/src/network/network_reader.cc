@@ -1,6 +1,7 @@
 // Reads kron-network/1 JSON with nlohmann's SAX interface: a million-bus feeder is
 // streamed into the Network without building a JSON document in memory.
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -190,8 +191,10 @@ Network ReadNetwork(const std::string& path) {
   Network net;
   net.source = path;
   NetworkSax sax(&net, path);
-  // Parse from memory: nlohmann's stream adapter reads one character at a time.
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Parse from memory (nlohmann's stream adapter reads one character at a time), read
+  // in one piece.
+  std::string text(static_cast<size_t>(std::filesystem::file_size(path)), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   // About 90 bytes per bus and per line in files written by kron.
   net.buses.reserve(text.size() / 180);
   net.lines.reserve(text.size() / 180);
