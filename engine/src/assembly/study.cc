@@ -12,6 +12,7 @@
 
 #include "../io/expression.h"
 #include "kron/engine/error.h"
+#include "../io/number.h"
 #include "system.h"
 
 namespace kron {
@@ -26,11 +27,7 @@ struct Study::Impl {
 
 namespace {
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using io::Num;
 
 // Refuses NaN and values outside the declared bounds, naming the element; `context`
 // is called only to build the message.

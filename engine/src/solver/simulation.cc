@@ -21,15 +21,12 @@
 #include "klu_linear_solver.h"
 #include "klu_solver.h"
 #include "kron/engine/error.h"
+#include "../io/number.h"
 
 namespace kron {
 namespace {
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using io::Num;
 
 struct Context {
   assembly::System* sys;

@@ -8,15 +8,12 @@
 #include "../assembly/system.h"
 #include "klu_solver.h"
 #include "kron/engine/error.h"
+#include "../io/number.h"
 
 namespace kron {
 namespace {
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using io::Num;
 
 // The shifted system: unknowns x = [y (n), ω (one per island)]; rows = the DAE rows
 // with y' = ω for angle variables and 0 otherwise, then one reference row per island.
