@@ -62,7 +62,9 @@ TEST(Golden, Ieee37PrimaryTransient) {
   }
   for (size_t b = 0; b < net.buses.size(); ++b) {
     EXPECT_NEAR(r.omega[b], sum_p / sum_d, 1e-7) << net.buses[b].id;
-    if (net.buses[b].rating > 0) EXPECT_NEAR(r.p_e[b] / net.buses[b].rating, load / net.TotalRating(), 1e-7);
+    if (net.buses[b].rating > 0) {
+      EXPECT_NEAR(r.p_e[b] / net.buses[b].rating, load / net.TotalRating(), 1e-7) << net.buses[b].id;
+    }
   }
 }
 
