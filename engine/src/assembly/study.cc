@@ -258,6 +258,7 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     if (e.layout.n_ports != 1 || std::string(e.layout.ports[0].layer) != "electrical")
       throw Error(where + ": " + lb.model + " must connect the 'electrical' layer");
     e.nq = e.layout.ports[0].n_quantities;
+    if (e.nq == 0 || e.nq > 32) throw Error(where + ": " + lb.model + " must declare 1 to 32 port quantities");
     e.np = m.n_params;
     e.count = net.lines.size();
     e.params.resize(e.count * e.np);

@@ -97,6 +97,16 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
       throw Error(std::string(e.model->id) + ": evaluation at zero potentials failed");
   }
 
+  // The lines at each bus, for injections at a few buses.
+  bus_line_start_.assign(n_buses + 1, 0);
+  for (const EdgeBlock& e : edges_)
+    for (size_t k = 0; k < e.count; ++k) ++bus_line_start_[e.from_bus[k] + 1], ++bus_line_start_[e.to_bus[k] + 1];
+  for (size_t b = 0; b < n_buses; ++b) bus_line_start_[b + 1] += bus_line_start_[b];
+  bus_line_.assign(bus_line_start_[n_buses], 0);
+  std::vector<size_t> fill(bus_line_start_.begin(), bus_line_start_.end() - 1);
+  for (const EdgeBlock& e : edges_)
+    for (size_t k = 0; k < e.count; ++k) bus_line_[fill[e.from_bus[k]]++] = bus_line_[fill[e.to_bus[k]]++] = e.line[k];
+
   // Contributions: node local blocks and input blocks, then edge blocks.
   contrib_row_.clear();
   contrib_col_.clear();
@@ -221,6 +231,23 @@ void System::BusInjections(const double* y, double* p_e) {
     for (size_t k = 0; k < e.count; ++k) {
       p_e[e.from_bus[k]] += e.flows[k * 2 * e.nq];
       p_e[e.to_bus[k]] += e.flows[k * 2 * e.nq + e.nq];
+    }
+  }
+}
+
+void System::BusInjections(const double* y, const std::vector<size_t>& buses, double* p_e) {
+  double pots[64], flows[64];  // one edge: 2 nq potentials and flows
+  for (size_t i = 0; i < buses.size(); ++i) {
+    const size_t bus = buses[i];
+    p_e[i] = 0.0;
+    for (size_t q = bus_line_start_[bus]; q < bus_line_start_[bus + 1]; ++q) {
+      const size_t line = bus_line_[q];
+      const EdgeBlock& e = edges_[line_block_[line]];
+      const size_t k = line_instance_[line], w = 2 * e.nq;
+      for (size_t j = 0; j < w; ++j) pots[j] = y[e.pot[k * w + j]];
+      kron_batch batch{sizeof(kron_batch), 1, e.params.data() + k * e.np, pots, nullptr, nullptr};
+      e.model->residual(e.model->model_data, &batch, 0.0, flows);
+      p_e[i] += flows[e.from_bus[k] == bus ? 0 : e.nq];
     }
   }
 }

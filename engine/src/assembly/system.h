@@ -72,6 +72,8 @@ class System {
 
   /// Flow into the network at each bus, P_e,i = Σ_lines flow (first port quantity).
   void BusInjections(const double* y, double* p_e);
+  /// The same for a few buses only: evaluates just the lines at those buses.
+  void BusInjections(const double* y, const std::vector<size_t>& buses, double* p_e);
   /// Flow leaving the from end of each line.
   void LineFlows(const double* y, double* flow);
   /// Slope of each line's from-end flow with respect to its angle difference, at
@@ -114,6 +116,7 @@ class System {
   std::vector<long> var_bus_, var_block_;
   std::vector<long> bus_pot_;   // θ variable of each bus
   std::vector<long> line_block_, line_instance_;  // edge block and instance of each line
+  std::vector<size_t> bus_line_start_, bus_line_;  // lines at each bus (CSR)
   std::vector<std::string> bus_ids_;
 };
 

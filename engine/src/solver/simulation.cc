@@ -189,14 +189,11 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   };
   if (sc.solver.init == "flat") consistent_ic(0.0);
 
-  std::vector<double> p_e(net.buses.size()), rec_w(rec.size()), rec_p(rec.size());
+  std::vector<double> rec_w(rec.size()), rec_p(rec.size());
   auto record = [&](double t) {
     if (rec.empty()) return;
-    sys.BusInjections(y, p_e.data());
-    for (size_t i = 0; i < rec.size(); ++i) {
-      rec_w[i] = yp[sys.bus_potential()[rec[i]]];
-      rec_p[i] = p_e[rec[i]];
-    }
+    sys.BusInjections(y, rec, rec_p.data());
+    for (size_t i = 0; i < rec.size(); ++i) rec_w[i] = yp[sys.bus_potential()[rec[i]]];
     csv.Row(t, rec_w, rec_p);
   };
   auto stats = [&]() {
