@@ -27,7 +27,7 @@ add_library(kron_engine STATIC
   src/assembly/study.cc
   src/solver/klu_solver.cc
   src/solver/klu_linear_solver.cc
-  src/solver/fast_norms.cc
+  src/solver/fast_vector_ops.cc
   src/solver/steady_state.cc
   src/solver/simulation.cc)
 add_library(kron::engine ALIAS kron_engine)
@@ -36,3 +36,4 @@ target_link_libraries(kron_engine
   PUBLIC kron::sdk
   PRIVATE Boost::headers Eigen3::Eigen nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
           ${SUNDIALS_LIBRARIES} ${KLU_LIBRARY} ${CMAKE_DL_LIBS})
+set_source_files_properties(src/solver/fast_vector_ops.cc PROPERTIES COMPILE_OPTIONS "-O3")

@@ -17,7 +17,7 @@
 #include "../assembly/system.h"
 #include "../io/output.h"
 #include "../io/progress.h"
-#include "fast_norms.h"
+#include "fast_vector_ops.h"
 #include "klu_linear_solver.h"
 #include "klu_solver.h"
 #include "kron/engine/error.h"
@@ -162,7 +162,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   std::copy(y0.begin(), y0.end(), y);
   std::copy(yp0.begin(), yp0.end(), yp);
   for (size_t k = 0; k < n; ++k) N_VGetArrayPointer(ida.id)[k] = sys.differential()[k] ? 1.0 : 0.0;
-  solver::UseFastNorms(ida.y);  // IDA clones its work vectors from y, ops included
+  solver::UseFastVectorOps(ida.y);  // IDA clones its work vectors from y, ops included
   ida.mem = IDACreate(ida.ctx);
   IDASetErrHandlerFn(ida.mem, &ErrorHandler, &c);
   Check(IDAInit(ida.mem, &ResidualFn, 0.0, ida.y, ida.yp), "init", c);

@@ -1,4 +1,4 @@
-#include "fast_norms.h"
+#include "fast_vector_ops.h"
 
 #include <nvector/nvector_serial.h>
 
@@ -7,7 +7,8 @@
 namespace kron::solver {
 namespace {
 
-// Σ (x_i w_i)² over the entries with mask_i > 0 (all entries when mask is null).
+// Σ (x_i w_i)² over the entries with mask_i > 0 (all entries when mask is null), in four
+// independent partial sums.
 double WeightedSquareSum(N_Vector xv, N_Vector wv, N_Vector maskv) {
   const sunindextype n = NV_LENGTH_S(xv);
   const double* x = NV_DATA_S(xv);
@@ -38,13 +39,32 @@ sunrealtype WrmsNormMask(N_Vector x, N_Vector w, N_Vector id) {
   return std::sqrt(WeightedSquareSum(x, w, id) / double(NV_LENGTH_S(x)));
 }
 
+// z = a x + b y; z may be x or y.
+void LinearSum(sunrealtype a, N_Vector xv, sunrealtype b, N_Vector yv, N_Vector zv) {
+  const sunindextype n = NV_LENGTH_S(xv);
+  const double* x = NV_DATA_S(xv);
+  const double* y = NV_DATA_S(yv);
+  double* z = NV_DATA_S(zv);
+  for (sunindextype i = 0; i < n; ++i) z[i] = a * x[i] + b * y[i];
+}
+
+// z = c x; z may be x.
+void Scale(sunrealtype c, N_Vector xv, N_Vector zv) {
+  const sunindextype n = NV_LENGTH_S(xv);
+  const double* x = NV_DATA_S(xv);
+  double* z = NV_DATA_S(zv);
+  for (sunindextype i = 0; i < n; ++i) z[i] = c * x[i];
+}
+
 }  // namespace
 
-void UseFastNorms(N_Vector v) {
+void UseFastVectorOps(N_Vector v) {
   v->ops->nvwrmsnorm = &WrmsNorm;
   v->ops->nvwrmsnormmask = &WrmsNormMask;
   v->ops->nvwsqrsumlocal = &WSqrSumLocal;
   v->ops->nvwsqrsummasklocal = &WSqrSumMaskLocal;
+  v->ops->nvlinearsum = &LinearSum;
+  v->ops->nvscale = &Scale;
 }
 
 }  // namespace kron::solver
