@@ -33,7 +33,7 @@ int NetworkInfo(const std::string& file, bool json) {
   std::printf("buses        %zu (%zu loaded, %zu with rating > 0)\n", net.buses.size(), loaded, sources);
   std::printf("lines        %zu\n", net.lines.size());
   std::printf("topology     %s", t.radial ? "radial" : "meshed");
-  if (!t.radial) std::printf(" (%zu independent cycles)", t.n_cycles);
+  if (!t.radial) std::printf(" (%zu independent cycle%s)", t.n_cycles, t.n_cycles == 1 ? "" : "s");
   std::printf(", %zu island%s", t.n_islands, t.n_islands == 1 ? "" : "s");
   if (t.n_islands > 1) {
     std::printf(" of sizes");

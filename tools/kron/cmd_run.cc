@@ -37,7 +37,7 @@ int Simulate(const Common& c, const std::string& scenario, const std::string& ou
   const Network& net = study->network();
   if (!quiet)
     std::printf("kron simulate: %s on %s (%zu buses, %zu lines, %zu variables)\n",
-                study->scenario().name.c_str(), net.name.c_str(), net.buses.size(),
+                (study->scenario().name.empty() ? scenario : study->scenario().name).c_str(), net.name.c_str(), net.buses.size(),
                 net.lines.size(), study->size());
   SimulationOptions opt;
   opt.out_dir = out;
@@ -51,9 +51,15 @@ int Simulate(const Common& c, const std::string& scenario, const std::string& ou
   if (quiet) return 0;
   std::printf("%s\n", DescribeFeasibility(*study, r.feasibility).c_str());
   // Final frequency and the injections of the sources (rating > 0).
-  const auto [w_lo, w_hi] = std::minmax_element(r.omega.begin(), r.omega.end());
-  std::printf("frequency deviation at t = %g s: θ̇ = %+.10f rad/s (%+.6f Hz), spread over buses %.1e\n",
-              r.t_reached, *w_hi, *w_hi / (2 * M_PI), *w_hi - *w_lo);
+  const Topology& topo = study->topology();
+  for (size_t i = 0; i < topo.n_islands; ++i) {
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (size_t b = 0; b < net.buses.size(); ++b)
+      if (size_t(topo.island[b]) == i) lo = std::min(lo, r.omega[b]), hi = std::max(hi, r.omega[b]);
+    std::printf("frequency deviation at t = %g s%s: θ̇ = %+.10f rad/s (%+.6f Hz), spread over buses %.1e\n",
+                r.t_reached, topo.n_islands > 1 ? (" in island " + std::to_string(i)).c_str() : "", hi,
+                hi / (2 * M_PI), hi - lo);
+  }
   std::printf("%-10s %-24s %12s %12s %10s\n", "bus", "model", "P_e [pu]", "rating [pu]", "P_e/rating");
   size_t shown = 0;
   for (size_t b = 0; b < net.buses.size() && shown < 40; ++b) {

@@ -262,6 +262,4 @@ SteadyState SteadySolver::Solve(double t) {
 
 SteadyState SolveSteadyState(Study& study, double t) { return SteadySolver(study).Solve(t); }
 
-Feasibility CheckFeasibility(Study& study, double t) { return SteadySolver(study).Check(t); }
-
 }  // namespace kron

@@ -64,10 +64,6 @@ class SteadySolver {
 /// with droop, or Newton does not converge (naming the worst residual component).
 SteadyState SolveSteadyState(Study& study, double t = 0.0);
 
-/// Step 1 and 2 alone (the DC network): Γ and its binding line, without the angles.
-/// Throws Error when Γ ≥ 1. Used after events, where only the test is needed.
-Feasibility CheckFeasibility(Study& study, double t = 0.0);
-
 /// Human-readable feasibility line: "Γ = 0.123 (binding line 701–702, ξ = ..., a = ...)".
 std::string DescribeFeasibility(const Study& study, const Feasibility& f);
 
