@@ -23,6 +23,7 @@ add_library(kron_engine STATIC
   src/io/output.cc
   src/io/progress.cc
   src/assembly/sparse_pattern.cc
+  src/assembly/finite_difference.cc
   src/assembly/system.cc
   src/assembly/study.cc
   src/solver/klu_solver.cc

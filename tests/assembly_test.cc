@@ -51,5 +51,34 @@ TEST(Assembly, JacobianMatchesFiniteDifferences) {
   EXPECT_LT(worst, 1e-6);
 }
 
+// A model without a Jacobian callback gets the engine's finite differences, which
+// must agree with the dual-number Jacobian of the same model.
+TEST(Assembly, FiniteDifferenceDefaultMatchesTheModelJacobian) {
+  test::TempDir dir;
+  PluginRegistry reg;
+  reg.LoadDirectory(KRON_TEST_PLUGIN_DIR);
+  ASSERT_TRUE(reg.LoadFile(std::string(KRON_TEST_BAD_PLUGIN_DIR) + "/libbad_no_jacobian.so"));
+  auto build = [&](const std::string& model) {
+    const std::string p = dir.File(model + ".toml", "format = \"kron-scenario/1\"\nnetwork = \"" + test::Ieee37() + "\"\n"
+        "[[node]]\nmodel = \"" + model + "\"\nselect = \"sources\"\nD = \"rating\"\nP_star = \"rating\"\n"
+        "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = \"-p_load\"\n");
+    return Study::Build(ReadScenario(p), reg);
+  };
+  auto exact = build("kron.inverter.droop"), differenced = build("test.droop_no_jacobian");
+  const size_t n = exact->size();
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::vector<double> y(n), yp(n);
+  for (size_t k = 0; k < n; ++k) y[k] = u(rng), yp[k] = u(rng);
+  ASSERT_EQ(exact->system().Jacobian(0.0, y.data(), yp.data()), 0);
+  ASSERT_EQ(differenced->system().Jacobian(0.0, y.data(), yp.data()), 0);
+  const auto& a = exact->system(), &b = differenced->system();
+  ASSERT_EQ(a.dy().size(), b.dy().size());
+  for (size_t q = 0; q < a.dy().size(); ++q) {
+    EXPECT_NEAR(a.dy()[q], b.dy()[q], 1e-7 * (1 + std::abs(a.dy()[q]))) << q;
+    EXPECT_NEAR(a.dyp()[q], b.dyp()[q], 1e-7 * (1 + std::abs(a.dyp()[q]))) << q;
+  }
+}
+
 }  // namespace
 }  // namespace kron

@@ -44,6 +44,11 @@ int PluginsCheck(const Common& c, const std::string& id, int points, uint64_t se
   opt.tolerance = tol;
   const testkit::JacobianCheckReport r = testkit::CheckJacobian(m, opt);
   if (!r.error.empty()) throw Error(id + ": " + r.error);
+  if (r.no_jacobian) {
+    std::printf("%s: no Jacobian callback; the engine differentiates its residual by central "
+                "finite differences\n", id.c_str());
+    return 0;
+  }
   std::printf("%s: Jacobian vs central finite differences at %d seeded points: worst entry error "
               "%.3e (%s), tolerance %.1e: %s\n", id.c_str(), points, r.worst_error, r.where.c_str(),
               tol, r.ok ? "ok" : "MISMATCH");

@@ -93,7 +93,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     e.flow0.assign(e.count * w, 0.0);
     e.d0.assign(e.count * w * w, 0.0);
     if (e.model->residual(e.model->model_data, &batch, 0.0, e.flow0.data()) != 0 ||
-        e.model->jacobian(e.model->model_data, &batch, 0.0, e.d0.data(), nullptr, nullptr) != 0)
+        EdgeJacobian(e, batch, 0.0, e.d0.data()) != 0)
       throw Error(std::string(e.model->id) + ": evaluation at zero potentials failed");
   }
 
@@ -141,6 +141,17 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
   dyp_.assign(contrib_row_.size(), 0.0);
 }
 
+int System::NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, double* d_y,
+                         double* d_yp, double* d_in) {
+  if (b.model->jacobian) return b.model->jacobian(b.model->model_data, &batch, t, d_y, d_yp, d_in);
+  return NodeJacobianByDifferences(*b.model, batch, b.nv, b.ni, t, d_y, d_yp, d_in, fd_);
+}
+
+int System::EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, double* d) {
+  if (e.model->jacobian) return e.model->jacobian(e.model->model_data, &batch, t, d, nullptr, nullptr);
+  return EdgeJacobianByDifferences(*e.model, batch, e.nq, t, d, fd_);
+}
+
 void System::GatherInputs(NodeBlock& b, const double* y, const double* yp) {
   for (size_t k = 0; k < b.count; ++k)
     for (size_t j = 0; j < b.ni; ++j) {
@@ -165,7 +176,7 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian
     return 0;
   }
   kron_batch batch{sizeof(kron_batch), e.count, e.params.data(), e.pots.data(), nullptr, nullptr};
-  if (jacobian) return e.model->jacobian(e.model->model_data, &batch, t, e.d.data(), nullptr, nullptr);
+  if (jacobian) return EdgeJacobian(e, batch, t, e.d.data());
   return e.model->residual(e.model->model_data, &batch, t, e.flows.data());
 }
 
@@ -189,8 +200,8 @@ int System::Jacobian(double t, const double* y, const double* yp) {
     kron_batch batch{sizeof(kron_batch), b.count, b.params.data(), y + b.var0, yp + b.var0,
                      b.inputs.data()};
     // The local blocks land in place; the input block goes to dy or dyp by source.
-    if (int rc = b.model->jacobian(b.model->model_data, &batch, t, dy_.data() + b.contrib0,
-                                   dyp_.data() + b.contrib0, b.d_in.data()))
+    if (int rc = NodeJacobian(b, batch, t, dy_.data() + b.contrib0, dyp_.data() + b.contrib0,
+                              b.d_in.data()))
       return rc;
     const size_t in0 = b.contrib0 + b.count * b.nv * b.nv;
     for (size_t k = 0; k < b.count; ++k)

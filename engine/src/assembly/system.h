@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "finite_difference.h"
 #include "kron/abi/kron_plugin.h"
 
 namespace kron::assembly {
@@ -104,6 +105,10 @@ class System {
 
  private:
   void GatherInputs(NodeBlock& b, const double* y, const double* yp);
+  // The model's Jacobian callback, or finite differences when it has none.
+  int NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, double* d_y,
+                   double* d_yp, double* d_in);
+  int EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, double* d);
   int EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian);
 
   size_t n_ = 0;
@@ -118,6 +123,7 @@ class System {
   std::vector<long> line_block_, line_instance_;  // edge block and instance of each line
   std::vector<size_t> bus_line_start_, bus_line_;  // lines at each bus (CSR)
   std::vector<std::string> bus_ids_;
+  FiniteDifferenceScratch fd_;
 };
 
 }  // namespace kron::assembly

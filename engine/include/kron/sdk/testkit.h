@@ -35,6 +35,7 @@ struct JacobianCheckReport {
   double worst_error = 0.0; ///< largest entry error over all points
   std::string where;        ///< which entry ("d res[0] / d yp[0] at point 3")
   std::string error;        ///< set when the check could not run (bind failed, ...)
+  bool no_jacobian = false; ///< the model has no Jacobian callback (the engine differences)
 };
 
 namespace detail {
@@ -77,8 +78,12 @@ inline JacobianCheckReport CheckJacobian(const kron_model& m,
     rep.error = std::string("bind failed: ") + err;
     return rep;
   }
-  if (m.residual == nullptr || m.jacobian == nullptr) {
-    rep.error = "model has no residual or no Jacobian callback";
+  if (m.residual == nullptr) {
+    rep.error = "model has no residual callback";
+    return rep;
+  }
+  if (m.jacobian == nullptr) {  // nothing to check: the engine will use differences
+    rep.ok = rep.no_jacobian = true;
     return rep;
   }
   const bool edge = m.kind == KRON_MODEL_EDGE;
