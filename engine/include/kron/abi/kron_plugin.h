@@ -40,7 +40,8 @@
  *      [hot]   per residual/Jacobian evaluation, batched over all instances of a model
  *              type; no allocation, I/O or exceptions; returns 0 ok, > 0 recoverable
  *              (the solver retries with a smaller step), < 0 fatal (as in IDA).
- *      [event] when the engine stops at an event; may change parameters.
+ *      [event] when the engine stops at an event; may change parameters. (Reserved:
+ *              ABI 1.0 has no callback in this phase yet; it will be appended.)
  *  - Plugins are stateless with respect to the simulation: the engine owns all
  *    variables and parameters and passes them in. Plugins never hold pointers to each
  *    other.
