@@ -11,8 +11,8 @@
 #include <set>
 
 #include "../io/expression.h"
-#include "kron/engine/error.h"
 #include "../io/number.h"
+#include "kron/engine/error.h"
 #include "system.h"
 
 namespace kron {

@@ -1,4 +1,4 @@
-// IDA (SUNDIALS) with SUNLinSol_KLU on the study's fixed pattern.
+// IDA (SUNDIALS) with KLU, through kron's linear-solver adapter, on the study's fixed pattern.
 #include "kron/engine/simulation.h"
 
 #include <sys/resource.h>
@@ -15,13 +15,13 @@
 
 #include "../assembly/sparse_pattern.h"
 #include "../assembly/system.h"
+#include "../io/number.h"
 #include "../io/output.h"
 #include "../io/progress.h"
 #include "fast_vector_ops.h"
 #include "klu_linear_solver.h"
 #include "klu_solver.h"
 #include "kron/engine/error.h"
-#include "../io/number.h"
 
 namespace kron {
 namespace {
@@ -187,7 +187,14 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
     Check(IDACalcIC(ida.mem, IDA_YA_YDP_INIT, t + std::min(1e-3, 1e-4 * t_end)), "consistent initialization", c);
     Check(IDAGetConsistentIC(ida.mem, ida.y, ida.yp), "consistent initialization", c);
   };
-  if (sc.solver.init == "flat") consistent_ic(0.0);
+  if (sc.solver.init == "flat") {
+    try {
+      consistent_ic(0.0);
+    } catch (const Error& e) {
+      throw Error(sc.path + ": the flat start (θ = 0) could not be made consistent: " +
+                  std::string(e.what()) + "; start from the synchronized state with init = \"steady\"");
+    }
+  }
 
   std::vector<double> rec_w(rec.size()), rec_p(rec.size());
   auto record = [&](double t) {

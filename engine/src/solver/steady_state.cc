@@ -5,10 +5,10 @@
 #include <cstdio>
 
 #include "../assembly/sparse_pattern.h"
+#include "../io/number.h"
 #include "../assembly/system.h"
 #include "klu_solver.h"
 #include "kron/engine/error.h"
-#include "../io/number.h"
 
 namespace kron {
 namespace {
