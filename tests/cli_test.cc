@@ -96,6 +96,35 @@ TEST(Cli, RefusedInputExitsNonZeroWithMessage) {
   EXPECT_NE(Kron("steady").code, 0);  // usage error
 }
 
+TEST(Cli, InfeasibleOperatingPointRefused) {
+  test::TempDir dir;
+  const std::string net = dir.File("two.json", "{\"format\": \"kron-network/1\", \"buses\": ["
+      "{\"id\": \"g\", \"rating\": 3}, {\"id\": \"l\", \"p_load\": 2.5}],"
+      "\"lines\": [{\"from\": \"g\", \"to\": \"l\", \"x\": 0.5}]}");
+  const std::string s = test::DroopScenario(dir, net, "1", "0.3");
+  for (const std::string& cmd : {"steady " + s, "simulate " + s + " --out " + dir.Path("res")}) {
+    const KronRun r = Kron(cmd);
+    EXPECT_EQ(r.code, 1) << cmd;
+    EXPECT_NE(r.out.find("Γ = 1.25"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("binding line g–l"), std::string::npos) << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.Path("res/timeseries.csv")));
+}
+
+TEST(Cli, SolverFailureKeepsOutputAndExitsNonZero) {
+  test::TempDir dir;
+  const std::string s = dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + test::Ieee37() + "\"\n"
+      "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nD = \"rating\"\nP_star = \"rating\"\n"
+      "[[node]]\nmodel = \"test.ramping_load\"\nselect = \"rest\"\nP_star = \"-p_load\"\n"
+      "[solver]\nt_end = 10\n[record]\ninterval = 0.1\n");
+  const KronRun r = Kron("--plugin " + std::string(KRON_TEST_BAD_PLUGIN_DIR) + "/libbad_ramping_load.so simulate " +
+                         s + " --out " + dir.Path("res"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("solver failed at t = "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"status\": \"failed\""), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir.Path("res/timeseries.csv")));
+}
+
 TEST(Cli, GenerateFeeder) {
   test::TempDir dir;
   const KronRun g = Kron("generate feeder --buses 2000 --seed 3 --out " + dir.Path("f.json"));
