@@ -1,12 +1,31 @@
 // kron — dynamics and control of power networks. See README.md and docs/.
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 
 #include "commands.h"
 #include "kron/engine/error.h"
 
+namespace {
+
+// A 10⁶-bus study first-touches about 1.7 GB; on 4 KiB pages a fifth of its run time
+// went to page faults (docs/performance.md). glibc (≥ 2.35) backs large allocations with
+// transparent huge pages when told so at start-up, by a tunable; so kron restarts itself
+// once with it set. A GLIBC_TUNABLES of the user's, or KRON_NO_HUGEPAGES, is respected.
+void RestartWithHugePages(char** argv) {
+  if (std::getenv("GLIBC_TUNABLES") != nullptr || std::getenv("KRON_NO_HUGEPAGES") != nullptr) return;
+  setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1);
+  execv("/proc/self/exe", argv);  // returns only if the restart failed: carry on as we are
+  unsetenv("GLIBC_TUNABLES");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  RestartWithHugePages(argv);
   CLI::App app{"kron: dynamics and control of islanded inverter microgrids"};
   app.require_subcommand(1);
   kron::cli::Common common;
