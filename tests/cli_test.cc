@@ -58,6 +58,14 @@ TEST(Cli, PluginsListAndCheck) {
   EXPECT_NE(bad.out.find("unknown model id 'acme.none'"), std::string::npos);
 }
 
+TEST(Cli, PluginsCheckFailsOnAWrongJacobian) {
+  const KronRun r = Kron("--plugin " + std::string(KRON_TEST_BAD_PLUGIN_DIR) +
+                         "/libbad_wrong_jacobian.so plugins check test.droop_wrong_jacobian");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("MISMATCH"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("d res[0] / d yp[0]"), std::string::npos) << r.out;
+}
+
 TEST(Cli, ExplicitPluginFileAndItsFailure) {
   const KronRun r = Kron("--plugin " + std::string(KRON_TEST_BAD_PLUGIN_DIR) + "/libbad_ramping_load.so --plugin "
                      "/nonexistent.so plugins list");

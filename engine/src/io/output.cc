@@ -11,7 +11,9 @@ namespace kron::io {
 
 TimeseriesWriter::TimeseriesWriter(const std::string& dir, const std::vector<std::string>& ids) {
   if (dir.empty()) return;
-  std::filesystem::create_directories(dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(dir + ": cannot create the results folder: " + ec.message());
   const std::string path = dir + "/timeseries.csv";
   f_ = std::fopen(path.c_str(), "w");
   if (!f_) throw Error(path + ": cannot write");
