@@ -21,9 +21,28 @@ int PluginsList(const Common& c) {
       std::printf("    %-10s %-10s ", p.name, p.unit);
       if (p.flags & KRON_PARAM_REQUIRED) std::printf("%-16s", "required");
       else std::printf("default %-8g", p.default_value);
-      std::printf(" bounds %s%g, %g%s  %s\n", (p.flags & KRON_PARAM_MIN_EXCLUSIVE) ? "(" : "[",
-                  p.min_value, p.max_value, (p.flags & KRON_PARAM_MAX_EXCLUSIVE) ? ")" : "]", p.doc);
+      const bool lo_open = (p.flags & KRON_PARAM_MIN_EXCLUSIVE) || std::isinf(p.min_value);
+      const bool hi_open = (p.flags & KRON_PARAM_MAX_EXCLUSIVE) || std::isinf(p.max_value);
+      std::printf(" bounds %s%g, %g%s  %s\n", lo_open ? "(" : "[", p.min_value, p.max_value,
+                  hi_open ? ")" : "]", p.doc);
     }
+    // What it declares when bound: variables, inputs, outputs.
+    kron_layout l{};
+    l.struct_size = sizeof l;
+    char err[256] = {0};
+    if (m.bind(m.model_data, &l, err, sizeof err) != 0) {
+      std::printf("    (bind failed: %s)\n", err);
+      continue;
+    }
+    for (uint32_t k = 0; k < l.n_vars; ++k)
+      std::printf("    variable %s [%s], %s%s\n", l.vars[k].name, l.vars[k].unit,
+                  l.vars[k].kind == KRON_VAR_DIFFERENTIAL ? "differential" : "algebraic",
+                  (l.vars[k].flags & KRON_VAR_ANGLE) ? ", angle" : "");
+    for (uint32_t k = 0; k < l.n_inputs; ++k)
+      std::printf("    input    %s [%s]: %s\n", l.inputs[k].name, l.inputs[k].unit, l.inputs[k].doc);
+    for (uint32_t k = 0; k < l.n_outputs; ++k)
+      std::printf("    output   %s [%s] = %s%s\n", l.outputs[k].name, l.outputs[k].unit,
+                  l.outputs[k].derivative ? "d/dt " : "", l.vars[l.outputs[k].var].name);
   }
   for (const LoadFailure& f : registry.failures())
     std::printf("not loaded: %s: %s\n", f.path.c_str(), f.reason.c_str());
