@@ -30,6 +30,7 @@ add_library(kron_engine STATIC
   src/solver/klu_linear_solver.cc
   src/solver/fast_vector_ops.cc
   src/solver/steady_state.cc
+  src/solver/tree_ordering.cc
   src/solver/simulation.cc)
 add_library(kron::engine ALIAS kron_engine)
 target_include_directories(kron_engine PUBLIC include PRIVATE src ${KLU_INCLUDE_DIR} ${SUNDIALS_INCLUDE_DIR})

@@ -12,7 +12,9 @@ namespace kron::solver {
 
 class KluSolver {
  public:
-  explicit KluSolver(const assembly::SparsePattern& pattern);
+  /// Symbolic analysis of `pattern`: with KLU's own ordering (AMD), or with the given
+  /// elimination order (rows and columns alike) when `order` is non-empty.
+  explicit KluSolver(const assembly::SparsePattern& pattern, std::vector<int64_t> order = {});
   ~KluSolver();
   KluSolver(const KluSolver&) = delete;
   KluSolver& operator=(const KluSolver&) = delete;

@@ -21,6 +21,7 @@
 #include "fast_vector_ops.h"
 #include "klu_linear_solver.h"
 #include "klu_solver.h"
+#include "tree_ordering.h"
 #include "kron/engine/error.h"
 
 namespace kron {
@@ -175,7 +176,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   Check(IDASetMaxNumSteps(ida.mem, 1000000), "max steps", c);
   if (sc.solver.max_step > 0) Check(IDASetMaxStep(ida.mem, sc.solver.max_step), "max step", c);
   ida.A = SUNSparseMatrix(long(n), long(n), std::max<long>(1, c.pattern.nnz()), CSC_MAT, ida.ctx);
-  solver::KluSolver klu(c.pattern);  // one symbolic analysis for the whole run
+  solver::KluSolver klu(c.pattern, solver::TreeEliminationOrder(study));  // analyzed once per run
   ida.ls = solver::MakeKluLinearSolver(&klu, ida.ctx);
   if (!ida.A || !ida.ls) throw Error("could not create the KLU linear solver");
   Check(IDASetLinearSolver(ida.mem, ida.ls, ida.A), "linear solver", c);

@@ -8,6 +8,7 @@
 #include "../io/number.h"
 #include "../assembly/system.h"
 #include "klu_solver.h"
+#include "tree_ordering.h"
 #include "kron/engine/error.h"
 
 namespace kron {
@@ -204,7 +205,11 @@ struct SteadySolver::Impl {
   ShiftedSystem shifted;
   solver::KluSolver klu;  // one symbolic analysis for every solve
   std::vector<double> x, flow;
-  explicit Impl(Study& s) : study(s), shifted(s), klu(shifted.pattern()), x(shifted.size()) {}
+  explicit Impl(Study& s)
+      : study(s),
+        shifted(s),
+        klu(shifted.pattern(), solver::TreeEliminationOrder(s, shifted.size() - s.size())),
+        x(shifted.size()) {}
 };
 
 SteadySolver::SteadySolver(Study& study) : impl_(std::make_unique<Impl>(study)) {}
