@@ -3,6 +3,7 @@
 // synchronized solution and the solver must fail, with a useful report.
 #include <algorithm>
 
+#include "edited_model.h"
 #include "load_constant_power/constant_power_load.h"
 
 namespace {
@@ -22,12 +23,5 @@ int RampingResidual(void*, const kron_batch* b, double t, double* res) {
 KRON_PLUGIN_ABI_NOTE;
 
 extern "C" KRON_PLUGIN_EXPORT const kron_plugin* kron_plugin_entry(uint32_t major) {
-  static const kron_model model = [] {
-    kron_model m = kron::sdk::detail::MakeModel<RampingLoad>();
-    m.residual = &RampingResidual;
-    return m;
-  }();
-  static const kron_plugin plugin{sizeof(kron_plugin), KRON_ABI_MAJOR, KRON_ABI_MINOR,
-                                  "ramping_load", 1, &model};
-  return major == KRON_ABI_MAJOR ? &plugin : nullptr;
+  return kron::test::PluginWithEditedModel<RampingLoad, [](kron_model& m) { m.residual = &RampingResidual; }>(major, "ramping_load");
 }

@@ -1,5 +1,6 @@
 // test.droop_wrong_jacobian: the droop inverter with a hand Jacobian that has the sign of
 // dF/dθ̇ wrong, so that the Jacobian check must fail.
+#include "edited_model.h"
 #include "inverter_droop/droop_inverter.h"
 
 namespace {
@@ -23,12 +24,5 @@ int WrongJacobian(void*, const kron_batch* b, double, double* d_y, double* d_yp,
 KRON_PLUGIN_ABI_NOTE;
 
 extern "C" KRON_PLUGIN_EXPORT const kron_plugin* kron_plugin_entry(uint32_t major) {
-  static const kron_model model = [] {
-    kron_model m = kron::sdk::detail::MakeModel<DroopWrongJacobian>();
-    m.jacobian = &WrongJacobian;
-    return m;
-  }();
-  static const kron_plugin plugin{sizeof(kron_plugin), KRON_ABI_MAJOR, KRON_ABI_MINOR,
-                                  "wrong_jacobian", 1, &model};
-  return major == KRON_ABI_MAJOR ? &plugin : nullptr;
+  return kron::test::PluginWithEditedModel<DroopWrongJacobian, [](kron_model& m) { m.jacobian = &WrongJacobian; }>(major, "wrong_jacobian");
 }
