@@ -104,6 +104,23 @@ void Validate(const kron_model& m, const std::vector<double>& params, size_t cou
     throw Error(name(bad) + ": " + m.id + " refused its parameters: " + err);
 }
 
+// The order of `count` instances sorted by `key(instance)`, and rows of `np` values
+// (instance-major) permuted into that order.
+template <class Key>
+std::vector<size_t> SortedOrder(size_t count, const Key& key) {
+  std::vector<size_t> order(count);
+  for (size_t k = 0; k < count; ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
+  return order;
+}
+
+std::vector<double> Permuted(const std::vector<double>& rows, size_t np, const std::vector<size_t>& order) {
+  std::vector<double> out(rows.size());
+  for (size_t k = 0; k < order.size(); ++k)
+    std::copy_n(rows.begin() + long(order[k] * np), np, out.begin() + long(k * np));
+  return out;
+}
+
 }  // namespace
 
 std::vector<size_t> SelectBuses(const Network& net, const Selector& s, const std::string& context) {
@@ -226,19 +243,15 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
              [&](size_t k) { return nb.where + ": bus " + net.buses[blk.bus[k]].id; });
     // Checked in file order (so the first bad bus reported is the first in the file);
     // laid out in depth-first order: neighbours in the feeder are neighbours in memory.
-    std::vector<size_t> order(blk.count);
-    for (size_t k = 0; k < blk.count; ++k) order[k] = k;
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return dfs[blk.bus[a]] < dfs[blk.bus[b]]; });
+    const std::vector<size_t> order = SortedOrder(blk.count, [&](size_t k) { return dfs[blk.bus[k]]; });
     std::vector<size_t> buses(blk.count);
-    std::vector<double> params(blk.params.size());
     for (size_t k = 0; k < blk.count; ++k) {
       buses[k] = blk.bus[order[k]];
-      std::copy_n(blk.params.begin() + long(order[k] * blk.np), blk.np, params.begin() + long(k * blk.np));
       s.bus_block[buses[k]] = static_cast<long>(blocks.size());
       s.bus_instance[buses[k]] = static_cast<long>(k);
     }
     blk.bus = std::move(buses);
-    blk.params = std::move(params);
+    blk.params = Permuted(blk.params, blk.np, order);
     // Inputs stay unconnected until a controller is wired to them.
     blk.input_src.assign(blk.count * blk.ni, -1);
     blk.input_dot.assign(blk.count * blk.ni, 0);
@@ -309,19 +322,14 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     }
     Validate(m, e.params, e.count, [&](size_t k) { return net.source + ": line " + net.LineName(k); });
     // Laid out in depth-first order of their first end, like the nodes.
-    std::vector<size_t> order(e.count);
-    for (size_t k = 0; k < e.count; ++k) order[k] = k;
-    auto first_end = [&](size_t l) { return std::min(dfs[net.lines[l].from], dfs[net.lines[l].to]); };
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return first_end(a) < first_end(b); });
-    std::vector<double> params(e.params.size());
-    for (size_t i = 0; i < e.count; ++i) {
-      const size_t k = order[i];
+    const std::vector<size_t> order = SortedOrder(
+        e.count, [&](size_t l) { return std::min(dfs[net.lines[l].from], dfs[net.lines[l].to]); });
+    for (size_t k : order) {
       e.line.push_back(k);
       e.from_bus.push_back(net.lines[k].from);
       e.to_bus.push_back(net.lines[k].to);
-      std::copy_n(e.params.begin() + long(k * e.np), e.np, params.begin() + long(i * e.np));
     }
-    e.params = std::move(params);
+    e.params = Permuted(e.params, e.np, order);
     s.system.edges().push_back(std::move(e));
   }
 
