@@ -9,6 +9,7 @@ trap 'rm -rf "$work"' EXIT
 cmake --install "$build_dir" --prefix "$work/stage" > "$work/install.log"
 cmake -S "$example" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/stage" -DCMAKE_BUILD_TYPE=Release > "$work/configure.log"
 cmake --build "$work/build" -j2 > "$work/build.log"
+(cd "$work/build" && ctest --output-on-failure > "$work/ctest.log") || { cat "$work/ctest.log"; exit 1; }
 plugin=$(find "$work/build" -name 'libacme_*.so' | head -n 1)
 [ -n "$plugin" ] || { echo "no plugin was built"; exit 1; }
 kron="$work/stage/bin/kron"

@@ -4,3 +4,9 @@ project(acme_plugins LANGUAGES CXX)
 
 find_package(kron 1 REQUIRED)   # any kron speaking plugin ABI 1.x
 kron_add_plugin(acme_load_freqdep SOURCES freqdep_load.cc)
+
+# The author's own test, with kron's test kit (kron/sdk/testkit.h).
+enable_testing()
+add_executable(freqdep_load_test freqdep_load_test.cc freqdep_load.cc)
+target_link_libraries(freqdep_load_test PRIVATE kron::sdk)
+add_test(NAME freqdep_load_test COMMAND freqdep_load_test)
