@@ -75,6 +75,19 @@ TEST(Simulation, SolverFailureReportsAndKeepsOutput) {
   EXPECT_NE(j["error"].get<std::string>().find("solver failed"), std::string::npos);
 }
 
+TEST(Simulation, SameInputSameOutputBitForBit) {
+  TempDir dir;
+  const std::string p = test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+      "[solver]\nt_end = 2\ninit = \"flat\"\n[[event]]\nt = 1\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.1\n");
+  auto a = test::BuildStudy(p), b = test::BuildStudy(p);
+  const SimulationResult ra = Simulate(*a, SimulationOptions{"", false});
+  const SimulationResult rb = Simulate(*b, SimulationOptions{"", false});
+  ASSERT_TRUE(ra.ok && rb.ok);
+  EXPECT_EQ(ra.y, rb.y);
+  EXPECT_EQ(ra.yp, rb.yp);
+  EXPECT_EQ(ra.stats.steps, rb.stats.steps);
+}
+
 TEST(Simulation, EventOnAParameterTheModelLacks) {
   TempDir dir;
   auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), "1", "0",
