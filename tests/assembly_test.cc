@@ -59,9 +59,14 @@ TEST(Assembly, FiniteDifferenceDefaultMatchesTheModelJacobian) {
   reg.LoadDirectory(KRON_TEST_PLUGIN_DIR);
   ASSERT_TRUE(reg.LoadFile(std::string(KRON_TEST_BAD_PLUGIN_DIR) + "/libbad_no_jacobian.so"));
   auto build = [&](const std::string& model) {
-    const std::string p = dir.File(model + ".toml", "format = \"kron-scenario/1\"\nnetwork = \"" + test::Ieee37() + "\"\n"
-        "[[node]]\nmodel = \"" + model + "\"\nselect = \"sources\"\nD = \"rating\"\nP_star = \"rating\"\n"
-        "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = \"-p_load\"\n");
+    const std::string p = dir.File(
+        model + ".toml", "format = \"kron-scenario/1\"\nnetwork = \"" + test::Ieee37() +
+                             "\"\n"
+                             "[[node]]\nmodel = \"" +
+                             model +
+                             "\"\nselect = \"sources\"\nD = \"rating\"\nP_star = \"rating\"\n"
+                             "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = "
+                             "\"rest\"\nP_star = \"-p_load\"\n");
     return Study::Build(ReadScenario(p), reg);
   };
   auto exact = build("kron.inverter.droop"), differenced = build("test.droop_no_jacobian");
@@ -72,7 +77,7 @@ TEST(Assembly, FiniteDifferenceDefaultMatchesTheModelJacobian) {
   for (size_t k = 0; k < n; ++k) y[k] = u(rng), yp[k] = u(rng);
   ASSERT_EQ(exact->system().Jacobian(0.0, y.data(), yp.data()), 0);
   ASSERT_EQ(differenced->system().Jacobian(0.0, y.data(), yp.data()), 0);
-  const auto& a = exact->system(), &b = differenced->system();
+  const auto &a = exact->system(), &b = differenced->system();
   ASSERT_EQ(a.dy().size(), b.dy().size());
   for (size_t q = 0; q < a.dy().size(); ++q) {
     EXPECT_NEAR(a.dy()[q], b.dy()[q], 1e-7 * (1 + std::abs(a.dy()[q]))) << q;

@@ -3,7 +3,6 @@
 
 #include <cstdio>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "test_util.h"
@@ -31,7 +30,8 @@ const std::string kPrimary = std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee
 TEST(Cli, NetworkInfo) {
   const KronRun r = Kron("network info " + test::Ieee37());
   EXPECT_EQ(r.code, 0) << r.out;
-  for (const char* s : {"buses        53", "lines        52", "radial, 1 island", "total load   2.457"})
+  for (const char* s :
+       {"buses        53", "lines        52", "radial, 1 island", "total load   2.457"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
 }
 
@@ -48,7 +48,8 @@ TEST(Cli, NetworkExport) {
 TEST(Cli, PluginsListAndCheck) {
   const KronRun list = Kron("plugins list");
   EXPECT_EQ(list.code, 0) << list.out;
-  for (const char* s : {"kron.inverter.droop 1.0.0", "kron.load.constant_power", "kron.line.inductive", "pu*s/rad"})
+  for (const char* s :
+       {"kron.inverter.droop 1.0.0", "kron.load.constant_power", "kron.line.inductive", "pu*s/rad"})
     EXPECT_NE(list.out.find(s), std::string::npos) << s;
   const KronRun ok = Kron("plugins check kron.line.inductive");
   EXPECT_EQ(ok.code, 0) << ok.out;
@@ -67,8 +68,9 @@ TEST(Cli, PluginsCheckFailsOnAWrongJacobian) {
 }
 
 TEST(Cli, ExplicitPluginFileAndItsFailure) {
-  const KronRun r = Kron("--plugin " + std::string(KRON_TEST_BAD_PLUGIN_DIR) + "/libbad_ramping_load.so --plugin "
-                     "/nonexistent.so plugins list");
+  const KronRun r = Kron("--plugin " + std::string(KRON_TEST_BAD_PLUGIN_DIR) +
+                         "/libbad_ramping_load.so --plugin "
+                         "/nonexistent.so plugins list");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("test.ramping_load"), std::string::npos);
   EXPECT_NE(r.out.find("not loaded: /nonexistent.so: no such file"), std::string::npos);
@@ -79,7 +81,8 @@ TEST(Cli, SteadyJson) {
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   // Σ P* = 0.6 · 3.8 − 2.457, Σ D = 3.8 / 3.7699111843.
-  EXPECT_NEAR(j["omega_sync"][0].get<double>(), (0.6 * 3.8 - 2.456999) / (3.8 / 3.7699111843), 1e-6);
+  EXPECT_NEAR(j["omega_sync"][0].get<double>(), (0.6 * 3.8 - 2.456999) / (3.8 / 3.7699111843),
+              1e-6);
   EXPECT_EQ(j["binding_line"], "701–DG701");
 }
 
@@ -94,8 +97,9 @@ TEST(Cli, SimulateWritesResults) {
 
 TEST(Cli, RefusedInputExitsNonZeroWithMessage) {
   test::TempDir dir;
-  const std::string s = dir.File("bad.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + test::Ieee37() +
-                                             "\"\n[[node]]\nmodel = \"kron.nope\"\nselect = \"all\"\n");
+  const std::string s =
+      dir.File("bad.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + test::Ieee37() +
+                               "\"\n[[node]]\nmodel = \"kron.nope\"\nselect = \"all\"\n");
   const KronRun r = Kron("simulate " + s + " --out " + dir.Path("res"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("kron: error: "), std::string::npos);
@@ -106,9 +110,11 @@ TEST(Cli, RefusedInputExitsNonZeroWithMessage) {
 
 TEST(Cli, InfeasibleOperatingPointRefused) {
   test::TempDir dir;
-  const std::string net = dir.File("two.json", "{\"format\": \"kron-network/1\", \"buses\": ["
-      "{\"id\": \"g\", \"rating\": 3}, {\"id\": \"l\", \"p_load\": 2.5}],"
-      "\"lines\": [{\"from\": \"g\", \"to\": \"l\", \"x\": 0.5}]}");
+  const std::string net =
+      dir.File("two.json",
+               "{\"format\": \"kron-network/1\", \"buses\": ["
+               "{\"id\": \"g\", \"rating\": 3}, {\"id\": \"l\", \"p_load\": 2.5}],"
+               "\"lines\": [{\"from\": \"g\", \"to\": \"l\", \"x\": 0.5}]}");
   const std::string s = test::DroopScenario(dir, net, "1", "0.3");
   for (const std::string& cmd : {"steady " + s, "simulate " + s + " --out " + dir.Path("res")}) {
     const KronRun r = Kron(cmd);
@@ -121,12 +127,16 @@ TEST(Cli, InfeasibleOperatingPointRefused) {
 
 TEST(Cli, SolverFailureKeepsOutputAndExitsNonZero) {
   test::TempDir dir;
-  const std::string s = dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + test::Ieee37() + "\"\n"
-      "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nD = \"rating\"\nP_star = \"rating\"\n"
-      "[[node]]\nmodel = \"test.ramping_load\"\nselect = \"rest\"\nP_star = \"-p_load\"\n"
-      "[solver]\nt_end = 10\n[record]\ninterval = 0.1\n");
-  const KronRun r = Kron("--plugin " + std::string(KRON_TEST_BAD_PLUGIN_DIR) + "/libbad_ramping_load.so simulate " +
-                         s + " --out " + dir.Path("res"));
+  const std::string s = dir.File(
+      "s.toml",
+      "format = \"kron-scenario/1\"\nnetwork = \"" + test::Ieee37() +
+          "\"\n"
+          "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nD = \"rating\"\nP_star "
+          "= \"rating\"\n"
+          "[[node]]\nmodel = \"test.ramping_load\"\nselect = \"rest\"\nP_star = \"-p_load\"\n"
+          "[solver]\nt_end = 10\n[record]\ninterval = 0.1\n");
+  const KronRun r = Kron("--plugin " + std::string(KRON_TEST_BAD_PLUGIN_DIR) +
+                         "/libbad_ramping_load.so simulate " + s + " --out " + dir.Path("res"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("solver failed at t = "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"status\": \"failed\""), std::string::npos) << r.out;

@@ -17,7 +17,8 @@ std::string TwoBus(const TempDir& dir, double load) {
   char buf[400];
   std::snprintf(buf, sizeof buf,
                 "{\"format\": \"kron-network/1\", \"buses\": [{\"id\": \"g\", \"rating\": 3}, "
-                "{\"id\": \"l\", \"p_load\": %.17g}], \"lines\": [{\"from\": \"g\", \"to\": \"l\", \"x\": 0.5}]}",
+                "{\"id\": \"l\", \"p_load\": %.17g}], \"lines\": [{\"from\": \"g\", \"to\": \"l\", "
+                "\"x\": 0.5}]}",
                 load);
   return dir.File("two.json", buf);
 }
@@ -35,8 +36,8 @@ TEST(Feasibility, GammaIsFlowOverCapacity) {
 
 TEST(Feasibility, JustBelowOneSolves) {
   TempDir dir;
-  auto study = test::BuildStudy(test::DroopScenario(dir, TwoBus(dir, 1.998), "1", "0.3",
-                                                    "[solver]\nt_end = 1\n[record]\ninterval = 0.5\n"));
+  auto study = test::BuildStudy(test::DroopScenario(
+      dir, TwoBus(dir, 1.998), "1", "0.3", "[solver]\nt_end = 1\n[record]\ninterval = 0.5\n"));
   const SteadyState s = SolveSteadyState(*study);
   EXPECT_NEAR(s.feasibility.gamma, 0.999, 1e-12);
   EXPECT_NEAR(s.theta[0] - s.theta[1], std::asin(0.999), 1e-10);
@@ -49,18 +50,26 @@ TEST(Feasibility, AtOrAboveOneRefusedNamingGammaAndLine) {
   TempDir dir;
   for (double load : {2.0, 2.002, 5.0}) {
     auto study = test::BuildStudy(test::DroopScenario(dir, TwoBus(dir, load), "1", "0.3"));
-    ExpectError([&] { SolveSteadyState(*study); }, {"infeasible", "Γ = ", "binding line g–l", "Theorem 3.2"});
-    ExpectError([&] { Simulate(*study, SimulationOptions{dir.Path("out"), false}); }, {"Γ = ", "binding line g–l"});
+    ExpectError([&] { SolveSteadyState(*study); },
+                {"infeasible", "Γ = ", "binding line g–l", "Theorem 3.2"});
+    ExpectError(
+        [&] {
+          Simulate(*study, SimulationOptions{dir.Path("out"), false});
+        },
+        {"Γ = ", "binding line g–l"});
   }
   EXPECT_FALSE(std::filesystem::exists(dir.Path("out/summary.json")));  // refused before writing
 }
 
 TEST(Feasibility, MeshedNetworkReportsTheDcApproximation) {
   TempDir dir;
-  const std::string net = dir.File("ring.json", "{\"format\": \"kron-network/1\", \"buses\": ["
-      "{\"id\": \"a\", \"rating\": 1}, {\"id\": \"b\", \"p_load\": 0.3}, {\"id\": \"c\", \"p_load\": 0.2}],"
-      "\"lines\": [{\"from\": \"a\", \"to\": \"b\", \"x\": 0.2}, {\"from\": \"b\", \"to\": \"c\", \"x\": 0.2},"
-      "{\"from\": \"c\", \"to\": \"a\", \"x\": 0.2}]}");
+  const std::string net = dir.File("ring.json",
+                                   "{\"format\": \"kron-network/1\", \"buses\": ["
+                                   "{\"id\": \"a\", \"rating\": 1}, {\"id\": \"b\", \"p_load\": "
+                                   "0.3}, {\"id\": \"c\", \"p_load\": 0.2}],"
+                                   "\"lines\": [{\"from\": \"a\", \"to\": \"b\", \"x\": 0.2}, "
+                                   "{\"from\": \"b\", \"to\": \"c\", \"x\": 0.2},"
+                                   "{\"from\": \"c\", \"to\": \"a\", \"x\": 0.2}]}");
   auto study = test::BuildStudy(test::DroopScenario(dir, net, "1", "0.5"));
   const SteadyState s = SolveSteadyState(*study);
   EXPECT_FALSE(s.feasibility.exact);
@@ -72,10 +81,13 @@ TEST(Feasibility, MeshedNetworkReportsTheDcApproximation) {
 
 TEST(Feasibility, EachIslandRunsAtItsOwnFrequency) {
   TempDir dir;
-  const std::string net = dir.File("two_islands.json", "{\"format\": \"kron-network/1\", \"buses\": ["
-      "{\"id\": \"g1\", \"rating\": 1}, {\"id\": \"l1\", \"p_load\": 0.4},"
-      "{\"id\": \"g2\", \"rating\": 2}, {\"id\": \"l2\", \"p_load\": 0.1}],"
-      "\"lines\": [{\"from\": \"g1\", \"to\": \"l1\", \"x\": 0.1}, {\"from\": \"g2\", \"to\": \"l2\", \"x\": 0.1}]}");
+  const std::string net =
+      dir.File("two_islands.json",
+               "{\"format\": \"kron-network/1\", \"buses\": ["
+               "{\"id\": \"g1\", \"rating\": 1}, {\"id\": \"l1\", \"p_load\": 0.4},"
+               "{\"id\": \"g2\", \"rating\": 2}, {\"id\": \"l2\", \"p_load\": 0.1}],"
+               "\"lines\": [{\"from\": \"g1\", \"to\": \"l1\", \"x\": 0.1}, {\"from\": \"g2\", "
+               "\"to\": \"l2\", \"x\": 0.1}]}");
   auto study = test::BuildStudy(test::DroopScenario(dir, net, "rating", "0.2 * rating"));
   const SteadyState s = SolveSteadyState(*study);
   ASSERT_EQ(s.omega.size(), 2u);
@@ -85,12 +97,16 @@ TEST(Feasibility, EachIslandRunsAtItsOwnFrequency) {
 
 TEST(Feasibility, IslandWithoutDroopIsRefused) {
   TempDir dir;
-  const std::string net = dir.File("n.json", "{\"format\": \"kron-network/1\", \"buses\": ["
-      "{\"id\": \"g1\", \"rating\": 1}, {\"id\": \"l1\", \"p_load\": 0.4}, {\"id\": \"l2\", \"p_load\": 0.1},"
-      "{\"id\": \"l3\", \"p_load\": 0.1}], \"lines\": [{\"from\": \"g1\", \"to\": \"l1\", \"x\": 0.1},"
-      "{\"from\": \"l2\", \"to\": \"l3\", \"x\": 0.1}]}");
+  const std::string net = dir.File("n.json",
+                                   "{\"format\": \"kron-network/1\", \"buses\": ["
+                                   "{\"id\": \"g1\", \"rating\": 1}, {\"id\": \"l1\", \"p_load\": "
+                                   "0.4}, {\"id\": \"l2\", \"p_load\": 0.1},"
+                                   "{\"id\": \"l3\", \"p_load\": 0.1}], \"lines\": [{\"from\": "
+                                   "\"g1\", \"to\": \"l1\", \"x\": 0.1},"
+                                   "{\"from\": \"l2\", \"to\": \"l3\", \"x\": 0.1}]}");
   auto study = test::BuildStudy(test::DroopScenario(dir, net, "1", "0"));
-  ExpectError([&] { SolveSteadyState(*study); }, {"island containing bus l2", "no unit with droop"});
+  ExpectError([&] { SolveSteadyState(*study); },
+              {"island containing bus l2", "no unit with droop"});
 }
 
 }  // namespace

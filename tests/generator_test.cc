@@ -1,6 +1,7 @@
 // The synthetic feeder generator: a tree of the requested size, deterministic, with
 // sources and loads in the requested proportion and Γ below its target.
 #include "kron/engine/generator.h"
+
 #include "kron/engine/network.h"
 #include "test_util.h"
 

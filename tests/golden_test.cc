@@ -42,8 +42,10 @@ TEST(Golden, Ieee37PrimaryTransient) {
   std::string where;
   for (size_t i = 0; i < ref.rows.size(); ++i)
     for (size_t j = 0; j < ref.header.size(); ++j) {
-      const double err = std::abs(run.rows[i][j] - ref.rows[i][j]) / (1e-6 + 1e-6 * std::abs(ref.rows[i][j]));
-      if (err > worst) worst = err, where = ref.header[j] + " at t = " + std::to_string(ref.rows[i][0]);
+      const double err =
+          std::abs(run.rows[i][j] - ref.rows[i][j]) / (1e-6 + 1e-6 * std::abs(ref.rows[i][j]));
+      if (err > worst)
+        worst = err, where = ref.header[j] + " at t = " + std::to_string(ref.rows[i][0]);
     }
   EXPECT_LE(worst, 1.0) << "worst relative deviation at " << where;
 
@@ -63,7 +65,8 @@ TEST(Golden, Ieee37PrimaryTransient) {
   for (size_t b = 0; b < net.buses.size(); ++b) {
     EXPECT_NEAR(r.omega[b], sum_p / sum_d, 1e-7) << net.buses[b].id;
     if (net.buses[b].rating > 0) {
-      EXPECT_NEAR(r.p_e[b] / net.buses[b].rating, load / net.TotalRating(), 1e-7) << net.buses[b].id;
+      EXPECT_NEAR(r.p_e[b] / net.buses[b].rating, load / net.TotalRating(), 1e-7)
+          << net.buses[b].id;
     }
   }
 }

@@ -32,7 +32,8 @@ TEST(Loader, WrongAbiMajorRefusedBeforeAnyCodeRuns) {
   PluginRegistry r;
   // The library's entry traps if called; a pass here means it was never run.
   EXPECT_FALSE(r.LoadFile(kBad + "/libbad_wrong_abi.so"));
-  EXPECT_NE(Reason(r, kBad + "/libbad_wrong_abi.so").find("built for kron ABI 99.0"), std::string::npos);
+  EXPECT_NE(Reason(r, kBad + "/libbad_wrong_abi.so").find("built for kron ABI 99.0"),
+            std::string::npos);
 }
 
 TEST(Loader, MissingEntrySymbol) {
@@ -45,7 +46,8 @@ TEST(Loader, MissingEntrySymbol) {
 TEST(Loader, LibraryWithoutAbiNote) {
   PluginRegistry r;
   EXPECT_FALSE(r.LoadFile(kBad + "/libbad_no_note.so"));
-  EXPECT_NE(Reason(r, kBad + "/libbad_no_note.so").find("no .note.kron ABI note"), std::string::npos);
+  EXPECT_NE(Reason(r, kBad + "/libbad_no_note.so").find("no .note.kron ABI note"),
+            std::string::npos);
 }
 
 TEST(Loader, MissingFileAndNonElfFile) {
@@ -80,7 +82,8 @@ TEST(Loader, UnknownModelErrorListsFailures) {
   PluginRegistry r;
   r.LoadFile(kBad + "/libbad_no_entry.so");
   test::ExpectError([&] { r.Require("acme.bess", "scenario.toml:3"); },
-                    {"scenario.toml:3", "unknown model id 'acme.bess'", "libbad_no_entry.so", "missing entry symbol"});
+                    {"scenario.toml:3", "unknown model id 'acme.bess'", "libbad_no_entry.so",
+                     "missing entry symbol"});
 }
 
 TEST(Loader, KronPluginPathIsSearched) {

@@ -1,9 +1,10 @@
 // Network reader, topology (Boost.Graph) and matrices (Eigen) against hand-computed
 // values on small examples.
+#include "kron/engine/network.h"
+
 #include <Eigen/SparseCore>
 #include <unsupported/Eigen/SparseExtra>
 
-#include "kron/engine/network.h"
 #include "test_util.h"
 
 namespace kron {
@@ -14,11 +15,13 @@ using test::TempDir;
 
 std::string Net(const std::string& buses, const std::string& lines) {
   return "{\"format\": \"kron-network/1\", \"name\": \"t\", \"base_mva\": 1, \"base_kv\": 1,\n"
-         "\"frequency_hz\": 60,\n\"buses\": [" + buses + "],\n\"lines\": [" + lines + "]}\n";
+         "\"frequency_hz\": 60,\n\"buses\": [" +
+         buses + "],\n\"lines\": [" + lines + "]}\n";
 }
 
 const char* kFourBuses =
-    "{\"id\": \"1\", \"rating\": 1}, {\"id\": \"2\"}, {\"id\": \"3\", \"p_load\": 0.5, \"E\": 1.05},"
+    "{\"id\": \"1\", \"rating\": 1}, {\"id\": \"2\"}, {\"id\": \"3\", \"p_load\": 0.5, \"E\": "
+    "1.05},"
     "{\"id\": \"4\", \"p_load\": 0.25, \"q_load\": 0.1}";
 const char* kFourLines =
     "{\"from\": \"1\", \"to\": \"2\", \"x\": 0.1}, {\"from\": \"2\", \"to\": \"3\", \"x\": 0.2},"
@@ -76,9 +79,10 @@ TEST(Topology, RadialTreeHasOneIslandAndBfsParents) {
 TEST(Topology, DetectsMeshedNetwork) {
   TempDir dir;
   const Topology t = AnalyzeTopology(ReadNetwork(dir.File(
-      "n.json", Net("{\"id\": \"a\"}, {\"id\": \"b\"}, {\"id\": \"c\"}",
-                    "{\"from\": \"a\", \"to\": \"b\", \"x\": 1}, {\"from\": \"b\", \"to\": \"c\", \"x\": 1},"
-                    "{\"from\": \"c\", \"to\": \"a\", \"x\": 1}"))));
+      "n.json",
+      Net("{\"id\": \"a\"}, {\"id\": \"b\"}, {\"id\": \"c\"}",
+          "{\"from\": \"a\", \"to\": \"b\", \"x\": 1}, {\"from\": \"b\", \"to\": \"c\", \"x\": 1},"
+          "{\"from\": \"c\", \"to\": \"a\", \"x\": 1}"))));
   EXPECT_FALSE(t.radial);
   EXPECT_EQ(t.n_cycles, 1u);
   EXPECT_EQ(t.n_islands, 1u);
@@ -87,9 +91,10 @@ TEST(Topology, DetectsMeshedNetwork) {
 TEST(Topology, DetectsDisconnectedNetwork) {
   TempDir dir;
   const Topology t = AnalyzeTopology(ReadNetwork(dir.File(
-      "n.json", Net("{\"id\": \"a\"}, {\"id\": \"b\"}, {\"id\": \"c\"}, {\"id\": \"d\"}, {\"id\": \"e\"}",
-                    "{\"from\": \"a\", \"to\": \"b\", \"x\": 1}, {\"from\": \"c\", \"to\": \"d\", \"x\": 1},"
-                    "{\"from\": \"d\", \"to\": \"e\", \"x\": 1}"))));
+      "n.json",
+      Net("{\"id\": \"a\"}, {\"id\": \"b\"}, {\"id\": \"c\"}, {\"id\": \"d\"}, {\"id\": \"e\"}",
+          "{\"from\": \"a\", \"to\": \"b\", \"x\": 1}, {\"from\": \"c\", \"to\": \"d\", \"x\": 1},"
+          "{\"from\": \"d\", \"to\": \"e\", \"x\": 1}"))));
   EXPECT_EQ(t.n_islands, 2u);
   EXPECT_EQ(t.island[0], t.island[1]);
   EXPECT_NE(t.island[0], t.island[2]);
@@ -99,13 +104,15 @@ TEST(Topology, DetectsDisconnectedNetwork) {
 
 TEST(NetworkErrors, SyntaxErrorNamesFileAndLine) {
   TempDir dir;
-  const std::string p = dir.File("bad.json", "{\"format\": \"kron-network/1\",\n\"buses\": [\n{\"id\": \"1\",}\n]}");
+  const std::string p =
+      dir.File("bad.json", "{\"format\": \"kron-network/1\",\n\"buses\": [\n{\"id\": \"1\",}\n]}");
   ExpectError([&] { ReadNetwork(p); }, {"bad.json:3:", "syntax error"});
 }
 
 TEST(NetworkErrors, NaNIsRefusedWithItsLine) {
   TempDir dir;
-  const std::string p = dir.File("nan.json", Net("{\"id\": \"1\"},\n{\"id\": \"2\", \"p_load\": NaN}", ""));
+  const std::string p =
+      dir.File("nan.json", Net("{\"id\": \"1\"},\n{\"id\": \"2\", \"p_load\": NaN}", ""));
   ExpectError([&] { ReadNetwork(p); }, {"nan.json:4:"});
 }
 
@@ -118,15 +125,17 @@ TEST(NetworkErrors, UnknownBusInLine) {
 
 TEST(NetworkErrors, DuplicateBusId) {
   TempDir dir;
-  const std::string p = dir.File("n.json", Net("{\"id\": \"1\"}, {\"id\": \"2\"}, {\"id\": \"1\"}", ""));
+  const std::string p =
+      dir.File("n.json", Net("{\"id\": \"1\"}, {\"id\": \"2\"}, {\"id\": \"1\"}", ""));
   ExpectError([&] { ReadNetwork(p); }, {"n.json", "buses[2]", "duplicate bus id '1'"});
 }
 
 TEST(NetworkErrors, NonPositiveReactance) {
   TempDir dir;
   for (const char* x : {"0", "-0.1"}) {
-    const std::string p = dir.File("n.json", Net("{\"id\": \"1\"}, {\"id\": \"2\"}",
-                                                 std::string("{\"from\": \"1\", \"to\": \"2\", \"x\": ") + x + "}"));
+    const std::string p =
+        dir.File("n.json", Net("{\"id\": \"1\"}, {\"id\": \"2\"}",
+                               std::string("{\"from\": \"1\", \"to\": \"2\", \"x\": ") + x + "}"));
     ExpectError([&] { ReadNetwork(p); }, {"n.json", "lines[0] (1–2)", "reactance x must be > 0"});
   }
 }
@@ -135,8 +144,11 @@ TEST(NetworkErrors, NegativeRatingAndWrongFormat) {
   TempDir dir;
   ExpectError([&] { ReadNetwork(dir.File("a.json", Net("{\"id\": \"1\", \"rating\": -1}", ""))); },
               {"a.json", "bus '1'", "rating must be >= 0"});
-  ExpectError([&] { ReadNetwork(dir.File("b.json", "{\"format\": \"other\", \"buses\": [{\"id\": \"1\"}]}")); },
-              {"b.json", "kron-network/1"});
+  ExpectError(
+      [&] {
+        ReadNetwork(dir.File("b.json", "{\"format\": \"other\", \"buses\": [{\"id\": \"1\"}]}"));
+      },
+      {"b.json", "kron-network/1"});
   ExpectError([&] { ReadNetwork(dir.Path("missing.json")); }, {"missing.json", "cannot open"});
 }
 

@@ -130,9 +130,11 @@ INSTANTIATE_TEST_SUITE_P(FirstParty, JacobianCheck,
 
 TEST(InductiveLine, NonPositiveVoltageRefusedNamingTheLine) {
   TempDir dir;
-  const std::string net = dir.File("n.json", "{\"format\": \"kron-network/1\", \"buses\": ["
-      "{\"id\": \"g\", \"rating\": 1}, {\"id\": \"l\", \"p_load\": 0.1, \"E\": 0}],"
-      "\"lines\": [{\"from\": \"g\", \"to\": \"l\", \"x\": 0.1}]}");
+  const std::string net =
+      dir.File("n.json",
+               "{\"format\": \"kron-network/1\", \"buses\": ["
+               "{\"id\": \"g\", \"rating\": 1}, {\"id\": \"l\", \"p_load\": 0.1, \"E\": 0}],"
+               "\"lines\": [{\"from\": \"g\", \"to\": \"l\", \"x\": 0.1}]}");
   ExpectError([&] { test::BuildStudy(test::DroopScenario(dir, net)); },
               {"n.json", "line g–l", "parameter E_to = 0", "must be > 0"});
 }

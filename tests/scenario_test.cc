@@ -1,7 +1,8 @@
 // Scenario files: selectors, parameter rules, and every refused input with the file,
 // line or element named.
-#include "kron/engine/error.h"
 #include "kron/engine/scenario.h"
+
+#include "kron/engine/error.h"
 #include "kron/engine/study.h"
 #include "test_util.h"
 
@@ -16,7 +17,8 @@ using test::TempDir;
 
 TEST(Scenario, RulesAreEvaluatedPerBus) {
   TempDir dir;
-  auto study = BuildStudy(DroopScenario(dir, Ieee37(), "2 * rating", "0.5 * rating + total_load / 100"));
+  auto study =
+      BuildStudy(DroopScenario(dir, Ieee37(), "2 * rating", "0.5 * rating + total_load / 100"));
   const Network& net = study->network();
   const size_t dg = net.BusIndex("DG799", "test"), load = net.BusIndex("701", "test");
   double D = 0, P = 0, L = 0;
@@ -33,9 +35,13 @@ TEST(Scenario, RulesAreEvaluatedPerBus) {
 
 TEST(Scenario, ExplicitIdListSelector) {
   TempDir dir;
-  const std::string p = dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() + "\"\n"
-      "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = [\"DG799\", \"DG701\"]\nD = 1\nP_star = 0.1\n"
-      "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = \"-p_load + rating\"\n");
+  const std::string p =
+      dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() +
+                             "\"\n"
+                             "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = [\"DG799\", "
+                             "\"DG701\"]\nD = 1\nP_star = 0.1\n"
+                             "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = "
+                             "\"rest\"\nP_star = \"-p_load + rating\"\n");
   auto study = BuildStudy(p);
   EXPECT_EQ(study->NodeModel(study->network().BusIndex("DG701", "t")), "kron.inverter.droop");
   EXPECT_EQ(study->NodeModel(study->network().BusIndex("DG712", "t")), "kron.load.constant_power");
@@ -43,35 +49,47 @@ TEST(Scenario, ExplicitIdListSelector) {
 
 TEST(ScenarioErrors, TomlSyntaxErrorHasLine) {
   TempDir dir;
-  const std::string p = dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"x.json\"\n[[node]\n");
+  const std::string p =
+      dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"x.json\"\n[[node]\n");
   ExpectError([&] { ReadScenario(p); }, {"s.toml:3:", "TOML syntax error"});
 }
 
 TEST(ScenarioErrors, UnknownKeyHasLine) {
   TempDir dir;
-  const std::string p = dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"x.json\"\n[solver]\nt_edn = 3\n");
+  const std::string p = dir.File(
+      "s.toml", "format = \"kron-scenario/1\"\nnetwork = \"x.json\"\n[solver]\nt_edn = 3\n");
   ExpectError([&] { ReadScenario(p); }, {"s.toml:4:", "unknown key 't_edn'"});
 }
 
 TEST(ScenarioErrors, UnknownModelId) {
   TempDir dir;
-  const std::string p = dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() + "\"\n"
-      "[[node]]\nmodel = \"kron.inverter.dorp\"\nselect = \"all\"\n");
-  ExpectError([&] { BuildStudy(p); }, {"s.toml:3", "unknown model id 'kron.inverter.dorp'", "kron.inverter.droop"});
+  const std::string p =
+      dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() +
+                             "\"\n"
+                             "[[node]]\nmodel = \"kron.inverter.dorp\"\nselect = \"all\"\n");
+  ExpectError([&] { BuildStudy(p); },
+              {"s.toml:3", "unknown model id 'kron.inverter.dorp'", "kron.inverter.droop"});
 }
 
 TEST(ScenarioErrors, MissingRequiredParameter) {
   TempDir dir;
-  const std::string p = dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() + "\"\n"
-      "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nP_star = 0.1\n"
-      "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = \"-p_load\"\n");
+  const std::string p =
+      dir.File("s.toml",
+               "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() +
+                   "\"\n"
+                   "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nP_star = 0.1\n"
+                   "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = "
+                   "\"-p_load\"\n");
   ExpectError([&] { BuildStudy(p); }, {"s.toml:3", "needs parameter 'D'"});
 }
 
 TEST(ScenarioErrors, UnknownParameterName) {
   TempDir dir;
-  const std::string p = dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() + "\"\n"
-      "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"all\"\nP_star = 0\nDamping = 1\n");
+  const std::string p =
+      dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() +
+                             "\"\n"
+                             "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = "
+                             "\"all\"\nP_star = 0\nDamping = 1\n");
   ExpectError([&] { BuildStudy(p); }, {"s.toml:7", "no parameter 'Damping'", "P_star"});
 }
 
@@ -79,52 +97,73 @@ TEST(ScenarioErrors, NegativeOrNaNDroopRefusedNamingTheBus) {
   TempDir dir;
   ExpectError([&] { BuildStudy(DroopScenario(dir, Ieee37(), "-rating")); },
               {"scenario.toml:4", "bus DG799", "parameter D = -0.5", "must be > 0"});
-  ExpectError([&] { BuildStudy(DroopScenario(dir, Ieee37(), "rating / 0")); }, {"bus DG799", "not a finite number"});
-  const std::string p = dir.File("nan.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() + "\"\n"
-      "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"all\"\nP_star = nan\n");
+  ExpectError([&] { BuildStudy(DroopScenario(dir, Ieee37(), "rating / 0")); },
+              {"bus DG799", "not a finite number"});
+  const std::string p = dir.File(
+      "nan.toml",
+      "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() +
+          "\"\n"
+          "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"all\"\nP_star = nan\n");
   ExpectError([&] { BuildStudy(p); }, {"nan.toml:6", "finite"});
 }
 
 TEST(ScenarioErrors, SelectorMatchingNothing) {
   TempDir dir;
-  const std::string net = dir.File("n.json", "{\"format\": \"kron-network/1\", \"buses\": [{\"id\": \"1\"}, "
+  const std::string net = dir.File(
+      "n.json",
+      "{\"format\": \"kron-network/1\", \"buses\": [{\"id\": \"1\"}, "
       "{\"id\": \"2\", \"p_load\": 1}], \"lines\": [{\"from\": \"1\", \"to\": \"2\", \"x\": 1}]}");
-  ExpectError([&] { BuildStudy(DroopScenario(dir, net)); }, {"scenario.toml:4", "\"sources\" matches no bus"});
+  ExpectError([&] { BuildStudy(DroopScenario(dir, net)); },
+              {"scenario.toml:4", "\"sources\" matches no bus"});
 }
 
 TEST(ScenarioErrors, BusWithoutNodeAndBusClaimedTwice) {
   TempDir dir;
-  const std::string a = dir.File("a.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() + "\"\n"
-      "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nD = 1\nP_star = 0\n");
+  const std::string a = dir.File(
+      "a.toml",
+      "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() +
+          "\"\n"
+          "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nD = 1\nP_star = 0\n");
   ExpectError([&] { BuildStudy(a); }, {"a.toml", "bus '701' has no node model"});
-  const std::string b = dir.File("b.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() + "\"\n"
-      "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"all\"\nP_star = 0\n"
-      "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = [\"701\"]\nP_star = 0\n");
+  const std::string b = dir.File(
+      "b.toml",
+      "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() +
+          "\"\n"
+          "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"all\"\nP_star = 0\n"
+          "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = [\"701\"]\nP_star = 0\n");
   ExpectError([&] { BuildStudy(b); }, {"b.toml:7", "bus '701' already has a node model"});
 }
 
 TEST(ScenarioErrors, UnknownBusIdInSelector) {
   TempDir dir;
-  const std::string p = dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() + "\"\n"
-      "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = [\"701\", \"9999\"]\nP_star = 0\n");
+  const std::string p =
+      dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() +
+                             "\"\n"
+                             "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = [\"701\", "
+                             "\"9999\"]\nP_star = 0\n");
   ExpectError([&] { BuildStudy(p); }, {"s.toml:3", "unknown bus '9999'"});
 }
 
 TEST(ScenarioErrors, EventOutsideTheRun) {
   TempDir dir;
-  const std::string p = DroopScenario(dir, Ieee37(), "1", "0", "[solver]\nt_end = 2\n[[event]]\nt = 3\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 2\n");
-  ExpectError([&] { ReadScenario(p); }, {"scenario.toml:", "event time 3", "outside [0, t_end = 2"});
+  const std::string p = DroopScenario(dir, Ieee37(), "1", "0",
+                                      "[solver]\nt_end = 2\n[[event]]\nt = 3\nselect = "
+                                      "\"loaded\"\nparam = \"P_star\"\nscale = 2\n");
+  ExpectError([&] { ReadScenario(p); },
+              {"scenario.toml:", "event time 3", "outside [0, t_end = 2"});
 }
 
 TEST(ScenarioErrors, BadExpression) {
   TempDir dir;
-  ExpectError([&] { BuildStudy(DroopScenario(dir, Ieee37(), "rating * (2")); }, {"scenario.toml:8", "missing ')'"});
+  ExpectError([&] { BuildStudy(DroopScenario(dir, Ieee37(), "rating * (2")); },
+              {"scenario.toml:8", "missing ')'"});
   ExpectError([&] { BuildStudy(DroopScenario(dir, Ieee37(), "ratng")); }, {"unknown name 'ratng'"});
 }
 
 TEST(ScenarioErrors, MissingNetworkFile) {
   TempDir dir;
-  ExpectError([&] { BuildStudy(DroopScenario(dir, "nowhere.json")); }, {"nowhere.json", "cannot open network file"});
+  ExpectError([&] { BuildStudy(DroopScenario(dir, "nowhere.json")); },
+              {"nowhere.json", "cannot open network file"});
 }
 
 }  // namespace

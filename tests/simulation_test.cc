@@ -1,10 +1,10 @@
 // Output files, consistent starts, and what a failed run leaves behind.
+#include "kron/engine/simulation.h"
+
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
-#include "kron/engine/simulation.h"
 #include "test_util.h"
 
 namespace kron {
@@ -43,8 +43,8 @@ TEST(Simulation, WritesTimeseriesAndSummary) {
 
 TEST(Simulation, SteadyStartStaysPut) {
   TempDir dir;
-  auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
-                                                    "[solver]\nt_end = 3\n"));
+  auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843",
+                                                    "0.6 * rating", "[solver]\nt_end = 3\n"));
   const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
   ASSERT_TRUE(r.ok) << r.error;
   for (double w : r.omega) EXPECT_NEAR(w, r.omega_sync[0], 1e-9);
@@ -57,14 +57,19 @@ TEST(Simulation, SolverFailureReportsAndKeepsOutput) {
   PluginRegistry reg;
   reg.LoadDirectory(KRON_TEST_PLUGIN_DIR);
   reg.LoadFile(std::string(KRON_TEST_BAD_PLUGIN_DIR) + "/libbad_ramping_load.so");
-  const std::string p = dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + test::Ieee37() + "\"\n"
-      "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nD = \"rating\"\nP_star = \"rating\"\n"
-      "[[node]]\nmodel = \"test.ramping_load\"\nselect = \"rest\"\nP_star = \"-p_load\"\n"
-      "[solver]\nt_end = 10\n[record]\ninterval = 0.1\n");
+  const std::string p = dir.File(
+      "s.toml",
+      "format = \"kron-scenario/1\"\nnetwork = \"" + test::Ieee37() +
+          "\"\n"
+          "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nD = \"rating\"\nP_star "
+          "= \"rating\"\n"
+          "[[node]]\nmodel = \"test.ramping_load\"\nselect = \"rest\"\nP_star = \"-p_load\"\n"
+          "[solver]\nt_end = 10\n[record]\ninterval = 0.1\n");
   auto study = Study::Build(ReadScenario(p), reg);
   const SimulationResult r = Simulate(*study, SimulationOptions{dir.Path("out"), false});
   ASSERT_FALSE(r.ok);
-  for (const char* part : {"solver failed at t = ", "step size h = ", "worst residual", " in the row of ", " at bus "})
+  for (const char* part :
+       {"solver failed at t = ", "step size h = ", "worst residual", " in the row of ", " at bus "})
     EXPECT_NE(r.error.find(part), std::string::npos) << r.error;
   EXPECT_GT(r.t_reached, 0.5);
   EXPECT_LT(r.t_reached, 10.0);
@@ -77,8 +82,10 @@ TEST(Simulation, SolverFailureReportsAndKeepsOutput) {
 
 TEST(Simulation, SameInputSameOutputBitForBit) {
   TempDir dir;
-  const std::string p = test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
-      "[solver]\nt_end = 2\ninit = \"flat\"\n[[event]]\nt = 1\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.1\n");
+  const std::string p =
+      test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+                          "[solver]\nt_end = 2\ninit = \"flat\"\n[[event]]\nt = 1\nselect = "
+                          "\"loaded\"\nparam = \"P_star\"\nscale = 1.1\n");
   auto a = test::BuildStudy(p), b = test::BuildStudy(p);
   const SimulationResult ra = Simulate(*a, SimulationOptions{"", false});
   const SimulationResult rb = Simulate(*b, SimulationOptions{"", false});
@@ -90,10 +97,14 @@ TEST(Simulation, SameInputSameOutputBitForBit) {
 
 TEST(Simulation, EventOnAParameterTheModelLacks) {
   TempDir dir;
-  auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), "1", "0",
-      "[[event]]\nt = 1\nselect = \"all\"\nparam = \"D\"\nscale = 2\n"));
-  test::ExpectError([&] { Simulate(*study, SimulationOptions{"", false}); },
-                    {"scenario.toml:", "bus 701", "kron.load.constant_power", "no parameter 'D'"});
+  auto study = test::BuildStudy(
+      test::DroopScenario(dir, test::Ieee37(), "1", "0",
+                          "[[event]]\nt = 1\nselect = \"all\"\nparam = \"D\"\nscale = 2\n"));
+  test::ExpectError(
+      [&] {
+        Simulate(*study, SimulationOptions{"", false});
+      },
+      {"scenario.toml:", "bus 701", "kron.load.constant_power", "no parameter 'D'"});
 }
 
 }  // namespace

@@ -51,7 +51,9 @@ inline std::unique_ptr<Study> BuildStudy(const std::string& scenario_path) {
   return Study::Build(ReadScenario(scenario_path), Plugins());
 }
 
-inline std::string Ieee37() { return std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee37/ieee37.json"; }
+inline std::string Ieee37() {
+  return std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee37/ieee37.json";
+}
 
 /// A scenario on `network`: droop inverters on the sources, constant-power loads on
 /// the rest, with the given droop and setpoint rules, plus `extra` TOML.
@@ -59,12 +61,17 @@ inline std::string DroopScenario(const TempDir& dir, const std::string& network,
                                  const std::string& D = "rating / 3.7699111843",
                                  const std::string& P_star = "0.6 * rating",
                                  const std::string& extra = "") {
-  return dir.File("scenario.toml",
-                  "format = \"kron-scenario/1\"\nname = \"test\"\nnetwork = \"" + network + "\"\n"
-                  "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nrating = \"rating\"\n"
-                  "D = \"" + D + "\"\nP_star = \"" + P_star + "\"\n"
-                  "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = \"-p_load\"\n" +
-                  extra);
+  return dir.File(
+      "scenario.toml",
+      "format = \"kron-scenario/1\"\nname = \"test\"\nnetwork = \"" + network +
+          "\"\n"
+          "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nrating = \"rating\"\n"
+          "D = \"" +
+          D + "\"\nP_star = \"" + P_star +
+          "\"\n"
+          "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = "
+          "\"-p_load\"\n" +
+          extra);
 }
 
 /// Expect `f` to throw kron::Error whose message contains every one of `parts`.
@@ -75,7 +82,8 @@ void ExpectError(F&& f, std::initializer_list<std::string> parts) {
     ADD_FAILURE() << "expected an error mentioning " << *parts.begin();
   } catch (const std::exception& e) {
     const std::string msg = e.what();
-    for (const std::string& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "message: " << msg << "\nmissing: " << p;
+    for (const std::string& p : parts)
+      EXPECT_NE(msg.find(p), std::string::npos) << "message: " << msg << "\nmissing: " << p;
   }
 }
 

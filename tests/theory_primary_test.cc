@@ -43,14 +43,18 @@ Theory ClosedForm(const Study& study) {
   }
   // ξ = B†P̃: the least-squares solution of Bξ = P̃, exact on a tree (BᵀB is invertible).
   std::vector<Eigen::Triplet<double>> t;
-  for (size_t e = 0; e < m; ++e) t.emplace_back(net.lines[e].from, e, 1.0), t.emplace_back(net.lines[e].to, e, -1.0);
+  for (size_t e = 0; e < m; ++e)
+    t.emplace_back(net.lines[e].from, e, 1.0), t.emplace_back(net.lines[e].to, e, -1.0);
   Eigen::SparseMatrix<double> B(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(m));
   B.setFromTriplets(t.begin(), t.end());
   const Eigen::SparseMatrix<double> BtB = B.transpose() * B;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(BtB);
   const Eigen::VectorXd xi =
       ldlt.solve(B.transpose() * Eigen::Map<const Eigen::VectorXd>(th.p_tilde.data(), long(n)));
-  EXPECT_LT((B * xi - Eigen::Map<const Eigen::VectorXd>(th.p_tilde.data(), long(n))).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((B * xi - Eigen::Map<const Eigen::VectorXd>(th.p_tilde.data(), long(n)))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-12);
   const std::vector<double> a = LineWeights(net);
   for (size_t e = 0; e < m; ++e) th.sin_diff.push_back(xi[e] / a[e]);
   return th;
@@ -75,7 +79,8 @@ void ExpectTheory(const Study& study, const Theory& th, const std::vector<double
   }
   for (size_t b = 0; b < net.buses.size(); ++b) {
     if (net.buses[b].rating <= 0) continue;
-    EXPECT_NEAR(p_e[b] / net.buses[b].rating, load / net.TotalRating(), tol) << "bus " << net.buses[b].id;
+    EXPECT_NEAR(p_e[b] / net.buses[b].rating, load / net.TotalRating(), tol)
+        << "bus " << net.buses[b].id;
   }
 }
 
@@ -95,9 +100,10 @@ TEST(PrimaryTheory, SteadyStateOnIeee37) {
 
 TEST(PrimaryTheory, SimulatedFlatStartConvergesToTheClosedForm) {
   test::TempDir dir;
-  auto study = test::BuildStudy(test::DroopScenario(
-      dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
-      "[solver]\nt_end = 10\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n[record]\ninterval = 1\n"));
+  auto study = test::BuildStudy(
+      test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+                          "[solver]\nt_end = 10\nrtol = 1e-10\natol = 1e-12\ninit = "
+                          "\"flat\"\n[record]\ninterval = 1\n"));
   const Theory th = ClosedForm(*study);
   const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
   ASSERT_TRUE(r.ok) << r.error;
@@ -125,9 +131,10 @@ TEST(PrimaryTheory, GeneratedFeeder) {
   spec.buses = 3000;
   spec.seed = 11;
   WriteNetwork(GenerateFeeder(spec), dir.Path("feeder.json"));
-  auto study = test::BuildStudy(test::DroopScenario(
-      dir, dir.Path("feeder.json"), "rating", "0.5 * rating",
-      "[solver]\nt_end = 20\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n[record]\ninterval = 1\nbuses = [\"1\"]\n"));
+  auto study = test::BuildStudy(
+      test::DroopScenario(dir, dir.Path("feeder.json"), "rating", "0.5 * rating",
+                          "[solver]\nt_end = 20\nrtol = 1e-10\natol = 1e-12\ninit = "
+                          "\"flat\"\n[record]\ninterval = 1\nbuses = [\"1\"]\n"));
   const Theory th = ClosedForm(*study);
   const SteadyState s = SolveSteadyState(*study);
   EXPECT_NEAR(s.omega[0], th.omega, 1e-12);

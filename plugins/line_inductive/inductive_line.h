@@ -30,10 +30,9 @@ struct InductiveLine {
 
   enum ParamIndex { kX, kEFrom, kETo };
   static constexpr std::array<sdk::Param, 3> kParams{{
-      sdk::Required("x", "pu", "series reactance x_ij", 0.0, sdk::kInf,
+      sdk::Required("x", "pu", "series reactance x_ij", 0.0, sdk::kInf, KRON_PARAM_MIN_EXCLUSIVE),
+      sdk::Optional("E_from", "pu", "voltage magnitude at the from bus", 1.0, 0.0, sdk::kInf,
                     KRON_PARAM_MIN_EXCLUSIVE),
-      sdk::Optional("E_from", "pu", "voltage magnitude at the from bus", 1.0, 0.0,
-                    sdk::kInf, KRON_PARAM_MIN_EXCLUSIVE),
       sdk::Optional("E_to", "pu", "voltage magnitude at the to bus", 1.0, 0.0, sdk::kInf,
                     KRON_PARAM_MIN_EXCLUSIVE),
   }};
@@ -41,8 +40,7 @@ struct InductiveLine {
   static constexpr std::array<const char*, 1> kQuantities{{"theta"}};
 
   template <class T>
-  static void Flows(const double* p, const T* from, const T* to, T* flow_from,
-                    T* flow_to) {
+  static void Flows(const double* p, const T* from, const T* to, T* flow_from, T* flow_to) {
     const double a = p[kEFrom] * p[kETo] / p[kX];
     flow_from[0] = a * sdk::sin(from[0] - to[0]);
     flow_to[0] = -flow_from[0];

@@ -15,7 +15,8 @@ const kron_plugin* PluginWithEditedModel(uint32_t host_abi_major, const char* na
     Edit(m);
     return m;
   }();
-  static const kron_plugin plugin{sizeof(kron_plugin), KRON_ABI_MAJOR, KRON_ABI_MINOR, name, 1, &model};
+  static const kron_plugin plugin{
+      sizeof(kron_plugin), KRON_ABI_MAJOR, KRON_ABI_MINOR, name, 1, &model};
   return host_abi_major == KRON_ABI_MAJOR ? &plugin : nullptr;
 }
 

@@ -12,5 +12,7 @@ struct DroopNoJacobian : kron::plugins::DroopInverter {
 KRON_PLUGIN_ABI_NOTE;
 
 extern "C" KRON_PLUGIN_EXPORT const kron_plugin* kron_plugin_entry(uint32_t major) {
-  return kron::test::PluginWithEditedModel<DroopNoJacobian, [](kron_model& m) { m.jacobian = nullptr; }>(major, "no_jacobian");
+  return kron::test::PluginWithEditedModel<DroopNoJacobian, [](kron_model& m) {
+    m.jacobian = nullptr;
+  }>(major, "no_jacobian");
 }

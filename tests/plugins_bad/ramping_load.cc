@@ -23,5 +23,7 @@ int RampingResidual(void*, const kron_batch* b, double t, double* res) {
 KRON_PLUGIN_ABI_NOTE;
 
 extern "C" KRON_PLUGIN_EXPORT const kron_plugin* kron_plugin_entry(uint32_t major) {
-  return kron::test::PluginWithEditedModel<RampingLoad, [](kron_model& m) { m.residual = &RampingResidual; }>(major, "ramping_load");
+  return kron::test::PluginWithEditedModel<RampingLoad, [](kron_model& m) {
+    m.residual = &RampingResidual;
+  }>(major, "ramping_load");
 }

@@ -24,5 +24,7 @@ int WrongJacobian(void*, const kron_batch* b, double, double* d_y, double* d_yp,
 KRON_PLUGIN_ABI_NOTE;
 
 extern "C" KRON_PLUGIN_EXPORT const kron_plugin* kron_plugin_entry(uint32_t major) {
-  return kron::test::PluginWithEditedModel<DroopWrongJacobian, [](kron_model& m) { m.jacobian = &WrongJacobian; }>(major, "wrong_jacobian");
+  return kron::test::PluginWithEditedModel<DroopWrongJacobian, [](kron_model& m) {
+    m.jacobian = &WrongJacobian;
+  }>(major, "wrong_jacobian");
 }

@@ -39,16 +39,19 @@ int main(int argc, char** argv) {
   registry.LoadDefault();
   const auto dir = std::filesystem::temp_directory_path() / "kron_bench_kernels";
   std::filesystem::create_directories(dir);
-  std::printf("%9s %10s %10s %10s %10s %10s %10s   (ms per call; ns per bus in brackets)\n", "buses",
-              "build", "residual", "jacobian", "pattern", "refactor", "solve");
+  std::printf("%9s %10s %10s %10s %10s %10s %10s   (ms per call; ns per bus in brackets)\n",
+              "buses", "build", "residual", "jacobian", "pattern", "refactor", "solve");
   for (size_t n : sizes) {
     kron::FeederSpec spec;
     spec.buses = n;
     kron::WriteNetwork(kron::GenerateFeeder(spec), (dir / "feeder.json").string());
     std::FILE* f = std::fopen((dir / "s.toml").c_str(), "w");
-    std::fprintf(f, "format = \"kron-scenario/1\"\nnetwork = \"feeder.json\"\n"
-                    "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nD = \"rating\"\nP_star = \"rating\"\n"
-                    "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = \"-p_load\"\n");
+    std::fprintf(f,
+                 "format = \"kron-scenario/1\"\nnetwork = \"feeder.json\"\n"
+                 "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nD = "
+                 "\"rating\"\nP_star = \"rating\"\n"
+                 "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = "
+                 "\"-p_load\"\n");
     std::fclose(f);
     const auto t0 = Clock::now();
     auto study = kron::Study::Build(kron::ReadScenario((dir / "s.toml").string()), registry);
@@ -63,7 +66,9 @@ int main(int argc, char** argv) {
     const double res = PerCall([&] { sys.Residual(0, y.data(), yp.data(), r.data()); }, reps);
     const double jac = PerCall([&] { sys.Jacobian(0, y.data(), yp.data()); }, reps);
     kron::assembly::SparsePattern p;
-    const double pat = PerCall([&] { p = kron::assembly::BuildPattern(long(m), sys.contrib_row(), sys.contrib_col()); }, 1);
+    const double pat = PerCall(
+        [&] { p = kron::assembly::BuildPattern(long(m), sys.contrib_row(), sys.contrib_col()); },
+        1);
     std::vector<double> v(p.nnz(), 0.0);
     for (size_t q = 0; q < sys.dy().size(); ++q)
       if (p.slot[q] >= 0) v[p.slot[q]] += sys.dy()[q] + 100.0 * sys.dyp()[q];
@@ -71,7 +76,12 @@ int main(int argc, char** argv) {
     klu.Factor(v.data());
     const double refac = PerCall([&] { klu.Factor(v.data()); }, reps);
     std::vector<double> b(r);
-    const double solve = PerCall([&] { b = r; klu.Solve(b.data()); }, reps);
+    const double solve = PerCall(
+        [&] {
+          b = r;
+          klu.Solve(b.data());
+        },
+        reps);
     auto col = [&](double s) {
       char buf[40];
       std::snprintf(buf, sizeof buf, "%.2f [%.0f]", 1e3 * s, 1e9 * s / double(n));

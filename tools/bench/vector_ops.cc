@@ -2,12 +2,12 @@
 // serial kernels against the ones kron installs (engine/src/solver/fast_vector_ops.cc).
 //
 //   build/bin/kron_bench_vector_ops
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+
 #include <chrono>
 #include <cstdio>
 #include <initializer_list>
-
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
 
 #include "solver/fast_vector_ops.h"
 

@@ -1,6 +1,5 @@
 // kron network info, kron network export.
 #include <cstdio>
-
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -19,18 +18,26 @@ int NetworkInfo(const std::string& file, bool json) {
     loaded += b.p_load != 0;
   }
   if (json) {
-    nlohmann::ordered_json j{{"name", net.name}, {"buses", net.buses.size()}, {"lines", net.lines.size()},
-                             {"radial", t.radial}, {"cycles", t.n_cycles}, {"islands", t.n_islands},
-                             {"island_sizes", t.island_size}, {"max_depth", t.max_depth},
-                             {"total_p_load", net.TotalLoad()}, {"total_q_load", q},
-                             {"total_rating", net.TotalRating()}, {"sources", sources},
+    nlohmann::ordered_json j{{"name", net.name},
+                             {"buses", net.buses.size()},
+                             {"lines", net.lines.size()},
+                             {"radial", t.radial},
+                             {"cycles", t.n_cycles},
+                             {"islands", t.n_islands},
+                             {"island_sizes", t.island_size},
+                             {"max_depth", t.max_depth},
+                             {"total_p_load", net.TotalLoad()},
+                             {"total_q_load", q},
+                             {"total_rating", net.TotalRating()},
+                             {"sources", sources},
                              {"loaded_buses", loaded}};
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
   std::printf("network      %s (%s)\n", net.name.c_str(), file.c_str());
   std::printf("base         %g MVA, %g kV, %g Hz\n", net.base_mva, net.base_kv, net.frequency_hz);
-  std::printf("buses        %zu (%zu loaded, %zu with rating > 0)\n", net.buses.size(), loaded, sources);
+  std::printf("buses        %zu (%zu loaded, %zu with rating > 0)\n", net.buses.size(), loaded,
+              sources);
   std::printf("lines        %zu\n", net.lines.size());
   std::printf("topology     %s", t.radial ? "radial" : "meshed");
   if (!t.radial) std::printf(" (%zu independent cycle%s)", t.n_cycles, t.n_cycles == 1 ? "" : "s");
@@ -40,13 +47,15 @@ int NetworkInfo(const std::string& file, bool json) {
     for (size_t s : t.island_size) std::printf(" %zu", s);
   }
   std::printf(", depth %zu\n", t.max_depth);
-  std::printf("total load   %.6g pu + j%.6g pu (%.6g MW)\n", net.TotalLoad(), q, net.TotalLoad() * net.base_mva);
+  std::printf("total load   %.6g pu + j%.6g pu (%.6g MW)\n", net.TotalLoad(), q,
+              net.TotalLoad() * net.base_mva);
   std::printf("total rating %.6g pu\n", net.TotalRating());
   if (t.n_islands > 1) std::printf("warning: the network is disconnected\n");
   return 0;
 }
 
-int NetworkExport(const std::string& file, const std::string& incidence, const std::string& laplacian) {
+int NetworkExport(const std::string& file, const std::string& incidence,
+                  const std::string& laplacian) {
   const Network net = ReadNetwork(file);
   if (!incidence.empty()) ExportIncidence(net, incidence);
   if (!laplacian.empty()) ExportLaplacian(net, laplacian);

@@ -19,8 +19,10 @@ int PluginsList(const Common& c) {
     for (uint32_t k = 0; k < m.n_params; ++k) {
       const kron_param_spec& p = m.params[k];
       std::printf("    %-10s %-10s ", p.name, p.unit);
-      if (p.flags & KRON_PARAM_REQUIRED) std::printf("%-16s", "required");
-      else std::printf("default %-8g", p.default_value);
+      if (p.flags & KRON_PARAM_REQUIRED)
+        std::printf("%-16s", "required");
+      else
+        std::printf("default %-8g", p.default_value);
       const bool lo_open = (p.flags & KRON_PARAM_MIN_EXCLUSIVE) || std::isinf(p.min_value);
       const bool hi_open = (p.flags & KRON_PARAM_MAX_EXCLUSIVE) || std::isinf(p.max_value);
       std::printf(" bounds %s%g, %g%s  %s\n", lo_open ? "(" : "[", p.min_value, p.max_value,
@@ -39,7 +41,8 @@ int PluginsList(const Common& c) {
                   l.vars[k].kind == KRON_VAR_DIFFERENTIAL ? "differential" : "algebraic",
                   (l.vars[k].flags & KRON_VAR_ANGLE) ? ", angle" : "");
     for (uint32_t k = 0; k < l.n_inputs; ++k)
-      std::printf("    input    %s [%s]: %s\n", l.inputs[k].name, l.inputs[k].unit, l.inputs[k].doc);
+      std::printf("    input    %s [%s]: %s\n", l.inputs[k].name, l.inputs[k].unit,
+                  l.inputs[k].doc);
     for (uint32_t k = 0; k < l.n_outputs; ++k)
       std::printf("    output   %s [%s] = %s%s\n", l.outputs[k].name, l.outputs[k].unit,
                   l.outputs[k].derivative ? "d/dt " : "", l.vars[l.outputs[k].var].name);
@@ -47,7 +50,8 @@ int PluginsList(const Common& c) {
   for (const LoadFailure& f : registry.failures())
     std::printf("not loaded: %s: %s\n", f.path.c_str(), f.reason.c_str());
   if (registry.models().empty()) {
-    std::fprintf(stderr, "kron: error: no plugin model found (set KRON_PLUGIN_PATH or use --plugin)\n");
+    std::fprintf(stderr,
+                 "kron: error: no plugin model found (set KRON_PLUGIN_PATH or use --plugin)\n");
     return 1;
   }
   return 0;
@@ -64,13 +68,16 @@ int PluginsCheck(const Common& c, const std::string& id, int points, uint64_t se
   const testkit::JacobianCheckReport r = testkit::CheckJacobian(m, opt);
   if (!r.error.empty()) throw Error(id + ": " + r.error);
   if (r.no_jacobian) {
-    std::printf("%s: no Jacobian callback; the engine differentiates its residual by central "
-                "finite differences\n", id.c_str());
+    std::printf(
+        "%s: no Jacobian callback; the engine differentiates its residual by central "
+        "finite differences\n",
+        id.c_str());
     return 0;
   }
-  std::printf("%s: Jacobian vs central finite differences at %d seeded points: worst entry error "
-              "%.3e (%s), tolerance %.1e: %s\n", id.c_str(), points, r.worst_error, r.where.c_str(),
-              tol, r.ok ? "ok" : "MISMATCH");
+  std::printf(
+      "%s: Jacobian vs central finite differences at %d seeded points: worst entry error "
+      "%.3e (%s), tolerance %.1e: %s\n",
+      id.c_str(), points, r.worst_error, r.where.c_str(), tol, r.ok ? "ok" : "MISMATCH");
   return r.ok ? 0 : 1;
 }
 

@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -37,15 +36,17 @@ int Simulate(const Common& c, const std::string& scenario, const std::string& ou
   const Network& net = study->network();
   if (!quiet)
     std::printf("kron simulate: %s on %s (%zu buses, %zu lines, %zu variables)\n",
-                (study->scenario().name.empty() ? scenario : study->scenario().name).c_str(), net.name.c_str(), net.buses.size(),
-                net.lines.size(), study->size());
+                (study->scenario().name.empty() ? scenario : study->scenario().name).c_str(),
+                net.name.c_str(), net.buses.size(), net.lines.size(), study->size());
   SimulationOptions opt;
   opt.out_dir = out;
   opt.progress = !quiet;
   const SimulationResult r = Simulate(*study, opt);
   if (!r.ok) {
-    std::fprintf(stderr, "kron: error: %s\nkron: output up to t = %g s kept in %s (summary.json "
-                 "says \"status\": \"failed\")\n", r.error.c_str(), r.t_reached, out.c_str());
+    std::fprintf(stderr,
+                 "kron: error: %s\nkron: output up to t = %g s kept in %s (summary.json "
+                 "says \"status\": \"failed\")\n",
+                 r.error.c_str(), r.t_reached, out.c_str());
     return 1;
   }
   if (quiet) return 0;
@@ -56,22 +57,26 @@ int Simulate(const Common& c, const std::string& scenario, const std::string& ou
     double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (size_t b = 0; b < net.buses.size(); ++b)
       if (size_t(topo.island[b]) == i) lo = std::min(lo, r.omega[b]), hi = std::max(hi, r.omega[b]);
-    std::printf("frequency deviation at t = %g s%s: θ̇ = %+.10f rad/s (%+.6f Hz), spread over buses %.1e\n",
-                r.t_reached, topo.n_islands > 1 ? (" in island " + std::to_string(i)).c_str() : "", hi,
-                hi / (2 * M_PI), hi - lo);
+    std::printf(
+        "frequency deviation at t = %g s%s: θ̇ = %+.10f rad/s (%+.6f Hz), spread over buses %.1e\n",
+        r.t_reached, topo.n_islands > 1 ? (" in island " + std::to_string(i)).c_str() : "", hi,
+        hi / (2 * M_PI), hi - lo);
   }
-  std::printf("%-10s %-24s %12s %12s %10s\n", "bus", "model", "P_e [pu]", "rating [pu]", "P_e/rating");
+  std::printf("%-10s %-24s %12s %12s %10s\n", "bus", "model", "P_e [pu]", "rating [pu]",
+              "P_e/rating");
   size_t shown = 0;
   for (size_t b = 0; b < net.buses.size() && shown < 40; ++b) {
     if (net.buses[b].rating <= 0) continue;
     ++shown;
     std::printf("%-10s %-24s %12.6f %12.6f %10.6f\n", net.buses[b].id.c_str(),
-                study->NodeModel(b).c_str(), r.p_e[b], net.buses[b].rating, r.p_e[b] / net.buses[b].rating);
+                study->NodeModel(b).c_str(), r.p_e[b], net.buses[b].rating,
+                r.p_e[b] / net.buses[b].rating);
   }
-  std::printf("solver: %ld steps, %ld Newton iterations, %ld residual and %ld Jacobian evaluations; "
-              "%.3f s (steady state %.3f s, setup %.3f s), peak memory %.1f MB\n", r.stats.steps,
-              r.stats.newton_iters, r.stats.residual_evals, r.stats.jacobian_evals, r.stats.wall_s,
-              r.stats.steady_s, r.stats.setup_s, double(r.stats.peak_rss_kb) / 1024.0);
+  std::printf(
+      "solver: %ld steps, %ld Newton iterations, %ld residual and %ld Jacobian evaluations; "
+      "%.3f s (steady state %.3f s, setup %.3f s), peak memory %.1f MB\n",
+      r.stats.steps, r.stats.newton_iters, r.stats.residual_evals, r.stats.jacobian_evals,
+      r.stats.wall_s, r.stats.steady_s, r.stats.setup_s, double(r.stats.peak_rss_kb) / 1024.0);
   std::printf("wrote %s/timeseries.csv and %s/summary.json\n", out.c_str(), out.c_str());
   return 0;
 }
@@ -85,7 +90,8 @@ int Steady(const Common& c, const std::string& scenario, bool json) {
     nlohmann::ordered_json j, theta, p_e;
     j["omega_sync"] = s.omega;
     j["gamma"] = s.feasibility.gamma;
-    j["binding_line"] = s.feasibility.binding_line >= 0 ? net.LineName(s.feasibility.binding_line) : "";
+    j["binding_line"] =
+        s.feasibility.binding_line >= 0 ? net.LineName(s.feasibility.binding_line) : "";
     j["gamma_exact"] = s.feasibility.exact;
     for (size_t b = 0; b < net.buses.size(); ++b) {
       theta[net.buses[b].id] = s.theta[b];
@@ -103,8 +109,8 @@ int Steady(const Common& c, const std::string& scenario, bool json) {
   std::printf("Newton: %d iterations, ‖F‖∞ = %.2e\n", s.newton_iterations, s.residual_norm);
   std::printf("%-10s %-26s %16s %14s\n", "bus", "model", "theta* [rad]", "P_e [pu]");
   for (size_t b = 0; b < net.buses.size(); ++b)
-    std::printf("%-10s %-26s %16.10f %14.8f\n", net.buses[b].id.c_str(), study->NodeModel(b).c_str(),
-                s.theta[b], s.p_e[b]);
+    std::printf("%-10s %-26s %16.10f %14.8f\n", net.buses[b].id.c_str(),
+                study->NodeModel(b).c_str(), s.theta[b], s.p_e[b]);
   return 0;
 }
 

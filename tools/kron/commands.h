@@ -16,7 +16,8 @@ struct Common {
 int Simulate(const Common& c, const std::string& scenario, const std::string& out, bool quiet);
 int Steady(const Common& c, const std::string& scenario, bool json);
 int NetworkInfo(const std::string& file, bool json);
-int NetworkExport(const std::string& file, const std::string& incidence, const std::string& laplacian);
+int NetworkExport(const std::string& file, const std::string& incidence,
+                  const std::string& laplacian);
 int PluginsList(const Common& c);
 int PluginsCheck(const Common& c, const std::string& id, int points, uint64_t seed, double tol);
 int GenerateFeeder(size_t buses, uint64_t seed, const std::string& out);

@@ -1,8 +1,7 @@
 // kron — dynamics and control of power networks. See README.md and docs/.
-#include <CLI/CLI.hpp>
-
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
 
@@ -16,7 +15,8 @@ namespace {
 // transparent huge pages when told so at start-up, by a tunable; so kron restarts itself
 // once with it set. A GLIBC_TUNABLES of the user's, or KRON_NO_HUGEPAGES, is respected.
 void RestartWithHugePages(char** argv) {
-  if (std::getenv("GLIBC_TUNABLES") != nullptr || std::getenv("KRON_NO_HUGEPAGES") != nullptr) return;
+  if (std::getenv("GLIBC_TUNABLES") != nullptr || std::getenv("KRON_NO_HUGEPAGES") != nullptr)
+    return;
   setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1);
   execv("/proc/self/exe", argv);  // returns only if the restart failed: carry on as we are
   unsetenv("GLIBC_TUNABLES");
@@ -70,7 +70,9 @@ int main(int argc, char** argv) {
   auto* gen = app.add_subcommand("generate", "synthetic networks");
   gen->require_subcommand(1);
   auto* feeder = gen->add_subcommand("feeder", "a radial distribution feeder");
-  feeder->add_option("--buses", buses, "number of buses")->required()->check(CLI::Range(size_t(2), size_t(100000000)));
+  feeder->add_option("--buses", buses, "number of buses")
+      ->required()
+      ->check(CLI::Range(size_t(2), size_t(100000000)));
   feeder->add_option("--seed", seed, "seed")->capture_default_str();
   feeder->add_option("--out", out, "network file to write")->required();
 
@@ -80,7 +82,8 @@ int main(int argc, char** argv) {
     if (*steady) return kron::cli::Steady(common, scenario, json);
     if (*info) return kron::cli::NetworkInfo(file, json);
     if (*exp) {
-      if (incidence.empty() && laplacian.empty()) throw kron::Error("network export: give --incidence OUT or --laplacian OUT");
+      if (incidence.empty() && laplacian.empty())
+        throw kron::Error("network export: give --incidence OUT or --laplacian OUT");
       return kron::cli::NetworkExport(file, incidence, laplacian);
     }
     if (*list) return kron::cli::PluginsList(common);

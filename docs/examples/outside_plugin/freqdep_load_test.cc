@@ -21,6 +21,7 @@ int main() {
   if (std::abs(r + p_e) > 1e-15) return std::printf("residual %g at the equilibrium\n", r + p_e), 1;
 
   const kron::testkit::JacobianCheckReport rep = kron::testkit::CheckJacobian(m);
-  std::printf("%s: worst Jacobian entry error %.2e (%s)\n", m.id, rep.worst_error, rep.ok ? "ok" : "MISMATCH");
+  std::printf("%s: worst Jacobian entry error %.2e (%s)\n", m.id, rep.worst_error,
+              rep.ok ? "ok" : "MISMATCH");
   return rep.ok ? 0 : 1;
 }

@@ -8,8 +8,8 @@ namespace {
 // Central differences in one local direction for every instance at once: x (count × w)
 // is perturbed in column j; the residual (count × rows) goes to res_plus / res_minus.
 template <class Eval>
-int Differences(std::vector<double>& x, size_t count, size_t w, size_t j, FiniteDifferenceScratch& s,
-                const Eval& eval) {
+int Differences(std::vector<double>& x, size_t count, size_t w, size_t j,
+                FiniteDifferenceScratch& s, const Eval& eval) {
   s.step.resize(count);
   for (size_t k = 0; k < count; ++k) {
     const double x0 = x[k * w + j];

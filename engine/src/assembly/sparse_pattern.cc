@@ -4,7 +4,8 @@
 
 namespace kron::assembly {
 
-SparsePattern BuildPattern(int64_t n, const std::vector<long>& rows, const std::vector<long>& cols) {
+SparsePattern BuildPattern(int64_t n, const std::vector<long>& rows,
+                           const std::vector<long>& cols) {
   SparsePattern p;
   p.n = n;
   const size_t m = rows.size();
@@ -23,7 +24,9 @@ SparsePattern BuildPattern(int64_t n, const std::vector<long>& rows, const std::
   p.rowind.reserve(order.size());
   for (int64_t j = 0; j < n; ++j) {
     auto first = order.begin() + start[j], last = order.begin() + start[j + 1];
-    std::sort(first, last, [&](int64_t a, int64_t b) { return rows[a] < rows[b] || (rows[a] == rows[b] && a < b); });
+    std::sort(first, last, [&](int64_t a, int64_t b) {
+      return rows[a] < rows[b] || (rows[a] == rows[b] && a < b);
+    });
     for (auto it = first; it != last; ++it) {
       if (p.rowind.size() == static_cast<size_t>(p.colptr[j]) || p.rowind.back() != rows[*it])
         p.rowind.push_back(rows[*it]);

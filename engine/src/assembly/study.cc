@@ -59,8 +59,8 @@ void CheckRuleNames(const kron_model& m, const std::vector<ParamRule>& rules) {
     bool found = false;
     for (uint32_t k = 0; k < m.n_params; ++k) found |= r.name == m.params[k].name;
     if (!found)
-      throw Error(r.where + ": " + m.id + " has no parameter '" + r.name + "' (parameters: " +
-                  KnownParams(m) + ")");
+      throw Error(r.where + ": " + m.id + " has no parameter '" + r.name +
+                  "' (parameters: " + KnownParams(m) + ")");
   }
 }
 
@@ -83,7 +83,8 @@ void CheckNodeLayout(const kron_model& m, const kron_layout& l, const std::strin
   const std::string head = where + ": " + m.id + ": ";
   if (l.n_vars == 0) throw Error(head + "a node model must declare at least one variable");
   if (l.n_ports != 1 || std::string(l.ports[0].layer) != "electrical")
-    throw Error(head + "a node on the electrical layer needs exactly one port on layer 'electrical'");
+    throw Error(head +
+                "a node on the electrical layer needs exactly one port on layer 'electrical'");
   for (uint32_t q = 0; q < l.ports[0].n_quantities; ++q) {
     const kron_port_quantity& pq = l.ports[0].quantities[q];
     if (pq.potential_var < 0 || pq.potential_var >= int32_t(l.n_vars) || pq.flow_row < 0 ||
@@ -114,7 +115,8 @@ std::vector<size_t> SortedOrder(size_t count, const Key& key) {
   return order;
 }
 
-std::vector<double> Permuted(const std::vector<double>& rows, size_t np, const std::vector<size_t>& order) {
+std::vector<double> Permuted(const std::vector<double>& rows, size_t np,
+                             const std::vector<size_t>& order) {
   std::vector<double> out(rows.size());
   for (size_t k = 0; k < order.size(); ++k)
     std::copy_n(rows.begin() + long(order[k] * np), np, out.begin() + long(k * np));
@@ -183,15 +185,18 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
       }
       for (size_t b : chosen[i]) {
         if (owner[b] >= 0)
-          throw Error(nb.where + ": bus '" + net.buses[b].id + "' already has a node model from the "
-                      "[[node]] block at " + sc.nodes[owner[b]].where + " (one node per bus)");
+          throw Error(nb.where + ": bus '" + net.buses[b].id +
+                      "' already has a node model from the "
+                      "[[node]] block at " +
+                      sc.nodes[owner[b]].where + " (one node per bus)");
         owner[b] = static_cast<long>(i);
       }
     }
   }
   for (size_t b = 0; b < n_buses; ++b)
     if (owner[b] < 0)
-      throw Error(sc.path + ": bus '" + net.buses[b].id + "' has no node model; add a [[node]] "
+      throw Error(sc.path + ": bus '" + net.buses[b].id +
+                  "' has no node model; add a [[node]] "
                   "block that selects it (select = \"rest\" takes every remaining bus)");
   const std::vector<size_t>& dfs = s.topology.dfs_position;
 
@@ -226,7 +231,8 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
       }
     }
     const Bus* bus = nullptr;  // the bus whose rules are being evaluated
-    const std::function<bool(const std::string&, double*)> lookup = [&](const std::string& name, double* v) {
+    const std::function<bool(const std::string&, double*)> lookup = [&](const std::string& name,
+                                                                        double* v) {
       if (name == "total_load") return *v = total_load, true;
       if (name == "total_rating") return *v = total_rating, true;
       return FindAttribute(*bus, name, v);
@@ -234,8 +240,10 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     for (size_t k = 0; k < blk.count; ++k) {
       bus = &net.buses[blk.bus[k]];
       for (uint32_t p = 0; p < m.n_params; ++p) {
-        const double v = rule_of[p] >= 0 ? exprs[rule_of[p]].Evaluate(lookup) : m.params[p].default_value;
-        CheckParam(m.params[p], v, [&] { return nb.where + ": bus " + bus->id + " (" + nb.model + ")"; });
+        const double v =
+            rule_of[p] >= 0 ? exprs[rule_of[p]].Evaluate(lookup) : m.params[p].default_value;
+        CheckParam(m.params[p], v,
+                   [&] { return nb.where + ": bus " + bus->id + " (" + nb.model + ")"; });
         blk.params[k * blk.np + p] = v;
       }
     }
@@ -243,7 +251,8 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
              [&](size_t k) { return nb.where + ": bus " + net.buses[blk.bus[k]].id; });
     // Checked in file order (so the first bad bus reported is the first in the file);
     // laid out in depth-first order: neighbours in the feeder are neighbours in memory.
-    const std::vector<size_t> order = SortedOrder(blk.count, [&](size_t k) { return dfs[blk.bus[k]]; });
+    const std::vector<size_t> order =
+        SortedOrder(blk.count, [&](size_t k) { return dfs[blk.bus[k]]; });
     std::vector<size_t> buses(blk.count);
     for (size_t k = 0; k < blk.count; ++k) {
       buses[k] = blk.bus[order[k]];
@@ -271,7 +280,8 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     if (e.layout.n_ports != 1 || std::string(e.layout.ports[0].layer) != "electrical")
       throw Error(where + ": " + lb.model + " must connect the 'electrical' layer");
     e.nq = e.layout.ports[0].n_quantities;
-    if (e.nq == 0 || e.nq > 32) throw Error(where + ": " + lb.model + " must declare 1 to 32 port quantities");
+    if (e.nq == 0 || e.nq > 32)
+      throw Error(where + ": " + lb.model + " must declare 1 to 32 port quantities");
     e.np = m.n_params;
     e.count = net.lines.size();
     e.params.resize(e.count * e.np);
@@ -294,14 +304,14 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
         }
       for (int end = 0; end < 2; ++end) {
         const std::string suffix = end == 0 ? "_from" : "_to";
-        if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+        if (name.size() > suffix.size() &&
+            name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
           source[p].bus_key = name.substr(0, name.size() - suffix.size()), source[p].end = end;
       }
     }
     const Line* line = nullptr;  // the line whose rules are being evaluated
-    const std::function<bool(const std::string&, double*)> lookup = [&](const std::string& name, double* v) {
-      return FindAttribute(*line, name, v);
-    };
+    const std::function<bool(const std::string&, double*)> lookup =
+        [&](const std::string& name, double* v) { return FindAttribute(*line, name, v); };
     for (size_t k = 0; k < e.count; ++k) {
       line = &net.lines[k];
       auto ctx = [&] { return net.source + ": line " + net.LineName(k) + " (" + lb.model + ")"; };
@@ -315,12 +325,14 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
         if (!given && !src.bus_key.empty())
           given = FindAttribute(net.buses[src.end == 0 ? line->from : line->to], src.bus_key, &v);
         if (!given && (ps.flags & KRON_PARAM_REQUIRED))
-          throw Error(ctx() + ": needs parameter '" + ps.name + "' (not in the network line or [lines])");
+          throw Error(ctx() + ": needs parameter '" + ps.name +
+                      "' (not in the network line or [lines])");
         CheckParam(ps, v, ctx);
         e.params[k * e.np + p] = v;
       }
     }
-    Validate(m, e.params, e.count, [&](size_t k) { return net.source + ": line " + net.LineName(k); });
+    Validate(m, e.params, e.count,
+             [&](size_t k) { return net.source + ": line " + net.LineName(k); });
     // Laid out in depth-first order of their first end, like the nodes.
     const std::vector<size_t> order = SortedOrder(
         e.count, [&](size_t l) { return std::min(dfs[net.lines[l].from], dfs[net.lines[l].to]); });
@@ -353,7 +365,8 @@ std::string Study::NodeModel(size_t bus) const {
 bool Study::NodeParam(size_t bus, const std::string& name, double* value) const {
   const assembly::NodeBlock& b = impl_->system.nodes()[impl_->bus_block[bus]];
   for (uint32_t p = 0; p < b.np; ++p)
-    if (name == b.model->params[p].name) return *value = b.params[impl_->bus_instance[bus] * b.np + p], true;
+    if (name == b.model->params[p].name)
+      return *value = b.params[impl_->bus_instance[bus] * b.np + p], true;
   return false;
 }
 

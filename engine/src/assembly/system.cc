@@ -100,12 +100,14 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
   // The lines at each bus, for injections at a few buses.
   bus_line_start_.assign(n_buses + 1, 0);
   for (const EdgeBlock& e : edges_)
-    for (size_t k = 0; k < e.count; ++k) ++bus_line_start_[e.from_bus[k] + 1], ++bus_line_start_[e.to_bus[k] + 1];
+    for (size_t k = 0; k < e.count; ++k)
+      ++bus_line_start_[e.from_bus[k] + 1], ++bus_line_start_[e.to_bus[k] + 1];
   for (size_t b = 0; b < n_buses; ++b) bus_line_start_[b + 1] += bus_line_start_[b];
   bus_line_.assign(bus_line_start_[n_buses], 0);
   std::vector<size_t> fill(bus_line_start_.begin(), bus_line_start_.end() - 1);
   for (const EdgeBlock& e : edges_)
-    for (size_t k = 0; k < e.count; ++k) bus_line_[fill[e.from_bus[k]]++] = bus_line_[fill[e.to_bus[k]]++] = e.line[k];
+    for (size_t k = 0; k < e.count; ++k)
+      bus_line_[fill[e.from_bus[k]]++] = bus_line_[fill[e.to_bus[k]]++] = e.line[k];
 
   // Contributions: node local blocks and input blocks, then edge blocks.
   contrib_row_.clear();
@@ -148,7 +150,8 @@ int System::NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, 
 }
 
 int System::EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, double* d) {
-  if (e.model->jacobian) return e.model->jacobian(e.model->model_data, &batch, t, d, nullptr, nullptr);
+  if (e.model->jacobian)
+    return e.model->jacobian(e.model->model_data, &batch, t, d, nullptr, nullptr);
   return EdgeJacobianByDifferences(*e.model, batch, e.nq, t, d, fd_);
 }
 
@@ -183,8 +186,8 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian
 int System::Residual(double t, const double* y, const double* yp, double* res) {
   for (NodeBlock& b : nodes_) {
     GatherInputs(b, y, yp);
-    kron_batch batch{sizeof(kron_batch), b.count, b.params.data(), y + b.var0, yp + b.var0,
-                     b.inputs.data()};
+    kron_batch batch{sizeof(kron_batch), b.count,     b.params.data(),
+                     y + b.var0,         yp + b.var0, b.inputs.data()};
     if (int rc = b.model->residual(b.model->model_data, &batch, t, res + b.var0)) return rc;
   }
   for (EdgeBlock& e : edges_) {
@@ -197,8 +200,8 @@ int System::Residual(double t, const double* y, const double* yp, double* res) {
 int System::Jacobian(double t, const double* y, const double* yp) {
   for (NodeBlock& b : nodes_) {
     GatherInputs(b, y, yp);
-    kron_batch batch{sizeof(kron_batch), b.count, b.params.data(), y + b.var0, yp + b.var0,
-                     b.inputs.data()};
+    kron_batch batch{sizeof(kron_batch), b.count,     b.params.data(),
+                     y + b.var0,         yp + b.var0, b.inputs.data()};
     // The local blocks land in place; the input block goes to dy or dyp by source.
     if (int rc = NodeJacobian(b, batch, t, dy_.data() + b.contrib0, dyp_.data() + b.contrib0,
                               b.d_in.data()))

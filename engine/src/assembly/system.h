@@ -31,14 +31,14 @@ struct NodeBlock {
   const kron_model* model = nullptr;
   kron_layout layout{};
   size_t nv = 0, ni = 0, np = 0, count = 0;
-  std::vector<size_t> bus;        // bus of each instance
-  std::vector<double> params;     // count × np
-  size_t var0 = 0;                // first global variable
-  std::vector<long> input_src;    // count × ni: global variable, or -1 if unconnected
-  std::vector<uint8_t> input_dot; // count × ni: 1 when the input is that variable's y'
-  std::vector<double> inputs;     // count × ni, gathered before each call
-  std::vector<double> d_in;       // count × nv × ni, Jacobian scratch
-  size_t contrib0 = 0;            // first contribution: count × nv × nv local, then inputs
+  std::vector<size_t> bus;         // bus of each instance
+  std::vector<double> params;      // count × np
+  size_t var0 = 0;                 // first global variable
+  std::vector<long> input_src;     // count × ni: global variable, or -1 if unconnected
+  std::vector<uint8_t> input_dot;  // count × ni: 1 when the input is that variable's y'
+  std::vector<double> inputs;      // count × ni, gathered before each call
+  std::vector<double> d_in;        // count × nv × ni, Jacobian scratch
+  size_t contrib0 = 0;             // first contribution: count × nv × nv local, then inputs
 };
 
 /// All instances of one edge model type.
@@ -46,12 +46,12 @@ struct EdgeBlock {
   const kron_model* model = nullptr;
   kron_layout layout{};
   size_t nq = 0, np = 0, count = 0;
-  std::vector<size_t> line;     // network line of each instance
+  std::vector<size_t> line;  // network line of each instance
   std::vector<size_t> from_bus, to_bus;
-  std::vector<double> params;   // count × np
-  std::vector<long> pot;        // count × 2nq: global potential variables
-  std::vector<long> row;        // count × 2nq: global rows receiving the flows
-  std::vector<double> coef;     // count × 2nq: flow coefficients of those rows
+  std::vector<double> params;          // count × np
+  std::vector<long> pot;               // count × 2nq: global potential variables
+  std::vector<long> row;               // count × 2nq: global rows receiving the flows
+  std::vector<double> coef;            // count × 2nq: flow coefficients of those rows
   std::vector<double> pots, flows, d;  // scratch
   std::vector<double> flow0, d0;       // flows and Jacobian at zero potentials
   size_t contrib0 = 0;                 // count × 2nq × 2nq contributions
@@ -106,8 +106,8 @@ class System {
  private:
   void GatherInputs(NodeBlock& b, const double* y, const double* yp);
   // The model's Jacobian callback, or finite differences when it has none.
-  int NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, double* d_y,
-                   double* d_yp, double* d_in);
+  int NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, double* d_y, double* d_yp,
+                   double* d_in);
   int EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, double* d);
   int EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian);
 
@@ -119,8 +119,8 @@ class System {
   std::vector<double> dy_, dyp_;
   std::vector<uint8_t> differential_, angle_;
   std::vector<long> var_bus_, var_block_;
-  std::vector<long> bus_pot_;   // θ variable of each bus
-  std::vector<long> line_block_, line_instance_;  // edge block and instance of each line
+  std::vector<long> bus_pot_;                      // θ variable of each bus
+  std::vector<long> line_block_, line_instance_;   // edge block and instance of each line
   std::vector<size_t> bus_line_start_, bus_line_;  // lines at each bus (CSR)
   std::vector<std::string> bus_ids_;
   FiniteDifferenceScratch fd_;

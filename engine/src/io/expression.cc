@@ -98,21 +98,28 @@ class Parser {
   size_t i_ = 0;
 };
 
-double Eval(const Expression::Node& n, const std::function<bool(const std::string&, double*)>& lookup,
-            const std::string& text, const std::string& where) {
+double Eval(const Expression::Node& n,
+            const std::function<bool(const std::string&, double*)>& lookup, const std::string& text,
+            const std::string& where) {
   switch (n.op) {
-    case 'n': return n.number;
+    case 'n':
+      return n.number;
     case 'v': {
       double v;
       if (!lookup(n.name, &v))
         throw Error(where + ": expression \"" + text + "\" uses unknown name '" + n.name + "'");
       return v;
     }
-    case '~': return -Eval(*n.a, lookup, text, where);
-    case '+': return Eval(*n.a, lookup, text, where) + Eval(*n.b, lookup, text, where);
-    case '-': return Eval(*n.a, lookup, text, where) - Eval(*n.b, lookup, text, where);
-    case '*': return Eval(*n.a, lookup, text, where) * Eval(*n.b, lookup, text, where);
-    default: return Eval(*n.a, lookup, text, where) / Eval(*n.b, lookup, text, where);
+    case '~':
+      return -Eval(*n.a, lookup, text, where);
+    case '+':
+      return Eval(*n.a, lookup, text, where) + Eval(*n.b, lookup, text, where);
+    case '-':
+      return Eval(*n.a, lookup, text, where) - Eval(*n.b, lookup, text, where);
+    case '*':
+      return Eval(*n.a, lookup, text, where) * Eval(*n.b, lookup, text, where);
+    default:
+      return Eval(*n.a, lookup, text, where) / Eval(*n.b, lookup, text, where);
   }
 }
 

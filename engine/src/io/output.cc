@@ -2,7 +2,6 @@
 
 #include <filesystem>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "kron/engine/error.h"
@@ -27,7 +26,8 @@ TimeseriesWriter::~TimeseriesWriter() {
   if (f_) std::fclose(f_);
 }
 
-void TimeseriesWriter::Row(double t, const std::vector<double>& omega, const std::vector<double>& p_e) {
+void TimeseriesWriter::Row(double t, const std::vector<double>& omega,
+                           const std::vector<double>& p_e) {
   if (!f_) return;
   std::fprintf(f_, "%.10g", t);
   for (double w : omega) std::fprintf(f_, ",%.12g", w);

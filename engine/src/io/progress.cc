@@ -7,7 +7,10 @@
 namespace kron::io {
 
 Progress::Progress(bool enabled, double t_end)
-    : enabled_(enabled && isatty(STDERR_FILENO)), t_end_(t_end), start_(Clock::now()), last_(start_) {}
+    : enabled_(enabled && isatty(STDERR_FILENO)),
+      t_end_(t_end),
+      start_(Clock::now()),
+      last_(start_) {}
 
 Progress::~Progress() {
   if (shown_) std::fprintf(stderr, "\n");

@@ -1,11 +1,11 @@
 // Reads kron-scenario/1 TOML files with toml++. Every unknown key is refused with its
 // line, so a typo never silently falls back to a default.
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <set>
-
-#include <toml++/toml.h>
 
 #include "kron/engine/error.h"
 #include "kron/engine/scenario.h"
@@ -53,13 +53,19 @@ class Reader {
       return s;
     }
     s.text = Text(n, key);
-    if (s.text == "all") s.kind = Selector::Kind::kAll;
-    else if (s.text == "sources") s.kind = Selector::Kind::kSources;
-    else if (s.text == "loaded") s.kind = Selector::Kind::kLoaded;
-    else if (s.text == "rest") s.kind = Selector::Kind::kRest;
+    if (s.text == "all")
+      s.kind = Selector::Kind::kAll;
+    else if (s.text == "sources")
+      s.kind = Selector::Kind::kSources;
+    else if (s.text == "loaded")
+      s.kind = Selector::Kind::kLoaded;
+    else if (s.text == "rest")
+      s.kind = Selector::Kind::kRest;
     else
-      Fail(n, "'" + key + "' must be \"all\", \"sources\", \"loaded\", \"rest\" or a list of bus "
-              "ids, got \"" + s.text + "\"");
+      Fail(n, "'" + key +
+                  "' must be \"all\", \"sources\", \"loaded\", \"rest\" or a list of bus "
+                  "ids, got \"" +
+                  s.text + "\"");
     return s;
   }
 
@@ -89,8 +95,8 @@ class Reader {
     try {
       root = toml::parse_file(path_);
     } catch (const toml::parse_error& e) {
-      throw Error(path_ + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
-                  std::string(e.description()));
+      throw Error(path_ + ":" + std::to_string(e.source().begin.line) +
+                  ": TOML syntax error: " + std::string(e.description()));
     }
     Scenario sc;
     sc.path = path_;
@@ -101,14 +107,14 @@ class Reader {
       const std::string key(k.str());
       if (key == "format") {
         has_format = true;
-        if (Text(v, key) != "kron-scenario/1")
-          Fail(v, "'format' must be \"kron-scenario/1\"");
+        if (Text(v, key) != "kron-scenario/1") Fail(v, "'format' must be \"kron-scenario/1\"");
       } else if (key == "name") {
         sc.name = Text(v, key);
       } else if (key == "network") {
         const std::filesystem::path p = Text(v, key);
-        sc.network_path = p.is_absolute() ? p.string()
-                                          : (std::filesystem::path(path_).parent_path() / p).string();
+        sc.network_path = p.is_absolute()
+                              ? p.string()
+                              : (std::filesystem::path(path_).parent_path() / p).string();
       } else if (key == "lines") {
         ReadLines(Table(v, key), &sc.lines);
       } else if (key == "node") {
@@ -128,12 +134,13 @@ class Reader {
       }
     }
     if (!has_format) throw Error(path_ + ": missing format = \"kron-scenario/1\"");
-    if (sc.network_path.empty()) throw Error(path_ + ": missing 'network' (path of the network file)");
+    if (sc.network_path.empty())
+      throw Error(path_ + ": missing 'network' (path of the network file)");
     if (sc.nodes.empty()) throw Error(path_ + ": no [[node]] block: every bus needs a node model");
     for (const EventSpec& e : sc.events)
       if (e.t < 0 || e.t > sc.solver.t_end)
-        throw Error(e.where + ": event time " + std::to_string(e.t) + " is outside [0, t_end = " +
-                    std::to_string(sc.solver.t_end) + "]");
+        throw Error(e.where + ": event time " + std::to_string(e.t) +
+                    " is outside [0, t_end = " + std::to_string(sc.solver.t_end) + "]");
     return sc;
   }
 
@@ -142,8 +149,10 @@ class Reader {
     b->where = Where(t);
     for (auto&& [k, v] : t) {
       const std::string key(k.str());
-      if (key == "model") b->model = Text(v, key);
-      else b->params.push_back(Rule(key, v));
+      if (key == "model")
+        b->model = Text(v, key);
+      else
+        b->params.push_back(Rule(key, v));
     }
   }
 
@@ -152,9 +161,12 @@ class Reader {
     b.where = Where(t);
     for (auto&& [k, v] : t) {
       const std::string key(k.str());
-      if (key == "model") b.model = Text(v, key);
-      else if (key == "select") b.select = ReadSelector(v, key);
-      else b.params.push_back(Rule(key, v));
+      if (key == "model")
+        b.model = Text(v, key);
+      else if (key == "select")
+        b.select = ReadSelector(v, key);
+      else
+        b.params.push_back(Rule(key, v));
     }
     if (b.model.empty()) throw Error(b.where + ": [[node]] needs 'model'");
     if (b.select.kind == Selector::Kind::kNone) throw Error(b.where + ": [[node]] needs 'select'");
@@ -167,15 +179,20 @@ class Reader {
     bool has_t = false, has_value = false;
     for (auto&& [k, v] : t) {
       const std::string key(k.str());
-      if (key == "t") { e.t = Number(v, key); has_t = true; }
-      else if (key == "select") e.select = ReadSelector(v, key);
-      else if (key == "param") e.param = Text(v, key);
+      if (key == "t") {
+        e.t = Number(v, key);
+        has_t = true;
+      } else if (key == "select")
+        e.select = ReadSelector(v, key);
+      else if (key == "param")
+        e.param = Text(v, key);
       else if (key == "scale" || key == "set") {
         if (has_value) Fail(v, "give either 'scale' or 'set', not both");
         e.scale = key == "scale";
         e.value = Number(v, key);
         has_value = true;
-      } else Fail(v, "unknown key '" + key + "' in [[event]]");
+      } else
+        Fail(v, "unknown key '" + key + "' in [[event]]");
     }
     if (!has_t || e.param.empty() || !has_value || e.select.kind == Selector::Kind::kNone)
       throw Error(e.where + ": [[event]] needs t, select, param and scale or set");
@@ -185,24 +202,32 @@ class Reader {
   void ReadSolver(const toml::table& t, SolverOptions* s) const {
     for (auto&& [k, v] : t) {
       const std::string key(k.str());
-      if (key == "t_end") s->t_end = Positive(v, key);
-      else if (key == "rtol") s->rtol = Positive(v, key);
-      else if (key == "atol") s->atol = Positive(v, key);
-      else if (key == "max_step") s->max_step = Positive(v, key);
+      if (key == "t_end")
+        s->t_end = Positive(v, key);
+      else if (key == "rtol")
+        s->rtol = Positive(v, key);
+      else if (key == "atol")
+        s->atol = Positive(v, key);
+      else if (key == "max_step")
+        s->max_step = Positive(v, key);
       else if (key == "init") {
         s->init = Text(v, key);
         if (s->init != "steady" && s->init != "flat")
           Fail(v, "'init' must be \"steady\" or \"flat\"");
-      } else Fail(v, "unknown key '" + key + "' in [solver]");
+      } else
+        Fail(v, "unknown key '" + key + "' in [solver]");
     }
   }
 
   void ReadRecord(const toml::table& t, RecordOptions* r) const {
     for (auto&& [k, v] : t) {
       const std::string key(k.str());
-      if (key == "interval") r->interval = Positive(v, key);
-      else if (key == "buses") r->buses = ReadSelector(v, key);
-      else Fail(v, "unknown key '" + key + "' in [record]");
+      if (key == "interval")
+        r->interval = Positive(v, key);
+      else if (key == "buses")
+        r->buses = ReadSelector(v, key);
+      else
+        Fail(v, "unknown key '" + key + "' in [record]");
     }
   }
 

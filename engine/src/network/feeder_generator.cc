@@ -13,7 +13,7 @@ namespace kron {
 namespace {
 
 // 12.47 kV overhead conductors, ohm per km (positive sequence).
-constexpr double kTrunkR = 0.19, kTrunkX = 0.39;    // 336 kcmil ACSR
+constexpr double kTrunkR = 0.19, kTrunkX = 0.39;      // 336 kcmil ACSR
 constexpr double kLateralR = 0.55, kLateralX = 0.45;  // #2 ACSR
 constexpr double kBaseKv = 12.47, kBaseMva = 1.0;
 

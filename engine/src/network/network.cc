@@ -1,9 +1,10 @@
 // Network accessors and the kron-network/1 writer.
+#include "kron/engine/network.h"
+
 #include <cstdio>
 #include <memory>
 
 #include "kron/engine/error.h"
-#include "kron/engine/network.h"
 
 namespace kron {
 

@@ -3,9 +3,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "kron/engine/error.h"
 #include "kron/engine/network.h"
@@ -34,14 +33,21 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
   bool number_float(number_float_t v, const string_t&) override { return Number(v); }
   bool string(string_t& v) override {
     if (depth_ == 1) {
-      if (key_ == "format") format_ = v;
-      else if (key_ == "name") net_->name = v;
+      if (key_ == "format")
+        format_ = v;
+      else if (key_ == "name")
+        net_->name = v;
     } else if (InElement()) {
-      if (key_ == "id" && section_ == kBuses) bus_.id = v, has_id_ = true;
-      else if (key_ == "from" && section_ == kLines) from_ = v;
-      else if (key_ == "to" && section_ == kLines) to_ = v;
-      else if (key_ == "id" || key_ == "from" || key_ == "to" || !IsNumericKey()) return true;
-      else throw Error(Where() + ": '" + key_ + "' must be a number");
+      if (key_ == "id" && section_ == kBuses)
+        bus_.id = v, has_id_ = true;
+      else if (key_ == "from" && section_ == kLines)
+        from_ = v;
+      else if (key_ == "to" && section_ == kLines)
+        to_ = v;
+      else if (key_ == "id" || key_ == "from" || key_ == "to" || !IsNumericKey())
+        return true;
+      else
+        throw Error(Where() + ": '" + key_ + "' must be a number");
     }
     return true;
   }
@@ -104,7 +110,8 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
 
   std::string Where() const {
     const size_t i = section_ == kBuses ? net_->buses.size() : net_->lines.size();
-    std::string w = path_ + ": " + (section_ == kBuses ? "buses[" : "lines[") + std::to_string(i) + "]";
+    std::string w =
+        path_ + ": " + (section_ == kBuses ? "buses[" : "lines[") + std::to_string(i) + "]";
     if (section_ == kBuses && has_id_) w += " (bus '" + bus_.id + "')";
     if (section_ == kLines && !from_.empty() && !to_.empty()) w += " (" + from_ + "–" + to_ + ")";
     return w;
@@ -112,25 +119,38 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
 
   bool Number(double v) {
     if (depth_ == 1) {
-      if (key_ == "base_mva") net_->base_mva = v;
-      else if (key_ == "base_kv") net_->base_kv = v;
-      else if (key_ == "frequency_hz") net_->frequency_hz = v;
+      if (key_ == "base_mva")
+        net_->base_mva = v;
+      else if (key_ == "base_kv")
+        net_->base_kv = v;
+      else if (key_ == "frequency_hz")
+        net_->frequency_hz = v;
       return true;
     }
     if (!InElement()) return true;
     if (!std::isfinite(v)) throw Error(Where() + ": '" + key_ + "' is not a finite number");
     if (section_ == kBuses) {
-      if (key_ == "p_load") bus_.p_load = v;
-      else if (key_ == "q_load") bus_.q_load = v;
-      else if (key_ == "rating") bus_.rating = v;
-      else if (key_ == "id") bus_.id = std::to_string(long(v)), has_id_ = true;
-      else bus_.extra.emplace_back(key_, v);
+      if (key_ == "p_load")
+        bus_.p_load = v;
+      else if (key_ == "q_load")
+        bus_.q_load = v;
+      else if (key_ == "rating")
+        bus_.rating = v;
+      else if (key_ == "id")
+        bus_.id = std::to_string(long(v)), has_id_ = true;
+      else
+        bus_.extra.emplace_back(key_, v);
     } else {
-      if (key_ == "r") line_.r = v;
-      else if (key_ == "x") line_.x = v, has_x_ = true;
-      else if (key_ == "from") from_ = std::to_string(long(v));
-      else if (key_ == "to") to_ = std::to_string(long(v));
-      else line_.extra.emplace_back(key_, v);
+      if (key_ == "r")
+        line_.r = v;
+      else if (key_ == "x")
+        line_.x = v, has_x_ = true;
+      else if (key_ == "from")
+        from_ = std::to_string(long(v));
+      else if (key_ == "to")
+        to_ = std::to_string(long(v));
+      else
+        line_.extra.emplace_back(key_, v);
     }
     return true;
   }
@@ -153,7 +173,8 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
     // Messages are built only on failure: this runs once per bus and line.
     if (section_ == kBuses) {
       if (!has_id_) throw Error(Where() + ": bus has no 'id'");
-      if (bus_.rating < 0) throw Error(Where() + ": rating must be >= 0, got " + std::to_string(bus_.rating));
+      if (bus_.rating < 0)
+        throw Error(Where() + ": rating must be >= 0, got " + std::to_string(bus_.rating));
       const size_t index = net_->buses.size();
       if (!net_->bus_index.emplace(bus_.id, index).second)
         throw Error(Where() + ": duplicate bus id '" + bus_.id + "'");
@@ -161,8 +182,10 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
     } else if (section_ == kLines) {
       if (from_.empty() || to_.empty()) throw Error(Where() + ": line needs 'from' and 'to'");
       if (!has_x_) throw Error(Where() + ": line has no reactance 'x'");
-      if (!(line_.x > 0)) throw Error(Where() + ": reactance x must be > 0, got " + std::to_string(line_.x));
-      if (line_.r < 0) throw Error(Where() + ": resistance r must be >= 0, got " + std::to_string(line_.r));
+      if (!(line_.x > 0))
+        throw Error(Where() + ": reactance x must be > 0, got " + std::to_string(line_.x));
+      if (line_.r < 0)
+        throw Error(Where() + ": resistance r must be >= 0, got " + std::to_string(line_.r));
       if (from_ == to_) throw Error(Where() + ": line connects bus '" + from_ + "' to itself");
       line_.from = Index(from_);
       line_.to = Index(to_);

@@ -10,9 +10,9 @@
 namespace kron {
 namespace {
 
-using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS,
-                                    boost::no_property,
-                                    boost::property<boost::edge_index_t, size_t>>;
+using Graph =
+    boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
+                          boost::property<boost::edge_index_t, size_t>>;
 
 // Records the tree edge that discovers each vertex, and the depth.
 class TreeRecorder : public boost::default_bfs_visitor {
@@ -20,9 +20,7 @@ class TreeRecorder : public boost::default_bfs_visitor {
   TreeRecorder(std::vector<long>* parent_line, std::vector<size_t>* depth,
                std::vector<size_t>* order)
       : parent_line_(parent_line), depth_(depth), order_(order) {}
-  void discover_vertex(Graph::vertex_descriptor v, const Graph&) const {
-    order_->push_back(v);
-  }
+  void discover_vertex(Graph::vertex_descriptor v, const Graph&) const { order_->push_back(v); }
   void tree_edge(Graph::edge_descriptor e, const Graph& g) const {
     const auto u = boost::source(e, g), v = boost::target(e, g);
     (*parent_line_)[v] = static_cast<long>(boost::get(boost::edge_index, g, e));
@@ -68,8 +66,8 @@ Topology AnalyzeTopology(const Network& net) {
   t.bfs_order.reserve(n);
   std::vector<bool> rooted(t.n_islands, false);
   std::vector<boost::default_color_type> color(n, boost::white_color);
-  auto color_map = boost::make_iterator_property_map(color.begin(),
-                                                     boost::get(boost::vertex_index, g));
+  auto color_map =
+      boost::make_iterator_property_map(color.begin(), boost::get(boost::vertex_index, g));
   TreeRecorder rec(&t.parent_line, &depth, &t.bfs_order);
   for (size_t v = 0; v < n; ++v) {
     if (rooted[t.island[v]]) continue;
@@ -80,7 +78,8 @@ Topology AnalyzeTopology(const Network& net) {
 
   t.dfs_position.assign(n, 0);
   std::fill(color.begin(), color.end(), boost::white_color);
-  boost::depth_first_search(g, boost::visitor(PreorderRecorder(&t.dfs_position)).color_map(color_map));
+  boost::depth_first_search(g,
+                            boost::visitor(PreorderRecorder(&t.dfs_position)).color_map(color_map));
   return t;
 }
 

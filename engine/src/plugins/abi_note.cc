@@ -11,12 +11,13 @@
 
 namespace kron {
 
-bool ReadAbiNote(const std::string& path, uint32_t* major, uint32_t* minor,
-                 std::string* reason) {
+bool ReadAbiNote(const std::string& path, uint32_t* major, uint32_t* minor, std::string* reason) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return *reason = "cannot open file", false;
   std::vector<char> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto fits = [&](size_t off, size_t len) { return off <= file.size() && len <= file.size() - off; };
+  auto fits = [&](size_t off, size_t len) {
+    return off <= file.size() && len <= file.size() - off;
+  };
 
   Elf64_Ehdr eh;
   if (!fits(0, sizeof eh)) return *reason = "not an ELF file", false;
@@ -25,8 +26,8 @@ bool ReadAbiNote(const std::string& path, uint32_t* major, uint32_t* minor,
   if (eh.e_ident[EI_CLASS] != ELFCLASS64 || eh.e_ident[EI_DATA] != ELFDATA2LSB)
     return *reason = "not a 64-bit little-endian ELF file", false;
   if (eh.e_type != ET_DYN) return *reason = "not a shared library", false;
-  if (eh.e_shentsize != sizeof(Elf64_Shdr) || !fits(eh.e_shoff, size_t(eh.e_shnum) * sizeof(Elf64_Shdr)) ||
-      eh.e_shstrndx >= eh.e_shnum)
+  if (eh.e_shentsize != sizeof(Elf64_Shdr) ||
+      !fits(eh.e_shoff, size_t(eh.e_shnum) * sizeof(Elf64_Shdr)) || eh.e_shstrndx >= eh.e_shnum)
     return *reason = "corrupt ELF section table", false;
 
   std::vector<Elf64_Shdr> sh(eh.e_shnum);
@@ -47,7 +48,8 @@ bool ReadAbiNote(const std::string& path, uint32_t* major, uint32_t* minor,
     *minor = note.abi_minor;
     return true;
   }
-  return *reason = "not a kron plugin: no " KRON_NOTE_SECTION " ABI note (build it with "
+  return *reason = "not a kron plugin: no " KRON_NOTE_SECTION
+                   " ABI note (build it with "
                    "kron_add_plugin and KRON_SDK_PLUGIN or KRON_PLUGIN_ABI_NOTE)",
          false;
 }

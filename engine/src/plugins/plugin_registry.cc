@@ -1,5 +1,7 @@
 // Loads plugin libraries with dlopen(RTLD_NOW | RTLD_LOCAL) after checking their ABI
 // note; collects failures with reasons (OpenMM's loadPluginsFromDirectory habit).
+#include "kron/engine/plugin_registry.h"
+
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -9,7 +11,6 @@
 #include <sstream>
 
 #include "kron/engine/error.h"
-#include "kron/engine/plugin_registry.h"
 
 namespace kron {
 
@@ -122,7 +123,8 @@ const kron_model& PluginRegistry::Require(const std::string& id, const std::stri
   std::string msg = context + ": unknown model id '" + id + "'; known:";
   for (const ModelInfo& m : models_) msg += std::string(" ") + m.model->id;
   if (models_.empty()) msg += " none (no plugin found; set KRON_PLUGIN_PATH or use --plugin)";
-  for (const LoadFailure& f : failures_) msg += "\n  plugin not loaded: " + f.path + ": " + f.reason;
+  for (const LoadFailure& f : failures_)
+    msg += "\n  plugin not loaded: " + f.path + ": " + f.reason;
   throw Error(msg);
 }
 

@@ -31,7 +31,9 @@ double WeightedSquareSum(N_Vector xv, N_Vector wv, N_Vector maskv) {
 }
 
 sunrealtype WSqrSumLocal(N_Vector x, N_Vector w) { return WeightedSquareSum(x, w, nullptr); }
-sunrealtype WSqrSumMaskLocal(N_Vector x, N_Vector w, N_Vector id) { return WeightedSquareSum(x, w, id); }
+sunrealtype WSqrSumMaskLocal(N_Vector x, N_Vector w, N_Vector id) {
+  return WeightedSquareSum(x, w, id);
+}
 sunrealtype WrmsNorm(N_Vector x, N_Vector w) {
   return std::sqrt(WeightedSquareSum(x, w, nullptr) / double(NV_LENGTH_S(x)));
 }

@@ -19,9 +19,9 @@ KluSolver::KluSolver(const assembly::SparsePattern& pattern, std::vector<int64_t
   klu_l_defaults(&impl_->common);
   auto* ap = const_cast<int64_t*>(pattern.colptr.data());
   auto* ai = const_cast<int64_t*>(pattern.rowind.data());
-  impl_->symbolic = order.empty()
-                        ? klu_l_analyze(pattern.n, ap, ai, &impl_->common)
-                        : klu_l_analyze_given(pattern.n, ap, ai, order.data(), order.data(), &impl_->common);
+  impl_->symbolic = order.empty() ? klu_l_analyze(pattern.n, ap, ai, &impl_->common)
+                                  : klu_l_analyze_given(pattern.n, ap, ai, order.data(),
+                                                        order.data(), &impl_->common);
   if (!impl_->symbolic) {
     const int status = impl_->common.status;
     delete impl_;

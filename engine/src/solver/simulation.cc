@@ -1,17 +1,16 @@
 // IDA (SUNDIALS) with KLU, through kron's linear-solver adapter, on the study's fixed pattern.
 #include "kron/engine/simulation.h"
 
+#include <ida/ida.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunmatrix/sunmatrix_sparse.h>
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-
-#include <ida/ida.h>
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sunmatrix/sunmatrix_sparse.h>
 
 #include "../assembly/sparse_pattern.h"
 #include "../assembly/system.h"
@@ -21,8 +20,8 @@
 #include "fast_vector_ops.h"
 #include "klu_linear_solver.h"
 #include "klu_solver.h"
-#include "tree_ordering.h"
 #include "kron/engine/error.h"
+#include "tree_ordering.h"
 
 namespace kron {
 namespace {
@@ -81,8 +80,8 @@ struct Ida {
 
 void Check(int flag, const char* what, const Context& c) {
   if (flag < 0)
-    throw Error(std::string("IDA ") + what + " failed (flag " + std::to_string(flag) + "): " +
-                c.last_ida_message);
+    throw Error(std::string("IDA ") + what + " failed (flag " + std::to_string(flag) +
+                "): " + c.last_ida_message);
 }
 
 long PeakRssKb() {
@@ -141,7 +140,8 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
     }
     events.push_back(std::move(ev));
   }
-  std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
+  std::stable_sort(events.begin(), events.end(),
+                   [](const Event& a, const Event& b) { return a.t < b.t; });
 
   const Selector& rec_sel = sc.record.buses;
   const std::vector<size_t> rec = rec_sel.kind == Selector::Kind::kIds && rec_sel.ids.empty()
@@ -185,7 +185,8 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   res.stats.setup_s = progress.Elapsed() - setup_start;
   const double t_end = sc.solver.t_end;
   auto consistent_ic = [&](double t) {
-    Check(IDACalcIC(ida.mem, IDA_YA_YDP_INIT, t + std::min(1e-3, 1e-4 * t_end)), "consistent initialization", c);
+    Check(IDACalcIC(ida.mem, IDA_YA_YDP_INIT, t + std::min(1e-3, 1e-4 * t_end)),
+          "consistent initialization", c);
     Check(IDAGetConsistentIC(ida.mem, ida.y, ida.yp), "consistent initialization", c);
   };
   if (sc.solver.init == "flat") {
@@ -193,7 +194,8 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
       consistent_ic(0.0);
     } catch (const Error& e) {
       throw Error(sc.path + ": the flat start (θ = 0) could not be made consistent: " +
-                  std::string(e.what()) + "; start from the synchronized state with init = \"steady\"");
+                  std::string(e.what()) +
+                  "; start from the synchronized state with init = \"steady\"");
     }
   }
 
@@ -236,15 +238,16 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
             std::vector<double> f(n);
             std::string worst;
             if (IDAGetCurrentY(ida.mem, &ycur) == 0 && IDAGetCurrentYp(ida.mem, &ypcur) == 0 &&
-                sys.Residual(tcur, N_VGetArrayPointer(ycur), N_VGetArrayPointer(ypcur), f.data()) == 0 &&
+                sys.Residual(tcur, N_VGetArrayPointer(ycur), N_VGetArrayPointer(ypcur), f.data()) ==
+                    0 &&
                 n > 0) {
               size_t at = 0;
               for (size_t k = 1; k < n; ++k)
                 if (std::abs(f[k]) > std::abs(f[at])) at = k;
               worst = "; worst residual " + Num(f[at]) + " in the row of " + sys.VariableName(at);
             }
-            throw Error("solver failed at t = " + Num(tcur) + " s, step size h = " + Num(h) + " s: " +
-                        c.last_ida_message + worst);
+            throw Error("solver failed at t = " + Num(tcur) + " s, step size h = " + Num(h) +
+                        " s: " + c.last_ida_message + worst);
           }
           t = tret;
           if (t >= t_row * (1 - 1e-12)) record(t), ++next_row;
@@ -260,7 +263,8 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
         for (size_t b : ev.buses) {
           double v = 0;
           study.NodeParam(b, ev.spec->param, &v);
-          study.SetNodeParam(b, ev.spec->param, ev.spec->scale ? v * ev.spec->value : ev.spec->value);
+          study.SetNodeParam(b, ev.spec->param,
+                             ev.spec->scale ? v * ev.spec->value : ev.spec->value);
         }
         changed = true;
       }

@@ -5,11 +5,11 @@
 #include <cstdio>
 
 #include "../assembly/sparse_pattern.h"
-#include "../io/number.h"
 #include "../assembly/system.h"
+#include "../io/number.h"
 #include "klu_solver.h"
-#include "tree_ordering.h"
 #include "kron/engine/error.h"
+#include "tree_ordering.h"
 
 namespace kron {
 namespace {
@@ -75,13 +75,15 @@ class ShiftedSystem {
 
   void Residual(const double* x, double* f) {
     Derivatives(x);
-    if (sys_.Residual(t_, x, yp_.data(), f) != 0) throw Error("a plugin residual failed in the steady-state solve");
+    if (sys_.Residual(t_, x, yp_.data(), f) != 0)
+      throw Error("a plugin residual failed in the steady-state solve");
     for (size_t i = 0; i < k_; ++i) f[n_ + i] = x[ref_var_[i]];
   }
 
   void Jacobian(const double* x) {
     Derivatives(x);
-    if (sys_.Jacobian(t_, x, yp_.data()) != 0) throw Error("a plugin Jacobian failed in the steady-state solve");
+    if (sys_.Jacobian(t_, x, yp_.data()) != 0)
+      throw Error("a plugin Jacobian failed in the steady-state solve");
     std::fill(values_.begin(), values_.end(), 0.0);
     const size_t m = sys_.contrib_row().size();
     const auto& slot = pattern_.slot;
@@ -126,7 +128,8 @@ int Newton(ShiftedSystem& s, solver::KluSolver& klu, std::vector<double>& x, con
   for (int it = 0; it < 50; ++it) {
     if (norm < 1e-11) return it;
     s.Jacobian(x.data());
-    if (!klu.Factor(s.values().data())) throw Error(std::string(what) + ": singular Jacobian in Newton");
+    if (!klu.Factor(s.values().data()))
+      throw Error(std::string(what) + ": singular Jacobian in Newton");
     dx = f;
     klu.Solve(dx.data());
     double lambda = 1.0, tnorm = HUGE_VAL;
@@ -194,7 +197,8 @@ Feasibility DcFeasibility(Study& study, ShiftedSystem& shifted, solver::KluSolve
   if (!(fz.gamma < 1.0))
     throw Error("infeasible operating point: " + DescribeFeasibility(study, fz) +
                 " ≥ 1, so no synchronized state exists (Theorem 3.2); reduce the loading by a "
-                "factor of at least " + Num(1.0 / fz.gamma));
+                "factor of at least " +
+                Num(1.0 / fz.gamma));
   return fz;
 }
 

@@ -67,10 +67,10 @@ void WriteNetwork(const Network& net, const std::string& path);
 /// Graph facts computed with Boost.Graph.
 struct Topology {
   size_t n_islands = 0;
-  std::vector<int> island;       ///< island of each bus, 0-based
+  std::vector<int> island;  ///< island of each bus, 0-based
   std::vector<size_t> island_size;
-  bool radial = false;           ///< a forest: no cycle
-  size_t n_cycles = 0;           ///< independent cycles: |E| − |V| + islands
+  bool radial = false;  ///< a forest: no cycle
+  size_t n_cycles = 0;  ///< independent cycles: |E| − |V| + islands
   /// Breadth-first order of each island from its first bus; parent_line[root] = -1.
   std::vector<size_t> bfs_order;
   std::vector<long> parent_line;

@@ -63,8 +63,7 @@ std::string ProgramPluginDirectory();
 /// Reads the ABI note (".note.kron") from a plugin file without loading it.
 /// Returns false with a reason when the file is not an ELF shared object or has no
 /// note; otherwise sets *major and *minor.
-bool ReadAbiNote(const std::string& path, uint32_t* major, uint32_t* minor,
-                 std::string* reason);
+bool ReadAbiNote(const std::string& path, uint32_t* major, uint32_t* minor, std::string* reason);
 
 }  // namespace kron
 

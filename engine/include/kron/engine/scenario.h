@@ -45,7 +45,7 @@ struct EventSpec {
   double t = 0.0;
   Selector select;
   std::string param;
-  bool scale = true;   ///< true: multiply by value; false: set to value
+  bool scale = true;  ///< true: multiply by value; false: set to value
   double value = 1.0;
   std::string where;
 };
@@ -54,8 +54,8 @@ struct SolverOptions {
   double t_end = 10.0;
   double rtol = 1e-6;
   double atol = 1e-8;
-  double max_step = 0.0;       ///< 0: no limit
-  std::string init = "steady"; ///< "steady" (synchronized state) or "flat" (θ = 0)
+  double max_step = 0.0;        ///< 0: no limit
+  std::string init = "steady";  ///< "steady" (synchronized state) or "flat" (θ = 0)
 };
 
 struct RecordOptions {

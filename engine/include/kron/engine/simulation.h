@@ -19,8 +19,8 @@
 namespace kron {
 
 struct SimulationOptions {
-  std::string out_dir;    ///< timeseries.csv and summary.json go here ("" = none)
-  bool progress = true;   ///< show progress on stderr when it is a terminal
+  std::string out_dir;   ///< timeseries.csv and summary.json go here ("" = none)
+  bool progress = true;  ///< show progress on stderr when it is a terminal
 };
 
 struct SolverStats {
@@ -28,18 +28,18 @@ struct SolverStats {
   long newton_iters = 0;
   long residual_evals = 0;
   long jacobian_evals = 0;
-  double wall_s = 0.0;       ///< the whole Simulate call
-  double steady_s = 0.0;     ///< of which steady state and feasibility checks
-  double setup_s = 0.0;      ///< of which pattern, KLU analysis and IDA setup
+  double wall_s = 0.0;    ///< the whole Simulate call
+  double steady_s = 0.0;  ///< of which steady state and feasibility checks
+  double setup_s = 0.0;   ///< of which pattern, KLU analysis and IDA setup
   long peak_rss_kb = 0;
 };
 
 struct SimulationResult {
   bool ok = false;
-  std::string error;        ///< why the run stopped early (when !ok)
+  std::string error;  ///< why the run stopped early (when !ok)
   double t_reached = 0.0;
   SolverStats stats;
-  Feasibility feasibility;  ///< at t = 0
+  Feasibility feasibility;         ///< at t = 0
   std::vector<double> omega_sync;  ///< of the initial steady state, per island (init = "steady")
   std::vector<double> y, yp;       ///< final state
   std::vector<double> theta, omega, p_e;  ///< final, per bus

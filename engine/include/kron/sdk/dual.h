@@ -60,21 +60,40 @@ constexpr Dual<N> operator-(Dual<N> a) {
   return a;
 }
 template <int N>
-constexpr Dual<N> operator+(Dual<N> a, const Dual<N>& b) { return a += b; }
+constexpr Dual<N> operator+(Dual<N> a, const Dual<N>& b) {
+  return a += b;
+}
 template <int N>
-constexpr Dual<N> operator-(Dual<N> a, const Dual<N>& b) { return a -= b; }
+constexpr Dual<N> operator-(Dual<N> a, const Dual<N>& b) {
+  return a -= b;
+}
 template <int N>
-constexpr Dual<N> operator*(Dual<N> a, const Dual<N>& b) { return a *= b; }
+constexpr Dual<N> operator*(Dual<N> a, const Dual<N>& b) {
+  return a *= b;
+}
 template <int N>
-constexpr Dual<N> operator/(Dual<N> a, const Dual<N>& b) { return a /= b; }
+constexpr Dual<N> operator/(Dual<N> a, const Dual<N>& b) {
+  return a /= b;
+}
 template <int N>
-constexpr Dual<N> operator+(Dual<N> a, double b) { a.v += b; return a; }
+constexpr Dual<N> operator+(Dual<N> a, double b) {
+  a.v += b;
+  return a;
+}
 template <int N>
-constexpr Dual<N> operator+(double a, Dual<N> b) { b.v += a; return b; }
+constexpr Dual<N> operator+(double a, Dual<N> b) {
+  b.v += a;
+  return b;
+}
 template <int N>
-constexpr Dual<N> operator-(Dual<N> a, double b) { a.v -= b; return a; }
+constexpr Dual<N> operator-(Dual<N> a, double b) {
+  a.v -= b;
+  return a;
+}
 template <int N>
-constexpr Dual<N> operator-(double a, const Dual<N>& b) { return Dual<N>(a) - b; }
+constexpr Dual<N> operator-(double a, const Dual<N>& b) {
+  return Dual<N>(a) - b;
+}
 template <int N>
 constexpr Dual<N> operator*(Dual<N> a, double b) {
   a.v *= b;
@@ -82,11 +101,17 @@ constexpr Dual<N> operator*(Dual<N> a, double b) {
   return a;
 }
 template <int N>
-constexpr Dual<N> operator*(double a, Dual<N> b) { return b * a; }
+constexpr Dual<N> operator*(double a, Dual<N> b) {
+  return b * a;
+}
 template <int N>
-constexpr Dual<N> operator/(Dual<N> a, double b) { return a * (1.0 / b); }
+constexpr Dual<N> operator/(Dual<N> a, double b) {
+  return a * (1.0 / b);
+}
 template <int N>
-constexpr Dual<N> operator/(double a, const Dual<N>& b) { return Dual<N>(a) / b; }
+constexpr Dual<N> operator/(double a, const Dual<N>& b) {
+  return Dual<N>(a) / b;
+}
 
 // Elementary functions: value f(v), derivative f'(v) times the gradient.
 template <int N>
@@ -96,16 +121,22 @@ Dual<N> Chain(const Dual<N>& a, double f, double df) {
   return r;
 }
 template <int N>
-Dual<N> sin(const Dual<N>& a) { return Chain(a, std::sin(a.v), std::cos(a.v)); }
+Dual<N> sin(const Dual<N>& a) {
+  return Chain(a, std::sin(a.v), std::cos(a.v));
+}
 template <int N>
-Dual<N> cos(const Dual<N>& a) { return Chain(a, std::cos(a.v), -std::sin(a.v)); }
+Dual<N> cos(const Dual<N>& a) {
+  return Chain(a, std::cos(a.v), -std::sin(a.v));
+}
 template <int N>
 Dual<N> exp(const Dual<N>& a) {
   const double e = std::exp(a.v);
   return Chain(a, e, e);
 }
 template <int N>
-Dual<N> log(const Dual<N>& a) { return Chain(a, std::log(a.v), 1.0 / a.v); }
+Dual<N> log(const Dual<N>& a) {
+  return Chain(a, std::log(a.v), 1.0 / a.v);
+}
 template <int N>
 Dual<N> sqrt(const Dual<N>& a) {
   const double s = std::sqrt(a.v);
@@ -134,7 +165,9 @@ inline double tanh(double a) { return std::tanh(a); }
 /// The value part of a scalar, for code templated on double or Dual.
 inline double Value(double x) { return x; }
 template <int N>
-double Value(const Dual<N>& x) { return x.v; }
+double Value(const Dual<N>& x) {
+  return x.v;
+}
 
 }  // namespace kron::sdk
 

@@ -58,14 +58,12 @@ struct Param {
 
 /// A required parameter (no default).
 constexpr Param Required(const char* name, const char* unit, const char* doc,
-                         double min_value = -kInf, double max_value = kInf,
-                         uint32_t flags = 0) {
+                         double min_value = -kInf, double max_value = kInf, uint32_t flags = 0) {
   return {name, unit, doc, 0.0, min_value, max_value, flags | KRON_PARAM_REQUIRED};
 }
 /// An optional parameter with a default.
-constexpr Param Optional(const char* name, const char* unit, const char* doc,
-                         double default_value, double min_value = -kInf,
-                         double max_value = kInf, uint32_t flags = 0) {
+constexpr Param Optional(const char* name, const char* unit, const char* doc, double default_value,
+                         double min_value = -kInf, double max_value = kInf, uint32_t flags = 0) {
   return {name, unit, doc, default_value, min_value, max_value, flags};
 }
 
@@ -121,31 +119,28 @@ template <std::size_t N>
 std::array<kron_input_spec, N> ToAbi(const std::array<Input, N>& in) {
   std::array<kron_input_spec, N> out{};
   for (std::size_t i = 0; i < N; ++i)
-    out[i] = {sizeof(kron_input_spec), in[i].name, in[i].unit, in[i].doc,
-              in[i].unconnected_value};
+    out[i] = {sizeof(kron_input_spec), in[i].name, in[i].unit, in[i].doc, in[i].unconnected_value};
   return out;
 }
 template <std::size_t N>
 std::array<kron_output_spec, N> ToAbi(const std::array<Output, N>& in) {
   std::array<kron_output_spec, N> out{};
   for (std::size_t i = 0; i < N; ++i)
-    out[i] = {sizeof(kron_output_spec), in[i].name, in[i].unit, in[i].var,
-              in[i].derivative};
+    out[i] = {sizeof(kron_output_spec), in[i].name, in[i].unit, in[i].var, in[i].derivative};
   return out;
 }
 template <std::size_t N>
 std::array<kron_port_quantity, N> ToAbi(const std::array<PortQuantity, N>& in) {
   std::array<kron_port_quantity, N> out{};
   for (std::size_t i = 0; i < N; ++i)
-    out[i] = {sizeof(kron_port_quantity), in[i].potential, in[i].potential_var,
-              in[i].flow_row, in[i].flow_coef};
+    out[i] = {sizeof(kron_port_quantity), in[i].potential, in[i].potential_var, in[i].flow_row,
+              in[i].flow_coef};
   return out;
 }
 template <std::size_t N>
 std::array<kron_port_quantity, N> ToAbi(const std::array<const char*, N>& in) {
   std::array<kron_port_quantity, N> out{};
-  for (std::size_t i = 0; i < N; ++i)
-    out[i] = {sizeof(kron_port_quantity), in[i], -1, -1, 0.0};
+  for (std::size_t i = 0; i < N; ++i) out[i] = {sizeof(kron_port_quantity), in[i], -1, -1, 0.0};
   return out;
 }
 
@@ -159,8 +154,7 @@ concept HasValidate = requires(const double* p) {
 };
 
 template <class M>
-int Validate(void*, const double* params, size_t count, size_t* bad, char* err,
-             size_t err_len) {
+int Validate(void*, const double* params, size_t count, size_t* bad, char* err, size_t err_len) {
   if constexpr (HasValidate<M>) {
     constexpr std::size_t np = M::kParams.size();
     for (size_t k = 0; k < count; ++k) {
@@ -186,8 +180,8 @@ struct NodeTables {
   std::array<kron_input_spec, ni> inputs = ToAbi(M::kInputs);
   std::array<kron_output_spec, M::kOutputs.size()> outputs = ToAbi(M::kOutputs);
   std::array<kron_port_quantity, M::kPort.size()> quantities = ToAbi(M::kPort);
-  kron_port_spec port{sizeof(kron_port_spec), M::kLayer,
-                      static_cast<uint32_t>(M::kPort.size()), quantities.data()};
+  kron_port_spec port{sizeof(kron_port_spec), M::kLayer, static_cast<uint32_t>(M::kPort.size()),
+                      quantities.data()};
 
   static NodeTables& Get() {
     static NodeTables tables;
@@ -222,8 +216,7 @@ int NodeResidual(void*, const kron_batch* b, double t, double* res) {
 }
 
 template <class M>
-int NodeJacobian(void*, const kron_batch* b, double t, double* d_y, double* d_yp,
-                 double* d_in) {
+int NodeJacobian(void*, const kron_batch* b, double t, double* d_y, double* d_yp, double* d_in) {
   (void)t;
   using Tb = NodeTables<M>;
   constexpr int nv = static_cast<int>(Tb::nv), ni = static_cast<int>(Tb::ni);
@@ -309,20 +302,28 @@ int EdgeJacobian(void*, const kron_batch* b, double t, double* d_y, double*, dou
 }
 
 template <class M>
-concept EdgeModel = requires { M::kQuantities; };
+concept EdgeModel = requires {
+  M::kQuantities;
+};
 
 template <class M>
 kron_model MakeModel() {
   if constexpr (EdgeModel<M>) {
     auto& t = EdgeTables<M>::Get();
-    return {sizeof(kron_model), M::kId, M::kVersion, M::kDoc, KRON_MODEL_EDGE,
-            static_cast<uint32_t>(t.params.size()), t.params.data(), nullptr,
-            &BindEdge<M>, &Validate<M>, &EdgeResidual<M>, &EdgeJacobian<M>};
+    return {sizeof(kron_model), M::kId,
+            M::kVersion,        M::kDoc,
+            KRON_MODEL_EDGE,    static_cast<uint32_t>(t.params.size()),
+            t.params.data(),    nullptr,
+            &BindEdge<M>,       &Validate<M>,
+            &EdgeResidual<M>,   &EdgeJacobian<M>};
   } else {
     auto& t = NodeTables<M>::Get();
-    return {sizeof(kron_model), M::kId, M::kVersion, M::kDoc, KRON_MODEL_NODE,
-            static_cast<uint32_t>(t.params.size()), t.params.data(), nullptr,
-            &BindNode<M>, &Validate<M>, &NodeResidual<M>, &NodeJacobian<M>};
+    return {sizeof(kron_model), M::kId,
+            M::kVersion,        M::kDoc,
+            KRON_MODEL_NODE,    static_cast<uint32_t>(t.params.size()),
+            t.params.data(),    nullptr,
+            &BindNode<M>,       &Validate<M>,
+            &NodeResidual<M>,   &NodeJacobian<M>};
   }
 }
 
@@ -333,8 +334,11 @@ template <class... Ms>
 const kron_plugin* PluginTable(const char* name, uint32_t host_abi_major) {
   if (host_abi_major != KRON_ABI_MAJOR) return nullptr;
   static const std::array<kron_model, sizeof...(Ms)> models{detail::MakeModel<Ms>()...};
-  static const kron_plugin plugin{sizeof(kron_plugin), KRON_ABI_MAJOR, KRON_ABI_MINOR,
-                                  name, static_cast<uint32_t>(models.size()),
+  static const kron_plugin plugin{sizeof(kron_plugin),
+                                  KRON_ABI_MAJOR,
+                                  KRON_ABI_MINOR,
+                                  name,
+                                  static_cast<uint32_t>(models.size()),
                                   models.data()};
   return &plugin;
 }
@@ -342,11 +346,10 @@ const kron_plugin* PluginTable(const char* name, uint32_t host_abi_major) {
 }  // namespace kron::sdk
 
 /// Define the plugin's entry symbol and ABI note for the listed model structs.
-#define KRON_SDK_PLUGIN(plugin_name, ...)                                      \
-  KRON_PLUGIN_ABI_NOTE;                                                        \
-  extern "C" KRON_PLUGIN_EXPORT const kron_plugin* kron_plugin_entry(          \
-      uint32_t host_abi_major) {                                               \
-    return ::kron::sdk::PluginTable<__VA_ARGS__>(plugin_name, host_abi_major); \
+#define KRON_SDK_PLUGIN(plugin_name, ...)                                                       \
+  KRON_PLUGIN_ABI_NOTE;                                                                         \
+  extern "C" KRON_PLUGIN_EXPORT const kron_plugin* kron_plugin_entry(uint32_t host_abi_major) { \
+    return ::kron::sdk::PluginTable<__VA_ARGS__>(plugin_name, host_abi_major);                  \
   }
 
 #endif  // KRON_SDK_MODEL_H_

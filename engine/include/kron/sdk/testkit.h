@@ -24,18 +24,18 @@ namespace kron::testkit {
 
 /// Options of CheckJacobian.
 struct JacobianCheckOptions {
-  int points = 20;          ///< random points to test
-  uint64_t seed = 20160101; ///< seed of the point generator
-  double tolerance = 1e-6;  ///< largest acceptable entry error
+  int points = 20;           ///< random points to test
+  uint64_t seed = 20160101;  ///< seed of the point generator
+  double tolerance = 1e-6;   ///< largest acceptable entry error
 };
 
 /// Outcome of CheckJacobian.
 struct JacobianCheckReport {
   bool ok = false;
-  double worst_error = 0.0; ///< largest entry error over all points
-  std::string where;        ///< which entry ("d res[0] / d yp[0] at point 3")
-  std::string error;        ///< set when the check could not run (bind failed, ...)
-  bool no_jacobian = false; ///< the model has no Jacobian callback (the engine differences)
+  double worst_error = 0.0;  ///< largest entry error over all points
+  std::string where;         ///< which entry ("d res[0] / d yp[0] at point 3")
+  std::string error;         ///< set when the check could not run (bind failed, ...)
+  bool no_jacobian = false;  ///< the model has no Jacobian callback (the engine differences)
 };
 
 namespace detail {
@@ -58,7 +58,10 @@ struct Point {
 };
 
 inline int Evaluate(const kron_model& m, const Point& p, size_t n_res, double* res) {
-  kron_batch b{sizeof(kron_batch), 1, p.params.data(), p.y.data(),
+  kron_batch b{sizeof(kron_batch),
+               1,
+               p.params.data(),
+               p.y.data(),
                p.yp.empty() ? nullptr : p.yp.data(),
                p.inputs.empty() ? nullptr : p.inputs.data()};
   std::fill(res, res + n_res, 0.0);
@@ -103,8 +106,12 @@ inline JacobianCheckReport CheckJacobian(const kron_model& m,
       for (size_t k = 0; k < nv; ++k) p.yp.push_back(u(rng));
     for (size_t k = 0; k < ni; ++k) p.inputs.push_back(u(rng));
 
-    kron_batch b{sizeof(kron_batch), 1, p.params.data(), p.y.data(),
-                 edge ? nullptr : p.yp.data(), ni ? p.inputs.data() : nullptr};
+    kron_batch b{sizeof(kron_batch),
+                 1,
+                 p.params.data(),
+                 p.y.data(),
+                 edge ? nullptr : p.yp.data(),
+                 ni ? p.inputs.data() : nullptr};
     if (m.jacobian(m.model_data, &b, 0.0, d_y.data(), edge ? nullptr : d_yp.data(),
                    edge ? nullptr : d_in.data()) != 0) {
       rep.error = "jacobian callback failed at point " + std::to_string(point);
@@ -117,9 +124,8 @@ inline JacobianCheckReport CheckJacobian(const kron_model& m,
       size_t cols;
       const char* name;
     };
-    const Block blocks[3] = {{&p.y, &d_y, nv, "y"},
-                             {&p.yp, &d_yp, edge ? 0 : nv, "yp"},
-                             {&p.inputs, &d_in, ni, "in"}};
+    const Block blocks[3] = {
+        {&p.y, &d_y, nv, "y"}, {&p.yp, &d_yp, edge ? 0 : nv, "yp"}, {&p.inputs, &d_in, ni, "in"}};
     for (const Block& blk : blocks) {
       for (size_t j = 0; j < blk.cols; ++j) {
         const double x0 = (*blk.x)[j];
