@@ -1,3 +1,4 @@
 kron_add_plugin(kron_inverter_droop SOURCES inverter_droop/droop_inverter.cc)
 kron_add_plugin(kron_load_constant_power SOURCES load_constant_power/constant_power_load.cc)
 kron_add_plugin(kron_line_inductive SOURCES line_inductive/inductive_line.cc)
+kron_add_plugin(kron_secondary_integral SOURCES secondary_integral/integral_control.cc)

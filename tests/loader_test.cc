@@ -20,7 +20,8 @@ TEST(Loader, LoadsTheFirstPartyPlugins) {
   PluginRegistry r;
   r.LoadDirectory(KRON_TEST_PLUGIN_DIR);
   EXPECT_TRUE(r.failures().empty());
-  for (const char* id : {"kron.inverter.droop", "kron.load.constant_power", "kron.line.inductive"})
+  for (const char* id : {"kron.inverter.droop", "kron.load.constant_power", "kron.line.inductive",
+                         "kron.secondary.integral"})
     EXPECT_NE(r.Find(id), nullptr) << id;
 }
 
@@ -63,11 +64,12 @@ TEST(Loader, MissingFileAndNonElfFile) {
 TEST(Loader, DuplicateModelIdRefusedOthersKept) {
   PluginRegistry r;
   r.LoadDirectory(KRON_TEST_PLUGIN_DIR);
+  const size_t before = r.models().size();
   EXPECT_FALSE(r.LoadFile(kBad + "/libbad_duplicate_id.so"));
   const std::string why = Reason(r, kBad + "/libbad_duplicate_id.so");
   EXPECT_NE(why.find("duplicate model id 'kron.inverter.droop'"), std::string::npos) << why;
   EXPECT_NE(why.find("libkron_inverter_droop.so"), std::string::npos) << why;
-  EXPECT_EQ(r.models().size(), 3u);
+  EXPECT_EQ(r.models().size(), before);
 }
 
 TEST(Loader, DirectoryWithBrokenPluginsLoadsTheGoodOnes) {
@@ -97,7 +99,7 @@ TEST(Loader, KronPluginPathIsSearched) {
 
 TEST(Loader, EachFirstPartyPluginExportsOnlyItsEntrySymbol) {
   for (const char* lib : {"libkron_inverter_droop.so", "libkron_load_constant_power.so",
-                          "libkron_line_inductive.so"}) {
+                          "libkron_line_inductive.so", "libkron_secondary_integral.so"}) {
     const std::string cmd = std::string("nm -D --defined-only ") + KRON_TEST_PLUGIN_DIR + "/" + lib;
     FILE* p = popen(cmd.c_str(), "r");
     ASSERT_NE(p, nullptr);

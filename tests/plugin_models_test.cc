@@ -126,7 +126,7 @@ TEST_P(JacobianCheck, MatchesCentralFiniteDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(FirstParty, JacobianCheck,
                          ::testing::Values("kron.inverter.droop", "kron.load.constant_power",
-                                           "kron.line.inductive"));
+                                           "kron.line.inductive", "kron.secondary.integral"));
 
 TEST(InductiveLine, NonPositiveVoltageRefusedNamingTheLine) {
   TempDir dir;

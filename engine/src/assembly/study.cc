@@ -79,13 +79,19 @@ kron_layout Bind(const kron_model& m, const std::string& where) {
   return layout;
 }
 
-void CheckNodeLayout(const kron_model& m, const kron_layout& l, const std::string& where) {
+// A node on the electrical layer has exactly one port, on that layer; a node on another
+// layer (a controller) has at most one, on its own layer.
+void CheckNodeLayout(const kron_model& m, const kron_layout& l, const std::string& layer,
+                     const std::string& where) {
   const std::string head = where + ": " + m.id + ": ";
   if (l.n_vars == 0) throw Error(head + "a node model must declare at least one variable");
-  if (l.n_ports != 1 || std::string(l.ports[0].layer) != "electrical")
+  if (layer == "electrical" && (l.n_ports != 1 || std::string(l.ports[0].layer) != "electrical"))
     throw Error(head +
                 "a node on the electrical layer needs exactly one port on layer 'electrical'");
-  for (uint32_t q = 0; q < l.ports[0].n_quantities; ++q) {
+  if (l.n_ports > 1 || (l.n_ports == 1 && std::string(l.ports[0].layer) != layer))
+    throw Error(head + "is placed on layer '" + layer + "' but has a port on layer '" +
+                (l.n_ports ? l.ports[0].layer : "") + "'");
+  for (uint32_t q = 0; l.n_ports == 1 && q < l.ports[0].n_quantities; ++q) {
     const kron_port_quantity& pq = l.ports[0].quantities[q];
     if (pq.potential_var < 0 || pq.potential_var >= int32_t(l.n_vars) || pq.flow_row < 0 ||
         pq.flow_row >= int32_t(l.n_vars))
@@ -168,35 +174,36 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
   const size_t n_buses = net.buses.size();
   const double total_load = net.TotalLoad(), total_rating = net.TotalRating();
 
-  // Node placement: explicit selectors first, then "rest" takes what is left.
-  std::vector<long> owner(n_buses, -1);
+  // Node placement, layer by layer: explicit selectors first, then "rest" takes what is
+  // left on its layer. One node per bus and layer; every bus needs an electrical node.
+  std::map<std::string, std::vector<long>> owner;  // layer -> block of each bus
   std::vector<std::vector<size_t>> chosen(sc.nodes.size());
   for (int pass = 0; pass < 2; ++pass) {
     for (size_t i = 0; i < sc.nodes.size(); ++i) {
       const NodeBlock& nb = sc.nodes[i];
       const bool rest = nb.select.kind == Selector::Kind::kRest;
       if (rest != (pass == 1)) continue;
+      std::vector<long>& own = owner.try_emplace(nb.layer, n_buses, -1).first->second;
       if (rest) {
         for (size_t b = 0; b < n_buses; ++b)
-          if (owner[b] < 0) chosen[i].push_back(b);
+          if (own[b] < 0) chosen[i].push_back(b);
         if (chosen[i].empty()) throw Error(nb.where + ": selector \"rest\" matches no bus");
       } else {
         chosen[i] = SelectBuses(net, nb.select, nb.where);
       }
       for (size_t b : chosen[i]) {
-        if (owner[b] >= 0)
-          throw Error(nb.where + ": bus '" + net.buses[b].id +
-                      "' already has a node model from the "
-                      "[[node]] block at " +
-                      sc.nodes[owner[b]].where + " (one node per bus)");
-        owner[b] = static_cast<long>(i);
+        if (own[b] >= 0)
+          throw Error(nb.where + ": bus '" + net.buses[b].id + "' already has a node model on layer '" +
+                      nb.layer + "' from the [[node]] block at " + sc.nodes[own[b]].where +
+                      " (one node per bus and layer)");
+        own[b] = static_cast<long>(i);
       }
     }
   }
+  const std::vector<long>& electrical = owner.try_emplace("electrical", n_buses, -1).first->second;
   for (size_t b = 0; b < n_buses; ++b)
-    if (owner[b] < 0)
-      throw Error(sc.path + ": bus '" + net.buses[b].id +
-                  "' has no node model; add a [[node]] "
+    if (electrical[b] < 0)
+      throw Error(sc.path + ": bus '" + net.buses[b].id + "' has no node model; add a [[node]] "
                   "block that selects it (select = \"rest\" takes every remaining bus)");
   const std::vector<size_t>& dfs = s.topology.dfs_position;
 
@@ -212,7 +219,7 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     assembly::NodeBlock blk;
     blk.model = &m;
     blk.layout = Bind(m, nb.where);
-    CheckNodeLayout(m, blk.layout, nb.where);
+    CheckNodeLayout(m, blk.layout, nb.layer, nb.where);
     blk.nv = blk.layout.n_vars;
     blk.ni = blk.layout.n_inputs;
     blk.np = m.n_params;
@@ -256,14 +263,13 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     std::vector<size_t> buses(blk.count);
     for (size_t k = 0; k < blk.count; ++k) {
       buses[k] = blk.bus[order[k]];
+      if (nb.layer != "electrical") continue;
       s.bus_block[buses[k]] = static_cast<long>(blocks.size());
       s.bus_instance[buses[k]] = static_cast<long>(k);
     }
     blk.bus = std::move(buses);
     blk.params = Permuted(blk.params, blk.np, order);
-    // Inputs stay unconnected until a controller is wired to them.
-    blk.input_src.assign(blk.count * blk.ni, -1);
-    blk.input_dot.assign(blk.count * blk.ni, 0);
+    blk.layer = nb.layer;
     blocks.push_back(std::move(blk));
   }
 

@@ -23,7 +23,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
   var_bus_.assign(n_, -1);
   var_block_.assign(n_, -1);
 
-  // Port quantities per bus, by potential name.
+  // Port quantities per bus, by layer and potential name ("electrical/theta").
   struct Port {
     std::vector<long> pot, row;
     std::vector<double> coef;
@@ -43,7 +43,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
         const kron_port_spec& ps = b.layout.ports[p];
         for (uint32_t q = 0; q < ps.n_quantities; ++q) {
           const kron_port_quantity& pq = ps.quantities[q];
-          Port& port = ports[pq.potential];
+          Port& port = ports[std::string(ps.layer) + "/" + pq.potential];
           if (port.pot.empty()) {
             port.pot.assign(n_buses, -1);
             port.row.assign(n_buses, -1);
@@ -56,7 +56,9 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
       }
     }
   }
-  bus_pot_ = ports.count("theta") ? ports["theta"].pot : std::vector<long>(n_buses, -1);
+  bus_pot_ = ports.count("electrical/theta") ? ports["electrical/theta"].pot
+                                             : std::vector<long>(n_buses, -1);
+  WireInputs(n_buses);
 
   // Edges: gather potentials from, and scatter flows into, the node ports.
   line_block_.assign(n_lines, -1);
@@ -72,7 +74,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
       line_instance_[e.line[k]] = static_cast<long>(k);
       for (size_t q = 0; q < e.nq; ++q) {
         const std::string name = e.layout.ports[0].quantities[q].potential;
-        auto it = ports.find(name);
+        auto it = ports.find(std::string(e.layout.ports[0].layer) + "/" + name);
         for (int end = 0; end < 2; ++end) {
           const size_t bus = end == 0 ? e.from_bus[k] : e.to_bus[k];
           if (it == ports.end() || it->second.pot[bus] < 0)
@@ -153,6 +155,56 @@ int System::EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, 
   if (e.model->jacobian)
     return e.model->jacobian(e.model->model_data, &batch, t, d, nullptr, nullptr);
   return EdgeJacobianByDifferences(*e.model, batch, e.nq, t, d, fd_);
+}
+
+void System::WireInputs(size_t n_buses) {
+  // The nodes at each bus (one per layer).
+  std::vector<std::vector<std::pair<size_t, size_t>>> at(n_buses);  // (block, instance)
+  for (size_t bi = 0; bi < nodes_.size(); ++bi)
+    for (size_t k = 0; k < nodes_[bi].count; ++k) at[nodes_[bi].bus[k]].emplace_back(bi, k);
+  std::vector<std::vector<uint8_t>> consumed(nodes_.size());  // per block: instance × output
+  for (size_t bi = 0; bi < nodes_.size(); ++bi)
+    consumed[bi].assign(nodes_[bi].count * nodes_[bi].layout.n_outputs, 0);
+  for (size_t bi = 0; bi < nodes_.size(); ++bi) {
+    NodeBlock& b = nodes_[bi];
+    b.input_src.assign(b.count * b.ni, -1);
+    b.input_dot.assign(b.count * b.ni, 0);
+    for (size_t k = 0; k < b.count; ++k) {
+      for (size_t j = 0; j < b.ni; ++j) {
+        const std::string name = b.layout.inputs[j].name;
+        std::string found;  // the node already wired to this input, for messages
+        for (const auto& [oi, ok] : at[b.bus[k]]) {
+          if (oi == bi) continue;
+          const NodeBlock& o = nodes_[oi];
+          for (uint32_t q = 0; q < o.layout.n_outputs; ++q) {
+            const kron_output_spec& out = o.layout.outputs[q];
+            if (name != out.name) continue;
+            const std::string here = std::string(o.model->id) + " on layer '" + o.layer + "'";
+            if (!found.empty())
+              throw Error("bus " + bus_ids_[b.bus[k]] + ": input '" + name + "' of " + b.model->id +
+                          " matches the outputs of both " + found + " and " + here);
+            found = here;
+            b.input_src[k * b.ni + j] = static_cast<long>(o.var0 + ok * o.nv + out.var);
+            b.input_dot[k * b.ni + j] = out.derivative != 0;
+            consumed[oi][ok * o.layout.n_outputs + q] = 1;
+          }
+        }
+      }
+    }
+  }
+  // A controller (a node off the electrical layer) whose outputs reach nothing is placed
+  // where it has nothing to control.
+  for (size_t bi = 0; bi < nodes_.size(); ++bi) {
+    const NodeBlock& b = nodes_[bi];
+    if (b.layer == "electrical") continue;
+    for (size_t k = 0; k < b.count; ++k)
+      for (uint32_t q = 0; q < b.layout.n_outputs; ++q)
+        if (!consumed[bi][k * b.layout.n_outputs + q])
+          throw Error("bus " + bus_ids_[b.bus[k]] + ": the output '" + b.layout.outputs[q].name +
+                      "' of " + b.model->id + " (layer '" + b.layer +
+                      "') reaches nothing: no other node at this bus has an input '" +
+                      b.layout.outputs[q].name + "'");
+  }
 }
 
 void System::GatherInputs(NodeBlock& b, const double* y, const double* yp) {

@@ -1,5 +1,10 @@
 // The assembled DAE  F(t, y, y') = 0  of a study.
 //
+// Coupling between nodes at one bus: each input of a node is wired to the output with the
+// same name of another node at that bus (a controller's "omega" to its device's
+// frequency, the device's "u" to the controller's output); an input nothing offers stays
+// at its unconnected value.
+//
 // Layout: the variables of all instances of one node model type are contiguous
 // (instance-major), so a batched plugin callback reads y, y' and writes its rows in
 // place, with no copy. Row i of the DAE belongs to variable i.
@@ -29,6 +34,7 @@ namespace kron::assembly {
 /// All instances of one node model type.
 struct NodeBlock {
   const kron_model* model = nullptr;
+  std::string layer;
   kron_layout layout{};
   size_t nv = 0, ni = 0, np = 0, count = 0;
   std::vector<size_t> bus;         // bus of each instance
@@ -104,6 +110,8 @@ class System {
   void Finalize(const std::vector<std::string>& bus_ids, size_t n_lines);
 
  private:
+  // Wires each node input to the output of the same name of another node at its bus.
+  void WireInputs(size_t n_buses);
   void GatherInputs(NodeBlock& b, const double* y, const double* yp);
   // The model's Jacobian callback, or finite differences when it has none.
   int NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, double* d_y, double* d_yp,

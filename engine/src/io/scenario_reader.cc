@@ -163,12 +163,15 @@ class Reader {
       const std::string key(k.str());
       if (key == "model")
         b.model = Text(v, key);
+      else if (key == "layer")
+        b.layer = Text(v, key);
       else if (key == "select")
         b.select = ReadSelector(v, key);
       else
         b.params.push_back(Rule(key, v));
     }
     if (b.model.empty()) throw Error(b.where + ": [[node]] needs 'model'");
+    if (b.layer.empty()) throw Error(b.where + ": [[node]] 'layer' must not be empty");
     if (b.select.kind == Selector::Kind::kNone) throw Error(b.where + ": [[node]] needs 'select'");
     return b;
   }

@@ -112,14 +112,26 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   };
   if (sc.solver.init == "steady") {
     timed(&res.stats.steady_s, [&] {
-      SteadyState steady = steady_solver.Solve(0.0);
+      SteadyState steady;
+      try {
+        steady = steady_solver.Solve(0.0);
+      } catch (const NonUniqueSteadyState& e) {
+        throw Error(std::string(e.what()) + "; start from θ = 0 with init = \"flat\" instead");
+      }
       res.feasibility = steady.feasibility;
       res.omega_sync = steady.omega;
       y0 = std::move(steady.y);
       yp0 = std::move(steady.yp);
     });
   } else {
-    timed(&res.stats.steady_s, [&] { res.feasibility = steady_solver.Check(0.0); });
+    // A family of equilibria has no single Γ: integrate without the test.
+    timed(&res.stats.steady_s, [&] {
+      try {
+        res.feasibility = steady_solver.Check(0.0);
+      } catch (const NonUniqueSteadyState&) {
+        res.feasibility.gamma = std::nan("");
+      }
+    });
   }
   const double setup_start = progress.Elapsed();
 
@@ -271,6 +283,8 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
       if (changed && t < t_end) {
         try {
           timed(&res.stats.steady_s, [&] { steady_solver.Check(t); });
+        } catch (const NonUniqueSteadyState&) {
+          // no single Γ to test (see above)
         } catch (const Error& e) {
           throw Error("after the event at t = " + Num(t) + " s: " + e.what());
         }

@@ -129,7 +129,10 @@ int Newton(ShiftedSystem& s, solver::KluSolver& klu, std::vector<double>& x, con
     if (norm < 1e-11) return it;
     s.Jacobian(x.data());
     if (!klu.Factor(s.values().data()))
-      throw Error(std::string(what) + ": singular Jacobian in Newton");
+      throw NonUniqueSteadyState(std::string(what) +
+                                 ": the shifted system is singular, so the synchronized state is "
+                                 "not unique (a family of equilibria, as under integral control "
+                                 "without leak, Lemma 4.1)");
     dx = f;
     klu.Solve(dx.data());
     double lambda = 1.0, tnorm = HUGE_VAL;

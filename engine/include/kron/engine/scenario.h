@@ -27,8 +27,12 @@ struct ParamRule {
   std::string where;  ///< file:line
 };
 
+/// Models placed on buses. Every bus has one node on the electrical layer; other layers
+/// (controllers) are optional per bus, one node per bus and layer. Inputs are wired by
+/// name to the outputs of the other nodes at the same bus (docs/formats.md).
 struct NodeBlock {
   std::string model;
+  std::string layer = "electrical";
   Selector select;
   std::vector<ParamRule> params;
   std::string where;

@@ -20,9 +20,18 @@
 #include <string>
 #include <vector>
 
+#include "kron/engine/error.h"
 #include "kron/engine/study.h"
 
 namespace kron {
+
+/// The shifted system is singular: the synchronized state is not unique (a family of
+/// equilibria, as under decentralized integral control without leak, Lemma 4.1), so
+/// neither the state nor Γ is determined.
+class NonUniqueSteadyState : public Error {
+ public:
+  using Error::Error;
+};
 
 struct Feasibility {
   double gamma = 0.0;      ///< Γ = ‖A⁻¹ξ‖∞
