@@ -99,7 +99,8 @@ TEST(Loader, KronPluginPathIsSearched) {
 
 TEST(Loader, EachFirstPartyPluginExportsOnlyItsEntrySymbol) {
   for (const char* lib : {"libkron_inverter_droop.so", "libkron_load_constant_power.so",
-                          "libkron_line_inductive.so", "libkron_secondary_integral.so"}) {
+                          "libkron_line_inductive.so", "libkron_secondary_integral.so",
+                          "libkron_secondary_dapi.so", "libkron_link_consensus.so"}) {
     const std::string cmd = std::string("nm -D --defined-only ") + KRON_TEST_PLUGIN_DIR + "/" + lib;
     FILE* p = popen(cmd.c_str(), "r");
     ASSERT_NE(p, nullptr);

@@ -126,7 +126,8 @@ TEST_P(JacobianCheck, MatchesCentralFiniteDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(FirstParty, JacobianCheck,
                          ::testing::Values("kron.inverter.droop", "kron.load.constant_power",
-                                           "kron.line.inductive", "kron.secondary.integral"));
+                                           "kron.line.inductive", "kron.secondary.integral",
+                                           "kron.secondary.dapi", "kron.link.consensus"));
 
 TEST(InductiveLine, NonPositiveVoltageRefusedNamingTheLine) {
   TempDir dir;

@@ -80,7 +80,8 @@ kron_layout Bind(const kron_model& m, const std::string& where) {
 }
 
 // A node on the electrical layer has exactly one port, on that layer; a node on another
-// layer (a controller) has at most one, on its own layer.
+// layer (a controller) has at most one, which binds to the layer the scenario places it
+// on (the layer name a plugin declares for it is only a default).
 void CheckNodeLayout(const kron_model& m, const kron_layout& l, const std::string& layer,
                      const std::string& where) {
   const std::string head = where + ": " + m.id + ": ";
@@ -88,9 +89,9 @@ void CheckNodeLayout(const kron_model& m, const kron_layout& l, const std::strin
   if (layer == "electrical" && (l.n_ports != 1 || std::string(l.ports[0].layer) != "electrical"))
     throw Error(head +
                 "a node on the electrical layer needs exactly one port on layer 'electrical'");
-  if (l.n_ports > 1 || (l.n_ports == 1 && std::string(l.ports[0].layer) != layer))
-    throw Error(head + "is placed on layer '" + layer + "' but has a port on layer '" +
-                (l.n_ports ? l.ports[0].layer : "") + "'");
+  if (l.n_ports > 1) throw Error(head + "a node model has at most one port");
+  if (layer != "electrical" && l.n_ports == 1 && std::string(l.ports[0].layer) == "electrical")
+    throw Error(head + "has an electrical port and cannot be placed on layer '" + layer + "'");
   for (uint32_t q = 0; l.n_ports == 1 && q < l.ports[0].n_quantities; ++q) {
     const kron_port_quantity& pq = l.ports[0].quantities[q];
     if (pq.potential_var < 0 || pq.potential_var >= int32_t(l.n_vars) || pq.flow_row < 0 ||
@@ -127,6 +128,90 @@ std::vector<double> Permuted(const std::vector<double>& rows, size_t np,
   for (size_t k = 0; k < order.size(); ++k)
     std::copy_n(rows.begin() + long(order[k] * np), np, out.begin() + long(k * np));
   return out;
+}
+
+// One edge block: `model` on every element of `lines` (the network's lines, or the links
+// of a communication layer). A parameter comes from a rule, else the element's own
+// attribute of that name, else (for X_from / X_to) bus attribute X at that end, else
+// the default. `element` prefixes messages ("net.json: line ").
+assembly::EdgeBlock BuildEdges(const PluginRegistry& registry, const std::string& model,
+                               const std::vector<ParamRule>& rules, const std::string& where,
+                               const std::string& layer, const std::vector<Line>& lines,
+                               const Network& net, const std::string& element,
+                               const std::vector<size_t>& dfs) {
+  const kron_model& m = registry.Require(model, where);
+  if (m.kind != KRON_MODEL_EDGE) throw Error(where + ": " + model + " is not an edge model");
+  CheckRuleNames(m, rules);
+  assembly::EdgeBlock e;
+  e.model = &m;
+  e.layer = layer;
+  e.layout = Bind(m, where);
+  // An edge model on the electrical layer must say so; one for a communication layer
+  // binds to the layer it is placed on.
+  if (e.layout.n_ports != 1 ||
+      (std::string(e.layout.ports[0].layer) == "electrical") != (layer == "electrical"))
+    throw Error(where + ": " + model + " cannot connect the '" + layer + "' layer");
+  e.nq = e.layout.ports[0].n_quantities;
+  if (e.nq == 0 || e.nq > 32) throw Error(where + ": " + model + " must declare 1 to 32 port quantities");
+  e.np = m.n_params;
+  e.count = lines.size();
+  e.params.resize(e.count * e.np);
+  struct Source {
+    long rule = -1;
+    std::string bus_key;  // non-empty: a bus attribute
+    int end = 0;          // 0 from, 1 to
+  };
+  std::vector<io::Expression> exprs;
+  std::vector<Source> source(e.np);
+  for (uint32_t p = 0; p < m.n_params; ++p) {
+    const std::string name = m.params[p].name;
+    for (const ParamRule& r : rules)
+      if (r.name == name) {
+        source[p].rule = long(exprs.size());
+        exprs.emplace_back(r.expression, r.where);
+      }
+    for (int end = 0; end < 2; ++end) {
+      const std::string suffix = end == 0 ? "_from" : "_to";
+      if (name.size() > suffix.size() &&
+          name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+        source[p].bus_key = name.substr(0, name.size() - suffix.size()), source[p].end = end;
+    }
+  }
+  auto name_of = [&](size_t k) {
+    return element + net.buses[lines[k].from].id + "–" + net.buses[lines[k].to].id;
+  };
+  const Line* line = nullptr;  // the element whose rules are being evaluated
+  const std::function<bool(const std::string&, double*)> lookup =
+      [&](const std::string& name, double* v) { return FindAttribute(*line, name, v); };
+  for (size_t k = 0; k < e.count; ++k) {
+    line = &lines[k];
+    auto ctx = [&] { return name_of(k) + " (" + model + ")"; };
+    for (uint32_t p = 0; p < m.n_params; ++p) {
+      const kron_param_spec& ps = m.params[p];
+      const Source& src = source[p];
+      double v = ps.default_value;
+      bool given = src.rule >= 0;
+      if (given) v = exprs[src.rule].Evaluate(lookup);
+      if (!given) given = FindAttribute(*line, ps.name, &v);
+      if (!given && !src.bus_key.empty())
+        given = FindAttribute(net.buses[src.end == 0 ? line->from : line->to], src.bus_key, &v);
+      if (!given && (ps.flags & KRON_PARAM_REQUIRED))
+        throw Error(ctx() + ": needs parameter '" + ps.name + "' (not given by a rule or the element)");
+      CheckParam(ps, v, ctx);
+      e.params[k * e.np + p] = v;
+    }
+  }
+  Validate(m, e.params, e.count, name_of);
+  // Laid out in depth-first order of their first end, like the nodes.
+  const std::vector<size_t> order = SortedOrder(
+      e.count, [&](size_t l) { return std::min(dfs[lines[l].from], dfs[lines[l].to]); });
+  for (size_t k : order) {
+    e.line.push_back(k);
+    e.from_bus.push_back(lines[k].from);
+    e.to_bus.push_back(lines[k].to);
+  }
+  e.params = Permuted(e.params, e.np, order);
+  return e;
 }
 
 }  // namespace
@@ -277,78 +362,30 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
   if (!net.lines.empty()) {
     const LineBlock& lb = sc.lines;
     const std::string where = lb.where.empty() ? sc.path + ": [lines]" : lb.where;
-    const kron_model& m = registry.Require(lb.model, where);
-    if (m.kind != KRON_MODEL_EDGE) throw Error(where + ": " + lb.model + " is not an edge model");
-    CheckRuleNames(m, lb.params);
-    assembly::EdgeBlock e;
-    e.model = &m;
-    e.layout = Bind(m, where);
-    if (e.layout.n_ports != 1 || std::string(e.layout.ports[0].layer) != "electrical")
-      throw Error(where + ": " + lb.model + " must connect the 'electrical' layer");
-    e.nq = e.layout.ports[0].n_quantities;
-    if (e.nq == 0 || e.nq > 32)
-      throw Error(where + ": " + lb.model + " must declare 1 to 32 port quantities");
-    e.np = m.n_params;
-    e.count = net.lines.size();
-    e.params.resize(e.count * e.np);
-    // Where each parameter comes from, decided once: a [lines] rule, else the line's own
-    // attribute of that name, else (for X_from / X_to) bus attribute X at that end, else
-    // the default.
-    struct Source {
-      long rule = -1;
-      std::string bus_key;  // non-empty: a bus attribute
-      int end = 0;          // 0 from, 1 to
+    s.system.edges().push_back(BuildEdges(registry, lb.model, lb.params, where, "electrical",
+                                          net.lines, net, net.source + ": line ", dfs));
+  }
+  // Communication layers: a graph over their participants, in feeder order.
+  for (const LayerBlock& lb : sc.layers) {
+    std::vector<size_t> part = SelectBuses(net, lb.select, lb.where);
+    std::sort(part.begin(), part.end(), [&](size_t a, size_t b) { return dfs[a] < dfs[b]; });
+    std::vector<Line> links;
+    auto link = [&](size_t a, size_t b) {
+      Line l;
+      l.from = a;
+      l.to = b;
+      links.push_back(l);
     };
-    std::vector<io::Expression> exprs;
-    std::vector<Source> source(e.np);
-    for (uint32_t p = 0; p < m.n_params; ++p) {
-      const std::string name = m.params[p].name;
-      for (size_t r = 0; r < lb.params.size(); ++r)
-        if (lb.params[r].name == name) {
-          source[p].rule = long(exprs.size());
-          exprs.emplace_back(lb.params[r].expression, lb.params[r].where);
-        }
-      for (int end = 0; end < 2; ++end) {
-        const std::string suffix = end == 0 ? "_from" : "_to";
-        if (name.size() > suffix.size() &&
-            name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
-          source[p].bus_key = name.substr(0, name.size() - suffix.size()), source[p].end = end;
-      }
+    if (lb.graph == "complete") {
+      for (size_t i = 0; i < part.size(); ++i)
+        for (size_t j = i + 1; j < part.size(); ++j) link(part[i], part[j]);
+    } else {
+      for (size_t i = 0; i + 1 < part.size(); ++i) link(part[i], part[i + 1]);
+      if (lb.graph == "ring" && part.size() > 2) link(part.back(), part.front());
     }
-    const Line* line = nullptr;  // the line whose rules are being evaluated
-    const std::function<bool(const std::string&, double*)> lookup =
-        [&](const std::string& name, double* v) { return FindAttribute(*line, name, v); };
-    for (size_t k = 0; k < e.count; ++k) {
-      line = &net.lines[k];
-      auto ctx = [&] { return net.source + ": line " + net.LineName(k) + " (" + lb.model + ")"; };
-      for (uint32_t p = 0; p < m.n_params; ++p) {
-        const kron_param_spec& ps = m.params[p];
-        const Source& src = source[p];
-        double v = ps.default_value;
-        bool given = src.rule >= 0;
-        if (given) v = exprs[src.rule].Evaluate(lookup);
-        if (!given) given = FindAttribute(*line, ps.name, &v);
-        if (!given && !src.bus_key.empty())
-          given = FindAttribute(net.buses[src.end == 0 ? line->from : line->to], src.bus_key, &v);
-        if (!given && (ps.flags & KRON_PARAM_REQUIRED))
-          throw Error(ctx() + ": needs parameter '" + ps.name +
-                      "' (not in the network line or [lines])");
-        CheckParam(ps, v, ctx);
-        e.params[k * e.np + p] = v;
-      }
-    }
-    Validate(m, e.params, e.count,
-             [&](size_t k) { return net.source + ": line " + net.LineName(k); });
-    // Laid out in depth-first order of their first end, like the nodes.
-    const std::vector<size_t> order = SortedOrder(
-        e.count, [&](size_t l) { return std::min(dfs[net.lines[l].from], dfs[net.lines[l].to]); });
-    for (size_t k : order) {
-      e.line.push_back(k);
-      e.from_bus.push_back(net.lines[k].from);
-      e.to_bus.push_back(net.lines[k].to);
-    }
-    e.params = Permuted(e.params, e.np, order);
-    s.system.edges().push_back(std::move(e));
+    if (links.empty()) throw Error(lb.where + ": layer '" + lb.name + "' has fewer than two buses");
+    s.system.edges().push_back(
+        BuildEdges(registry, lb.model, lb.params, lb.where, lb.name, links, net, lb.where + ": link ", dfs));
   }
 
   std::vector<std::string> ids(n_buses);

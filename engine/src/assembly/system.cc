@@ -43,7 +43,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
         const kron_port_spec& ps = b.layout.ports[p];
         for (uint32_t q = 0; q < ps.n_quantities; ++q) {
           const kron_port_quantity& pq = ps.quantities[q];
-          Port& port = ports[std::string(ps.layer) + "/" + pq.potential];
+          Port& port = ports[b.layer + "/" + pq.potential];
           if (port.pot.empty()) {
             port.pot.assign(n_buses, -1);
             port.row.assign(n_buses, -1);
@@ -70,11 +70,13 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     e.row.assign(e.count * w, -1);
     e.coef.assign(e.count * w, 0.0);
     for (size_t k = 0; k < e.count; ++k) {
-      line_block_[e.line[k]] = static_cast<long>(ei);
-      line_instance_[e.line[k]] = static_cast<long>(k);
+      if (e.layer == "electrical") {
+        line_block_[e.line[k]] = static_cast<long>(ei);
+        line_instance_[e.line[k]] = static_cast<long>(k);
+      }
       for (size_t q = 0; q < e.nq; ++q) {
         const std::string name = e.layout.ports[0].quantities[q].potential;
-        auto it = ports.find(std::string(e.layout.ports[0].layer) + "/" + name);
+        auto it = ports.find(e.layer + "/" + name);
         for (int end = 0; end < 2; ++end) {
           const size_t bus = end == 0 ? e.from_bus[k] : e.to_bus[k];
           if (it == ports.end() || it->second.pot[bus] < 0)
@@ -102,13 +104,13 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
   // The lines at each bus, for injections at a few buses.
   bus_line_start_.assign(n_buses + 1, 0);
   for (const EdgeBlock& e : edges_)
-    for (size_t k = 0; k < e.count; ++k)
+    for (size_t k = 0; e.layer == "electrical" && k < e.count; ++k)
       ++bus_line_start_[e.from_bus[k] + 1], ++bus_line_start_[e.to_bus[k] + 1];
   for (size_t b = 0; b < n_buses; ++b) bus_line_start_[b + 1] += bus_line_start_[b];
   bus_line_.assign(bus_line_start_[n_buses], 0);
   std::vector<size_t> fill(bus_line_start_.begin(), bus_line_start_.end() - 1);
   for (const EdgeBlock& e : edges_)
-    for (size_t k = 0; k < e.count; ++k)
+    for (size_t k = 0; e.layer == "electrical" && k < e.count; ++k)
       bus_line_[fill[e.from_bus[k]]++] = bus_line_[fill[e.to_bus[k]]++] = e.line[k];
 
   // Contributions: node local blocks and input blocks, then edge blocks.
@@ -285,6 +287,7 @@ int System::Jacobian(double t, const double* y, const double* yp) {
 
 void System::LineFlows(const double* y, double* flow) {
   for (EdgeBlock& e : edges_) {
+    if (e.layer != "electrical") continue;
     EvaluateEdges(e, 0.0, y, false);
     for (size_t k = 0; k < e.count; ++k) flow[e.line[k]] = e.flows[k * 2 * e.nq];
   }
@@ -293,6 +296,7 @@ void System::LineFlows(const double* y, double* flow) {
 void System::BusInjections(const double* y, double* p_e) {
   std::fill(p_e, p_e + bus_ids_.size(), 0.0);
   for (EdgeBlock& e : edges_) {
+    if (e.layer != "electrical") continue;
     EvaluateEdges(e, 0.0, y, false);
     for (size_t k = 0; k < e.count; ++k) {
       p_e[e.from_bus[k]] += e.flows[k * 2 * e.nq];

@@ -50,6 +50,7 @@ struct NodeBlock {
 /// All instances of one edge model type.
 struct EdgeBlock {
   const kron_model* model = nullptr;
+  std::string layer;             // "electrical": the network's lines; else a communication layer
   kron_layout layout{};
   size_t nq = 0, np = 0, count = 0;
   std::vector<size_t> line;  // network line of each instance

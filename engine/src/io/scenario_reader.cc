@@ -117,6 +117,10 @@ class Reader {
                               : (std::filesystem::path(path_).parent_path() / p).string();
       } else if (key == "lines") {
         ReadLines(Table(v, key), &sc.lines);
+      } else if (key == "layer") {
+        const toml::array* a = v.as_array();
+        if (!a) Fail(v, "'layer' must be an array of tables: write [[layer]]");
+        for (const toml::node& n : *a) sc.layers.push_back(ReadLayer(Table(n, "layer")));
       } else if (key == "node") {
         const toml::array* a = v.as_array();
         if (!a) Fail(v, "'node' must be an array of tables: write [[node]]");
@@ -145,6 +149,31 @@ class Reader {
   }
 
  private:
+  LayerBlock ReadLayer(const toml::table& t) const {
+    LayerBlock b;
+    b.where = Where(t);
+    for (auto&& [k, v] : t) {
+      const std::string key(k.str());
+      if (key == "name") {
+        b.name = Text(v, key);
+      } else if (key == "select") {
+        b.select = ReadSelector(v, key);
+      } else if (key == "graph") {
+        b.graph = Text(v, key);
+        if (b.graph != "ring" && b.graph != "path" && b.graph != "complete")
+          Fail(v, "'graph' must be \"ring\", \"path\" or \"complete\", got \"" + b.graph + "\"");
+      } else if (key == "model") {
+        b.model = Text(v, key);
+      } else {
+        b.params.push_back(Rule(key, v));
+      }
+    }
+    if (b.name.empty() || b.name == "electrical" || b.graph.empty() || b.model.empty() ||
+        b.select.kind == Selector::Kind::kNone)
+      throw Error(b.where + ": [[layer]] needs name (not \"electrical\"), select, graph and model");
+    return b;
+  }
+
   void ReadLines(const toml::table& t, LineBlock* b) const {
     b->where = Where(t);
     for (auto&& [k, v] : t) {

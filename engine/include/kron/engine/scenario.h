@@ -44,6 +44,18 @@ struct LineBlock {
   std::string where;
 };
 
+/// A communication layer: a graph over the selected buses, whose edges carry an edge
+/// model (for example kron.link.consensus). Generated graphs follow the feeder's
+/// depth-first order: "ring" and "path" link consecutive participants, "complete" all.
+struct LayerBlock {
+  std::string name;
+  Selector select;
+  std::string graph;  ///< "ring", "path" or "complete"
+  std::string model;
+  std::vector<ParamRule> params;
+  std::string where;
+};
+
 /// At time t, set or scale parameter `param` of the nodes on the selected buses.
 struct EventSpec {
   double t = 0.0;
@@ -73,6 +85,7 @@ struct Scenario {
   std::string network_path;  ///< resolved against the scenario's folder
   std::vector<NodeBlock> nodes;
   LineBlock lines;
+  std::vector<LayerBlock> layers;
   std::vector<EventSpec> events;
   SolverOptions solver;
   RecordOptions record;

@@ -1,0 +1,3 @@
+#include "dapi_control.h"
+
+KRON_SDK_PLUGIN("kron_secondary_dapi", kron::plugins::DapiControl)

@@ -1,0 +1,100 @@
+// DAPI, eq. (27), over a communication layer, against Theorem 4.3 and Corollary 4.5:
+// with a connected graph among the participants V_IS the frequency is restored (ω = 0),
+// the marginals p_i/D_i agree, and the participants inject P*_i − D_i ω_p with
+// ω_p = Σ_V P*_i / Σ_{V_IS} D_i, the others P*_i. With V_IS = every inverter this is the
+// primary-droop injection P*_i − D_i ω_sync.
+#include <cmath>
+
+#include "kron/engine/simulation.h"
+#include "kron/engine/steady_state.h"
+#include "test_util.h"
+
+namespace kron {
+namespace {
+
+using test::TempDir;
+
+std::string DapiScenario(const TempDir& dir, const std::string& select, const std::string& graph,
+                         double k, double w, const std::string& extra = "") {
+  return test::DroopScenario(
+      dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+      "[[layer]]\nname = \"comm\"\nselect = " + select + "\ngraph = \"" + graph +
+          "\"\nmodel = \"kron.link.consensus\"\nw = " + std::to_string(w) + "\n"
+          "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = " + select +
+          "\nk = " + std::to_string(k) + "\nD = \"rating / 3.7699111843\"\n" + extra);
+}
+
+// Σ_V P* and Σ_{V_IS} D.
+std::pair<double, double> Sums(const Study& study, const std::vector<size_t>& participants) {
+  double sum_p = 0, sum_d = 0, d = 0, p = 0;
+  for (size_t b = 0; b < study.network().buses.size(); ++b) study.NodeParam(b, "P_star", &p), sum_p += p;
+  for (size_t b : participants) study.NodeParam(b, "D", &d), sum_d += d;
+  return {sum_p, sum_d};
+}
+
+std::vector<size_t> Buses(const Network& net, std::initializer_list<const char*> ids) {
+  std::vector<size_t> out;
+  for (const char* id : ids) out.push_back(net.BusIndex(id, "test"));
+  return out;
+}
+
+void ExpectTheorem(const Study& study, const std::vector<size_t>& part, const std::vector<double>& omega,
+                   const std::vector<double>& p_e, double tol) {
+  const Network& net = study.network();
+  const auto [sum_p, sum_d] = Sums(study, part);
+  const double omega_p = sum_p / sum_d;
+  std::vector<bool> in(net.buses.size(), false);
+  for (size_t b : part) in[b] = true;
+  for (size_t b = 0; b < net.buses.size(); ++b) {
+    double p = 0, d = 0;
+    study.NodeParam(b, "P_star", &p);
+    const double expected = in[b] && study.NodeParam(b, "D", &d) ? p - d * omega_p : p;
+    EXPECT_LE(std::abs(omega[b]), tol) << net.buses[b].id;
+    EXPECT_NEAR(p_e[b], expected, tol) << net.buses[b].id;
+  }
+}
+
+TEST(Dapi, SteadyStateRestoresFrequencyAndKeepsPrimarySharing) {
+  TempDir dir;
+  auto study = test::BuildStudy(DapiScenario(dir, "\"sources\"", "ring", 1.0, 5.0));
+  const SteadyState s = SteadySolver(*study).Solve();
+  std::vector<size_t> all;
+  for (size_t b = 0; b < study->network().buses.size(); ++b)
+    if (study->network().buses[b].rating > 0) all.push_back(b);
+  ExpectTheorem(*study, all, std::vector<double>(s.p_e.size(), s.omega[0]), s.p_e, 1e-10);
+  // The injections are the primary-droop ones: P_e,i / P̄_i equal (Theorem 3.3 kept).
+  const Network& net = study->network();
+  for (size_t b : all) EXPECT_NEAR(s.p_e[b] / net.buses[b].rating, net.TotalLoad() / net.TotalRating(), 1e-10);
+}
+
+TEST(Dapi, SimulatedFromAFlatStart) {
+  TempDir dir;
+  auto study = test::BuildStudy(DapiScenario(
+      dir, "\"sources\"", "ring", 0.2, 5.0, "[solver]\nt_end = 40\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n"));
+  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  ASSERT_TRUE(r.ok) << r.error;
+  std::vector<size_t> all;
+  for (size_t b = 0; b < study->network().buses.size(); ++b)
+    if (study->network().buses[b].rating > 0) all.push_back(b);
+  ExpectTheorem(*study, all, r.omega, r.p_e, 1e-8);
+}
+
+TEST(Dapi, PartialParticipation) {
+  TempDir dir;
+  const std::string ids = "[\"DG799\", \"DG701\", \"DG730\", \"DG740\"]";
+  for (const char* graph : {"ring", "path", "complete"}) {
+    auto study = test::BuildStudy(DapiScenario(dir, ids, graph, 1.0, 2.0));
+    const SteadyState s = SteadySolver(*study).Solve();
+    ExpectTheorem(*study, Buses(study->network(), {"DG799", "DG701", "DG730", "DG740"}),
+                  std::vector<double>(s.p_e.size(), s.omega[0]), s.p_e, 1e-10);
+  }
+}
+
+TEST(Dapi, LayerOfOneBusIsRefused) {
+  TempDir dir;
+  test::ExpectError([&] { test::BuildStudy(DapiScenario(dir, "[\"DG799\"]", "ring", 1.0, 1.0)); },
+                    {"layer 'comm' has fewer than two buses"});
+}
+
+}  // namespace
+}  // namespace kron
