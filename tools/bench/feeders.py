@@ -42,6 +42,7 @@ select = "loaded"
 param = "P_star"
 scale = 1.1
 
+{dapi}
 [solver]
 t_end = 10.0
 rtol = 1e-6
@@ -54,12 +55,31 @@ buses = ["1"]
 """
 
 
+DAPI = """
+[[layer]]
+name = "comm"
+select = "sources"
+graph = "ring"
+model = "kron.link.consensus"
+w = 5.0
+
+[[node]]
+layer = "comm"
+model = "kron.secondary.dapi"
+select = "sources"
+k = 1.0
+D = "rating / 3.7699111843"
+"""
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--kron", default=os.path.join(here, "..", "..", "build", "bin", "kron"))
     ap.add_argument("--sizes", default="1000,10000,100000,1000000")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--dapi", action="store_true",
+                    help="add DAPI secondary control over a ring of the inverters in feeder order")
     args = ap.parse_args()
     print(f"{'buses':>9} {'gen s':>7} {'run s':>7} {'solve s':>8} {'steady s':>9} {'setup s':>8} "
           f"{'ida s':>7} {'steps':>6} {'newton':>7} {'jac':>5} {'ida us/step/kbus':>17} {'peak MB':>8}")
@@ -70,7 +90,7 @@ def main():
                             "--out", os.path.join(d, "feeder.json")], check=True, stdout=subprocess.DEVNULL)
             t_gen = time.perf_counter() - t0
             with open(os.path.join(d, "s.toml"), "w") as f:
-                f.write(SCENARIO.format(n=n))
+                f.write(SCENARIO.format(n=n, dapi=DAPI if args.dapi else ""))
             t0 = time.perf_counter()
             r = subprocess.run([args.kron, "simulate", os.path.join(d, "s.toml"), "--out", os.path.join(d, "out"),
                                 "--quiet"])

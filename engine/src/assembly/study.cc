@@ -22,7 +22,17 @@ struct Study::Impl {
   Network network;
   Topology topology;
   assembly::System system;
-  std::vector<long> bus_block, bus_instance;  // node block and instance on each bus
+  // Per layer: the node block and instance on each bus (−1: none).
+  struct Placement {
+    std::vector<long> block, instance;
+  };
+  std::map<std::string, Placement> placement;
+  const assembly::NodeBlock* Find(size_t bus, const std::string& layer, long* k) const {
+    auto it = placement.find(layer);
+    if (it == placement.end() || it->second.block[bus] < 0) return nullptr;
+    *k = it->second.instance[bus];
+    return &system.nodes()[it->second.block[bus]];
+  }
 };
 
 namespace {
@@ -293,8 +303,6 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
   const std::vector<size_t>& dfs = s.topology.dfs_position;
 
   // Node blocks: one per [[node]] entry, in scenario order.
-  s.bus_block.assign(n_buses, -1);
-  s.bus_instance.assign(n_buses, -1);
   auto& blocks = s.system.nodes();
   for (size_t i = 0; i < sc.nodes.size(); ++i) {
     const NodeBlock& nb = sc.nodes[i];
@@ -346,11 +354,13 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     const std::vector<size_t> order =
         SortedOrder(blk.count, [&](size_t k) { return dfs[blk.bus[k]]; });
     std::vector<size_t> buses(blk.count);
+    Impl::Placement& place = s.placement[nb.layer];
+    place.block.resize(n_buses, -1);
+    place.instance.resize(n_buses, -1);
     for (size_t k = 0; k < blk.count; ++k) {
       buses[k] = blk.bus[order[k]];
-      if (nb.layer != "electrical") continue;
-      s.bus_block[buses[k]] = static_cast<long>(blocks.size());
-      s.bus_instance[buses[k]] = static_cast<long>(k);
+      place.block[buses[k]] = static_cast<long>(blocks.size());
+      place.instance[buses[k]] = static_cast<long>(k);
     }
     blk.bus = std::move(buses);
     blk.params = Permuted(blk.params, blk.np, order);
@@ -401,28 +411,48 @@ size_t Study::size() const { return impl_->system.size(); }
 assembly::System& Study::system() { return impl_->system; }
 const assembly::System& Study::system() const { return impl_->system; }
 
-std::string Study::NodeModel(size_t bus) const {
-  return impl_->system.nodes()[impl_->bus_block[bus]].model->id;
+bool Study::HasNode(size_t bus, const std::string& layer) const {
+  long k = 0;
+  return impl_->Find(bus, layer, &k) != nullptr;
 }
 
-bool Study::NodeParam(size_t bus, const std::string& name, double* value) const {
-  const assembly::NodeBlock& b = impl_->system.nodes()[impl_->bus_block[bus]];
-  for (uint32_t p = 0; p < b.np; ++p)
-    if (name == b.model->params[p].name)
-      return *value = b.params[impl_->bus_instance[bus] * b.np + p], true;
+std::string Study::NodeModel(size_t bus, const std::string& layer) const {
+  long k = 0;
+  const assembly::NodeBlock* b = impl_->Find(bus, layer, &k);
+  return b ? b->model->id : "";
+}
+
+bool Study::NodeParam(size_t bus, const std::string& name, double* value,
+                      const std::string& layer) const {
+  long k = 0;
+  const assembly::NodeBlock* b = impl_->Find(bus, layer, &k);
+  for (uint32_t p = 0; b && p < b->np; ++p)
+    if (name == b->model->params[p].name) return *value = b->params[k * b->np + p], true;
   return false;
 }
 
-void Study::SetNodeParam(size_t bus, const std::string& name, double value) {
-  assembly::NodeBlock& b = impl_->system.nodes()[impl_->bus_block[bus]];
-  for (uint32_t p = 0; p < b.np; ++p) {
-    if (name != b.model->params[p].name) continue;
-    CheckParam(b.model->params[p], value, [&] { return "bus " + impl_->network.buses[bus].id; });
-    b.params[impl_->bus_instance[bus] * b.np + p] = value;
+void Study::SetNodeParam(size_t bus, const std::string& name, double value,
+                         const std::string& layer) {
+  long k = 0;
+  auto* b = const_cast<assembly::NodeBlock*>(impl_->Find(bus, layer, &k));
+  const std::string where = "bus " + impl_->network.buses[bus].id;
+  if (!b) throw Error(where + " has no node on layer '" + layer + "'");
+  for (uint32_t p = 0; p < b->np; ++p) {
+    if (name != b->model->params[p].name) continue;
+    CheckParam(b->model->params[p], value, [&] { return where; });
+    b->params[k * b->np + p] = value;
     return;
   }
-  throw Error("bus " + impl_->network.buses[bus].id + ": " + b.model->id + " has no parameter '" +
-              name + "' (parameters: " + KnownParams(*b.model) + ")");
+  throw Error(where + ": " + b->model->id + " has no parameter '" + name +
+              "' (parameters: " + KnownParams(*b->model) + ")");
+}
+
+void Study::SetLineInService(size_t line, bool on) {
+  assembly::System& sys = impl_->system;
+  sys.SetLineInService(line, on);
+  std::vector<uint8_t> in_service(impl_->network.lines.size());
+  for (size_t i = 0; i < in_service.size(); ++i) in_service[i] = sys.LineInService(i);
+  impl_->topology = AnalyzeTopology(impl_->network, in_service);
 }
 
 }  // namespace kron

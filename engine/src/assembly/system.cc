@@ -56,6 +56,20 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
       }
     }
   }
+  declared_differential_ = differential_;
+  for (NodeBlock& b : nodes_) {
+    b.in_service.assign(b.count, 1);
+    b.hold.assign(b.count * b.nv, 0.0);
+    b.out.clear();
+    b.held_var.resize(b.nv);
+    for (size_t v = 0; v < b.nv; ++v) b.held_var[v] = int(v);
+    for (uint32_t p = 0; b.layer == "electrical" && p < b.layout.n_ports; ++p)
+      for (uint32_t q = 0; q < b.layout.ports[p].n_quantities; ++q) {
+        const kron_port_quantity& pq = b.layout.ports[p].quantities[q];
+        b.held_var[pq.flow_row] = -1;
+        if (pq.potential_var != pq.flow_row) b.held_var[pq.potential_var] = pq.flow_row;
+      }
+  }
   bus_pot_ = ports.count("electrical/theta") ? ports["electrical/theta"].pot
                                              : std::vector<long>(n_buses, -1);
   WireInputs(n_buses);
@@ -89,6 +103,8 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
         }
       }
     }
+    e.in_service.assign(e.count, 1);
+    e.out.clear();
     e.pots.assign(e.count * w, 0.0);
     e.flows.assign(e.count * w, 0.0);
     e.d.assign(e.count * w * w, 0.0);
@@ -161,9 +177,18 @@ int System::EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, 
 
 void System::WireInputs(size_t n_buses) {
   // The nodes at each bus (one per layer).
-  std::vector<std::vector<std::pair<size_t, size_t>>> at(n_buses);  // (block, instance)
+  bus_node_start_.assign(n_buses + 1, 0);
+  for (const NodeBlock& b : nodes_)
+    for (size_t k = 0; k < b.count; ++k) ++bus_node_start_[b.bus[k] + 1];
+  for (size_t i = 0; i < n_buses; ++i) bus_node_start_[i + 1] += bus_node_start_[i];
+  bus_node_.assign(bus_node_start_[n_buses], {0, 0});
+  std::vector<size_t> fill(bus_node_start_.begin(), bus_node_start_.end() - 1);
   for (size_t bi = 0; bi < nodes_.size(); ++bi)
-    for (size_t k = 0; k < nodes_[bi].count; ++k) at[nodes_[bi].bus[k]].emplace_back(bi, k);
+    for (size_t k = 0; k < nodes_[bi].count; ++k) bus_node_[fill[nodes_[bi].bus[k]]++] = {bi, k};
+  auto at = [&](size_t bus) {
+    return std::vector<std::pair<size_t, size_t>>(bus_node_.begin() + long(bus_node_start_[bus]),
+                                                  bus_node_.begin() + long(bus_node_start_[bus + 1]));
+  };
   std::vector<std::vector<uint8_t>> consumed(nodes_.size());  // per block: instance × output
   for (size_t bi = 0; bi < nodes_.size(); ++bi)
     consumed[bi].assign(nodes_[bi].count * nodes_[bi].layout.n_outputs, 0);
@@ -175,7 +200,7 @@ void System::WireInputs(size_t n_buses) {
       for (size_t j = 0; j < b.ni; ++j) {
         const std::string name = b.layout.inputs[j].name;
         std::string found;  // the node already wired to this input, for messages
-        for (const auto& [oi, ok] : at[b.bus[k]]) {
+        for (const auto& [oi, ok] : at(b.bus[k])) {
           if (oi == bi) continue;
           const NodeBlock& o = nodes_[oi];
           for (uint32_t q = 0; q < o.layout.n_outputs; ++q) {
@@ -230,11 +255,104 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian
         e.flows[k * w + i] = f;
       }
     if (jacobian) std::copy(e.d0.begin(), e.d0.end(), e.d.begin());
-    return 0;
+  } else {
+    kron_batch batch{sizeof(kron_batch), e.count, e.params.data(), e.pots.data(), nullptr, nullptr};
+    const int rc = jacobian ? EdgeJacobian(e, batch, t, e.d.data())
+                            : e.model->residual(e.model->model_data, &batch, t, e.flows.data());
+    if (rc) return rc;
   }
-  kron_batch batch{sizeof(kron_batch), e.count, e.params.data(), e.pots.data(), nullptr, nullptr};
-  if (jacobian) return EdgeJacobian(e, batch, t, e.d.data());
-  return e.model->residual(e.model->model_data, &batch, t, e.flows.data());
+  for (size_t k : e.out) {
+    if (jacobian)
+      std::fill_n(e.d.begin() + long(k * w * w), w * w, 0.0);
+    else
+      std::fill_n(e.flows.begin() + long(k * w), w, 0.0);
+  }
+  return 0;
+}
+
+void System::HeldResidual(const NodeBlock& b, const double* y, double* res) const {
+  for (size_t k : b.out) {
+    const size_t g = b.var0 + k * b.nv;
+    for (size_t r = 0; r < b.nv; ++r) {
+      const int v = b.held_var[r];
+      res[g + r] = v < 0 ? 0.0 : y[g + v] - b.hold[k * b.nv + v];
+    }
+  }
+}
+
+void System::HeldJacobian(const NodeBlock& b) {
+  const size_t in0 = b.contrib0 + b.count * b.nv * b.nv;
+  for (size_t k : b.out) {
+    const size_t local = b.contrib0 + k * b.nv * b.nv;
+    std::fill_n(dy_.begin() + long(local), b.nv * b.nv, 0.0);
+    std::fill_n(dyp_.begin() + long(local), b.nv * b.nv, 0.0);
+    std::fill_n(dy_.begin() + long(in0 + k * b.nv * b.ni), b.nv * b.ni, 0.0);
+    std::fill_n(dyp_.begin() + long(in0 + k * b.nv * b.ni), b.nv * b.ni, 0.0);
+    for (size_t r = 0; r < b.nv; ++r)
+      if (b.held_var[r] >= 0) dy_[local + r * b.nv + size_t(b.held_var[r])] = 1.0;
+  }
+}
+
+void System::SetBusInService(size_t bus, bool on, const double* y) {
+  for (size_t q = bus_node_start_[bus]; q < bus_node_start_[bus + 1]; ++q) {
+    NodeBlock& b = nodes_[bus_node_[q].first];
+    const size_t k = bus_node_[q].second;
+    b.in_service[k] = on;
+    if (!on) std::copy_n(y + b.var0 + k * b.nv, b.nv, b.hold.begin() + long(k * b.nv));
+  }
+  UpdateService();
+}
+
+bool System::BusInService(size_t bus) const {
+  for (size_t q = bus_node_start_[bus]; q < bus_node_start_[bus + 1]; ++q)
+    if (!nodes_[bus_node_[q].first].in_service[bus_node_[q].second]) return false;
+  return true;
+}
+
+void System::SetEdgeInService(size_t block, size_t k, bool on) {
+  edges_[block].in_service[k] = on;
+  UpdateService();
+}
+
+bool System::FindEdge(const std::string& layer, size_t a, size_t b, size_t* block,
+                      size_t* k) const {
+  for (size_t ei = 0; ei < edges_.size(); ++ei) {
+    const EdgeBlock& e = edges_[ei];
+    if (e.layer != layer) continue;
+    for (size_t i = 0; i < e.count; ++i)
+      if ((e.from_bus[i] == a && e.to_bus[i] == b) || (e.from_bus[i] == b && e.to_bus[i] == a))
+        return *block = ei, *k = i, true;
+  }
+  return false;
+}
+
+void System::SetLineInService(size_t l, bool on) {
+  if (line_block_[l] >= 0) SetEdgeInService(size_t(line_block_[l]), size_t(line_instance_[l]), on);
+}
+
+bool System::LineInService(size_t l) const {
+  return line_block_[l] < 0 || edges_[line_block_[l]].in_service[line_instance_[l]];
+}
+
+void System::UpdateService() {
+  differential_ = declared_differential_;
+  for (NodeBlock& b : nodes_) {
+    b.out.clear();
+    for (size_t k = 0; k < b.count; ++k) {
+      if (b.in_service[k]) continue;
+      b.out.push_back(k);
+      std::fill_n(differential_.begin() + long(b.var0 + k * b.nv), b.nv, 0);
+    }
+  }
+  // A link of a communication layer is down while the node at either end is out.
+  for (EdgeBlock& e : edges_) {
+    e.out.clear();
+    for (size_t k = 0; k < e.count; ++k) {
+      bool on = e.in_service[k];
+      if (e.layer != "electrical") on = on && BusInService(e.from_bus[k]) && BusInService(e.to_bus[k]);
+      if (!on) e.out.push_back(k);
+    }
+  }
 }
 
 int System::Residual(double t, const double* y, const double* yp, double* res) {
@@ -243,6 +361,7 @@ int System::Residual(double t, const double* y, const double* yp, double* res) {
     kron_batch batch{sizeof(kron_batch), b.count,     b.params.data(),
                      y + b.var0,         yp + b.var0, b.inputs.data()};
     if (int rc = b.model->residual(b.model->model_data, &batch, t, res + b.var0)) return rc;
+    HeldResidual(b, y, res);
   }
   for (EdgeBlock& e : edges_) {
     if (int rc = EvaluateEdges(e, t, y, false)) return rc;
@@ -270,6 +389,7 @@ int System::Jacobian(double t, const double* y, const double* yp) {
           dy_[c] = dot ? 0.0 : d;
           dyp_[c] = dot ? d : 0.0;
         }
+    HeldJacobian(b);
   }
   for (EdgeBlock& e : edges_) {
     if (int rc = EvaluateEdges(e, t, y, true)) return rc;
@@ -314,6 +434,7 @@ void System::BusInjections(const double* y, const std::vector<size_t>& buses, do
       const size_t line = bus_line_[q];
       const EdgeBlock& e = edges_[line_block_[line]];
       const size_t k = line_instance_[line], w = 2 * e.nq;
+      if (!e.in_service[k]) continue;
       for (size_t j = 0; j < w; ++j) pots[j] = y[e.pot[k * w + j]];
       kron_batch batch{sizeof(kron_batch), 1, e.params.data() + k * e.np, pots, nullptr, nullptr};
       e.model->residual(e.model->model_data, &batch, 0.0, flows);

@@ -5,6 +5,13 @@
 // frequency, the device's "u" to the controller's output); an input nothing offers stays
 // at its unconnected value.
 //
+// In and out of service: a node instance out of service holds every variable at the value
+// it had when it left (row: y_v − hold_v), except that a row receiving electrical flows
+// keeps only them, so its bus becomes a junction (Σ flows = 0) and the port potential is
+// the variable it determines. An edge instance out of service carries no flow; a link of
+// a communication layer carries none either while a node at one of its ends is out of
+// service. Both change values only, never the Jacobian pattern.
+//
 // Layout: the variables of all instances of one node model type are contiguous
 // (instance-major), so a batched plugin callback reads y, y' and writes its rows in
 // place, with no copy. Row i of the DAE belongs to variable i.
@@ -45,6 +52,10 @@ struct NodeBlock {
   std::vector<double> inputs;      // count × ni, gathered before each call
   std::vector<double> d_in;        // count × nv × ni, Jacobian scratch
   size_t contrib0 = 0;             // first contribution: count × nv × nv local, then inputs
+  std::vector<uint8_t> in_service;  // per instance
+  std::vector<double> hold;         // count × nv: the values held while out of service
+  std::vector<int> held_var;        // per row: the variable it holds out of service, −1: flows only
+  std::vector<size_t> out;          // instances out of service
 };
 
 /// All instances of one edge model type.
@@ -62,6 +73,8 @@ struct EdgeBlock {
   std::vector<double> pots, flows, d;  // scratch
   std::vector<double> flow0, d0;       // flows and Jacobian at zero potentials
   size_t contrib0 = 0;                 // count × 2nq × 2nq contributions
+  std::vector<uint8_t> in_service;     // switched in (a closed line, a link that is up)
+  std::vector<size_t> out;             // instances carrying no flow
 };
 
 class System {
@@ -88,6 +101,19 @@ class System {
   /// zero (a_ij for kron.line.inductive).
   std::vector<double> LineSlopes() const;
 
+  /// Take every node at `bus` (all layers) out of service, holding its variables at their
+  /// values in `y`, or put it back. Links at the bus follow (see above).
+  void SetBusInService(size_t bus, bool on, const double* y);
+  bool BusInService(size_t bus) const;
+  /// Switch edge instance `k` of edge block `block` in or out.
+  void SetEdgeInService(size_t block, size_t k, bool on);
+  /// The edge block and instance joining buses a and b on `layer`; false when none.
+  bool FindEdge(const std::string& layer, size_t a, size_t b, size_t* block, size_t* k) const;
+  /// Switch line `l` of the network in or out.
+  void SetLineInService(size_t l, bool on);
+  /// Whether line `l` of the network is switched in.
+  bool LineInService(size_t l) const;
+
   /// "theta of kron.inverter.droop at bus 712".
   std::string VariableName(size_t k) const;
 
@@ -104,6 +130,7 @@ class System {
   std::vector<NodeBlock>& nodes() { return nodes_; }
   const std::vector<NodeBlock>& nodes() const { return nodes_; }
   std::vector<EdgeBlock>& edges() { return edges_; }
+  const std::vector<EdgeBlock>& edges() const { return edges_; }
 
   /// Called once by the study builder after the blocks are filled: lays out the
   /// variables, wires edges to the node ports, builds the contribution lists and the
@@ -113,6 +140,11 @@ class System {
  private:
   // Wires each node input to the output of the same name of another node at its bus.
   void WireInputs(size_t n_buses);
+  // Recompute which edges carry flow and which variables are differential.
+  void UpdateService();
+  // Overwrite the rows and local Jacobian blocks of the instances out of service.
+  void HeldResidual(const NodeBlock& b, const double* y, double* res) const;
+  void HeldJacobian(const NodeBlock& b);
   void GatherInputs(NodeBlock& b, const double* y, const double* yp);
   // The model's Jacobian callback, or finite differences when it has none.
   int NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, double* d_y, double* d_yp,
@@ -127,6 +159,9 @@ class System {
   std::vector<long> contrib_row_, contrib_col_;
   std::vector<double> dy_, dyp_;
   std::vector<uint8_t> differential_, angle_;
+  std::vector<uint8_t> declared_differential_;      // as the models declare them
+  std::vector<size_t> bus_node_start_;              // nodes at each bus (CSR) ...
+  std::vector<std::pair<size_t, size_t>> bus_node_;  // ... as (block, instance)
   std::vector<long> var_bus_, var_block_;
   std::vector<long> bus_pot_;                      // θ variable of each bus
   std::vector<long> line_block_, line_instance_;   // edge block and instance of each line

@@ -206,28 +206,73 @@ class Reader {
   }
 
   EventSpec ReadEvent(const toml::table& t) const {
+    using Kind = EventSpec::Kind;
     EventSpec e;
     e.where = Where(t);
-    bool has_t = false, has_value = false;
+    bool has_t = false, has_value = false, has_layer = false;
     for (auto&& [k, v] : t) {
       const std::string key(k.str());
       if (key == "t") {
         e.t = Number(v, key);
         has_t = true;
-      } else if (key == "select")
+      } else if (key == "action") {
+        e.action = Text(v, key);
+        static const std::pair<const char*, Kind> kActions[] = {
+            {"set", Kind::kParam},      {"unplug", Kind::kUnplug},      {"replug", Kind::kReplug},
+            {"trip", Kind::kTrip},      {"reclose", Kind::kReclose},    {"link_down", Kind::kLinkDown},
+            {"link_up", Kind::kLinkUp}};
+        bool known = false;
+        for (const auto& [name, kind] : kActions)
+          if (e.action == name) e.kind = kind, known = true;
+        if (!known)
+          Fail(v, "unknown action '" + e.action +
+                      "': one of set, unplug, replug, trip, reclose, link_down, link_up");
+      } else if (key == "select") {
         e.select = ReadSelector(v, key);
-      else if (key == "param")
+      } else if (key == "layer") {
+        e.layer = Text(v, key);
+        has_layer = true;
+      } else if (key == "line" || key == "link") {
+        const toml::array* a = v.as_array();
+        if (!a || a->size() != 2) Fail(v, "'" + key + "' must be the two bus ids of its ends");
+        for (const toml::node& id : *a) e.ends.push_back(Text(id, key + " end"));
+      } else if (key == "param") {
         e.param = Text(v, key);
-      else if (key == "scale" || key == "set") {
+      } else if (key == "scale" || key == "set") {
         if (has_value) Fail(v, "give either 'scale' or 'set', not both");
         e.scale = key == "scale";
         e.value = Number(v, key);
         has_value = true;
-      } else
+      } else {
         Fail(v, "unknown key '" + key + "' in [[event]]");
+      }
     }
-    if (!has_t || e.param.empty() || !has_value || e.select.kind == Selector::Kind::kNone)
-      throw Error(e.where + ": [[event]] needs t, select, param and scale or set");
+    const std::string head = e.where + ": [[event]] with action = \"" + e.action + "\" ";
+    if (!has_t) throw Error(head + "needs t");
+    switch (e.kind) {
+      case Kind::kParam:
+        if (e.param.empty() || !has_value || e.select.kind == Selector::Kind::kNone || !e.ends.empty())
+          throw Error(head + "needs select, param and scale or set");
+        break;
+      case Kind::kUnplug:
+      case Kind::kReplug:
+        if (e.select.kind == Selector::Kind::kNone || !e.param.empty() || has_value ||
+            !e.ends.empty() || has_layer)
+          throw Error(head + "takes select (the buses of the units) and nothing else");
+        break;
+      case Kind::kTrip:
+      case Kind::kReclose:
+        if (e.ends.empty() || t.contains("link") || e.select.kind != Selector::Kind::kNone ||
+            !e.param.empty() || has_value || has_layer)
+          throw Error(head + "takes line = [from, to] and nothing else");
+        break;
+      case Kind::kLinkDown:
+      case Kind::kLinkUp:
+        if (e.ends.empty() || t.contains("line") || !has_layer || e.layer == "electrical" ||
+            e.select.kind != Selector::Kind::kNone || !e.param.empty() || has_value)
+          throw Error(head + "takes layer (a communication layer) and link = [a, b] and nothing else");
+        break;
+    }
     return e;
   }
 

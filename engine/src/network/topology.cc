@@ -46,18 +46,20 @@ class PreorderRecorder : public boost::default_dfs_visitor {
 
 }  // namespace
 
-Topology AnalyzeTopology(const Network& net) {
+Topology AnalyzeTopology(const Network& net, const std::vector<uint8_t>& in_service) {
   const size_t n = net.buses.size();
   Graph g(n);
+  size_t n_lines = 0;
   for (size_t e = 0; e < net.lines.size(); ++e)
-    boost::add_edge(net.lines[e].from, net.lines[e].to, e, g);
+    if (in_service.empty() || in_service[e])
+      boost::add_edge(net.lines[e].from, net.lines[e].to, e, g), ++n_lines;
 
   Topology t;
   t.island.assign(n, 0);
   t.n_islands = boost::connected_components(g, t.island.data());
   t.island_size.assign(t.n_islands, 0);
   for (int c : t.island) ++t.island_size[c];
-  t.n_cycles = net.lines.size() + t.n_islands - n;
+  t.n_cycles = n_lines + t.n_islands - n;
   t.radial = t.n_cycles == 0;
 
   // One BFS per island, rooted at the island's first bus in file order.

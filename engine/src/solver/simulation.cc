@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
+#include <memory>
 
 #include "../assembly/sparse_pattern.h"
 #include "../assembly/system.h"
@@ -90,6 +92,100 @@ long PeakRssKb() {
   return u.ru_maxrss;
 }
 
+// An event resolved against the study: the buses, line or link it acts on.
+struct Event {
+  double t;
+  const EventSpec* spec;
+  std::vector<size_t> buses;  // kParam, kUnplug, kReplug
+  size_t target = 0;          // kTrip/kReclose: the line; kLinkDown/kLinkUp: the link
+  size_t block = 0;           // kLinkDown/kLinkUp: its edge block
+};
+
+// Resolves every event in time order, and walks through them once so that an event that
+// changes nothing (unplugging a unit twice, tripping an open line) is refused before the
+// run, with the line of the event in the scenario.
+std::vector<Event> ResolveEvents(Study& study) {
+  using Kind = EventSpec::Kind;
+  const Scenario& sc = study.scenario();
+  const Network& net = study.network();
+  const assembly::System& sys = study.system();
+  std::vector<Event> events;
+  for (const EventSpec& e : sc.events) {
+    Event ev{e.t, &e, {}, 0, 0};
+    if (e.kind == Kind::kParam || e.kind == Kind::kUnplug || e.kind == Kind::kReplug)
+      ev.buses = SelectBuses(net, e.select, e.where);
+    if (e.kind == Kind::kParam) {
+      for (size_t b : ev.buses) {
+        double v;
+        if (!study.HasNode(b, e.layer))
+          throw Error(e.where + ": bus " + net.buses[b].id + " has no node on layer '" + e.layer + "'");
+        if (!study.NodeParam(b, e.param, &v, e.layer))
+          throw Error(e.where + ": the node at bus " + net.buses[b].id + " (" +
+                      study.NodeModel(b, e.layer) + ") has no parameter '" + e.param + "'");
+      }
+    } else if (e.kind == Kind::kTrip || e.kind == Kind::kReclose) {
+      const size_t a = net.BusIndex(e.ends[0], e.where), b = net.BusIndex(e.ends[1], e.where);
+      bool found = false;
+      for (size_t l = 0; l < net.lines.size() && !found; ++l)
+        if ((net.lines[l].from == a && net.lines[l].to == b) ||
+            (net.lines[l].from == b && net.lines[l].to == a))
+          ev.target = l, found = true;
+      if (!found)
+        throw Error(e.where + ": the network has no line between buses " + e.ends[0] + " and " + e.ends[1]);
+    } else if (e.kind == Kind::kLinkDown || e.kind == Kind::kLinkUp) {
+      const size_t a = net.BusIndex(e.ends[0], e.where), b = net.BusIndex(e.ends[1], e.where);
+      if (!sys.FindEdge(e.layer, a, b, &ev.block, &ev.target)) {
+        std::string at;  // the links the layer has at the first bus, as a hint
+        for (const assembly::EdgeBlock& eb : sys.edges())
+          for (size_t k = 0; eb.layer == e.layer && k < eb.count; ++k)
+            if (eb.from_bus[k] == a || eb.to_bus[k] == a)
+              at += (at.empty() ? "" : ", ") + net.buses[eb.from_bus[k]].id + "–" + net.buses[eb.to_bus[k]].id;
+        throw Error(e.where + ": layer '" + e.layer + "' has no link between buses " + e.ends[0] +
+                    " and " + e.ends[1] + " (its links at " + e.ends[0] + ": " +
+                    (at.empty() ? "none" : at) + ")");
+      }
+    }
+    events.push_back(std::move(ev));
+  }
+  std::stable_sort(events.begin(), events.end(),
+                   [](const Event& a, const Event& b) { return a.t < b.t; });
+  // The switching states the events go through.
+  std::vector<uint8_t> unit(net.buses.size(), 1), line(net.lines.size(), 1);
+  std::map<std::pair<size_t, size_t>, uint8_t> link;
+  for (const Event& ev : events) {
+    const EventSpec& e = *ev.spec;
+    const bool on = e.kind == Kind::kReplug || e.kind == Kind::kReclose || e.kind == Kind::kLinkUp;
+    auto refuse = [&](const std::string& what) {
+      throw Error(e.where + ": " + e.action + " at t = " + Num(e.t) + " s: " + what);
+    };
+    switch (e.kind) {
+      case Kind::kParam:
+        break;
+      case Kind::kUnplug:
+      case Kind::kReplug:
+        for (size_t b : ev.buses) {
+          if (unit[b] == on)
+            refuse("the unit at bus " + net.buses[b].id + " is already " + (on ? "in service" : "unplugged"));
+          unit[b] = on;
+        }
+        break;
+      case Kind::kTrip:
+      case Kind::kReclose:
+        if (line[ev.target] == on) refuse("line " + net.LineName(ev.target) + " is already " + (on ? "closed" : "open"));
+        line[ev.target] = on;
+        break;
+      case Kind::kLinkDown:
+      case Kind::kLinkUp: {
+        uint8_t& state = link.try_emplace({ev.block, ev.target}, 1).first->second;
+        if (state == on) refuse("the link " + e.ends[0] + "–" + e.ends[1] + " is already " + (on ? "up" : "down"));
+        state = on;
+        break;
+      }
+    }
+  }
+  return events;
+}
+
 }  // namespace
 
 SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
@@ -103,7 +199,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   // Refuse an infeasible start (Theorem 3.2) before writing anything; start from the
   // synchronized state, or from θ = 0 (made consistent below).
   std::vector<double> y0(n, 0.0), yp0(n, 0.0);
-  SteadySolver steady_solver(study);
+  auto steady_solver = std::make_unique<SteadySolver>(study);
   // Time spent in `f`, added to *acc.
   auto timed = [&progress](double* acc, auto&& f) {
     const double t0 = progress.Elapsed();
@@ -114,7 +210,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
     timed(&res.stats.steady_s, [&] {
       SteadyState steady;
       try {
-        steady = steady_solver.Solve(0.0);
+        steady = steady_solver->Solve(0.0);
       } catch (const NonUniqueSteadyState& e) {
         throw Error(std::string(e.what()) + "; start from θ = 0 with init = \"flat\" instead");
       }
@@ -127,7 +223,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
     // A family of equilibria has no single Γ: integrate without the test.
     timed(&res.stats.steady_s, [&] {
       try {
-        res.feasibility = steady_solver.Check(0.0);
+        res.feasibility = steady_solver->Check(0.0);
       } catch (const NonUniqueSteadyState&) {
         res.feasibility.gamma = std::nan("");
       }
@@ -135,26 +231,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   }
   const double setup_start = progress.Elapsed();
 
-  // Events, resolved to buses, in time order.
-  struct Event {
-    double t;
-    std::vector<size_t> buses;
-    const EventSpec* spec;
-  };
-  std::vector<Event> events;
-  for (const EventSpec& e : sc.events) {
-    Event ev{e.t, SelectBuses(net, e.select, e.where), &e};
-    for (size_t b : ev.buses) {
-      double v;
-      if (!study.NodeParam(b, e.param, &v))
-        throw Error(e.where + ": the node at bus " + net.buses[b].id + " (" + study.NodeModel(b) +
-                    ") has no parameter '" + e.param + "'");
-    }
-    events.push_back(std::move(ev));
-  }
-  std::stable_sort(events.begin(), events.end(),
-                   [](const Event& a, const Event& b) { return a.t < b.t; });
-
+  std::vector<Event> events = ResolveEvents(study);
   const Selector& rec_sel = sc.record.buses;
   const std::vector<size_t> rec = rec_sel.kind == Selector::Kind::kIds && rec_sel.ids.empty()
                                       ? std::vector<size_t>{}
@@ -269,26 +346,50 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
         }
       }
       // Apply every event due now, check feasibility, and re-initialize.
-      bool changed = false;
+      bool changed = false, topology_changed = false;
       while (next_event < events.size() && events[next_event].t <= t) {
         const Event& ev = events[next_event++];
-        for (size_t b : ev.buses) {
-          double v = 0;
-          study.NodeParam(b, ev.spec->param, &v);
-          study.SetNodeParam(b, ev.spec->param,
-                             ev.spec->scale ? v * ev.spec->value : ev.spec->value);
+        const EventSpec& e = *ev.spec;
+        using Kind = EventSpec::Kind;
+        switch (e.kind) {
+          case Kind::kParam:
+            for (size_t b : ev.buses) {
+              double v = 0;
+              study.NodeParam(b, e.param, &v, e.layer);
+              study.SetNodeParam(b, e.param, e.scale ? v * e.value : e.value, e.layer);
+            }
+            break;
+          case Kind::kUnplug:
+          case Kind::kReplug:
+            for (size_t b : ev.buses) sys.SetBusInService(b, e.kind == Kind::kReplug, y);
+            break;
+          case Kind::kTrip:
+          case Kind::kReclose:
+            study.SetLineInService(ev.target, e.kind == Kind::kReclose);
+            topology_changed = true;
+            break;
+          case Kind::kLinkDown:
+          case Kind::kLinkUp:
+            sys.SetEdgeInService(ev.block, ev.target, e.kind == Kind::kLinkUp);
+            break;
         }
         changed = true;
       }
       if (changed && t < t_end) {
         try {
-          timed(&res.stats.steady_s, [&] { steady_solver.Check(t); });
+          timed(&res.stats.steady_s, [&] {
+            // New islands need a new shifted system; the integrator keeps its pattern.
+            if (topology_changed) steady_solver = std::make_unique<SteadySolver>(study);
+            steady_solver->Check(t);
+          });
         } catch (const NonUniqueSteadyState&) {
           // no single Γ to test (see above)
         } catch (const Error& e) {
           throw Error("after the event at t = " + Num(t) + " s: " + e.what());
         }
+        for (size_t k = 0; k < n; ++k) N_VGetArrayPointer(ida.id)[k] = sys.differential()[k] ? 1.0 : 0.0;
         Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
+        Check(IDASetId(ida.mem, ida.id), "id", c);
         consistent_ic(t);
       }
     }

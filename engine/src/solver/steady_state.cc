@@ -28,19 +28,10 @@ class ShiftedSystem {
     island_of_var_.resize(n_);
     for (size_t v = 0; v < n_; ++v) island_of_var_[v] = topo.island[bus[v]];
 
-    // Each island needs a unit whose angle is differential (a droop term).
-    std::vector<bool> has_droop(k_, false);
-    for (size_t v = 0; v < n_; ++v)
-      if (sys_.angle()[v] && sys_.differential()[v]) has_droop[island_of_var_[v]] = true;
     ref_var_.assign(k_, -1);
     for (size_t b : topo.bfs_order)
       if (ref_var_[topo.island[b]] < 0) ref_var_[topo.island[b]] = sys_.bus_potential()[b];
-    for (size_t i = 0; i < k_; ++i) {
-      if (has_droop[i]) continue;
-      const long b = sys_.bus_of_variable()[ref_var_[i]];
-      throw Error("the island containing bus " + study.network().buses[b].id +
-                  " has no unit with droop (no differential angle): its frequency is undetermined");
-    }
+    RequireDroop();
 
     // Pattern: dF/dy at (row, col); dF/dy' of angle columns at (row, n + island); refs.
     const auto& rows = sys_.contrib_row();
@@ -61,6 +52,20 @@ class ShiftedSystem {
     pattern_ = assembly::BuildPattern(long(n_ + k_), r, c);
     values_.resize(pattern_.nnz());
     yp_.resize(n_);
+  }
+
+  // Each island needs a unit in service whose angle is differential (a droop term).
+  void RequireDroop() const {
+    std::vector<bool> has_droop(k_, false);
+    for (size_t v = 0; v < n_; ++v)
+      if (sys_.angle()[v] && sys_.differential()[v]) has_droop[island_of_var_[v]] = true;
+    for (size_t i = 0; i < k_; ++i) {
+      if (has_droop[i]) continue;
+      const long b = sys_.bus_of_variable()[ref_var_[i]];
+      throw Error("the island containing bus " + study_.network().buses[b].id +
+                  " has no unit with droop in service (no differential angle): its frequency is "
+                  "undetermined");
+    }
   }
 
   size_t size() const { return n_ + k_; }
@@ -172,6 +177,7 @@ Feasibility DcFeasibility(Study& study, ShiftedSystem& shifted, solver::KluSolve
                           std::vector<double>& x, std::vector<double>* flow, int* iterations) {
   assembly::System& sys = study.system();
   const Network& net = study.network();
+  shifted.RequireDroop();
   std::fill(x.begin(), x.end(), 0.0);
   sys.set_linear_edges(true);
   try {

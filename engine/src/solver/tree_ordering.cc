@@ -7,8 +7,10 @@
 namespace kron::solver {
 
 std::vector<int64_t> TreeEliminationOrder(const Study& study, size_t extra) {
-  if (!study.topology().radial) return {};
   const assembly::System& sys = study.system();
+  if (!study.topology().radial) return {};
+  for (const assembly::EdgeBlock& e : sys.edges())
+    if (e.layer != "electrical") return {};
   const std::vector<size_t>& dfs = study.topology().dfs_position;
   const std::vector<long>& bus = sys.bus_of_variable();
   const size_t n = sys.size();

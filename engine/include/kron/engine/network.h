@@ -8,6 +8,7 @@
 #define KRON_ENGINE_NETWORK_H_
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -80,7 +81,8 @@ struct Topology {
   std::vector<size_t> dfs_position;
 };
 
-Topology AnalyzeTopology(const Network& net);
+/// `in_service` (one flag per line; empty: all) leaves switched-out lines out.
+Topology AnalyzeTopology(const Network& net, const std::vector<uint8_t>& in_service = {});
 
 /// Write the incidence matrix B (n × |E|, +1 at the from bus, −1 at the to bus) or
 /// the weighted Laplacian L = B A Bᵀ with a_ij = E_i E_j / x_ij (E from bus key "E",

@@ -56,10 +56,20 @@ struct LayerBlock {
   std::string where;
 };
 
-/// At time t, set or scale parameter `param` of the nodes on the selected buses.
+/// At time t, one action:
+///  - kParam: set or scale parameter `param` of the nodes of `layer` on the selected buses;
+///  - kUnplug / kReplug: take every node on the selected buses out of service (the unit's
+///    injection goes to zero, it leaves its communication layers) or bring it back;
+///  - kTrip / kReclose: open or close the network line between the two buses `ends`;
+///  - kLinkDown / kLinkUp: fail or restore the link between `ends` on layer `layer`.
 struct EventSpec {
+  enum class Kind { kParam, kUnplug, kReplug, kTrip, kReclose, kLinkDown, kLinkUp };
+  Kind kind = Kind::kParam;
+  std::string action = "set";  ///< as written
   double t = 0.0;
   Selector select;
+  std::string layer = "electrical";
+  std::vector<std::string> ends;  ///< the two buses of a line or link
   std::string param;
   bool scale = true;  ///< true: multiply by value; false: set to value
   double value = 1.0;

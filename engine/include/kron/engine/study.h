@@ -29,12 +29,19 @@ class Study {
   const Network& network() const;
   const Topology& topology() const;
 
-  /// Model id of the node on a bus.
-  std::string NodeModel(size_t bus) const;
-  /// A parameter of the node on a bus; false when its model has no such parameter.
-  bool NodeParam(size_t bus, const std::string& name, double* value) const;
-  /// Set a parameter of the node on a bus (checked against the model's bounds).
-  void SetNodeParam(size_t bus, const std::string& name, double value);
+  /// Whether a bus has a node on `layer`.
+  bool HasNode(size_t bus, const std::string& layer = "electrical") const;
+  /// Model id of the node on a bus and layer ("" when there is none).
+  std::string NodeModel(size_t bus, const std::string& layer = "electrical") const;
+  /// A parameter of the node on a bus and layer; false when there is no such node or
+  /// its model has no such parameter.
+  bool NodeParam(size_t bus, const std::string& name, double* value,
+                 const std::string& layer = "electrical") const;
+  /// Set a parameter of the node on a bus and layer (checked against the model's bounds).
+  void SetNodeParam(size_t bus, const std::string& name, double value,
+                    const std::string& layer = "electrical");
+  /// Open (false) or close a line of the network; the topology (islands) follows.
+  void SetLineInService(size_t line, bool on);
   /// Number of DAE variables.
   size_t size() const;
 
