@@ -25,6 +25,7 @@ add_library(kron_engine STATIC
   src/assembly/sparse_pattern.cc
   src/assembly/finite_difference.cc
   src/assembly/system.cc
+  src/assembly/layer_graph.cc
   src/assembly/study.cc
   src/solver/klu_solver.cc
   src/solver/klu_linear_solver.cc

@@ -25,7 +25,8 @@ add_executable(kron_tests
   cli_test.cc
   golden_test.cc
   theory_integral_test.cc
-  theory_dapi_test.cc)
+  theory_dapi_test.cc
+  theory_events_test.cc)
 target_include_directories(kron_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_SOURCE_DIR}/plugins)
 target_link_libraries(kron_tests PRIVATE kron::engine GTest::gtest_main Eigen3::Eigen)
 target_compile_definitions(kron_tests PRIVATE

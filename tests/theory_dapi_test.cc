@@ -90,6 +90,24 @@ TEST(Dapi, PartialParticipation) {
   }
 }
 
+// λ2 of the generated graphs over the 16 inverters, against their closed forms:
+// ring 2w(1 − cos 2π/N), path 2w(1 − cos π/N), complete N w.
+TEST(Dapi, AlgebraicConnectivityOfGeneratedLayers) {
+  TempDir dir;
+  const double w = 2.5, n = 16;
+  const std::pair<const char*, double> cases[] = {{"ring", 2 * w * (1 - std::cos(2 * M_PI / n))},
+                                                  {"path", 2 * w * (1 - std::cos(M_PI / n))},
+                                                  {"complete", n * w}};
+  for (const auto& [graph, lambda2] : cases) {
+    auto study = test::BuildStudy(DapiScenario(dir, "\"sources\"", graph, 1.0, w));
+    const std::vector<LayerSummary> layers = study->Layers();
+    ASSERT_EQ(layers.size(), 1u);
+    EXPECT_EQ(layers[0].nodes, 16u);
+    EXPECT_EQ(layers[0].components, 1u);
+    EXPECT_NEAR(layers[0].algebraic_connectivity, lambda2, 1e-10) << graph;
+  }
+}
+
 TEST(Dapi, LayerOfOneBusIsRefused) {
   TempDir dir;
   test::ExpectError([&] { test::BuildStudy(DapiScenario(dir, "[\"DG799\"]", "ring", 1.0, 1.0)); },

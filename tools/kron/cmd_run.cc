@@ -38,10 +38,20 @@ int Simulate(const Common& c, const std::string& scenario, const std::string& ou
     std::printf("kron simulate: %s on %s (%zu buses, %zu lines, %zu variables)\n",
                 (study->scenario().name.empty() ? scenario : study->scenario().name).c_str(),
                 net.name.c_str(), net.buses.size(), net.lines.size(), study->size());
+  for (const LayerSummary& l : study->Layers()) {
+    if (quiet) break;
+    std::printf("layer %s: %zu nodes, %zu links, algebraic connectivity λ2 = ", l.name.c_str(),
+                l.nodes, l.links);
+    if (std::isnan(l.algebraic_connectivity))
+      std::printf("not computed (more than 2000 nodes)\n");
+    else
+      std::printf("%.6g\n", l.algebraic_connectivity);
+  }
   SimulationOptions opt;
   opt.out_dir = out;
   opt.progress = !quiet;
   const SimulationResult r = Simulate(*study, opt);
+  for (const std::string& w : r.warnings) std::fprintf(stderr, "kron: warning: %s\n", w.c_str());
   if (!r.ok) {
     std::fprintf(stderr,
                  "kron: error: %s\nkron: output up to t = %g s kept in %s (summary.json "

@@ -13,6 +13,7 @@
 #include "../io/expression.h"
 #include "../io/number.h"
 #include "kron/engine/error.h"
+#include "layer_graph.h"
 #include "system.h"
 
 namespace kron {
@@ -401,6 +402,17 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
   std::vector<std::string> ids(n_buses);
   for (size_t b = 0; b < n_buses; ++b) ids[b] = net.buses[b].id;
   s.system.Finalize(ids, net.lines.size());
+  // DAPI's steady state is unique and shares power only over a connected layer.
+  for (const LayerSummary& l : study->Layers()) {
+    if (l.components <= 1) continue;
+    std::string where;
+    for (const LayerBlock& lb : sc.layers)
+      if (lb.name == l.name) where = lb.where + ": ";
+    throw Error(where + "layer '" + l.name + "' is disconnected: its " + std::to_string(l.nodes) +
+                " nodes form " + std::to_string(l.components) + " groups (containing buses " +
+                l.component_buses[0] + " and " + l.component_buses[1] +
+                "); a consensus such as DAPI (Theorem 4.3) needs one connected graph");
+  }
   return study;
 }
 
@@ -408,6 +420,21 @@ const Scenario& Study::scenario() const { return impl_->scenario; }
 const Network& Study::network() const { return impl_->network; }
 const Topology& Study::topology() const { return impl_->topology; }
 size_t Study::size() const { return impl_->system.size(); }
+
+std::vector<LayerSummary> Study::Layers() const {
+  std::vector<LayerSummary> out;
+  for (const assembly::LayerFacts& f : assembly::DescribeLayers(impl_->system)) {
+    LayerSummary l;
+    l.name = f.layer;
+    l.nodes = f.nodes;
+    l.links = f.links;
+    l.components = f.components.size();
+    for (const auto& c : f.components) l.component_buses.push_back(impl_->network.buses[c.front()].id);
+    l.algebraic_connectivity = f.algebraic_connectivity;
+    out.push_back(std::move(l));
+  }
+  return out;
+}
 assembly::System& Study::system() { return impl_->system; }
 const assembly::System& Study::system() const { return impl_->system; }
 

@@ -1,5 +1,6 @@
 #include "output.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -48,6 +49,17 @@ void WriteSummary(const std::string& dir, const Study& study, const SimulationRe
   j["t_reached"] = r.t_reached;
   j["omega_sync_initial"] = r.omega_sync;
   j["gamma_initial"] = r.feasibility.gamma;
+  j["warnings"] = r.warnings;
+  nlohmann::ordered_json layers = nlohmann::ordered_json::array();
+  for (const LayerSummary& l : study.Layers())
+    layers.push_back({{"name", l.name},
+                      {"nodes", l.nodes},
+                      {"links", l.links},
+                      {"components", l.components},
+                      {"algebraic_connectivity", std::isnan(l.algebraic_connectivity)
+                                                     ? nlohmann::ordered_json()
+                                                     : nlohmann::ordered_json(l.algebraic_connectivity)}});
+  j["layers_final"] = layers;
   nlohmann::ordered_json omega, p_e, theta;
   if (!r.theta.empty()) {
     for (size_t b : buses) {

@@ -387,6 +387,13 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
         } catch (const Error& e) {
           throw Error("after the event at t = " + Num(t) + " s: " + e.what());
         }
+        for (const LayerSummary& l : study.Layers())
+          if (l.components > 1)
+            res.warnings.push_back("after the event at t = " + Num(t) + " s: layer '" + l.name +
+                                   "' is split into " + std::to_string(l.components) +
+                                   " groups (containing buses " + l.component_buses[0] + " and " +
+                                   l.component_buses[1] +
+                                   "): p_i/D_i is equalized only within each group");
         for (size_t k = 0; k < n; ++k) N_VGetArrayPointer(ida.id)[k] = sys.differential()[k] ? 1.0 : 0.0;
         Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
         Check(IDASetId(ida.mem, ida.id), "id", c);

@@ -18,6 +18,19 @@ namespace assembly {
 class System;
 }
 
+/// A communication layer as it is now (nodes and links in service).
+struct LayerSummary {
+  std::string name;
+  size_t nodes = 0, links = 0;
+  /// Connected components; DAPI equalizes p_i/D_i only within each (Theorem 4.3).
+  size_t components = 0;
+  /// A bus of each component, for messages.
+  std::vector<std::string> component_buses;
+  /// λ2 of the layer's weighted Laplacian L^c (0 when disconnected; NaN above 2000 nodes,
+  /// not computed).
+  double algebraic_connectivity = 0.0;
+};
+
 class Study {
  public:
   /// Read the network, place the models, evaluate parameter rules, check bounds and
@@ -42,6 +55,8 @@ class Study {
                     const std::string& layer = "electrical");
   /// Open (false) or close a line of the network; the topology (islands) follows.
   void SetLineInService(size_t line, bool on);
+  /// The communication layers, as their nodes and links are now.
+  std::vector<LayerSummary> Layers() const;
   /// Number of DAE variables.
   size_t size() const;
 

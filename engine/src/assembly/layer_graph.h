@@ -1,0 +1,30 @@
+// The graph of a communication layer among its nodes in service: the facts DAPI's
+// theorems rest on (Theorem 4.3 needs it connected; its algebraic connectivity λ2, the
+// second-smallest eigenvalue of the weighted Laplacian L^c, sets the consensus rate).
+#ifndef KRON_ENGINE_SRC_ASSEMBLY_LAYER_GRAPH_H_
+#define KRON_ENGINE_SRC_ASSEMBLY_LAYER_GRAPH_H_
+
+#include <string>
+#include <vector>
+
+#include "system.h"
+
+namespace kron::assembly {
+
+struct LayerFacts {
+  std::string layer;
+  size_t nodes = 0, links = 0;  ///< in service
+  /// Connected components, each as its buses (sorted by bus index).
+  std::vector<std::vector<size_t>> components;
+  /// λ2 of L^c with weights w_ij = ∂flow_ij/∂z_i at zero; NaN when the layer has more
+  /// than kMaxDenseNodes nodes (not computed).
+  double algebraic_connectivity = 0.0;
+  static constexpr size_t kMaxDenseNodes = 2000;
+};
+
+/// The facts of every communication layer of `sys`, as its nodes and links are now.
+std::vector<LayerFacts> DescribeLayers(const System& sys);
+
+}  // namespace kron::assembly
+
+#endif  // KRON_ENGINE_SRC_ASSEMBLY_LAYER_GRAPH_H_
