@@ -127,7 +127,9 @@ TEST_P(JacobianCheck, MatchesCentralFiniteDifferences) {
 INSTANTIATE_TEST_SUITE_P(FirstParty, JacobianCheck,
                          ::testing::Values("kron.inverter.droop", "kron.load.constant_power",
                                            "kron.line.inductive", "kron.secondary.integral",
-                                           "kron.secondary.dapi", "kron.link.consensus"));
+                                           "kron.secondary.dapi", "kron.link.consensus",
+                                           "kron.secondary.capi", "kron.secondary.capi_hub",
+                                           "kron.link.capi"));
 
 TEST(InductiveLine, NonPositiveVoltageRefusedNamingTheLine) {
   TempDir dir;

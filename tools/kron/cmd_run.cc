@@ -43,7 +43,7 @@ int Simulate(const Common& c, const std::string& scenario, const std::string& ou
     std::printf("layer %s: %zu nodes, %zu links, algebraic connectivity λ2 = ", l.name.c_str(),
                 l.nodes, l.links);
     if (std::isnan(l.algebraic_connectivity))
-      std::printf("not computed (more than 2000 nodes)\n");
+      std::printf("not computed (%s)\n", l.note.c_str());
     else
       std::printf("%.6g\n", l.algebraic_connectivity);
   }

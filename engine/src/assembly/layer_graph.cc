@@ -40,7 +40,13 @@ std::vector<LayerFacts> DescribeLayers(const System& sys) {
       ++facts[e.layer].links;
       auto it = laplacian.find(e.layer);
       if (it == laplacian.end()) continue;
-      const double wij = e.d0[(k * w) * w];  // ∂flow_from/∂z_from
+      // A consensus link: flow_from = w (z_from − z_to) with w > 0.
+      const double wij = e.d0[(k * w) * w], cross = e.d0[(k * w) * w + e.nq];
+      if (!(wij > 0) || cross != -wij) {
+        facts[e.layer].note = "not a consensus layer";
+        laplacian.erase(it);
+        continue;
+      }
       it->second(a, a) += wij, it->second(b, b) += wij;
       it->second(a, b) -= wij, it->second(b, a) -= wij;
     }
@@ -56,6 +62,7 @@ std::vector<LayerFacts> DescribeLayers(const System& sys) {
     auto it = laplacian.find(layer);
     if (it == laplacian.end()) {
       f.algebraic_connectivity = std::nan("");
+      if (f.note.empty()) f.note = "more than " + std::to_string(LayerFacts::kMaxDenseNodes) + " nodes";
     } else if (v.size() >= 2) {
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(it->second, Eigen::EigenvaluesOnly);
       f.algebraic_connectivity = std::max(0.0, eig.eigenvalues()(1));

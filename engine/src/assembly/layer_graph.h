@@ -16,9 +16,11 @@ struct LayerFacts {
   size_t nodes = 0, links = 0;  ///< in service
   /// Connected components, each as its buses (sorted by bus index).
   std::vector<std::vector<size_t>> components;
-  /// λ2 of L^c with weights w_ij = ∂flow_ij/∂z_i at zero; NaN when the layer has more
-  /// than kMaxDenseNodes nodes (not computed).
+  /// λ2 of L^c with weights w_ij = ∂flow_ij/∂z_i at zero; NaN when not computed, with
+  /// the reason in `note` (more than kMaxDenseNodes nodes, or links that are not
+  /// consensus links, such as CAPI's).
   double algebraic_connectivity = 0.0;
+  std::string note;
   static constexpr size_t kMaxDenseNodes = 2000;
 };
 

@@ -387,7 +387,15 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
       l.to = b;
       links.push_back(l);
     };
-    if (lb.graph == "complete") {
+    if (lb.graph == "star") {
+      const size_t hub = net.BusIndex(lb.hub, lb.where + ": hub");
+      for (size_t b : part) {
+        if (b == hub)
+          throw Error(lb.where + ": the hub bus " + lb.hub + " is also selected as a participant; "
+                      "place the hub on a bus of its own");
+        link(hub, b);
+      }
+    } else if (lb.graph == "complete") {
       for (size_t i = 0; i < part.size(); ++i)
         for (size_t j = i + 1; j < part.size(); ++j) link(part[i], part[j]);
     } else {
@@ -431,6 +439,7 @@ std::vector<LayerSummary> Study::Layers() const {
     l.components = f.components.size();
     for (const auto& c : f.components) l.component_buses.push_back(impl_->network.buses[c.front()].id);
     l.algebraic_connectivity = f.algebraic_connectivity;
+    l.note = f.note;
     out.push_back(std::move(l));
   }
   return out;

@@ -246,7 +246,7 @@ void System::GatherInputs(NodeBlock& b, const double* y, const double* yp) {
 int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian) {
   const size_t w = 2 * e.nq;
   for (size_t k = 0; k < e.count * w; ++k) e.pots[k] = y[e.pot[k]];
-  if (linear_edges_) {
+  if (linear_edges_ && e.layer == "electrical") {
     // flow = flow0 + d0 · potentials
     for (size_t k = 0; k < e.count; ++k)
       for (size_t i = 0; i < w; ++i) {

@@ -87,7 +87,7 @@ class System {
   /// Evaluate every Jacobian contribution at (t, y, y') into dy() and dyp().
   int Jacobian(double t, const double* y, const double* yp);
 
-  /// Replace every edge by its linearization at zero potentials (the "DC" network);
+  /// Replace every line by its linearization at zero potentials (the "DC" network);
   /// used for the feasibility test of Theorem 3.2 and the steady-state start.
   void set_linear_edges(bool on) { linear_edges_ = on; }
 

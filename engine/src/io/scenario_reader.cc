@@ -160,8 +160,11 @@ class Reader {
         b.select = ReadSelector(v, key);
       } else if (key == "graph") {
         b.graph = Text(v, key);
-        if (b.graph != "ring" && b.graph != "path" && b.graph != "complete")
-          Fail(v, "'graph' must be \"ring\", \"path\" or \"complete\", got \"" + b.graph + "\"");
+        if (b.graph != "ring" && b.graph != "path" && b.graph != "complete" && b.graph != "star")
+          Fail(v, "'graph' must be \"ring\", \"path\", \"complete\" or \"star\", got \"" + b.graph +
+                      "\"");
+      } else if (key == "hub") {
+        b.hub = Text(v, key);
       } else if (key == "model") {
         b.model = Text(v, key);
       } else {
@@ -171,6 +174,10 @@ class Reader {
     if (b.name.empty() || b.name == "electrical" || b.graph.empty() || b.model.empty() ||
         b.select.kind == Selector::Kind::kNone)
       throw Error(b.where + ": [[layer]] needs name (not \"electrical\"), select, graph and model");
+    if ((b.graph == "star") != !b.hub.empty())
+      throw Error(b.where + ": [[layer]] " +
+                  (b.hub.empty() ? "graph = \"star\" needs hub = \"<bus id>\""
+                                 : "'hub' is for graph = \"star\" only"));
     return b;
   }
 

@@ -46,11 +46,13 @@ struct LineBlock {
 
 /// A communication layer: a graph over the selected buses, whose edges carry an edge
 /// model (for example kron.link.consensus). Generated graphs follow the feeder's
-/// depth-first order: "ring" and "path" link consecutive participants, "complete" all.
+/// depth-first order: "ring" and "path" link consecutive participants, "complete" all,
+/// "star" links the bus `hub` (not a participant) to each of them, hub at the from end.
 struct LayerBlock {
   std::string name;
   Selector select;
-  std::string graph;  ///< "ring", "path" or "complete"
+  std::string graph;  ///< "ring", "path", "complete" or "star"
+  std::string hub;    ///< "star": the bus id of the hub
   std::string model;
   std::vector<ParamRule> params;
   std::string where;

@@ -26,9 +26,10 @@ struct LayerSummary {
   size_t components = 0;
   /// A bus of each component, for messages.
   std::vector<std::string> component_buses;
-  /// λ2 of the layer's weighted Laplacian L^c (0 when disconnected; NaN above 2000 nodes,
-  /// not computed).
+  /// λ2 of the layer's weighted Laplacian L^c (0 when disconnected); NaN when not
+  /// computed, with the reason in `note` (above 2000 nodes; not a consensus layer).
   double algebraic_connectivity = 0.0;
+  std::string note;
 };
 
 class Study {
