@@ -14,10 +14,12 @@ plugin=$(find "$work/build" -name 'libacme_*.so' | head -n 1)
 [ -n "$plugin" ] || { echo "no plugin was built"; exit 1; }
 kron="$work/stage/bin/kron"
 # The installed program finds its own plugins in <prefix>/lib/kron/plugins.
-"$kron" plugins list | grep -q "kron.inverter.droop"
+"$kron" plugins list | grep "kron.inverter.droop" > /dev/null
 "$kron" --plugin "$plugin" plugins check acme.load.freqdep
-KRON_PLUGIN_PATH=$(dirname "$plugin") "$kron" plugins list | grep -q "acme.load.freqdep"
+KRON_PLUGIN_PATH=$(dirname "$plugin") "$kron" plugins list | grep "acme.load.freqdep" > /dev/null
+# (grep reads all of the output: with -q it would exit early and, under pipefail, fail
+# the pipeline whenever kron is still writing.)
 # And it runs in a study.
 sed "s|@NETWORK@|$(cd "$(dirname "$0")/.." && pwd)/networks/ieee37/ieee37.json|" "$example/scenario.toml.in" > "$work/s.toml"
-KRON_PLUGIN_PATH=$(dirname "$plugin") "$kron" steady "$work/s.toml" | grep -q "acme.load.freqdep"
+KRON_PLUGIN_PATH=$(dirname "$plugin") "$kron" steady "$work/s.toml" | grep "acme.load.freqdep" > /dev/null
 echo "install test: ok"

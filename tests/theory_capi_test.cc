@@ -21,22 +21,27 @@ constexpr const char* kD = "rating / 3.7699111843";
 std::string Capi(const std::string& select, double k, const std::string& D = kD) {
   return "[[layer]]\nname = \"capi\"\nselect = " + select +
          "\ngraph = \"star\"\nhub = \"799\"\nmodel = \"kron.link.capi\"\n"
-         "[[node]]\nlayer = \"capi\"\nmodel = \"kron.secondary.capi\"\nselect = " + select +
-         "\nD = \"" + D + "\"\n"
+         "[[node]]\nlayer = \"capi\"\nmodel = \"kron.secondary.capi\"\nselect = " +
+         select + "\nD = \"" + D +
+         "\"\n"
          "[[node]]\nlayer = \"capi\"\nmodel = \"kron.secondary.capi_hub\"\nselect = [\"799\"]\n"
-         "k = " + std::to_string(k) + "\n";
+         "k = " +
+         std::to_string(k) + "\n";
 }
 
 std::string Dapi(const std::string& k, double w) {
   return "[[layer]]\nname = \"comm\"\nselect = \"sources\"\ngraph = \"complete\"\n"
-         "model = \"kron.link.consensus\"\nw = " + std::to_string(w) + "\n"
+         "model = \"kron.link.consensus\"\nw = " +
+         std::to_string(w) +
+         "\n"
          "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = \"sources\"\n"
-         "k = \"" + k + "\"\nD = \"" + kD + "\"\n";
+         "k = \"" +
+         k + "\"\nD = \"" + kD + "\"\n";
 }
 
 // Theorem 4.2 / Corollary 4.5 for the participants `part` (empty: every inverter).
-void ExpectTheorem(const Study& study, std::vector<std::string> part, const std::vector<double>& omega,
-                   const std::vector<double>& p_e, double tol) {
+void ExpectTheorem(const Study& study, std::vector<std::string> part,
+                   const std::vector<double>& omega, const std::vector<double>& p_e, double tol) {
   const Network& net = study.network();
   std::vector<bool> in(net.buses.size(), part.empty());
   for (const std::string& id : part) in[net.BusIndex(id, "test")] = true;
@@ -56,7 +61,8 @@ void ExpectTheorem(const Study& study, std::vector<std::string> part, const std:
 
 TEST(Capi, SteadyStateRestoresFrequencyAndKeepsPrimarySharing) {
   TempDir dir;
-  auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating", Capi("\"sources\"", 0.5)));
+  auto study = test::BuildStudy(
+      test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating", Capi("\"sources\"", 0.5)));
   const SteadyState s = SteadySolver(*study).Solve();
   ASSERT_EQ(s.omega.size(), 1u);
   ExpectTheorem(*study, {}, std::vector<double>(s.p_e.size(), s.omega[0]), s.p_e, 1e-10);
@@ -65,10 +71,11 @@ TEST(Capi, SteadyStateRestoresFrequencyAndKeepsPrimarySharing) {
 TEST(Capi, PartialParticipation) {
   TempDir dir;
   const std::string ids = "[\"DG701\", \"DG730\", \"DG740\"]";
-  auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating", Capi(ids, 0.5)));
+  auto study = test::BuildStudy(
+      test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating", Capi(ids, 0.5)));
   const SteadyState s = SteadySolver(*study).Solve();
-  ExpectTheorem(*study, {"DG701", "DG730", "DG740"}, std::vector<double>(s.p_e.size(), s.omega[0]), s.p_e,
-                1e-10);
+  ExpectTheorem(*study, {"DG701", "DG730", "DG740"}, std::vector<double>(s.p_e.size(), s.omega[0]),
+                s.p_e, 1e-10);
 }
 
 // From the synchronized state (a flat start leaves the hub's Σ D at 0, where its q row
@@ -89,9 +96,8 @@ TEST(Capi, UnplugOfAParticipantLeavesTheSumsOfTheHub) {
   TempDir dir;
   auto study = test::BuildStudy(test::DroopScenario(
       dir, test::Ieee37(), kD, "0.6 * rating",
-      Capi("\"sources\"", 0.2) +
-          "[[event]]\nt = 1.0\naction = \"unplug\"\nselect = [\"DG730\"]\n"
-          "[solver]\nt_end = 10\nrtol = 1e-10\natol = 1e-12\n"));
+      Capi("\"sources\"", 0.2) + "[[event]]\nt = 1.0\naction = \"unplug\"\nselect = [\"DG730\"]\n"
+                                 "[solver]\nt_end = 10\nrtol = 1e-10\natol = 1e-12\n"));
   const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
   ASSERT_TRUE(r.ok) << r.error;
   const Network& net = study->network();
@@ -121,11 +127,12 @@ double DapiMinusCapi(const TempDir& dir, double w) {
   const std::string tail =
       "[[event]]\nt = 1.0\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
       "[solver]\nt_end = 1.5\nrtol = 1e-10\natol = 1e-12\n";
-  auto capi = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating", Capi("\"sources\"", 0.5) + tail));
+  auto capi = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating",
+                                                   Capi("\"sources\"", 0.5) + tail));
   const SimulationResult rc = Simulate(*capi, SimulationOptions{"", false});
   const double c = 0.5 * 3.8 / 16;
-  auto dapi = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating",
-                                                   Dapi(std::to_string(c) + " / rating", w) + tail));
+  auto dapi = test::BuildStudy(test::DroopScenario(
+      dir, test::Ieee37(), kD, "0.6 * rating", Dapi(std::to_string(c) + " / rating", w) + tail));
   const SimulationResult rd = Simulate(*dapi, SimulationOptions{"", false});
   EXPECT_TRUE(rc.ok && rd.ok);
   double diff = 0;
@@ -135,7 +142,8 @@ double DapiMinusCapi(const TempDir& dir, double w) {
 
 TEST(Capi, DapiOnACompleteGraphApproachesCapiAsWeightsGrow) {
   TempDir dir;
-  const double d1 = DapiMinusCapi(dir, 0.01), d2 = DapiMinusCapi(dir, 1.0), d3 = DapiMinusCapi(dir, 100.0);
+  const double d1 = DapiMinusCapi(dir, 0.01), d2 = DapiMinusCapi(dir, 1.0),
+               d3 = DapiMinusCapi(dir, 100.0);
   EXPECT_GT(d1, 1e-4);  // the transient differs when consensus is weak
   EXPECT_LT(d2, d1 / 10);
   EXPECT_LT(d3, d2 / 10);
@@ -171,17 +179,21 @@ TEST(Capi, ResidualsVanishAtEquilibrium) {
 TEST(Capi, BadInputsAreRefused) {
   TempDir dir;
   auto build = [&](const std::string& extra) {
-    return [&dir, extra] { test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating", extra)); };
+    return [&dir, extra] {
+      test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating", extra));
+    };
   };
   std::string capi = Capi("\"sources\"", 0.5);
   test::ExpectError(build(std::string(capi).replace(capi.find("k = 0.5"), 12, "k = 0.0")),
                     {"kron.secondary.capi_hub", "parameter k = 0", "must be > 0"});
-  test::ExpectError(build(std::string(capi).replace(capi.find("hub = \"799\""), 11, "hub = \"DG701\"")),
-                    {"the hub bus DG701 is also selected as a participant"});
+  test::ExpectError(
+      build(std::string(capi).replace(capi.find("hub = \"799\""), 11, "hub = \"DG701\"")),
+      {"the hub bus DG701 is also selected as a participant"});
   test::ExpectError(build(std::string(capi).replace(capi.find("hub = \"799\"\n"), 12, "")),
                     {"graph = \"star\" needs hub"});
   // A participant on a bus without an inverter: its output u reaches nothing.
-  test::ExpectError(build(Capi("[\"DG701\", \"702\"]", 0.5, "0.05")), {"bus 702", "output 'u'", "reaches nothing"});
+  test::ExpectError(build(Capi("[\"DG701\", \"702\"]", 0.5, "0.05")),
+                    {"bus 702", "output 'u'", "reaches nothing"});
 }
 
 }  // namespace

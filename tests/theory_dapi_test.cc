@@ -19,15 +19,17 @@ std::string DapiScenario(const TempDir& dir, const std::string& select, const st
   return test::DroopScenario(
       dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
       "[[layer]]\nname = \"comm\"\nselect = " + select + "\ngraph = \"" + graph +
-          "\"\nmodel = \"kron.link.consensus\"\nw = " + std::to_string(w) + "\n"
-          "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = " + select +
-          "\nk = " + std::to_string(k) + "\nD = \"rating / 3.7699111843\"\n" + extra);
+          "\"\nmodel = \"kron.link.consensus\"\nw = " + std::to_string(w) +
+          "\n"
+          "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = " +
+          select + "\nk = " + std::to_string(k) + "\nD = \"rating / 3.7699111843\"\n" + extra);
 }
 
 // Σ_V P* and Σ_{V_IS} D.
 std::pair<double, double> Sums(const Study& study, const std::vector<size_t>& participants) {
   double sum_p = 0, sum_d = 0, d = 0, p = 0;
-  for (size_t b = 0; b < study.network().buses.size(); ++b) study.NodeParam(b, "P_star", &p), sum_p += p;
+  for (size_t b = 0; b < study.network().buses.size(); ++b)
+    study.NodeParam(b, "P_star", &p), sum_p += p;
   for (size_t b : participants) study.NodeParam(b, "D", &d), sum_d += d;
   return {sum_p, sum_d};
 }
@@ -38,8 +40,8 @@ std::vector<size_t> Buses(const Network& net, std::initializer_list<const char*>
   return out;
 }
 
-void ExpectTheorem(const Study& study, const std::vector<size_t>& part, const std::vector<double>& omega,
-                   const std::vector<double>& p_e, double tol) {
+void ExpectTheorem(const Study& study, const std::vector<size_t>& part,
+                   const std::vector<double>& omega, const std::vector<double>& p_e, double tol) {
   const Network& net = study.network();
   const auto [sum_p, sum_d] = Sums(study, part);
   const double omega_p = sum_p / sum_d;
@@ -64,13 +66,15 @@ TEST(Dapi, SteadyStateRestoresFrequencyAndKeepsPrimarySharing) {
   ExpectTheorem(*study, all, std::vector<double>(s.p_e.size(), s.omega[0]), s.p_e, 1e-10);
   // The injections are the primary-droop ones: P_e,i / P̄_i equal (Theorem 3.3 kept).
   const Network& net = study->network();
-  for (size_t b : all) EXPECT_NEAR(s.p_e[b] / net.buses[b].rating, net.TotalLoad() / net.TotalRating(), 1e-10);
+  for (size_t b : all)
+    EXPECT_NEAR(s.p_e[b] / net.buses[b].rating, net.TotalLoad() / net.TotalRating(), 1e-10);
 }
 
 TEST(Dapi, SimulatedFromAFlatStart) {
   TempDir dir;
-  auto study = test::BuildStudy(DapiScenario(
-      dir, "\"sources\"", "ring", 0.2, 5.0, "[solver]\nt_end = 40\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n"));
+  auto study = test::BuildStudy(
+      DapiScenario(dir, "\"sources\"", "ring", 0.2, 5.0,
+                   "[solver]\nt_end = 40\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n"));
   const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
   ASSERT_TRUE(r.ok) << r.error;
   std::vector<size_t> all;

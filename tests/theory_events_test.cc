@@ -29,7 +29,8 @@ std::string Dapi(const std::string& graph) {
   return std::string("[[layer]]\nname = \"comm\"\nselect = \"sources\"\ngraph = \"") + graph +
          "\"\nmodel = \"kron.link.consensus\"\nw = 5.0\n"
          "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = \"sources\"\n"
-         "k = 0.2\nD = \"" + kD + "\"\n";
+         "k = 0.2\nD = \"" +
+         kD + "\"\n";
 }
 
 std::string Solver(double t_end) {
@@ -107,7 +108,8 @@ TEST(Events, UnplugThatSplitsTheLayerIsReported) {
           Solver(3.0)));
   const SimulationResult r = RunToEnd(*study);
   ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_NE(r.warnings[0].find("layer 'comm' is split into 2 groups"), std::string::npos) << r.warnings[0];
+  EXPECT_NE(r.warnings[0].find("layer 'comm' is split into 2 groups"), std::string::npos)
+      << r.warnings[0];
   EXPECT_EQ(study->Layers()[0].nodes, 14u);
   EXPECT_EQ(study->Layers()[0].links, 12u);
 }
@@ -145,11 +147,11 @@ TEST(Events, LineTripSplitsTheFeederIntoTwoIslandsAtTheirOwnFrequencies) {
 
 TEST(Events, RecloseJoinsTheIslandsAgain) {
   TempDir dir;
-  auto study = test::BuildStudy(test::DroopScenario(
-      dir, test::Ieee37(), kD, "0.6 * rating",
-      "[[event]]\nt = 1.0\naction = \"trip\"\nline = [\"702\", \"713\"]\n"
-      "[[event]]\nt = 4.0\naction = \"reclose\"\nline = [\"702\", \"713\"]\n" +
-          Solver(12.0)));
+  auto study = test::BuildStudy(
+      test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating",
+                          "[[event]]\nt = 1.0\naction = \"trip\"\nline = [\"702\", \"713\"]\n"
+                          "[[event]]\nt = 4.0\naction = \"reclose\"\nline = [\"702\", \"713\"]\n" +
+                              Solver(12.0)));
   const SimulationResult r = RunToEnd(*study);
   EXPECT_EQ(study->topology().n_islands, 1u);
   Expectation e;
@@ -159,14 +161,14 @@ TEST(Events, RecloseJoinsTheIslandsAgain) {
 
 TEST(Events, AnIslandWithoutDroopStopsTheRunAndKeepsTheOutput) {
   TempDir dir;
-  auto study = test::BuildStudy(test::DroopScenario(
-      dir, test::Ieee37(), kD, "0.6 * rating",
-      "[[event]]\nt = 0.5\naction = \"trip\"\nline = [\"744\", \"729\"]\n"
-      "[solver]\nt_end = 2.0\n[record]\ninterval = 0.1\n"));
+  auto study = test::BuildStudy(
+      test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating",
+                          "[[event]]\nt = 0.5\naction = \"trip\"\nline = [\"744\", \"729\"]\n"
+                          "[solver]\nt_end = 2.0\n[record]\ninterval = 0.1\n"));
   const SimulationResult r = Simulate(*study, SimulationOptions{dir.Path("out"), false});
   EXPECT_FALSE(r.ok);
-  for (const char* part : {"after the event at t = 0.5 s", "island containing bus 729",
-                           "no unit with droop"})
+  for (const char* part :
+       {"after the event at t = 0.5 s", "island containing bus 729", "no unit with droop"})
     EXPECT_NE(r.error.find(part), std::string::npos) << r.error;
   std::ifstream csv(dir.Path("out") + "/timeseries.csv");
   int rows = 0;
@@ -178,10 +180,11 @@ TEST(Events, OneFailedLinkOfARingKeepsTheSharing) {
   TempDir dir;
   auto study = test::BuildStudy(test::DroopScenario(
       dir, test::Ieee37(), kD, "0.6 * rating",
-      Dapi("ring") + "[[event]]\nt = 1.0\naction = \"link_down\"\nlayer = \"comm\"\n"
-                     "link = [\"DG712\", \"DG742\"]\n"
-                     "[[event]]\nt = 1.5\nlayer = \"comm\"\nselect = [\"DG712\"]\nparam = \"k\"\nset = 2.0\n"
-                     "[[event]]\nt = 2.0\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n" +
+      Dapi("ring") +
+          "[[event]]\nt = 1.0\naction = \"link_down\"\nlayer = \"comm\"\n"
+          "link = [\"DG712\", \"DG742\"]\n"
+          "[[event]]\nt = 1.5\nlayer = \"comm\"\nselect = [\"DG712\"]\nparam = \"k\"\nset = 2.0\n"
+          "[[event]]\nt = 2.0\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n" +
           Solver(15.0)));
   const SimulationResult r = RunToEnd(*study);
   Expectation e;
@@ -193,15 +196,17 @@ TEST(Events, AFailedLinkOfAPathSplitsTheConsensus) {
   TempDir dir;
   auto study = test::BuildStudy(test::DroopScenario(
       dir, test::Ieee37(), kD, "0.6 * rating",
-      Dapi("path") + "[[event]]\nt = 1.0\naction = \"link_down\"\nlayer = \"comm\"\n"
-                     "link = [\"DG712\", \"DG742\"]\n"
-                     "[[event]]\nt = 1.5\nlayer = \"comm\"\nselect = [\"DG712\"]\nparam = \"k\"\nset = 2.0\n"
-                     "[[event]]\nt = 2.0\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n" +
+      Dapi("path") +
+          "[[event]]\nt = 1.0\naction = \"link_down\"\nlayer = \"comm\"\n"
+          "link = [\"DG712\", \"DG742\"]\n"
+          "[[event]]\nt = 1.5\nlayer = \"comm\"\nselect = [\"DG712\"]\nparam = \"k\"\nset = 2.0\n"
+          "[[event]]\nt = 2.0\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n" +
           Solver(15.0)));
   const SimulationResult r = RunToEnd(*study);
   const Network& net = study->network();
   // Frequency restored everywhere ...
-  for (size_t b = 0; b < net.buses.size(); ++b) EXPECT_NEAR(r.omega[b], 0.0, 1e-8) << net.buses[b].id;
+  for (size_t b = 0; b < net.buses.size(); ++b)
+    EXPECT_NEAR(r.omega[b], 0.0, 1e-8) << net.buses[b].id;
   // ... but the injections per rating differ between the two sides of the cut.
   const size_t a = net.BusIndex("DG712", ""), b = net.BusIndex("DG742", "");
   EXPECT_GT(std::abs(r.p_e[a] / net.buses[a].rating - r.p_e[b] / net.buses[b].rating), 1e-3);
@@ -212,25 +217,58 @@ TEST(Events, BadEventsAreRefusedBeforeTheRun) {
   auto refuse = [&](const std::string& event, std::initializer_list<std::string> parts) {
     test::ExpectError(
         [&] {
-          auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating",
-                                                            Dapi("ring") + event));
+          auto study = test::BuildStudy(
+              test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating", Dapi("ring") + event));
           Simulate(*study, SimulationOptions{"", false});
         },
         parts);
   };
-  refuse("[[event]]\nt = 1.0\naction = \"unplug\"\nselect = [\"DG999\"]\n", {"unknown bus 'DG999'"});
+  refuse("[[event]]\nt = 1.0\naction = \"unplug\"\nselect = [\"DG999\"]\n",
+         {"unknown bus 'DG999'"});
   refuse("[[event]]\nt = 11.0\naction = \"unplug\"\nselect = [\"DG712\"]\n", {"outside [0, t_end"});
   refuse("[[event]]\nt = 1.0\naction = \"replug\"\nselect = [\"DG712\"]\n",
          {"scenario.toml:", "replug at t = 1 s", "DG712 is already in service"});
   refuse("[[event]]\nt = 1.0\naction = \"trip\"\nline = [\"799\", \"702\"]\n",
          {"no line between buses 799 and 702"});
-  refuse("[[event]]\nt = 1.0\naction = \"link_down\"\nlayer = \"comm\"\nlink = [\"DG712\", \"DG799\"]\n",
-         {"layer 'comm' has no link between buses DG712 and DG799", "its links at DG712"});
+  refuse(
+      "[[event]]\nt = 1.0\naction = \"link_down\"\nlayer = \"comm\"\nlink = [\"DG712\", "
+      "\"DG799\"]\n",
+      {"layer 'comm' has no link between buses DG712 and DG799", "its links at DG712"});
   refuse("[[event]]\nt = 1.0\naction = \"link_down\"\nlink = [\"DG712\", \"DG742\"]\n",
          {"takes layer"});
   refuse("[[event]]\nt = 1.0\naction = \"explode\"\n", {"unknown action 'explode'"});
   refuse("[[event]]\nt = 1.0\nlayer = \"comm\"\nselect = \"loaded\"\nparam = \"k\"\nset = 2.0\n",
          {"bus 701 has no node on layer 'comm'"});
+}
+
+}  // namespace
+}  // namespace kron
+
+namespace kron {
+namespace {
+
+// The shipped studies end where the theory says (docs/case-study-ieee37.md): under DAPI
+// every inverter at the same P_e/P̄ = 1.2 Σ p_load / Σ P̄; under CAPI DG712, cut off from
+// the hub, at P*_i and the 15 others sharing the rest equally per rating.
+TEST(Events, ShippedPlugAndPlayStudiesEndAtTheTheory) {
+  const std::string dir = std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee37/";
+  for (const char* file : {"dapi_pnp.toml", "capi_pnp.toml"}) {
+    auto study = test::BuildStudy(dir + file);
+    const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+    ASSERT_TRUE(r.ok) << r.error;
+    const Network& net = study->network();
+    const size_t cut = net.BusIndex("DG712", "");
+    const bool capi = std::string(file) == "capi_pnp.toml";
+    const double load = 1.2 * net.TotalLoad(), p712 = 0.6 * net.buses[cut].rating;
+    const double share = capi ? (load - p712) / (net.TotalRating() - net.buses[cut].rating)
+                              : load / net.TotalRating();
+    for (size_t b = 0; b < net.buses.size(); ++b) {
+      EXPECT_NEAR(r.omega[b], 0.0, 1e-6) << file << " " << net.buses[b].id;
+      if (net.buses[b].rating <= 0) continue;
+      const double expected = capi && b == cut ? p712 : share * net.buses[b].rating;
+      EXPECT_NEAR(r.p_e[b], expected, 1e-6) << file << " " << net.buses[b].id;
+    }
+  }
 }
 
 }  // namespace

@@ -57,7 +57,8 @@ struct CapiControl {
   }};
   static constexpr std::array<sdk::Output, 1> kOutputs{{{"u", "pu", kU, 0}}};
   static constexpr const char* kLayer = "capi";
-  static constexpr std::array<sdk::PortQuantity, 2> kPort{{{"x", kM, kU, +1.0}, {"d", kDv, kDv, +1.0}}};
+  static constexpr std::array<sdk::PortQuantity, 2> kPort{
+      {{"x", kM, kU, +1.0}, {"d", kDv, kDv, +1.0}}};
 
   template <class T>
   static void Residual(const double* p, const T* y, const T*, const T* in, T* r) {

@@ -44,7 +44,8 @@ struct CapiHub {
   static constexpr std::array<sdk::Input, 0> kInputs{};
   static constexpr std::array<sdk::Output, 0> kOutputs{};
   static constexpr const char* kLayer = "capi";
-  static constexpr std::array<sdk::PortQuantity, 2> kPort{{{"x", kQ, kQ, +1.0}, {"d", kS, kS, +1.0}}};
+  static constexpr std::array<sdk::PortQuantity, 2> kPort{
+      {{"x", kQ, kQ, +1.0}, {"d", kS, kS, +1.0}}};
 
   template <class T>
   static void Residual(const double* p, const T* y, const T* yp, const T*, T* r) {

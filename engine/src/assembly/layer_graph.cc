@@ -62,7 +62,8 @@ std::vector<LayerFacts> DescribeLayers(const System& sys) {
     auto it = laplacian.find(layer);
     if (it == laplacian.end()) {
       f.algebraic_connectivity = std::nan("");
-      if (f.note.empty()) f.note = "more than " + std::to_string(LayerFacts::kMaxDenseNodes) + " nodes";
+      if (f.note.empty())
+        f.note = "more than " + std::to_string(LayerFacts::kMaxDenseNodes) + " nodes";
     } else if (v.size() >= 2) {
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(it->second, Eigen::EigenvaluesOnly);
       f.algebraic_connectivity = std::max(0.0, eig.eigenvalues()(1));

@@ -163,7 +163,8 @@ assembly::EdgeBlock BuildEdges(const PluginRegistry& registry, const std::string
       (std::string(e.layout.ports[0].layer) == "electrical") != (layer == "electrical"))
     throw Error(where + ": " + model + " cannot connect the '" + layer + "' layer");
   e.nq = e.layout.ports[0].n_quantities;
-  if (e.nq == 0 || e.nq > 32) throw Error(where + ": " + model + " must declare 1 to 32 port quantities");
+  if (e.nq == 0 || e.nq > 32)
+    throw Error(where + ": " + model + " must declare 1 to 32 port quantities");
   e.np = m.n_params;
   e.count = lines.size();
   e.params.resize(e.count * e.np);
@@ -207,7 +208,8 @@ assembly::EdgeBlock BuildEdges(const PluginRegistry& registry, const std::string
       if (!given && !src.bus_key.empty())
         given = FindAttribute(net.buses[src.end == 0 ? line->from : line->to], src.bus_key, &v);
       if (!given && (ps.flags & KRON_PARAM_REQUIRED))
-        throw Error(ctx() + ": needs parameter '" + ps.name + "' (not given by a rule or the element)");
+        throw Error(ctx() + ": needs parameter '" + ps.name +
+                    "' (not given by a rule or the element)");
       CheckParam(ps, v, ctx);
       e.params[k * e.np + p] = v;
     }
@@ -289,8 +291,9 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
       }
       for (size_t b : chosen[i]) {
         if (own[b] >= 0)
-          throw Error(nb.where + ": bus '" + net.buses[b].id + "' already has a node model on layer '" +
-                      nb.layer + "' from the [[node]] block at " + sc.nodes[own[b]].where +
+          throw Error(nb.where + ": bus '" + net.buses[b].id +
+                      "' already has a node model on layer '" + nb.layer +
+                      "' from the [[node]] block at " + sc.nodes[own[b]].where +
                       " (one node per bus and layer)");
         own[b] = static_cast<long>(i);
       }
@@ -299,7 +302,8 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
   const std::vector<long>& electrical = owner.try_emplace("electrical", n_buses, -1).first->second;
   for (size_t b = 0; b < n_buses; ++b)
     if (electrical[b] < 0)
-      throw Error(sc.path + ": bus '" + net.buses[b].id + "' has no node model; add a [[node]] "
+      throw Error(sc.path + ": bus '" + net.buses[b].id +
+                  "' has no node model; add a [[node]] "
                   "block that selects it (select = \"rest\" takes every remaining bus)");
   const std::vector<size_t>& dfs = s.topology.dfs_position;
 
@@ -391,7 +395,8 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
       const size_t hub = net.BusIndex(lb.hub, lb.where + ": hub");
       for (size_t b : part) {
         if (b == hub)
-          throw Error(lb.where + ": the hub bus " + lb.hub + " is also selected as a participant; "
+          throw Error(lb.where + ": the hub bus " + lb.hub +
+                      " is also selected as a participant; "
                       "place the hub on a bus of its own");
         link(hub, b);
       }
@@ -403,8 +408,8 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
       if (lb.graph == "ring" && part.size() > 2) link(part.back(), part.front());
     }
     if (links.empty()) throw Error(lb.where + ": layer '" + lb.name + "' has fewer than two buses");
-    s.system.edges().push_back(
-        BuildEdges(registry, lb.model, lb.params, lb.where, lb.name, links, net, lb.where + ": link ", dfs));
+    s.system.edges().push_back(BuildEdges(registry, lb.model, lb.params, lb.where, lb.name, links,
+                                          net, lb.where + ": link ", dfs));
   }
 
   std::vector<std::string> ids(n_buses);
@@ -437,7 +442,8 @@ std::vector<LayerSummary> Study::Layers() const {
     l.nodes = f.nodes;
     l.links = f.links;
     l.components = f.components.size();
-    for (const auto& c : f.components) l.component_buses.push_back(impl_->network.buses[c.front()].id);
+    for (const auto& c : f.components)
+      l.component_buses.push_back(impl_->network.buses[c.front()].id);
     l.algebraic_connectivity = f.algebraic_connectivity;
     l.note = f.note;
     out.push_back(std::move(l));

@@ -186,8 +186,9 @@ void System::WireInputs(size_t n_buses) {
   for (size_t bi = 0; bi < nodes_.size(); ++bi)
     for (size_t k = 0; k < nodes_[bi].count; ++k) bus_node_[fill[nodes_[bi].bus[k]]++] = {bi, k};
   auto at = [&](size_t bus) {
-    return std::vector<std::pair<size_t, size_t>>(bus_node_.begin() + long(bus_node_start_[bus]),
-                                                  bus_node_.begin() + long(bus_node_start_[bus + 1]));
+    return std::vector<std::pair<size_t, size_t>>(
+        bus_node_.begin() + long(bus_node_start_[bus]),
+        bus_node_.begin() + long(bus_node_start_[bus + 1]));
   };
   std::vector<std::vector<uint8_t>> consumed(nodes_.size());  // per block: instance × output
   for (size_t bi = 0; bi < nodes_.size(); ++bi)
@@ -349,7 +350,8 @@ void System::UpdateService() {
     e.out.clear();
     for (size_t k = 0; k < e.count; ++k) {
       bool on = e.in_service[k];
-      if (e.layer != "electrical") on = on && BusInService(e.from_bus[k]) && BusInService(e.to_bus[k]);
+      if (e.layer != "electrical")
+        on = on && BusInService(e.from_bus[k]) && BusInService(e.to_bus[k]);
       if (!on) e.out.push_back(k);
     }
   }

@@ -44,24 +44,24 @@ struct NodeBlock {
   std::string layer;
   kron_layout layout{};
   size_t nv = 0, ni = 0, np = 0, count = 0;
-  std::vector<size_t> bus;         // bus of each instance
-  std::vector<double> params;      // count × np
-  size_t var0 = 0;                 // first global variable
-  std::vector<long> input_src;     // count × ni: global variable, or -1 if unconnected
-  std::vector<uint8_t> input_dot;  // count × ni: 1 when the input is that variable's y'
-  std::vector<double> inputs;      // count × ni, gathered before each call
-  std::vector<double> d_in;        // count × nv × ni, Jacobian scratch
-  size_t contrib0 = 0;             // first contribution: count × nv × nv local, then inputs
+  std::vector<size_t> bus;          // bus of each instance
+  std::vector<double> params;       // count × np
+  size_t var0 = 0;                  // first global variable
+  std::vector<long> input_src;      // count × ni: global variable, or -1 if unconnected
+  std::vector<uint8_t> input_dot;   // count × ni: 1 when the input is that variable's y'
+  std::vector<double> inputs;       // count × ni, gathered before each call
+  std::vector<double> d_in;         // count × nv × ni, Jacobian scratch
+  size_t contrib0 = 0;              // first contribution: count × nv × nv local, then inputs
   std::vector<uint8_t> in_service;  // per instance
   std::vector<double> hold;         // count × nv: the values held while out of service
-  std::vector<int> held_var;        // per row: the variable it holds out of service, −1: flows only
-  std::vector<size_t> out;          // instances out of service
+  std::vector<int> held_var;  // per row: the variable it holds out of service, −1: flows only
+  std::vector<size_t> out;    // instances out of service
 };
 
 /// All instances of one edge model type.
 struct EdgeBlock {
   const kron_model* model = nullptr;
-  std::string layer;             // "electrical": the network's lines; else a communication layer
+  std::string layer;  // "electrical": the network's lines; else a communication layer
   kron_layout layout{};
   size_t nq = 0, np = 0, count = 0;
   std::vector<size_t> line;  // network line of each instance
@@ -159,8 +159,8 @@ class System {
   std::vector<long> contrib_row_, contrib_col_;
   std::vector<double> dy_, dyp_;
   std::vector<uint8_t> differential_, angle_;
-  std::vector<uint8_t> declared_differential_;      // as the models declare them
-  std::vector<size_t> bus_node_start_;              // nodes at each bus (CSR) ...
+  std::vector<uint8_t> declared_differential_;       // as the models declare them
+  std::vector<size_t> bus_node_start_;               // nodes at each bus (CSR) ...
   std::vector<std::pair<size_t, size_t>> bus_node_;  // ... as (block, instance)
   std::vector<long> var_bus_, var_block_;
   std::vector<long> bus_pot_;                      // θ variable of each bus

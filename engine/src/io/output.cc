@@ -52,13 +52,14 @@ void WriteSummary(const std::string& dir, const Study& study, const SimulationRe
   j["warnings"] = r.warnings;
   nlohmann::ordered_json layers = nlohmann::ordered_json::array();
   for (const LayerSummary& l : study.Layers())
-    layers.push_back({{"name", l.name},
-                      {"nodes", l.nodes},
-                      {"links", l.links},
-                      {"components", l.components},
-                      {"algebraic_connectivity", std::isnan(l.algebraic_connectivity)
-                                                     ? nlohmann::ordered_json()
-                                                     : nlohmann::ordered_json(l.algebraic_connectivity)}});
+    layers.push_back(
+        {{"name", l.name},
+         {"nodes", l.nodes},
+         {"links", l.links},
+         {"components", l.components},
+         {"algebraic_connectivity", std::isnan(l.algebraic_connectivity)
+                                        ? nlohmann::ordered_json()
+                                        : nlohmann::ordered_json(l.algebraic_connectivity)}});
   j["layers_final"] = layers;
   nlohmann::ordered_json omega, p_e, theta;
   if (!r.theta.empty()) {

@@ -225,8 +225,8 @@ class Reader {
       } else if (key == "action") {
         e.action = Text(v, key);
         static const std::pair<const char*, Kind> kActions[] = {
-            {"set", Kind::kParam},      {"unplug", Kind::kUnplug},      {"replug", Kind::kReplug},
-            {"trip", Kind::kTrip},      {"reclose", Kind::kReclose},    {"link_down", Kind::kLinkDown},
+            {"set", Kind::kParam},     {"unplug", Kind::kUnplug},   {"replug", Kind::kReplug},
+            {"trip", Kind::kTrip},     {"reclose", Kind::kReclose}, {"link_down", Kind::kLinkDown},
             {"link_up", Kind::kLinkUp}};
         bool known = false;
         for (const auto& [name, kind] : kActions)
@@ -258,7 +258,8 @@ class Reader {
     if (!has_t) throw Error(head + "needs t");
     switch (e.kind) {
       case Kind::kParam:
-        if (e.param.empty() || !has_value || e.select.kind == Selector::Kind::kNone || !e.ends.empty())
+        if (e.param.empty() || !has_value || e.select.kind == Selector::Kind::kNone ||
+            !e.ends.empty())
           throw Error(head + "needs select, param and scale or set");
         break;
       case Kind::kUnplug:
@@ -277,7 +278,8 @@ class Reader {
       case Kind::kLinkUp:
         if (e.ends.empty() || t.contains("line") || !has_layer || e.layer == "electrical" ||
             e.select.kind != Selector::Kind::kNone || !e.param.empty() || has_value)
-          throw Error(head + "takes layer (a communication layer) and link = [a, b] and nothing else");
+          throw Error(head +
+                      "takes layer (a communication layer) and link = [a, b] and nothing else");
         break;
     }
     return e;

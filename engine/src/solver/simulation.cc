@@ -118,7 +118,8 @@ std::vector<Event> ResolveEvents(Study& study) {
       for (size_t b : ev.buses) {
         double v;
         if (!study.HasNode(b, e.layer))
-          throw Error(e.where + ": bus " + net.buses[b].id + " has no node on layer '" + e.layer + "'");
+          throw Error(e.where + ": bus " + net.buses[b].id + " has no node on layer '" + e.layer +
+                      "'");
         if (!study.NodeParam(b, e.param, &v, e.layer))
           throw Error(e.where + ": the node at bus " + net.buses[b].id + " (" +
                       study.NodeModel(b, e.layer) + ") has no parameter '" + e.param + "'");
@@ -131,7 +132,8 @@ std::vector<Event> ResolveEvents(Study& study) {
             (net.lines[l].from == b && net.lines[l].to == a))
           ev.target = l, found = true;
       if (!found)
-        throw Error(e.where + ": the network has no line between buses " + e.ends[0] + " and " + e.ends[1]);
+        throw Error(e.where + ": the network has no line between buses " + e.ends[0] + " and " +
+                    e.ends[1]);
     } else if (e.kind == Kind::kLinkDown || e.kind == Kind::kLinkUp) {
       const size_t a = net.BusIndex(e.ends[0], e.where), b = net.BusIndex(e.ends[1], e.where);
       if (!sys.FindEdge(e.layer, a, b, &ev.block, &ev.target)) {
@@ -139,7 +141,8 @@ std::vector<Event> ResolveEvents(Study& study) {
         for (const assembly::EdgeBlock& eb : sys.edges())
           for (size_t k = 0; eb.layer == e.layer && k < eb.count; ++k)
             if (eb.from_bus[k] == a || eb.to_bus[k] == a)
-              at += (at.empty() ? "" : ", ") + net.buses[eb.from_bus[k]].id + "–" + net.buses[eb.to_bus[k]].id;
+              at += (at.empty() ? "" : ", ") + net.buses[eb.from_bus[k]].id + "–" +
+                    net.buses[eb.to_bus[k]].id;
         throw Error(e.where + ": layer '" + e.layer + "' has no link between buses " + e.ends[0] +
                     " and " + e.ends[1] + " (its links at " + e.ends[0] + ": " +
                     (at.empty() ? "none" : at) + ")");
@@ -165,19 +168,22 @@ std::vector<Event> ResolveEvents(Study& study) {
       case Kind::kReplug:
         for (size_t b : ev.buses) {
           if (unit[b] == on)
-            refuse("the unit at bus " + net.buses[b].id + " is already " + (on ? "in service" : "unplugged"));
+            refuse("the unit at bus " + net.buses[b].id + " is already " +
+                   (on ? "in service" : "unplugged"));
           unit[b] = on;
         }
         break;
       case Kind::kTrip:
       case Kind::kReclose:
-        if (line[ev.target] == on) refuse("line " + net.LineName(ev.target) + " is already " + (on ? "closed" : "open"));
+        if (line[ev.target] == on)
+          refuse("line " + net.LineName(ev.target) + " is already " + (on ? "closed" : "open"));
         line[ev.target] = on;
         break;
       case Kind::kLinkDown:
       case Kind::kLinkUp: {
         uint8_t& state = link.try_emplace({ev.block, ev.target}, 1).first->second;
-        if (state == on) refuse("the link " + e.ends[0] + "–" + e.ends[1] + " is already " + (on ? "up" : "down"));
+        if (state == on)
+          refuse("the link " + e.ends[0] + "–" + e.ends[1] + " is already " + (on ? "up" : "down"));
         state = on;
         break;
       }
@@ -389,12 +395,12 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
         }
         for (const LayerSummary& l : study.Layers())
           if (l.components > 1)
-            res.warnings.push_back("after the event at t = " + Num(t) + " s: layer '" + l.name +
-                                   "' is split into " + std::to_string(l.components) +
-                                   " groups (containing buses " + l.component_buses[0] + " and " +
-                                   l.component_buses[1] +
-                                   "): p_i/D_i is equalized only within each group");
-        for (size_t k = 0; k < n; ++k) N_VGetArrayPointer(ida.id)[k] = sys.differential()[k] ? 1.0 : 0.0;
+            res.warnings.push_back(
+                "after the event at t = " + Num(t) + " s: layer '" + l.name + "' is split into " +
+                std::to_string(l.components) + " groups (containing buses " + l.component_buses[0] +
+                " and " + l.component_buses[1] + "): p_i/D_i is equalized only within each group");
+        for (size_t k = 0; k < n; ++k)
+          N_VGetArrayPointer(ida.id)[k] = sys.differential()[k] ? 1.0 : 0.0;
         Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
         Check(IDASetId(ida.mem, ida.id), "id", c);
         consistent_ic(t);

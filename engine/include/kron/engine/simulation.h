@@ -36,7 +36,7 @@ struct SolverStats {
 
 struct SimulationResult {
   bool ok = false;
-  std::string error;  ///< why the run stopped early (when !ok)
+  std::string error;                  ///< why the run stopped early (when !ok)
   std::vector<std::string> warnings;  ///< for example a layer split by an event
   double t_reached = 0.0;
   SolverStats stats;
