@@ -26,6 +26,7 @@ add_library(kron_engine STATIC
   src/assembly/finite_difference.cc
   src/assembly/system.cc
   src/assembly/layer_graph.cc
+  src/assembly/layer_links.cc
   src/assembly/study.cc
   src/solver/klu_solver.cc
   src/solver/klu_linear_solver.cc

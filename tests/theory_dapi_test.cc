@@ -3,6 +3,7 @@
 // the marginals p_i/D_i agree, and the participants inject P*_i − D_i ω_p with
 // ω_p = Σ_V P*_i / Σ_{V_IS} D_i, the others P*_i. With V_IS = every inverter this is the
 // primary-droop injection P*_i − D_i ω_sync.
+#include <Eigen/Dense>
 #include <cmath>
 
 #include "kron/engine/simulation.h"
@@ -110,6 +111,100 @@ TEST(Dapi, AlgebraicConnectivityOfGeneratedLayers) {
     EXPECT_EQ(layers[0].components, 1u);
     EXPECT_NEAR(layers[0].algebraic_connectivity, lambda2, 1e-10) << graph;
   }
+}
+
+std::string FileLayer(const TempDir& dir, const std::string& csv, const std::string& select) {
+  dir.File("links.csv", csv);
+  return test::DroopScenario(
+      dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+      "[[layer]]\nname = \"comm\"\ngraph = \"file\"\nfile = \"links.csv\"\n"
+      "model = \"kron.link.consensus\"\n"
+      "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = " + select +
+          "\nk = 1.0\nD = \"rating / 3.7699111843\"\n");
+}
+
+// A layer read from an edge list with a weight per link: a path DG799 –(1)– DG701 –(3)–
+// DG730, whose Laplacian has λ2 = w1 + w2 − sqrt(w1² − w1 w2 + w2²) = 4 − √7; the three
+// take part as in Corollary 4.5.
+TEST(Dapi, LayerFromAnEdgeListWithWeights) {
+  TempDir dir;
+  auto study = test::BuildStudy(FileLayer(dir, "# a path\nfrom,to,w\nDG799,DG701,1\n\nDG701, DG730 ,3\n",
+                                          "[\"DG799\", \"DG701\", \"DG730\"]"));
+  const std::vector<LayerSummary> layers = study->Layers();
+  ASSERT_EQ(layers.size(), 1u);
+  EXPECT_EQ(layers[0].links, 2u);
+  EXPECT_NEAR(layers[0].algebraic_connectivity, 4 - std::sqrt(7.0), 1e-12);
+  const SteadyState s = SteadySolver(*study).Solve();
+  ExpectTheorem(*study, Buses(study->network(), {"DG799", "DG701", "DG730"}),
+                std::vector<double>(s.p_e.size(), s.omega[0]), s.p_e, 1e-10);
+}
+
+TEST(Dapi, BadEdgeListsAreRefusedWithFileAndLine) {
+  TempDir dir;
+  const std::string three = "[\"DG799\", \"DG701\", \"DG730\"]";
+  auto refuse = [&](const std::string& csv, std::initializer_list<std::string> parts) {
+    test::ExpectError([&] { test::BuildStudy(FileLayer(dir, csv, three)); }, parts);
+  };
+  refuse("to,from\nDG799,DG701\n", {"links.csv:1", "header must start with \"from,to\""});
+  refuse("from,to,w\nDG799,DG701,1\nDG701,DG999,1\n", {"links.csv:3", "unknown bus 'DG999'"});
+  refuse("from,to,w\nDG799,DG701,x\n", {"links.csv:2", "w = 'x' is not a finite number"});
+  refuse("from,to,w\nDG799,DG701\n", {"links.csv:2", "2 columns, the header has 3"});
+  refuse("from,to\nDG799,DG701\nDG701,DG799\n", {"links.csv:3", "listed twice"});
+  refuse("from,to,w\nDG799,DG701,-1\nDG701,DG730,1\n", {"link DG799–DG701", "parameter w = -1"});
+  // Two links that leave the participants in two groups.
+  test::ExpectError(
+      [&] {
+        test::BuildStudy(FileLayer(dir, "from,to\nDG799,DG701\nDG730,DG740\n",
+                                   "[\"DG799\", \"DG701\", \"DG730\", \"DG740\"]"));
+      },
+      {"layer 'comm' is disconnected", "2 groups", "Theorem 4.3"});
+  test::ExpectError([&] { test::BuildStudy(FileLayer(dir, "from,to\nDG799,DG701\n", three)); },
+                    {"is disconnected"});  // DG730 has a controller and no link
+}
+
+// "nearest" on a line of buses 0–1–2–3–4–5, participants 0 … 4, two neighbours each:
+// 0:{1,2} 1:{0,2} 2:{1,3} 3:{2,4} 4:{3,2}, so the links 01 02 12 23 34 24.
+TEST(Dapi, NearestNeighboursAlongTheFeeder) {
+  TempDir dir;
+  std::string buses, lines;
+  for (int i = 0; i < 6; ++i) {
+    buses += std::string(i ? ", " : "") + "{\"id\": \"" + std::to_string(i) + "\", \"rating\": " +
+             (i < 5 ? "0.2" : "0") + ", \"p_load\": " + (i < 5 ? "0" : "0.5") + "}";
+    if (i) lines += std::string(i > 1 ? ", " : "") + "{\"from\": \"" + std::to_string(i - 1) +
+                    "\", \"to\": \"" + std::to_string(i) + "\", \"x\": 0.01}";
+  }
+  const std::string net = dir.File(
+      "line.json", "{\"format\": \"kron-network/1\", \"buses\": [" + buses + "], \"lines\": [" + lines + "]}");
+  auto study = test::BuildStudy(test::DroopScenario(
+      dir, net, "rating / 3.7699111843", "0.6 * rating",
+      "[[layer]]\nname = \"comm\"\nselect = \"sources\"\ngraph = \"nearest\"\nneighbours = 2\n"
+      "model = \"kron.link.consensus\"\n"
+      "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = \"sources\"\n"
+      "k = 1.0\nD = \"rating / 3.7699111843\"\n"));
+  const LayerSummary l = study->Layers().at(0);
+  EXPECT_EQ(l.links, 6u);
+  // And they are exactly those six: λ2 equals that of the graph written out by hand.
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(5, 5);
+  for (auto [a, b] : {std::pair{0, 1}, {0, 2}, {1, 2}, {2, 3}, {3, 4}, {2, 4}})
+    L(a, a) += 1, L(b, b) += 1, L(a, b) -= 1, L(b, a) -= 1;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(L);
+  EXPECT_NEAR(l.algebraic_connectivity, eig.eigenvalues()(1), 1e-12);
+}
+
+// "tree": each inverter linked to the nearest inverter towards the substation: 15 links
+// for 16 inverters, connected, and Theorem 4.3 holds over it.
+TEST(Dapi, SpanningTreeAlongTheFeeder) {
+  TempDir dir;
+  auto study = test::BuildStudy(DapiScenario(dir, "\"sources\"", "tree", 1.0, 2.0));
+  const LayerSummary l = study->Layers().at(0);
+  EXPECT_EQ(l.nodes, 16u);
+  EXPECT_EQ(l.links, 15u);
+  EXPECT_EQ(l.components, 1u);
+  const SteadyState s = SteadySolver(*study).Solve();
+  std::vector<size_t> all;
+  for (size_t b = 0; b < study->network().buses.size(); ++b)
+    if (study->network().buses[b].rating > 0) all.push_back(b);
+  ExpectTheorem(*study, all, std::vector<double>(s.p_e.size(), s.omega[0]), s.p_e, 1e-10);
 }
 
 TEST(Dapi, LayerOfOneBusIsRefused) {

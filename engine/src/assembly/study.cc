@@ -14,6 +14,7 @@
 #include "../io/number.h"
 #include "kron/engine/error.h"
 #include "layer_graph.h"
+#include "layer_links.h"
 #include "system.h"
 
 namespace kron {
@@ -380,36 +381,12 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     s.system.edges().push_back(BuildEdges(registry, lb.model, lb.params, where, "electrical",
                                           net.lines, net, net.source + ": line ", dfs));
   }
-  // Communication layers: a graph over their participants, in feeder order.
+  // Communication layers: generated over their participants, or read from a file.
   for (const LayerBlock& lb : sc.layers) {
-    std::vector<size_t> part = SelectBuses(net, lb.select, lb.where);
-    std::sort(part.begin(), part.end(), [&](size_t a, size_t b) { return dfs[a] < dfs[b]; });
-    std::vector<Line> links;
-    auto link = [&](size_t a, size_t b) {
-      Line l;
-      l.from = a;
-      l.to = b;
-      links.push_back(l);
-    };
-    if (lb.graph == "star") {
-      const size_t hub = net.BusIndex(lb.hub, lb.where + ": hub");
-      for (size_t b : part) {
-        if (b == hub)
-          throw Error(lb.where + ": the hub bus " + lb.hub +
-                      " is also selected as a participant; "
-                      "place the hub on a bus of its own");
-        link(hub, b);
-      }
-    } else if (lb.graph == "complete") {
-      for (size_t i = 0; i < part.size(); ++i)
-        for (size_t j = i + 1; j < part.size(); ++j) link(part[i], part[j]);
-    } else {
-      for (size_t i = 0; i + 1 < part.size(); ++i) link(part[i], part[i + 1]);
-      if (lb.graph == "ring" && part.size() > 2) link(part.back(), part.front());
-    }
-    if (links.empty()) throw Error(lb.where + ": layer '" + lb.name + "' has fewer than two buses");
-    s.system.edges().push_back(BuildEdges(registry, lb.model, lb.params, lb.where, lb.name, links,
-                                          net, lb.where + ": link ", dfs));
+    const std::vector<Line> links = assembly::LayerLinks(lb, net, s.topology);
+    const std::string element = (lb.graph == "file" ? lb.file : lb.where) + ": link ";
+    s.system.edges().push_back(
+        BuildEdges(registry, lb.model, lb.params, lb.where, lb.name, links, net, element, dfs));
   }
 
   std::vector<std::string> ids(n_buses);

@@ -39,6 +39,12 @@ class Reader {
     return v;
   }
 
+  // A path relative to the scenario's folder.
+  std::string Resolve(const std::string& file) const {
+    const std::filesystem::path p = file;
+    return p.is_absolute() ? p.string() : (std::filesystem::path(path_).parent_path() / p).string();
+  }
+
   std::string Text(const toml::node& n, const std::string& key) const {
     if (auto v = n.value<std::string>()) return *v;
     Fail(n, "'" + key + "' must be a string");
@@ -111,10 +117,7 @@ class Reader {
       } else if (key == "name") {
         sc.name = Text(v, key);
       } else if (key == "network") {
-        const std::filesystem::path p = Text(v, key);
-        sc.network_path = p.is_absolute()
-                              ? p.string()
-                              : (std::filesystem::path(path_).parent_path() / p).string();
+        sc.network_path = Resolve(Text(v, key));
       } else if (key == "lines") {
         ReadLines(Table(v, key), &sc.lines);
       } else if (key == "layer") {
@@ -152,6 +155,8 @@ class Reader {
   LayerBlock ReadLayer(const toml::table& t) const {
     LayerBlock b;
     b.where = Where(t);
+    static const std::set<std::string> kGraphs = {"ring", "path", "complete", "star",
+                                                  "nearest", "tree", "file"};
     for (auto&& [k, v] : t) {
       const std::string key(k.str());
       if (key == "name") {
@@ -160,24 +165,39 @@ class Reader {
         b.select = ReadSelector(v, key);
       } else if (key == "graph") {
         b.graph = Text(v, key);
-        if (b.graph != "ring" && b.graph != "path" && b.graph != "complete" && b.graph != "star")
-          Fail(v, "'graph' must be \"ring\", \"path\", \"complete\" or \"star\", got \"" + b.graph +
-                      "\"");
+        if (!kGraphs.count(b.graph))
+          Fail(v, "'graph' must be one of ring, path, complete, star, nearest, tree, file; got \"" +
+                      b.graph + "\"");
       } else if (key == "hub") {
         b.hub = Text(v, key);
+      } else if (key == "neighbours") {
+        const double n = Number(v, key);
+        if (!(n >= 1) || n != std::floor(n)) Fail(v, "'neighbours' must be a whole number >= 1");
+        b.neighbours = size_t(n);
+      } else if (key == "file") {
+        b.file = Resolve(Text(v, key));
       } else if (key == "model") {
         b.model = Text(v, key);
       } else {
         b.params.push_back(Rule(key, v));
       }
     }
-    if (b.name.empty() || b.name == "electrical" || b.graph.empty() || b.model.empty() ||
-        b.select.kind == Selector::Kind::kNone)
-      throw Error(b.where + ": [[layer]] needs name (not \"electrical\"), select, graph and model");
+    const std::string head = b.where + ": [[layer]] ";
+    if (b.name.empty() || b.name == "electrical" || b.graph.empty() || b.model.empty())
+      throw Error(head + "needs name (not \"electrical\"), graph and model");
+    const bool file = b.graph == "file";
+    if (file != (b.select.kind == Selector::Kind::kNone))
+      throw Error(head + (file ? "with graph = \"file\" takes its buses from the file, not 'select'"
+                               : "needs 'select' (the participants)"));
+    if (file != !b.file.empty())
+      throw Error(head + (file ? "graph = \"file\" needs file = \"<links.csv>\""
+                               : "'file' is for graph = \"file\" only"));
     if ((b.graph == "star") != !b.hub.empty())
-      throw Error(b.where + ": [[layer]] " +
-                  (b.hub.empty() ? "graph = \"star\" needs hub = \"<bus id>\""
-                                 : "'hub' is for graph = \"star\" only"));
+      throw Error(head + (b.hub.empty() ? "graph = \"star\" needs hub = \"<bus id>\""
+                                        : "'hub' is for graph = \"star\" only"));
+    if ((b.graph == "nearest") != (b.neighbours > 0))
+      throw Error(head + (b.neighbours == 0 ? "graph = \"nearest\" needs neighbours = <count>"
+                                            : "'neighbours' is for graph = \"nearest\" only"));
     return b;
   }
 

@@ -45,14 +45,15 @@ struct LineBlock {
 };
 
 /// A communication layer: a graph over the selected buses, whose edges carry an edge
-/// model (for example kron.link.consensus). Generated graphs follow the feeder's
-/// depth-first order: "ring" and "path" link consecutive participants, "complete" all,
-/// "star" links the bus `hub` (not a participant) to each of them, hub at the from end.
+/// model (for example kron.link.consensus); the graphs are described in
+/// engine/src/assembly/layer_links.h and docs/formats.md.
 struct LayerBlock {
   std::string name;
-  Selector select;
-  std::string graph;  ///< "ring", "path", "complete" or "star"
-  std::string hub;    ///< "star": the bus id of the hub
+  Selector select;     ///< the participants (not for "file")
+  std::string graph;   ///< ring, path, complete, star, nearest, tree or file
+  std::string hub;     ///< "star": the bus id of the hub
+  size_t neighbours = 0;  ///< "nearest": how many
+  std::string file;    ///< "file": the edge list, resolved against the scenario's folder
   std::string model;
   std::vector<ParamRule> params;
   std::string where;
