@@ -121,6 +121,56 @@ TEST(IntegralControl, PureIntegralRestoresTheFrequency) {
   test::ExpectError([&] { Simulate(*steady, SimulationOptions{"", false}); }, {"not unique", "init = \"flat\""});
 }
 
+// Lemma 4.1: the steady state depends on where the integrators start. Integrating
+// k ṗ_i = θ̇_i gives k (p_i(t) − p_i(0)) = θ_i(t) − θ_i(0), so at the end, from θ(0) = 0,
+//     c_i = k (p_i(∞) − p_i(0)) − θ_i(∞),   p_i(∞) = P*_i − P_e,i (u = −p, ω = 0),
+// is one number for every unit (the common rotation): an exact invariant of each run.
+// Starting two units at p = ±δ moves their final injections by most of ∓δ.
+TEST(IntegralControl, DifferentInitialIntegratorsGiveDifferentSteadyStates) {
+  TempDir dir;
+  const std::string solver = "[solver]\nt_end = 30\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n";
+  const double delta = 0.05, k = 1.0;
+  auto a = test::BuildStudy(IntegralScenario(dir, "\"sources\"", k, 0.0, solver));
+  const SimulationResult ra = Simulate(*a, SimulationOptions{"", false});
+  auto b = test::BuildStudy(IntegralScenario(
+      dir, "\"sources\"", k, 0.0,
+      solver + "[[initial]]\nlayer = \"control\"\nselect = [\"DG799\"]\nvar = \"p\"\nvalue = " +
+          std::to_string(delta) + "\n[[initial]]\nlayer = \"control\"\nselect = [\"DG701\"]\n"
+          "var = \"p\"\nvalue = " + std::to_string(-delta) + "\n"));
+  const SimulationResult rb = Simulate(*b, SimulationOptions{"", false});
+  ASSERT_TRUE(ra.ok && rb.ok) << ra.error << rb.error;
+  const Network& net = a->network();
+  const size_t up = net.BusIndex("DG799", ""), down = net.BusIndex("DG701", "");
+  for (const SimulationResult* r : {&ra, &rb}) {
+    const bool shifted = r == &rb;
+    double c0 = 0;
+    for (size_t i : Sources(net)) {
+      double p_star = 0;
+      a->NodeParam(i, "P_star", &p_star);
+      const double p0 = shifted ? (i == up ? delta : i == down ? -delta : 0.0) : 0.0;
+      const double c = k * (p_star - r->p_e[i] - p0) - r->theta[i];
+      if (i == Sources(net).front()) c0 = c;
+      EXPECT_NEAR(c, c0, 1e-8) << net.buses[i].id;
+      EXPECT_LE(std::abs(r->omega[i]), 1e-8);
+    }
+  }
+  // Two different steady states, both with the frequency restored: the offset mostly
+  // survives (less what the angle terms θ_i(∞)/k take back).
+  EXPECT_LT(rb.p_e[up] - ra.p_e[up], -0.6 * delta);
+  EXPECT_GT(rb.p_e[down] - ra.p_e[down], 0.6 * delta);
+}
+
+TEST(IntegralControl, InitialValuesAreCheckedAndOnlyForTheFlatStart) {
+  TempDir dir;
+  const std::string initial = "[[initial]]\nlayer = \"control\"\nselect = [\"DG799\"]\nvar = \"q\"\nvalue = 1\n";
+  test::ExpectError([&] { test::BuildStudy(IntegralScenario(dir, "\"sources\"", 1.0, 0.0, initial)); },
+                    {"scenario.toml:", "[[initial]] values are for init = \"flat\""});
+  auto study = test::BuildStudy(
+      IntegralScenario(dir, "\"sources\"", 1.0, 0.0, "[solver]\ninit = \"flat\"\n" + initial));
+  test::ExpectError([&] { Simulate(*study, SimulationOptions{"", false}); },
+                    {"bus DG799", "kron.secondary.integral has no variable 'q'", "variables: p, u"});
+}
+
 TEST(IntegralControl, ControllerOnABusWithNothingToControlIsRefused) {
   TempDir dir;
   test::ExpectError([&] { test::BuildStudy(IntegralScenario(dir, "[\"701\"]", 1.0, 0.1)); },

@@ -466,6 +466,20 @@ void Study::SetNodeParam(size_t bus, const std::string& name, double value,
               "' (parameters: " + KnownParams(*b->model) + ")");
 }
 
+size_t Study::VariableIndex(size_t bus, const std::string& var, const std::string& layer,
+                            const std::string& context) const {
+  long k = 0;
+  const assembly::NodeBlock* b = impl_->Find(bus, layer, &k);
+  const std::string where = context + ": bus " + impl_->network.buses[bus].id;
+  if (!b) throw Error(where + " has no node on layer '" + layer + "'");
+  std::string names;
+  for (size_t v = 0; v < b->nv; ++v) {
+    if (var == b->layout.vars[v].name) return b->var0 + size_t(k) * b->nv + v;
+    names += (v ? ", " : "") + std::string(b->layout.vars[v].name);
+  }
+  throw Error(where + ": " + b->model->id + " has no variable '" + var + "' (variables: " + names + ")");
+}
+
 void Study::SetLineInService(size_t line, bool on) {
   assembly::System& sys = impl_->system;
   sys.SetLineInService(line, on);

@@ -132,6 +132,10 @@ class Reader {
         const toml::array* a = v.as_array();
         if (!a) Fail(v, "'event' must be an array of tables: write [[event]]");
         for (const toml::node& n : *a) sc.events.push_back(ReadEvent(Table(n, "event")));
+      } else if (key == "initial") {
+        const toml::array* a = v.as_array();
+        if (!a) Fail(v, "'initial' must be an array of tables: write [[initial]]");
+        for (const toml::node& n : *a) sc.initial.push_back(ReadInitial(Table(n, "initial")));
       } else if (key == "solver") {
         ReadSolver(Table(v, key), &sc.solver);
       } else if (key == "record") {
@@ -144,6 +148,9 @@ class Reader {
     if (sc.network_path.empty())
       throw Error(path_ + ": missing 'network' (path of the network file)");
     if (sc.nodes.empty()) throw Error(path_ + ": no [[node]] block: every bus needs a node model");
+    if (!sc.initial.empty() && sc.solver.init != "flat")
+      throw Error(sc.initial[0].where + ": [[initial]] values are for init = \"flat\"; the steady "
+                  "start computes every variable");
     for (const EventSpec& e : sc.events)
       if (e.t < 0 || e.t > sc.solver.t_end)
         throw Error(e.where + ": event time " + std::to_string(e.t) +
@@ -303,6 +310,28 @@ class Reader {
         break;
     }
     return e;
+  }
+
+  InitialSpec ReadInitial(const toml::table& t) const {
+    InitialSpec s;
+    s.where = Where(t);
+    bool has_value = false;
+    for (auto&& [k, v] : t) {
+      const std::string key(k.str());
+      if (key == "layer")
+        s.layer = Text(v, key);
+      else if (key == "select")
+        s.select = ReadSelector(v, key);
+      else if (key == "var")
+        s.var = Text(v, key);
+      else if (key == "value")
+        s.value = Rule(key, v), has_value = true;
+      else
+        Fail(v, "unknown key '" + key + "' in [[initial]]");
+    }
+    if (s.var.empty() || !has_value || s.select.kind == Selector::Kind::kNone)
+      throw Error(s.where + ": [[initial]] needs select, var and value");
+    return s;
   }
 
   void ReadSolver(const toml::table& t, SolverOptions* s) const {

@@ -16,6 +16,7 @@
 
 #include "../assembly/sparse_pattern.h"
 #include "../assembly/system.h"
+#include "../io/expression.h"
 #include "../io/number.h"
 #include "../io/output.h"
 #include "../io/progress.h"
@@ -234,6 +235,16 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
         res.feasibility.gamma = std::nan("");
       }
     });
+  }
+  // Initial values for the flat start, per bus.
+  for (const InitialSpec& in : sc.initial) {
+    const io::Expression value(in.value.expression, in.value.where);
+    for (size_t b : SelectBuses(net, in.select, in.where)) {
+      const size_t g = study.VariableIndex(b, in.var, in.layer, in.where);
+      y0[g] = value.Evaluate([&](const std::string& name, double* v) {
+        return FindAttribute(net.buses[b], name, v);
+      });
+    }
   }
   const double setup_start = progress.Elapsed();
 

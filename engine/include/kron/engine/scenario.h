@@ -79,6 +79,17 @@ struct EventSpec {
   std::string where;
 };
 
+/// For the flat start: the initial value of variable `var` of the nodes of `layer` on the
+/// selected buses (a rule evaluated per bus). The other variables start at 0, and IDACalcIC
+/// then makes the algebraic ones consistent.
+struct InitialSpec {
+  std::string layer = "electrical";
+  Selector select;
+  std::string var;
+  ParamRule value;
+  std::string where;
+};
+
 struct SolverOptions {
   double t_end = 10.0;
   double rtol = 1e-6;
@@ -100,6 +111,7 @@ struct Scenario {
   LineBlock lines;
   std::vector<LayerBlock> layers;
   std::vector<EventSpec> events;
+  std::vector<InitialSpec> initial;
   SolverOptions solver;
   RecordOptions record;
 };

@@ -54,6 +54,10 @@ class Study {
   /// Set a parameter of the node on a bus and layer (checked against the model's bounds).
   void SetNodeParam(size_t bus, const std::string& name, double value,
                     const std::string& layer = "electrical");
+  /// Index in the DAE state of variable `var` of the node on a bus and layer; throws
+  /// Error naming `context`, the bus and the model's variables when there is none.
+  size_t VariableIndex(size_t bus, const std::string& var, const std::string& layer,
+                       const std::string& context) const;
   /// Open (false) or close a line of the network; the topology (islands) follows.
   void SetLineInService(size_t line, bool on);
   /// The communication layers, as their nodes and links are now.
