@@ -9,6 +9,7 @@ foreach(lib ida nvecserial sunmatrixsparse)
   list(APPEND SUNDIALS_LIBRARIES ${SUNDIALS_${lib}})
 endforeach()
 find_path(SUNDIALS_INCLUDE_DIR ida/ida.h REQUIRED)
+find_path(SPECTRA_INCLUDE_DIR Spectra/SymEigsSolver.h REQUIRED)
 
 add_library(kron_engine STATIC
   src/network/network.cc
@@ -35,7 +36,7 @@ add_library(kron_engine STATIC
   src/solver/tree_ordering.cc
   src/solver/simulation.cc)
 add_library(kron::engine ALIAS kron_engine)
-target_include_directories(kron_engine PUBLIC include PRIVATE src ${KLU_INCLUDE_DIR} ${SUNDIALS_INCLUDE_DIR})
+target_include_directories(kron_engine PUBLIC include PRIVATE src ${KLU_INCLUDE_DIR} ${SUNDIALS_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})
 target_link_libraries(kron_engine
   PUBLIC kron::sdk
   PRIVATE Boost::headers Eigen3::Eigen nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "kron/engine/generator.h"
 #include "kron/engine/simulation.h"
 #include "kron/engine/steady_state.h"
 #include "test_util.h"
@@ -105,11 +106,40 @@ TEST(Dapi, AlgebraicConnectivityOfGeneratedLayers) {
                                                   {"complete", n * w}};
   for (const auto& [graph, lambda2] : cases) {
     auto study = test::BuildStudy(DapiScenario(dir, "\"sources\"", graph, 1.0, w));
-    const std::vector<LayerSummary> layers = study->Layers();
+    const std::vector<LayerSummary> layers = study->Layers(true);
     ASSERT_EQ(layers.size(), 1u);
     EXPECT_EQ(layers[0].nodes, 16u);
     EXPECT_EQ(layers[0].components, 1u);
     EXPECT_NEAR(layers[0].algebraic_connectivity, lambda2, 1e-10) << graph;
+  }
+}
+
+// Above 2000 nodes λ2 comes from Lanczos on the Laplacian's pseudo-inverse (Spectra):
+// a ring and a path over the ~3000 inverters of a generated 10⁴-bus feeder, against
+// 2w(1 − cos 2π/N) and 2w(1 − cos π/N) (λ2 ≈ 10⁻⁵: far below the other eigenvalues'
+// spread, where a plain Lanczos on L would not resolve it).
+TEST(Dapi, AlgebraicConnectivityOfLargeLayers) {
+  TempDir dir;
+  FeederSpec spec;
+  spec.buses = 10000;
+  spec.seed = 3;
+  const Network net = GenerateFeeder(spec);
+  WriteNetwork(net, dir.Path("feeder.json"));
+  double n = 0;
+  for (const Bus& b : net.buses) n += b.rating > 0;
+  ASSERT_GT(n, 2000);
+  const double w = 3.0;
+  for (const auto& [graph, lambda2] : {std::pair{"ring", 2 * w * (1 - std::cos(2 * M_PI / n))},
+                                       std::pair{"path", 2 * w * (1 - std::cos(M_PI / n))}}) {
+    auto study = test::BuildStudy(test::DroopScenario(
+        dir, dir.Path("feeder.json"), "rating / 3.7699111843", "0.6 * rating",
+        std::string("[[layer]]\nname = \"comm\"\nselect = \"sources\"\ngraph = \"") + graph +
+            "\"\nmodel = \"kron.link.consensus\"\nw = 3.0\n"
+            "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = \"sources\"\n"
+            "k = 1.0\nD = \"rating / 3.7699111843\"\n"));
+    const LayerSummary l = study->Layers(true).at(0);
+    EXPECT_EQ(double(l.nodes), n);
+    EXPECT_NEAR(l.algebraic_connectivity / lambda2, 1.0, 1e-8) << graph << " " << l.note;
   }
 }
 
@@ -130,7 +160,7 @@ TEST(Dapi, LayerFromAnEdgeListWithWeights) {
   TempDir dir;
   auto study = test::BuildStudy(FileLayer(dir, "# a path\nfrom,to,w\nDG799,DG701,1\n\nDG701, DG730 ,3\n",
                                           "[\"DG799\", \"DG701\", \"DG730\"]"));
-  const std::vector<LayerSummary> layers = study->Layers();
+  const std::vector<LayerSummary> layers = study->Layers(true);
   ASSERT_EQ(layers.size(), 1u);
   EXPECT_EQ(layers[0].links, 2u);
   EXPECT_NEAR(layers[0].algebraic_connectivity, 4 - std::sqrt(7.0), 1e-12);
@@ -181,7 +211,7 @@ TEST(Dapi, NearestNeighboursAlongTheFeeder) {
       "model = \"kron.link.consensus\"\n"
       "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = \"sources\"\n"
       "k = 1.0\nD = \"rating / 3.7699111843\"\n"));
-  const LayerSummary l = study->Layers().at(0);
+  const LayerSummary l = study->Layers(true).at(0);
   EXPECT_EQ(l.links, 6u);
   // And they are exactly those six: λ2 equals that of the graph written out by hand.
   Eigen::MatrixXd L = Eigen::MatrixXd::Zero(5, 5);
@@ -196,7 +226,7 @@ TEST(Dapi, NearestNeighboursAlongTheFeeder) {
 TEST(Dapi, SpanningTreeAlongTheFeeder) {
   TempDir dir;
   auto study = test::BuildStudy(DapiScenario(dir, "\"sources\"", "tree", 1.0, 2.0));
-  const LayerSummary l = study->Layers().at(0);
+  const LayerSummary l = study->Layers(true).at(0);
   EXPECT_EQ(l.nodes, 16u);
   EXPECT_EQ(l.links, 15u);
   EXPECT_EQ(l.components, 1u);

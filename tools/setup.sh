@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   cmake g++ make ccache binutils
   libboost-graph-dev libeigen3-dev libsuitesparse-dev libsundials-dev
-  libgtest-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libspectra-dev
   python3 python3-matplotlib
 )
 missing=()

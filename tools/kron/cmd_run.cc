@@ -38,15 +38,6 @@ int Simulate(const Common& c, const std::string& scenario, const std::string& ou
     std::printf("kron simulate: %s on %s (%zu buses, %zu lines, %zu variables)\n",
                 (study->scenario().name.empty() ? scenario : study->scenario().name).c_str(),
                 net.name.c_str(), net.buses.size(), net.lines.size(), study->size());
-  for (const LayerSummary& l : study->Layers()) {
-    if (quiet) break;
-    std::printf("layer %s: %zu nodes, %zu links, algebraic connectivity λ2 = ", l.name.c_str(),
-                l.nodes, l.links);
-    if (std::isnan(l.algebraic_connectivity))
-      std::printf("not computed (%s)\n", l.note.c_str());
-    else
-      std::printf("%.6g\n", l.algebraic_connectivity);
-  }
   SimulationOptions opt;
   opt.out_dir = out;
   opt.progress = !quiet;
@@ -60,6 +51,14 @@ int Simulate(const Common& c, const std::string& scenario, const std::string& ou
     return 1;
   }
   if (quiet) return 0;
+  for (const LayerSummary& l : r.layers) {
+    std::printf("layer %s: %zu nodes, %zu links, algebraic connectivity λ2 = ", l.name.c_str(),
+                l.nodes, l.links);
+    if (std::isnan(l.algebraic_connectivity))
+      std::printf("not computed (%s)\n", l.note.c_str());
+    else
+      std::printf("%.6g\n", l.algebraic_connectivity);
+  }
   std::printf("%s\n", DescribeFeasibility(*study, r.feasibility).c_str());
   // Final frequency and the injections of the sources (rating > 0).
   const Topology& topo = study->topology();

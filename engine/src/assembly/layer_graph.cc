@@ -1,15 +1,61 @@
 #include "layer_graph.h"
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <Spectra/SymEigsSolver.h>
 #include <algorithm>
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/connected_components.hpp>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 namespace kron::assembly {
+namespace {
 
-std::vector<LayerFacts> DescribeLayers(const System& sys) {
+// y = L⁺ x for the Laplacian L of a connected graph: x projected onto 1⊥, L y = x solved
+// with the last node grounded (sparse LDLᵀ), y projected onto 1⊥. Its largest eigenvalue
+// is 1/λ2, which Lanczos (Spectra) finds in a few dozen solves.
+class LaplacianPseudoInverse {
+ public:
+  using Scalar = double;
+  explicit LaplacianPseudoInverse(const Eigen::SparseMatrix<double>& L)
+      : n_(L.rows()), ldlt_(L.topLeftCorner(n_ - 1, n_ - 1)), x_(n_ - 1) {}
+  bool ok() const { return ldlt_.info() == Eigen::Success; }
+  Eigen::Index rows() const { return n_; }
+  Eigen::Index cols() const { return n_; }
+  void perform_op(const double* in, double* out) const {
+    Eigen::Map<const Eigen::VectorXd> x(in, n_);
+    Eigen::Map<Eigen::VectorXd> y(out, n_);
+    const double mean = x.mean();
+    x_ = (x.head(n_ - 1).array() - mean).matrix();
+    y.head(n_ - 1) = ldlt_.solve(x_);
+    y(n_ - 1) = 0.0;
+    y.array() -= y.mean();
+  }
+
+ private:
+  Eigen::Index n_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
+  mutable Eigen::VectorXd x_;
+};
+
+// λ2 of a connected graph's Laplacian from its triplets; NaN when Lanczos fails.
+double SparseAlgebraicConnectivity(size_t n, const std::vector<Eigen::Triplet<double>>& t) {
+  Eigen::SparseMatrix<double> L{long(n), long(n)};
+  L.setFromTriplets(t.begin(), t.end());
+  LaplacianPseudoInverse op(L);
+  if (!op.ok()) return std::nan("");
+  Spectra::SymEigsSolver<LaplacianPseudoInverse> eigs(op, 1, std::min<long>(long(n), 20));
+  eigs.init();
+  eigs.compute(Spectra::SortRule::LargestAlge, 1000, 1e-12);
+  if (eigs.info() != Spectra::CompInfo::Successful) return std::nan("");
+  return 1.0 / eigs.eigenvalues()(0);
+}
+
+}  // namespace
+
+std::vector<LayerFacts> DescribeLayers(const System& sys, bool algebraic_connectivity) {
   std::map<std::string, LayerFacts> facts;
   std::map<std::string, std::map<size_t, size_t>> vertex;  // layer -> bus -> vertex
   for (const NodeBlock& b : sys.nodes()) {
@@ -21,11 +67,10 @@ std::vector<LayerFacts> DescribeLayers(const System& sys) {
   }
   using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS>;
   std::map<std::string, Graph> graphs;
-  std::map<std::string, Eigen::MatrixXd> laplacian;
+  std::map<std::string, std::vector<Eigen::Triplet<double>>> laplacian;
   for (auto& [layer, v] : vertex) {
     graphs.emplace(layer, Graph(v.size()));
-    if (v.size() <= LayerFacts::kMaxDenseNodes)
-      laplacian[layer] = Eigen::MatrixXd::Zero(long(v.size()), long(v.size()));
+    laplacian[layer];
   }
   for (const EdgeBlock& e : sys.edges()) {
     if (e.layer == "electrical" || !vertex.count(e.layer)) continue;
@@ -47,8 +92,8 @@ std::vector<LayerFacts> DescribeLayers(const System& sys) {
         laplacian.erase(it);
         continue;
       }
-      it->second(a, a) += wij, it->second(b, b) += wij;
-      it->second(a, b) -= wij, it->second(b, a) -= wij;
+      for (auto [i, j, x] : {std::tuple{a, a, wij}, {b, b, wij}, {a, b, -wij}, {b, a, -wij}})
+        it->second.emplace_back(i, j, x);
     }
   }
   std::vector<LayerFacts> out;
@@ -60,14 +105,18 @@ std::vector<LayerFacts> DescribeLayers(const System& sys) {
     f.components.assign(size_t(n_comp), {});
     for (const auto& [bus, i] : v) f.components[size_t(comp[i])].push_back(bus);
     auto it = laplacian.find(layer);
-    if (it == laplacian.end()) {
+    if (it == laplacian.end() || !algebraic_connectivity) {
       f.algebraic_connectivity = std::nan("");
-      if (f.note.empty())
-        f.note = "more than " + std::to_string(LayerFacts::kMaxDenseNodes) + " nodes";
-    } else if (v.size() >= 2) {
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(it->second, Eigen::EigenvaluesOnly);
-      f.algebraic_connectivity = std::max(0.0, eig.eigenvalues()(1));
-      if (n_comp > 1) f.algebraic_connectivity = 0.0;
+    } else if (n_comp > 1) {
+      f.algebraic_connectivity = 0.0;
+    } else if (v.size() <= LayerFacts::kMaxDenseNodes) {
+      Eigen::MatrixXd L = Eigen::MatrixXd::Zero(long(v.size()), long(v.size()));
+      for (const Eigen::Triplet<double>& t : it->second) L(t.row(), t.col()) += t.value();
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(L, Eigen::EigenvaluesOnly);
+      f.algebraic_connectivity = v.size() >= 2 ? std::max(0.0, eig.eigenvalues()(1)) : 0.0;
+    } else {
+      f.algebraic_connectivity = SparseAlgebraicConnectivity(v.size(), it->second);
+      if (std::isnan(f.algebraic_connectivity)) f.note = "the eigenvalue iteration did not converge";
     }
     out.push_back(std::move(f));
   }

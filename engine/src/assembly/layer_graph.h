@@ -16,16 +16,17 @@ struct LayerFacts {
   size_t nodes = 0, links = 0;  ///< in service
   /// Connected components, each as its buses (sorted by bus index).
   std::vector<std::vector<size_t>> components;
-  /// λ2 of L^c with weights w_ij = ∂flow_ij/∂z_i at zero; NaN when not computed, with
-  /// the reason in `note` (more than kMaxDenseNodes nodes, or links that are not
-  /// consensus links, such as CAPI's).
+  /// λ2 of L^c with weights w_ij = ∂flow_ij/∂z_i at zero: a dense eigensolver up to
+  /// kMaxDenseNodes nodes, Lanczos on L⁺ (Spectra) beyond. NaN when not computed, with the
+  /// reason in `note` (links that are not consensus links, such as CAPI's).
   double algebraic_connectivity = 0.0;
   std::string note;
   static constexpr size_t kMaxDenseNodes = 2000;
 };
 
-/// The facts of every communication layer of `sys`, as its nodes and links are now.
-std::vector<LayerFacts> DescribeLayers(const System& sys);
+/// The facts of every communication layer of `sys`, as its nodes and links are now; λ2
+/// only when `algebraic_connectivity` (else NaN).
+std::vector<LayerFacts> DescribeLayers(const System& sys, bool algebraic_connectivity);
 
 }  // namespace kron::assembly
 

@@ -411,9 +411,10 @@ const Network& Study::network() const { return impl_->network; }
 const Topology& Study::topology() const { return impl_->topology; }
 size_t Study::size() const { return impl_->system.size(); }
 
-std::vector<LayerSummary> Study::Layers() const {
+std::vector<LayerSummary> Study::Layers(bool algebraic_connectivity) const {
   std::vector<LayerSummary> out;
-  for (const assembly::LayerFacts& f : assembly::DescribeLayers(impl_->system)) {
+  for (const assembly::LayerFacts& f :
+       assembly::DescribeLayers(impl_->system, algebraic_connectivity)) {
     LayerSummary l;
     l.name = f.layer;
     l.nodes = f.nodes;

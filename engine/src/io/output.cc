@@ -50,17 +50,21 @@ void WriteSummary(const std::string& dir, const Study& study, const SimulationRe
   j["omega_sync_initial"] = r.omega_sync;
   j["gamma_initial"] = r.feasibility.gamma;
   j["warnings"] = r.warnings;
-  nlohmann::ordered_json layers = nlohmann::ordered_json::array();
-  for (const LayerSummary& l : study.Layers())
-    layers.push_back(
-        {{"name", l.name},
-         {"nodes", l.nodes},
-         {"links", l.links},
-         {"components", l.components},
-         {"algebraic_connectivity", std::isnan(l.algebraic_connectivity)
-                                        ? nlohmann::ordered_json()
-                                        : nlohmann::ordered_json(l.algebraic_connectivity)}});
-  j["layers_final"] = layers;
+  auto layers = [](const std::vector<LayerSummary>& ls, bool with_lambda2) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (const LayerSummary& l : ls) {
+      nlohmann::ordered_json o = {
+          {"name", l.name}, {"nodes", l.nodes}, {"links", l.links}, {"components", l.components}};
+      if (with_lambda2)
+        o["algebraic_connectivity"] = std::isnan(l.algebraic_connectivity)
+                                          ? nlohmann::ordered_json()
+                                          : nlohmann::ordered_json(l.algebraic_connectivity);
+      a.push_back(o);
+    }
+    return a;
+  };
+  j["layers"] = layers(r.layers, true);
+  j["layers_final"] = layers(study.Layers(), false);
   nlohmann::ordered_json omega, p_e, theta;
   if (!r.theta.empty()) {
     for (size_t b : buses) {

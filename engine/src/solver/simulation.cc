@@ -202,6 +202,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   const size_t n = sys.size();
   io::Progress progress(opt.progress, sc.solver.t_end);
   SimulationResult res;
+  res.layers = study.Layers(true);
 
   // Refuse an infeasible start (Theorem 3.2) before writing anything; start from the
   // synchronized state, or from θ = 0 (made consistent below).

@@ -38,6 +38,7 @@ struct SimulationResult {
   bool ok = false;
   std::string error;                  ///< why the run stopped early (when !ok)
   std::vector<std::string> warnings;  ///< for example a layer split by an event
+  std::vector<LayerSummary> layers;   ///< the communication layers at t = 0, with λ2
   double t_reached = 0.0;
   SolverStats stats;
   Feasibility feasibility;         ///< at t = 0

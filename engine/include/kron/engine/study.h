@@ -60,8 +60,9 @@ class Study {
                        const std::string& context) const;
   /// Open (false) or close a line of the network; the topology (islands) follows.
   void SetLineInService(size_t line, bool on);
-  /// The communication layers, as their nodes and links are now.
-  std::vector<LayerSummary> Layers() const;
+  /// The communication layers, as their nodes and links are now; λ2 only on request
+  /// (NaN otherwise: it costs an eigenvalue iteration on large layers).
+  std::vector<LayerSummary> Layers(bool algebraic_connectivity = false) const;
   /// Number of DAE variables.
   size_t size() const;
 
