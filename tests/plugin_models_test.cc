@@ -113,6 +113,93 @@ TEST(InductiveLine, DeclarationsAndFlows) {
   EXPECT_NEAR(d[3], a_cos, 1e-15);
 }
 
+// Integral control at its leaky equilibrium: ω = ε p, ṗ = 0, u = −p (eq. 21).
+TEST(IntegralControl, ResidualVanishesAtEquilibrium) {
+  const kron_model& m = Model("kron.secondary.integral");
+  const double params[2] = {0.5, 0.2}, y[2] = {0.3, -0.3}, yp[2] = {0, 0}, omega = 0.2 * 0.3;
+  kron_batch b{sizeof b, 1, params, y, yp, &omega};
+  double r[2] = {99, 99};
+  ASSERT_EQ(m.residual(m.model_data, &b, 0.0, r), 0);
+  EXPECT_NEAR(r[0], 0.0, 1e-16);
+  EXPECT_EQ(r[1], 0.0);
+  // A positive frequency error drives p up: k ṗ = ω − ε p.
+  const double yp2[2] = {0.1, 0};
+  kron_batch b2{sizeof b2, 1, params, y, yp2, &omega};
+  m.residual(m.model_data, &b2, 0.0, r);
+  EXPECT_NEAR(r[0], 0.5 * 0.1, 1e-16);
+}
+
+// DAPI at consensus: z the same at both ends of a link (no flow), ω = 0, ż = 0, u = −D z.
+TEST(Dapi, ResidualVanishesAtEquilibrium) {
+  const kron_model& m = Model("kron.secondary.dapi");
+  const kron_model& link = Model("kron.link.consensus");
+  const double params[2] = {1.5, 0.05}, y[2] = {0.4, -0.05 * 0.4}, yp[2] = {0, 0}, omega = 0;
+  kron_batch b{sizeof b, 1, params, y, yp, &omega};
+  double r[2] = {99, 99};
+  ASSERT_EQ(m.residual(m.model_data, &b, 0.0, r), 0);
+  EXPECT_EQ(r[0], 0.0);
+  EXPECT_NEAR(r[1], 0.0, 1e-17);
+  const double w = 2.0, pots[2] = {0.4, 0.4};
+  double flows[2] = {99, 99};
+  kron_batch bl{sizeof bl, 1, &w, pots, nullptr, nullptr};
+  ASSERT_EQ(link.residual(link.model_data, &bl, 0.0, flows), 0);
+  EXPECT_EQ(flows[0], 0.0);
+  EXPECT_EQ(flows[1], 0.0);
+  // Off consensus the link pulls the larger z down (its flow enters F_z with +1).
+  const double apart[2] = {0.5, 0.4};
+  kron_batch b2{sizeof b2, 1, &w, apart, nullptr, nullptr};
+  link.residual(link.model_data, &b2, 0.0, flows);
+  EXPECT_NEAR(flows[0], w * 0.1, 1e-15);
+  EXPECT_NEAR(flows[1], -w * 0.1, 1e-15);
+}
+
+TEST(SecondaryControl, BadParametersAreRefusedNamingTheBus) {
+  TempDir dir;
+  auto layer = [&](const std::string& link_w, const std::string& k, const std::string& D) {
+    return test::DroopScenario(
+        dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+        "[[layer]]\nname = \"comm\"\nselect = \"sources\"\ngraph = \"ring\"\n"
+        "model = \"kron.link.consensus\"\nw = " +
+            link_w +
+            "\n"
+            "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = \"sources\"\n"
+            "k = " +
+            k + "\nD = " + D + "\n");
+  };
+  ExpectError([&] { test::BuildStudy(layer("1.0", "0.0", "0.05")); },
+              {"bus DG799 (kron.secondary.dapi)", "parameter k = 0", "must be > 0"});
+  ExpectError([&] { test::BuildStudy(layer("1.0", "1.0", "-0.05")); },
+              {"kron.secondary.dapi", "parameter D = -0.05", "must be > 0"});
+  ExpectError(
+      [&] { test::BuildStudy(layer("-1.0", "1.0", "0.05")); },
+      {"scenario.toml:14: link DG", "(kron.link.consensus)", "parameter w = -1", "must be >= 0"});
+  ExpectError([&] { test::BuildStudy(layer("1.0", "\"0 / 0\"", "0.05")); },
+              {"kron.secondary.dapi", "not a finite number"});
+  ExpectError(
+      [&] {
+        test::BuildStudy(test::DroopScenario(
+            dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+            "[[node]]\nlayer = \"control\"\nmodel = \"kron.secondary.integral\"\n"
+            "select = \"sources\"\nk = 1.0\nepsilon = -0.1\n"));
+      },
+      {"kron.secondary.integral", "parameter epsilon = -0.1", "must be >= 0"});
+}
+
+// DAPI on a bus without an inverter: nothing takes its output u.
+TEST(Dapi, ControllerOnABusWithoutAnInverterIsRefused) {
+  TempDir dir;
+  ExpectError(
+      [&] {
+        test::BuildStudy(test::DroopScenario(
+            dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+            "[[layer]]\nname = \"comm\"\nselect = [\"DG799\", \"702\"]\ngraph = \"path\"\n"
+            "model = \"kron.link.consensus\"\n"
+            "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\n"
+            "select = [\"DG799\", \"702\"]\nk = 1.0\nD = 0.05\n"));
+      },
+      {"bus 702", "output 'u' of kron.secondary.dapi", "reaches nothing"});
+}
+
 class JacobianCheck : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(JacobianCheck, MatchesCentralFiniteDifferences) {

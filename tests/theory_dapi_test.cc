@@ -149,8 +149,8 @@ std::string FileLayer(const TempDir& dir, const std::string& csv, const std::str
       dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
       "[[layer]]\nname = \"comm\"\ngraph = \"file\"\nfile = \"links.csv\"\n"
       "model = \"kron.link.consensus\"\n"
-      "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = " + select +
-          "\nk = 1.0\nD = \"rating / 3.7699111843\"\n");
+      "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = " +
+          select + "\nk = 1.0\nD = \"rating / 3.7699111843\"\n");
 }
 
 // A layer read from an edge list with a weight per link: a path DG799 –(1)– DG701 –(3)–
@@ -158,8 +158,9 @@ std::string FileLayer(const TempDir& dir, const std::string& csv, const std::str
 // take part as in Corollary 4.5.
 TEST(Dapi, LayerFromAnEdgeListWithWeights) {
   TempDir dir;
-  auto study = test::BuildStudy(FileLayer(dir, "# a path\nfrom,to,w\nDG799,DG701,1\n\nDG701, DG730 ,3\n",
-                                          "[\"DG799\", \"DG701\", \"DG730\"]"));
+  auto study =
+      test::BuildStudy(FileLayer(dir, "# a path\nfrom,to,w\nDG799,DG701,1\n\nDG701, DG730 ,3\n",
+                                 "[\"DG799\", \"DG701\", \"DG730\"]"));
   const std::vector<LayerSummary> layers = study->Layers(true);
   ASSERT_EQ(layers.size(), 1u);
   EXPECT_EQ(layers[0].links, 2u);
@@ -198,13 +199,15 @@ TEST(Dapi, NearestNeighboursAlongTheFeeder) {
   TempDir dir;
   std::string buses, lines;
   for (int i = 0; i < 6; ++i) {
-    buses += std::string(i ? ", " : "") + "{\"id\": \"" + std::to_string(i) + "\", \"rating\": " +
-             (i < 5 ? "0.2" : "0") + ", \"p_load\": " + (i < 5 ? "0" : "0.5") + "}";
-    if (i) lines += std::string(i > 1 ? ", " : "") + "{\"from\": \"" + std::to_string(i - 1) +
-                    "\", \"to\": \"" + std::to_string(i) + "\", \"x\": 0.01}";
+    buses += std::string(i ? ", " : "") + "{\"id\": \"" + std::to_string(i) +
+             "\", \"rating\": " + (i < 5 ? "0.2" : "0") + ", \"p_load\": " + (i < 5 ? "0" : "0.5") +
+             "}";
+    if (i)
+      lines += std::string(i > 1 ? ", " : "") + "{\"from\": \"" + std::to_string(i - 1) +
+               "\", \"to\": \"" + std::to_string(i) + "\", \"x\": 0.01}";
   }
-  const std::string net = dir.File(
-      "line.json", "{\"format\": \"kron-network/1\", \"buses\": [" + buses + "], \"lines\": [" + lines + "]}");
+  const std::string net = dir.File("line.json", "{\"format\": \"kron-network/1\", \"buses\": [" +
+                                                    buses + "], \"lines\": [" + lines + "]}");
   auto study = test::BuildStudy(test::DroopScenario(
       dir, net, "rating / 3.7699111843", "0.6 * rating",
       "[[layer]]\nname = \"comm\"\nselect = \"sources\"\ngraph = \"nearest\"\nneighbours = 2\n"

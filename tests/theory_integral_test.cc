@@ -20,7 +20,8 @@ std::string IntegralScenario(const TempDir& dir, const std::string& select, doub
                              const std::string& extra = "") {
   return test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
                              "[[node]]\nlayer = \"control\"\nmodel = \"kron.secondary.integral\"\n"
-                             "select = " + select + "\nk = " + std::to_string(k) +
+                             "select = " +
+                                 select + "\nk = " + std::to_string(k) +
                                  "\nepsilon = " + std::to_string(eps) + "\n" + extra);
 }
 
@@ -78,8 +79,9 @@ TEST(IntegralControl, LeakySimulationFromAFlatStart) {
   // A small k makes p_i ≈ ω/ε quasi-static, an extra damping 1/ε_i per inverter: the
   // slowest synchronizing mode then decays at about λ₂ ε (≈ 1.4 ε /s here), so ε = 1
   // settles well within 30 s.
-  auto study = test::BuildStudy(IntegralScenario(
-      dir, "\"sources\"", 0.05, 1.0, "[solver]\nt_end = 30\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n"));
+  auto study = test::BuildStudy(
+      IntegralScenario(dir, "\"sources\"", 0.05, 1.0,
+                       "[solver]\nt_end = 30\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n"));
   const Expected e = ClosedForm(*study, Sources(study->network()), 1.0);
   const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
   ASSERT_TRUE(r.ok) << r.error;
@@ -95,17 +97,20 @@ TEST(IntegralControl, PartialParticipation) {
   auto study = test::BuildStudy(IntegralScenario(dir, ids, 1.0, 0.05));
   const Network& net = study->network();
   std::vector<size_t> part;
-  for (const char* id : {"DG799", "DG701", "DG730", "DG740"}) part.push_back(net.BusIndex(id, "test"));
+  for (const char* id : {"DG799", "DG701", "DG730", "DG740"})
+    part.push_back(net.BusIndex(id, "test"));
   const Expected e = ClosedForm(*study, part, 0.05);
   const SteadyState s = SteadySolver(*study).Solve();
   EXPECT_NEAR(s.omega[0], e.omega, 1e-12);
-  for (size_t b = 0; b < e.p_e.size(); ++b) EXPECT_NEAR(s.p_e[b], e.p_e[b], 1e-10) << net.buses[b].id;
+  for (size_t b = 0; b < e.p_e.size(); ++b)
+    EXPECT_NEAR(s.p_e[b], e.p_e[b], 1e-10) << net.buses[b].id;
 }
 
 TEST(IntegralControl, PureIntegralRestoresTheFrequency) {
   TempDir dir;
-  const std::string p = IntegralScenario(
-      dir, "\"sources\"", 1.0, 0.0, "[solver]\nt_end = 10\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n");
+  const std::string p =
+      IntegralScenario(dir, "\"sources\"", 1.0, 0.0,
+                       "[solver]\nt_end = 10\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n");
   auto study = test::BuildStudy(p);
   // A family of equilibria (Lemma 4.1): no single steady state to solve for.
   test::ExpectError([&] { SteadySolver(*study).Solve(); }, {"not unique", "Lemma 4.1"});
@@ -118,7 +123,11 @@ TEST(IntegralControl, PureIntegralRestoresTheFrequency) {
   EXPECT_NEAR(supplied, study->network().TotalLoad(), 1e-8);
   // init = "steady" is refused with the way out.
   auto steady = test::BuildStudy(IntegralScenario(dir, "\"sources\"", 1.0, 0.0));
-  test::ExpectError([&] { Simulate(*steady, SimulationOptions{"", false}); }, {"not unique", "init = \"flat\""});
+  test::ExpectError(
+      [&] {
+        Simulate(*steady, SimulationOptions{"", false});
+      },
+      {"not unique", "init = \"flat\""});
 }
 
 // Lemma 4.1: the steady state depends on where the integrators start. Integrating
@@ -135,8 +144,10 @@ TEST(IntegralControl, DifferentInitialIntegratorsGiveDifferentSteadyStates) {
   auto b = test::BuildStudy(IntegralScenario(
       dir, "\"sources\"", k, 0.0,
       solver + "[[initial]]\nlayer = \"control\"\nselect = [\"DG799\"]\nvar = \"p\"\nvalue = " +
-          std::to_string(delta) + "\n[[initial]]\nlayer = \"control\"\nselect = [\"DG701\"]\n"
-          "var = \"p\"\nvalue = " + std::to_string(-delta) + "\n"));
+          std::to_string(delta) +
+          "\n[[initial]]\nlayer = \"control\"\nselect = [\"DG701\"]\n"
+          "var = \"p\"\nvalue = " +
+          std::to_string(-delta) + "\n"));
   const SimulationResult rb = Simulate(*b, SimulationOptions{"", false});
   ASSERT_TRUE(ra.ok && rb.ok) << ra.error << rb.error;
   const Network& net = a->network();
@@ -162,13 +173,18 @@ TEST(IntegralControl, DifferentInitialIntegratorsGiveDifferentSteadyStates) {
 
 TEST(IntegralControl, InitialValuesAreCheckedAndOnlyForTheFlatStart) {
   TempDir dir;
-  const std::string initial = "[[initial]]\nlayer = \"control\"\nselect = [\"DG799\"]\nvar = \"q\"\nvalue = 1\n";
-  test::ExpectError([&] { test::BuildStudy(IntegralScenario(dir, "\"sources\"", 1.0, 0.0, initial)); },
-                    {"scenario.toml:", "[[initial]] values are for init = \"flat\""});
+  const std::string initial =
+      "[[initial]]\nlayer = \"control\"\nselect = [\"DG799\"]\nvar = \"q\"\nvalue = 1\n";
+  test::ExpectError(
+      [&] { test::BuildStudy(IntegralScenario(dir, "\"sources\"", 1.0, 0.0, initial)); },
+      {"scenario.toml:", "[[initial]] values are for init = \"flat\""});
   auto study = test::BuildStudy(
       IntegralScenario(dir, "\"sources\"", 1.0, 0.0, "[solver]\ninit = \"flat\"\n" + initial));
-  test::ExpectError([&] { Simulate(*study, SimulationOptions{"", false}); },
-                    {"bus DG799", "kron.secondary.integral has no variable 'q'", "variables: p, u"});
+  test::ExpectError(
+      [&] {
+        Simulate(*study, SimulationOptions{"", false});
+      },
+      {"bus DG799", "kron.secondary.integral has no variable 'q'", "variables: p, u"});
 }
 
 TEST(IntegralControl, ControllerOnABusWithNothingToControlIsRefused) {
@@ -180,9 +196,11 @@ TEST(IntegralControl, ControllerOnABusWithNothingToControlIsRefused) {
 TEST(IntegralControl, TwoControllersForOneInputAreRefused) {
   TempDir dir;
   const std::string extra =
-      "[[node]]\nlayer = \"control2\"\nmodel = \"kron.secondary.integral\"\nselect = [\"DG799\"]\nk = 1\n";
-  test::ExpectError([&] { test::BuildStudy(IntegralScenario(dir, "[\"DG799\"]", 1.0, 0.1, extra)); },
-                    {"bus DG799", "input 'u' of kron.inverter.droop", "layer 'control'", "layer 'control2'"});
+      "[[node]]\nlayer = \"control2\"\nmodel = \"kron.secondary.integral\"\nselect = "
+      "[\"DG799\"]\nk = 1\n";
+  test::ExpectError(
+      [&] { test::BuildStudy(IntegralScenario(dir, "[\"DG799\"]", 1.0, 0.1, extra)); },
+      {"bus DG799", "input 'u' of kron.inverter.droop", "layer 'control'", "layer 'control2'"});
 }
 
 }  // namespace

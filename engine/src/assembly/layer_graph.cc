@@ -1,8 +1,9 @@
 #include "layer_graph.h"
 
+#include <Spectra/SymEigsSolver.h>
+
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
-#include <Spectra/SymEigsSolver.h>
 #include <algorithm>
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/connected_components.hpp>
@@ -116,7 +117,8 @@ std::vector<LayerFacts> DescribeLayers(const System& sys, bool algebraic_connect
       f.algebraic_connectivity = v.size() >= 2 ? std::max(0.0, eig.eigenvalues()(1)) : 0.0;
     } else {
       f.algebraic_connectivity = SparseAlgebraicConnectivity(v.size(), it->second);
-      if (std::isnan(f.algebraic_connectivity)) f.note = "the eigenvalue iteration did not converge";
+      if (std::isnan(f.algebraic_connectivity))
+        f.note = "the eigenvalue iteration did not converge";
     }
     out.push_back(std::move(f));
   }

@@ -41,7 +41,8 @@ std::vector<Line> ReadLinkFile(const LayerBlock& lb, const Network& net) {
   for (std::string text; std::getline(f, text);) {
     ++line_no;
     const std::string where = lb.file + ":" + std::to_string(line_no);
-    if (text.find_first_not_of(" \t\r") == std::string::npos || text[text.find_first_not_of(" \t")] == '#')
+    if (text.find_first_not_of(" \t\r") == std::string::npos ||
+        text[text.find_first_not_of(" \t")] == '#')
       continue;
     const std::vector<std::string> cells = SplitCsv(text);
     if (header.empty()) {

@@ -478,7 +478,8 @@ size_t Study::VariableIndex(size_t bus, const std::string& var, const std::strin
     if (var == b->layout.vars[v].name) return b->var0 + size_t(k) * b->nv + v;
     names += (v ? ", " : "") + std::string(b->layout.vars[v].name);
   }
-  throw Error(where + ": " + b->model->id + " has no variable '" + var + "' (variables: " + names + ")");
+  throw Error(where + ": " + b->model->id + " has no variable '" + var + "' (variables: " + names +
+              ")");
 }
 
 void Study::SetLineInService(size_t line, bool on) {

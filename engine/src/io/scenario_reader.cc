@@ -149,7 +149,8 @@ class Reader {
       throw Error(path_ + ": missing 'network' (path of the network file)");
     if (sc.nodes.empty()) throw Error(path_ + ": no [[node]] block: every bus needs a node model");
     if (!sc.initial.empty() && sc.solver.init != "flat")
-      throw Error(sc.initial[0].where + ": [[initial]] values are for init = \"flat\"; the steady "
+      throw Error(sc.initial[0].where +
+                  ": [[initial]] values are for init = \"flat\"; the steady "
                   "start computes every variable");
     for (const EventSpec& e : sc.events)
       if (e.t < 0 || e.t > sc.solver.t_end)
@@ -162,7 +163,7 @@ class Reader {
   LayerBlock ReadLayer(const toml::table& t) const {
     LayerBlock b;
     b.where = Where(t);
-    static const std::set<std::string> kGraphs = {"ring", "path", "complete", "star",
+    static const std::set<std::string> kGraphs = {"ring",    "path", "complete", "star",
                                                   "nearest", "tree", "file"};
     for (auto&& [k, v] : t) {
       const std::string key(k.str());

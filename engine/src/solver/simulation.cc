@@ -242,9 +242,8 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
     const io::Expression value(in.value.expression, in.value.where);
     for (size_t b : SelectBuses(net, in.select, in.where)) {
       const size_t g = study.VariableIndex(b, in.var, in.layer, in.where);
-      y0[g] = value.Evaluate([&](const std::string& name, double* v) {
-        return FindAttribute(net.buses[b], name, v);
-      });
+      y0[g] = value.Evaluate(
+          [&](const std::string& name, double* v) { return FindAttribute(net.buses[b], name, v); });
     }
   }
   const double setup_start = progress.Elapsed();

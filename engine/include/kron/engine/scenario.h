@@ -49,11 +49,11 @@ struct LineBlock {
 /// engine/src/assembly/layer_links.h and docs/formats.md.
 struct LayerBlock {
   std::string name;
-  Selector select;     ///< the participants (not for "file")
-  std::string graph;   ///< ring, path, complete, star, nearest, tree or file
-  std::string hub;     ///< "star": the bus id of the hub
+  Selector select;        ///< the participants (not for "file")
+  std::string graph;      ///< ring, path, complete, star, nearest, tree or file
+  std::string hub;        ///< "star": the bus id of the hub
   size_t neighbours = 0;  ///< "nearest": how many
-  std::string file;    ///< "file": the edge list, resolved against the scenario's folder
+  std::string file;       ///< "file": the edge list, resolved against the scenario's folder
   std::string model;
   std::vector<ParamRule> params;
   std::string where;
