@@ -5,3 +5,7 @@ kron_add_plugin(kron_secondary_integral SOURCES secondary_integral/integral_cont
 kron_add_plugin(kron_secondary_dapi SOURCES secondary_dapi/dapi_control.cc)
 kron_add_plugin(kron_link_consensus SOURCES link_consensus/consensus_link.cc)
 kron_add_plugin(kron_secondary_capi SOURCES secondary_capi/capi.cc)
+kron_add_plugin(kron_machine_sync2 SOURCES machine_sync2/sync_machine.cc)
+kron_add_plugin(kron_inverter_droop_lag SOURCES inverter_droop_lag/droop_lag_inverter.cc)
+kron_add_plugin(kron_load_frequency_dependent SOURCES load_frequency_dependent/frequency_dependent_load.cc)
+target_include_directories(kron_load_frequency_dependent PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -200,6 +200,39 @@ TEST(Dapi, ControllerOnABusWithoutAnInverterIsRefused) {
       {"bus 702", "output 'u' of kron.secondary.dapi", "reaches nothing"});
 }
 
+// Device models at a synchronized state ω, with network injection P_e and input u: the
+// swing row of the machine, the lag inverter's rows and the frequency-dependent load's
+// row vanish where the droop row D ω = P* − P_e + u does.
+TEST(Devices, ResidualsVanishAtTheDroopEquilibrium) {
+  const double D = 0.4, P = 0.7, u = 0.05, p_e = 0.9, w = (P - p_e + u) / D;
+  {
+    const kron_model& m = Model("kron.machine.sync2");
+    const double params[4] = {0.3, D, P, 0.0}, y[2] = {1.2, w}, yp[2] = {w, 0.0};
+    kron_batch b{sizeof b, 1, params, y, yp, &u};
+    double r[2] = {99, 99};
+    ASSERT_EQ(m.residual(m.model_data, &b, 0.0, r), 0);
+    EXPECT_NEAR(r[0], 0.0, 1e-15);
+    EXPECT_NEAR(r[1] + p_e, 0.0, 1e-15);  // the engine adds +P_e to the swing row
+  }
+  {
+    const kron_model& m = Model("kron.inverter.droop_lag");
+    const double params[4] = {D, 0.05, P, 0.0}, y[2] = {1.2, p_e}, yp[2] = {w, 0.0};
+    kron_batch b{sizeof b, 1, params, y, yp, &u};
+    double r[2] = {99, 99};
+    ASSERT_EQ(m.residual(m.model_data, &b, 0.0, r), 0);
+    EXPECT_NEAR(r[0], 0.0, 1e-15);
+    EXPECT_NEAR(r[1] - p_e, 0.0, 1e-15);  // the engine adds −P_e to the filter row
+  }
+  {
+    const kron_model& m = Model("kron.load.frequency_dependent");
+    const double params[2] = {D, P}, y = 1.2, yp = (P - p_e) / D, none = 0.0;
+    kron_batch b{sizeof b, 1, params, &y, &yp, &none};
+    double r = 99;
+    ASSERT_EQ(m.residual(m.model_data, &b, 0.0, &r), 0);
+    EXPECT_NEAR(r + p_e, 0.0, 1e-15);
+  }
+}
+
 class JacobianCheck : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(JacobianCheck, MatchesCentralFiniteDifferences) {
@@ -216,7 +249,9 @@ INSTANTIATE_TEST_SUITE_P(FirstParty, JacobianCheck,
                                            "kron.line.inductive", "kron.secondary.integral",
                                            "kron.secondary.dapi", "kron.link.consensus",
                                            "kron.secondary.capi", "kron.secondary.capi_hub",
-                                           "kron.link.capi"));
+                                           "kron.link.capi", "kron.machine.sync2",
+                                           "kron.inverter.droop_lag",
+                                           "kron.load.frequency_dependent"));
 
 TEST(InductiveLine, NonPositiveVoltageRefusedNamingTheLine) {
   TempDir dir;
