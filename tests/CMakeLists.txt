@@ -28,7 +28,8 @@ add_executable(kron_tests
   theory_dapi_test.cc
   theory_events_test.cc
   theory_capi_test.cc
-  theory_devices_test.cc)
+  theory_devices_test.cc
+  theory_lines_test.cc)
 target_include_directories(kron_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_SOURCE_DIR}/plugins)
 target_link_libraries(kron_tests PRIVATE kron::engine GTest::gtest_main Eigen3::Eigen)
 target_compile_definitions(kron_tests PRIVATE
@@ -38,7 +39,7 @@ target_compile_definitions(kron_tests PRIVATE
   KRON_TEST_BINARY="$<TARGET_FILE:kron>")
 add_dependencies(kron_tests kron kron_inverter_droop kron_load_constant_power kron_line_inductive
   kron_secondary_integral kron_secondary_dapi kron_link_consensus kron_secondary_capi
-  kron_machine_sync2 kron_inverter_droop_lag kron_load_frequency_dependent
+  kron_machine_sync2 kron_inverter_droop_lag kron_load_frequency_dependent kron_line_uniform_rx
   bad_wrong_abi bad_no_entry bad_no_note bad_duplicate_id bad_ramping_load bad_no_jacobian bad_wrong_jacobian)
 gtest_discover_tests(kron_tests DISCOVERY_TIMEOUT 60)
 

@@ -31,7 +31,8 @@ TEST(Cli, NetworkInfo) {
   const KronRun r = Kron("network info " + test::Ieee37());
   EXPECT_EQ(r.code, 0) << r.out;
   for (const char* s :
-       {"buses        53", "lines        52", "radial, 1 island", "total load   2.457"})
+       {"buses        53", "lines        52", "radial, 1 island", "total load   2.457",
+        "R/X          not uniform: φ = atan2(r, x) from 0.000° to 72.178°"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
 }
 

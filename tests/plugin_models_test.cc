@@ -251,7 +251,7 @@ INSTANTIATE_TEST_SUITE_P(FirstParty, JacobianCheck,
                                            "kron.secondary.capi", "kron.secondary.capi_hub",
                                            "kron.link.capi", "kron.machine.sync2",
                                            "kron.inverter.droop_lag",
-                                           "kron.load.frequency_dependent"));
+                                           "kron.load.frequency_dependent", "kron.line.uniform_rx"));
 
 TEST(InductiveLine, NonPositiveVoltageRefusedNamingTheLine) {
   TempDir dir;

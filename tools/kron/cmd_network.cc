@@ -1,4 +1,6 @@
 // kron network info, kron network export.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -17,6 +19,13 @@ int NetworkInfo(const std::string& file, bool json) {
     sources += b.rating > 0;
     loaded += b.p_load != 0;
   }
+  // How far the lines are from one R/X ratio (kron.line.uniform_rx needs one φ).
+  double phi_lo = HUGE_VAL, phi_hi = -HUGE_VAL;
+  for (const Line& l : net.lines) {
+    const double phi = std::atan2(l.r, l.x);
+    phi_lo = std::min(phi_lo, phi), phi_hi = std::max(phi_hi, phi);
+  }
+  const bool uniform = !net.lines.empty() && phi_hi - phi_lo <= 1e-6;
   if (json) {
     nlohmann::ordered_json j{{"name", net.name},
                              {"buses", net.buses.size()},
@@ -30,7 +39,10 @@ int NetworkInfo(const std::string& file, bool json) {
                              {"total_q_load", q},
                              {"total_rating", net.TotalRating()},
                              {"sources", sources},
-                             {"loaded_buses", loaded}};
+                             {"loaded_buses", loaded},
+                             {"phi_min", net.lines.empty() ? 0.0 : phi_lo},
+                             {"phi_max", net.lines.empty() ? 0.0 : phi_hi},
+                             {"uniform_rx", uniform}};
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
@@ -50,6 +62,16 @@ int NetworkInfo(const std::string& file, bool json) {
   std::printf("total load   %.6g pu + j%.6g pu (%.6g MW)\n", net.TotalLoad(), q,
               net.TotalLoad() * net.base_mva);
   std::printf("total rating %.6g pu\n", net.TotalRating());
+  if (!net.lines.empty()) {
+    const double deg = 180.0 / M_PI;
+    if (uniform)
+      std::printf("R/X          uniform: φ = atan2(r, x) = %.6f rad (%.3f°) on every line\n",
+                  phi_lo, phi_lo * deg);
+    else
+      std::printf(
+          "R/X          not uniform: φ = atan2(r, x) from %.3f° to %.3f° (r/x %.3g to %.3g)\n",
+          phi_lo * deg, phi_hi * deg, std::tan(phi_lo), std::tan(phi_hi));
+  }
   if (t.n_islands > 1) std::printf("warning: the network is disconnected\n");
   return 0;
 }

@@ -13,7 +13,10 @@
 ///   template <class T>
 ///   static void Residual(const double* p, const T* y, const T* yp, const T* in, T* r);
 ///
-/// and optionally  static const char* Validate(const double* p)  (nullptr when valid).
+/// and optionally  static const char* Validate(const double* p)  (nullptr when valid), and
+/// for a relation across instances (one ratio for every line, say)
+///   static std::string ValidateAll(const double* params, size_t count, size_t* bad)
+/// ("" when valid; else the message, with *bad the offending instance).
 ///
 /// An edge model has kId, kVersion, kDoc, kParams, kLayer, kQuantities
 /// (std::array<const char*, Q>: the potentials it reads at each end) and
@@ -37,6 +40,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <string>
 
 #include "kron/abi/kron_plugin.h"
 #include "kron/sdk/dual.h"
@@ -154,6 +158,11 @@ concept HasValidate = requires(const double* p) {
 };
 
 template <class M>
+concept HasValidateAll = requires(const double* p, size_t n, size_t* bad) {
+  { M::ValidateAll(p, n, bad) } -> std::same_as<std::string>;
+};
+
+template <class M>
 int Validate(void*, const double* params, size_t count, size_t* bad, char* err, size_t err_len) {
   if constexpr (HasValidate<M>) {
     constexpr std::size_t np = M::kParams.size();
@@ -163,6 +172,13 @@ int Validate(void*, const double* params, size_t count, size_t* bad, char* err, 
         CopyMessage(msg, err, err_len);
         return 1;
       }
+    }
+  }
+  if constexpr (HasValidateAll<M>) {
+    const std::string msg = M::ValidateAll(params, count, bad);
+    if (!msg.empty()) {
+      CopyMessage(msg.c_str(), err, err_len);
+      return 1;
     }
   }
   return 0;
