@@ -10,3 +10,6 @@ kron_add_plugin(kron_inverter_droop_lag SOURCES inverter_droop_lag/droop_lag_inv
 kron_add_plugin(kron_load_frequency_dependent SOURCES load_frequency_dependent/frequency_dependent_load.cc)
 target_include_directories(kron_load_frequency_dependent PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 kron_add_plugin(kron_line_uniform_rx SOURCES line_uniform_rx/uniform_rx_line.cc)
+kron_add_plugin(kron_line_ac SOURCES line_ac/ac_line.cc)
+kron_add_plugin(kron_inverter_droop_qv SOURCES inverter_droop_qv/droop_qv_inverter.cc)
+kron_add_plugin(kron_load_pq SOURCES load_pq/pq_load.cc)

@@ -29,7 +29,8 @@ add_executable(kron_tests
   theory_events_test.cc
   theory_capi_test.cc
   theory_devices_test.cc
-  theory_lines_test.cc)
+  theory_lines_test.cc
+  theory_ac_test.cc)
 target_include_directories(kron_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_SOURCE_DIR}/plugins)
 target_link_libraries(kron_tests PRIVATE kron::engine GTest::gtest_main Eigen3::Eigen)
 target_compile_definitions(kron_tests PRIVATE
@@ -40,6 +41,7 @@ target_compile_definitions(kron_tests PRIVATE
 add_dependencies(kron_tests kron kron_inverter_droop kron_load_constant_power kron_line_inductive
   kron_secondary_integral kron_secondary_dapi kron_link_consensus kron_secondary_capi
   kron_machine_sync2 kron_inverter_droop_lag kron_load_frequency_dependent kron_line_uniform_rx
+  kron_line_ac kron_inverter_droop_qv kron_load_pq
   bad_wrong_abi bad_no_entry bad_no_note bad_duplicate_id bad_ramping_load bad_no_jacobian bad_wrong_jacobian)
 gtest_discover_tests(kron_tests DISCOVERY_TIMEOUT 60)
 

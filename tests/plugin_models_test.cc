@@ -251,7 +251,8 @@ INSTANTIATE_TEST_SUITE_P(FirstParty, JacobianCheck,
                                            "kron.secondary.capi", "kron.secondary.capi_hub",
                                            "kron.link.capi", "kron.machine.sync2",
                                            "kron.inverter.droop_lag",
-                                           "kron.load.frequency_dependent", "kron.line.uniform_rx"));
+                                           "kron.load.frequency_dependent", "kron.line.uniform_rx",
+                                           "kron.line.ac", "kron.inverter.droop_qv", "kron.load.pq"));
 
 TEST(InductiveLine, NonPositiveVoltageRefusedNamingTheLine) {
   TempDir dir;

@@ -1,6 +1,7 @@
 #include "system.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstring>
 #include <map>
 
@@ -20,13 +21,14 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
   }
   differential_.assign(n_, 0);
   angle_.assign(n_, 0);
+  nominal_.assign(n_, 0.0);
   var_bus_.assign(n_, -1);
   var_block_.assign(n_, -1);
 
   // Port quantities per bus, by layer and potential name ("electrical/theta").
   struct Port {
     std::vector<long> pot, row;
-    std::vector<double> coef;
+    std::vector<double> coef, nominal;
   };
   std::map<std::string, Port> ports;
   for (size_t bi = 0; bi < nodes_.size(); ++bi) {
@@ -48,10 +50,14 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
             port.pot.assign(n_buses, -1);
             port.row.assign(n_buses, -1);
             port.coef.assign(n_buses, 0.0);
+            port.nominal.assign(n_buses, 0.0);
           }
-          port.pot[b.bus[k]] = static_cast<long>(b.var0 + k * b.nv + pq.potential_var);
-          port.row[b.bus[k]] = static_cast<long>(b.var0 + k * b.nv + pq.flow_row);
+          const size_t g = b.var0 + k * b.nv;
+          port.pot[b.bus[k]] = static_cast<long>(g + pq.potential_var);
+          port.row[b.bus[k]] = static_cast<long>(g + pq.flow_row);
           port.coef[b.bus[k]] = pq.flow_coef;
+          port.nominal[b.bus[k]] = NominalOf(pq);
+          nominal_[g + pq.potential_var] = NominalOf(pq);
         }
       }
     }
@@ -83,6 +89,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     e.pot.assign(e.count * w, -1);
     e.row.assign(e.count * w, -1);
     e.coef.assign(e.count * w, 0.0);
+    e.nominal.assign(e.count * w, 0.0);
     for (size_t k = 0; k < e.count; ++k) {
       if (e.layer == "electrical") {
         line_block_[e.line[k]] = static_cast<long>(ei);
@@ -100,6 +107,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
           e.pot[k * w + end * e.nq + q] = it->second.pot[bus];
           e.row[k * w + end * e.nq + q] = it->second.row[bus];
           e.coef[k * w + end * e.nq + q] = it->second.coef[bus];
+          e.nominal[k * w + end * e.nq + q] = it->second.nominal[bus];
         }
       }
     }
@@ -108,13 +116,14 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     e.pots.assign(e.count * w, 0.0);
     e.flows.assign(e.count * w, 0.0);
     e.d.assign(e.count * w * w, 0.0);
-    // Linearization at zero potentials, for the DC network.
-    kron_batch batch{sizeof(kron_batch), e.count, e.params.data(), e.pots.data(), nullptr, nullptr};
+    // Linearization at the nominal potentials, for the DC network.
+    kron_batch batch{sizeof(kron_batch), e.count, e.params.data(),
+                     e.nominal.data(),   nullptr, nullptr};
     e.flow0.assign(e.count * w, 0.0);
     e.d0.assign(e.count * w * w, 0.0);
     if (e.model->residual(e.model->model_data, &batch, 0.0, e.flow0.data()) != 0 ||
         EdgeJacobian(e, batch, 0.0, e.d0.data()) != 0)
-      throw Error(std::string(e.model->id) + ": evaluation at zero potentials failed");
+      throw Error(std::string(e.model->id) + ": evaluation at the nominal potentials failed");
   }
 
   // The lines at each bus, for injections at a few buses.
@@ -248,11 +257,12 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian
   const size_t w = 2 * e.nq;
   for (size_t k = 0; k < e.count * w; ++k) e.pots[k] = y[e.pot[k]];
   if (linear_edges_ && e.layer == "electrical") {
-    // flow = flow0 + d0 · potentials
+    // flow = flow0 + d0 · (potentials − nominal)
     for (size_t k = 0; k < e.count; ++k)
       for (size_t i = 0; i < w; ++i) {
         double f = e.flow0[k * w + i];
-        for (size_t j = 0; j < w; ++j) f += e.d0[(k * w + i) * w + j] * e.pots[k * w + j];
+        for (size_t j = 0; j < w; ++j)
+          f += e.d0[(k * w + i) * w + j] * (e.pots[k * w + j] - e.nominal[k * w + j]);
         e.flows[k * w + i] = f;
       }
     if (jacobian) std::copy(e.d0.begin(), e.d0.end(), e.d.begin());
@@ -292,6 +302,11 @@ void System::HeldJacobian(const NodeBlock& b) {
     for (size_t r = 0; r < b.nv; ++r)
       if (b.held_var[r] >= 0) dy_[local + r * b.nv + size_t(b.held_var[r])] = 1.0;
   }
+}
+
+double System::NominalOf(const kron_port_quantity& pq) {
+  const size_t need = offsetof(kron_port_quantity, nominal) + sizeof(double);
+  return pq.struct_size >= need ? pq.nominal : 0.0;
 }
 
 void System::SetBusInService(size_t bus, bool on, const double* y) {

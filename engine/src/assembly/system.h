@@ -71,7 +71,8 @@ struct EdgeBlock {
   std::vector<long> row;               // count × 2nq: global rows receiving the flows
   std::vector<double> coef;            // count × 2nq: flow coefficients of those rows
   std::vector<double> pots, flows, d;  // scratch
-  std::vector<double> flow0, d0;       // flows and Jacobian at zero potentials
+  std::vector<double> nominal;         // count × 2nq: the nominal potentials at the ends
+  std::vector<double> flow0, d0;       // flows and Jacobian at the nominal potentials
   size_t contrib0 = 0;                 // count × 2nq × 2nq contributions
   std::vector<uint8_t> in_service;     // switched in (a closed line, a link that is up)
   std::vector<size_t> out;             // instances carrying no flow
@@ -87,7 +88,8 @@ class System {
   /// Evaluate every Jacobian contribution at (t, y, y') into dy() and dyp().
   int Jacobian(double t, const double* y, const double* yp);
 
-  /// Replace every line by its linearization at zero potentials (the "DC" network);
+  /// Replace every line by its linearization at the nominal potentials (θ = 0, and for
+  /// example E = 1 pu: the "DC" network);
   /// used for the feasibility test of Theorem 3.2 and the steady-state start.
   void set_linear_edges(bool on) { linear_edges_ = on; }
 
@@ -97,8 +99,8 @@ class System {
   void BusInjections(const double* y, const std::vector<size_t>& buses, double* p_e);
   /// Flow leaving the from end of each line.
   void LineFlows(const double* y, double* flow);
-  /// Slope of each line's from-end flow with respect to its angle difference, at
-  /// zero (a_ij for kron.line.inductive).
+  /// Slope of each line's from-end flow with respect to its angle difference, at the
+  /// nominal potentials (a_ij for kron.line.inductive).
   std::vector<double> LineSlopes() const;
 
   /// Take every node at `bus` (all layers) out of service, holding its variables at their
@@ -113,6 +115,10 @@ class System {
   void SetLineInService(size_t l, bool on);
   /// Whether line `l` of the network is switched in.
   bool LineInService(size_t l) const;
+
+  /// The state with every port potential at its nominal value and all else 0: the
+  /// flat start.
+  const std::vector<double>& nominal_state() const { return nominal_; }
 
   /// "theta of kron.inverter.droop at bus 712".
   std::string VariableName(size_t k) const;
@@ -140,6 +146,7 @@ class System {
  private:
   // Wires each node input to the output of the same name of another node at its bus.
   void WireInputs(size_t n_buses);
+  static double NominalOf(const kron_port_quantity& pq);
   // Recompute which edges carry flow and which variables are differential.
   void UpdateService();
   // Overwrite the rows and local Jacobian blocks of the instances out of service.
@@ -159,6 +166,7 @@ class System {
   std::vector<long> contrib_row_, contrib_col_;
   std::vector<double> dy_, dyp_;
   std::vector<uint8_t> differential_, angle_;
+  std::vector<double> nominal_;
   std::vector<uint8_t> declared_differential_;       // as the models declare them
   std::vector<size_t> bus_node_start_;               // nodes at each bus (CSR) ...
   std::vector<std::pair<size_t, size_t>> bus_node_;  // ... as (block, instance)

@@ -206,7 +206,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
 
   // Refuse an infeasible start (Theorem 3.2) before writing anything; start from the
   // synchronized state, or from θ = 0 (made consistent below).
-  std::vector<double> y0(n, 0.0), yp0(n, 0.0);
+  std::vector<double> y0 = sys.nominal_state(), yp0(n, 0.0);
   auto steady_solver = std::make_unique<SteadySolver>(study);
   // Time spent in `f`, added to *acc.
   auto timed = [&progress](double* acc, auto&& f) {

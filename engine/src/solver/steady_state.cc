@@ -179,6 +179,7 @@ Feasibility DcFeasibility(Study& study, ShiftedSystem& shifted, solver::KluSolve
   const Network& net = study.network();
   shifted.RequireDroop();
   std::fill(x.begin(), x.end(), 0.0);
+  std::copy(sys.nominal_state().begin(), sys.nominal_state().end(), x.begin());
   sys.set_linear_edges(true);
   try {
     *iterations += Newton(shifted, klu, x, "steady state (DC network)");

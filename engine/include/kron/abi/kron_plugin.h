@@ -55,7 +55,7 @@
 #include <stdint.h>
 
 #define KRON_ABI_MAJOR 1
-#define KRON_ABI_MINOR 0
+#define KRON_ABI_MINOR 1
 
 #if defined(__GNUC__)
 #define KRON_PLUGIN_EXPORT __attribute__((visibility("default")))
@@ -139,6 +139,10 @@ typedef struct kron_port_quantity {
   int32_t potential_var; /**< node: index of the variable; edge: unused (-1) */
   int32_t flow_row;      /**< node: row receiving the flow; edge: unused (-1) */
   double flow_coef;      /**< node: F[flow_row] += flow_coef * flow; edge: unused */
+  /* ABI 1.1 */
+  double nominal; /**< node: the potential's nominal value (0 for an angle, 1 pu for a
+                       voltage magnitude): edges are linearized there for the DC test, and
+                       a flat start begins there. Absent (ABI 1.0): 0. */
 } kron_port_quantity;
 
 /** A port on one layer. Node models have at most one per layer; an edge model

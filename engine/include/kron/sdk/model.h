@@ -98,6 +98,7 @@ struct PortQuantity {
   int32_t potential_var;
   int32_t flow_row;
   double flow_coef;
+  double nominal = 0.0;  ///< see kron_port_quantity::nominal
 };
 
 namespace detail {
@@ -137,8 +138,12 @@ template <std::size_t N>
 std::array<kron_port_quantity, N> ToAbi(const std::array<PortQuantity, N>& in) {
   std::array<kron_port_quantity, N> out{};
   for (std::size_t i = 0; i < N; ++i)
-    out[i] = {sizeof(kron_port_quantity), in[i].potential, in[i].potential_var, in[i].flow_row,
-              in[i].flow_coef};
+    out[i] = {sizeof(kron_port_quantity),
+              in[i].potential,
+              in[i].potential_var,
+              in[i].flow_row,
+              in[i].flow_coef,
+              in[i].nominal};
   return out;
 }
 template <std::size_t N>

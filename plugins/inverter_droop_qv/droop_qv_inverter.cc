@@ -1,0 +1,3 @@
+#include "droop_qv_inverter.h"
+
+KRON_SDK_PLUGIN("kron_inverter_droop_qv", kron::plugins::DroopQvInverter)
