@@ -2,6 +2,7 @@
 // plugin would be): declarations, residual at a known equilibrium, Jacobian against
 // finite differences, bad parameters refused.
 #include <cmath>
+#include <complex>
 
 #include "kron/sdk/testkit.h"
 #include "test_util.h"
@@ -233,6 +234,29 @@ TEST(Devices, ResidualsVanishAtTheDroopEquilibrium) {
   }
 }
 
+// kron.line.ac: at r = 0, E = 1 the inductive flow and Q_ij = (1 − cos θ_ij)/x; with
+// resistance, P_ij + P_ji is the loss r |I|² and Q_ij + Q_ji is x |I|².
+TEST(AcLine, FlowsConserveComplexPower) {
+  const kron_model& m = Model("kron.line.ac");
+  double flows[4];
+  {
+    const double params[2] = {0.0, 0.5}, pots[4] = {0.3, 1.0, 0.1, 1.0};
+    kron_batch b{sizeof b, 1, params, pots, nullptr, nullptr};
+    ASSERT_EQ(m.residual(m.model_data, &b, 0.0, flows), 0);
+    EXPECT_NEAR(flows[0], std::sin(0.2) / 0.5, 1e-15);
+    EXPECT_NEAR(flows[1], (1 - std::cos(0.2)) / 0.5, 1e-15);
+    EXPECT_NEAR(flows[2], -flows[0], 1e-15);
+  }
+  const double r = 0.2, x = 0.4, pots[4] = {0.25, 1.03, -0.05, 0.97};
+  const double params[2] = {r, x};
+  kron_batch b{sizeof b, 1, params, pots, nullptr, nullptr};
+  ASSERT_EQ(m.residual(m.model_data, &b, 0.0, flows), 0);
+  const std::complex<double> vi = std::polar(pots[1], pots[0]), vj = std::polar(pots[3], pots[2]);
+  const double i2 = std::norm((vi - vj) / std::complex<double>(r, x));
+  EXPECT_NEAR(flows[0] + flows[2], r * i2, 1e-14);
+  EXPECT_NEAR(flows[1] + flows[3], x * i2, 1e-14);
+}
+
 class JacobianCheck : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(JacobianCheck, MatchesCentralFiniteDifferences) {
@@ -244,15 +268,14 @@ TEST_P(JacobianCheck, MatchesCentralFiniteDifferences) {
   EXPECT_LT(r.worst_error, 1e-8);
 }
 
-INSTANTIATE_TEST_SUITE_P(FirstParty, JacobianCheck,
-                         ::testing::Values("kron.inverter.droop", "kron.load.constant_power",
-                                           "kron.line.inductive", "kron.secondary.integral",
-                                           "kron.secondary.dapi", "kron.link.consensus",
-                                           "kron.secondary.capi", "kron.secondary.capi_hub",
-                                           "kron.link.capi", "kron.machine.sync2",
-                                           "kron.inverter.droop_lag",
-                                           "kron.load.frequency_dependent", "kron.line.uniform_rx",
-                                           "kron.line.ac", "kron.inverter.droop_qv", "kron.load.pq"));
+INSTANTIATE_TEST_SUITE_P(
+    FirstParty, JacobianCheck,
+    ::testing::Values("kron.inverter.droop", "kron.load.constant_power", "kron.line.inductive",
+                      "kron.secondary.integral", "kron.secondary.dapi", "kron.link.consensus",
+                      "kron.secondary.capi", "kron.secondary.capi_hub", "kron.link.capi",
+                      "kron.machine.sync2", "kron.inverter.droop_lag",
+                      "kron.load.frequency_dependent", "kron.line.uniform_rx", "kron.line.ac",
+                      "kron.inverter.droop_qv", "kron.load.pq"));
 
 TEST(InductiveLine, NonPositiveVoltageRefusedNamingTheLine) {
   TempDir dir;

@@ -123,6 +123,34 @@ TEST(AcLine, VoltageDroopSteadyStateSatisfiesThePowerFlowEquations) {
   EXPECT_LT(e_min, 0.999);  // the voltage really moves
 }
 
+// Quadratic droop (quadratic = 1): the steady state satisfies E (E − E*) / E* + n_Q Q = 0
+// at every inverter, and differs from the conventional droop's.
+TEST(AcLine, QuadraticVoltageDroop) {
+  TempDir dir;
+  const double n_q = 0.05, e_star = 1.02;
+  const std::string inv = "n_Q = 0.05\nE_star = 1.02\n";
+  auto quad = test::BuildStudy(
+      AcScenario(dir, test::Ieee37(), inv + "quadratic = 1\n", "Q_star = \"-q_load\"\n"));
+  const SteadyState s = SteadySolver(*quad).Solve();
+  auto conv = test::BuildStudy(AcScenario(dir, test::Ieee37(), inv, "Q_star = \"-q_load\"\n"));
+  const SteadyState sc = SteadySolver(*conv).Solve();
+  const Network& net = quad->network();
+  std::vector<double> E(net.buses.size()), Ec(net.buses.size());
+  for (size_t b = 0; b < E.size(); ++b) {
+    E[b] = s.y[quad->VariableIndex(b, "E", "electrical", "test")];
+    Ec[b] = sc.y[conv->VariableIndex(b, "E", "electrical", "test")];
+  }
+  std::vector<double> P, Q;
+  PowerFlow(net, s.theta, E, &P, &Q);
+  double diff = 0;
+  for (size_t b = 0; b < net.buses.size(); ++b) {
+    if (net.buses[b].rating <= 0) continue;
+    EXPECT_NEAR(E[b] * (E[b] - e_star) / e_star + n_q * Q[b], 0.0, 1e-10) << net.buses[b].id;
+    diff = std::max(diff, std::abs(E[b] - Ec[b]));
+  }
+  EXPECT_GT(diff, 1e-5);
+}
+
 TEST(AcLine, DapiRestoresTheFrequencyOnTheRealFeeder) {
   TempDir dir;
   auto study = test::BuildStudy(AcScenario(
