@@ -14,6 +14,8 @@ find_path(SPECTRA_INCLUDE_DIR Spectra/SymEigsSolver.h REQUIRED)
 add_library(kron_engine STATIC
   src/network/network.cc
   src/network/network_reader.cc
+  src/network/matlab_subset.cc
+  src/network/matpower_reader.cc
   src/network/topology.cc
   src/network/matrices.cc
   src/network/feeder_generator.cc

@@ -27,6 +27,32 @@ KronRun Kron(const std::string& args) {
 
 const std::string kPrimary = std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee37/primary.toml";
 
+TEST(Cli, NetworkImportFromMatpower) {
+  test::TempDir dir;
+  const std::string m = std::string(KRON_TEST_SOURCE_DIR) + "/networks/matpower/case33bw.m";
+  const KronRun r = Kron("network import " + m + " --out " + dir.Path("c33.json"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  for (const char* s :
+       {"applied mpc.branch(:, [BR_R BR_X])", "warning:", "5 branches out of service",
+        "33 buses, 32 lines, radial, 1 island, load 0.3715 pu + j0.23 pu on 10 MVA"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+  // The converted file (12 significant digits) and the case itself give the same facts.
+  const KronRun a = Kron("network info " + dir.Path("c33.json") + " --json");
+  const KronRun b = Kron("network info " + m + " --json");
+  EXPECT_EQ(a.code, 0);
+  auto facts = [](const std::string& out) {
+    const size_t from = out.find("\"buses\""), to = out.find("\"phi_min\"");
+    return out.substr(from, to - from);
+  };
+  EXPECT_EQ(facts(a.out), facts(b.out));
+  // A bad file fails with its line and a non-zero exit.
+  const std::string bad =
+      dir.File("bad.m", "function mpc = bad\nmpc.version = '2';\nmpc.baseMVA = foo;\n");
+  const KronRun e = Kron("network import " + bad + " --out " + dir.Path("x.json"));
+  EXPECT_EQ(e.code, 1);
+  EXPECT_NE(e.out.find("bad.m:3: 'foo' is not defined"), std::string::npos) << e.out;
+}
+
 TEST(Cli, NetworkInfo) {
   const KronRun r = Kron("network info " + test::Ieee37());
   EXPECT_EQ(r.code, 0) << r.out;

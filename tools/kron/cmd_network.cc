@@ -9,8 +9,40 @@
 
 namespace kron::cli {
 
+namespace {
+
+// Read any supported format; an importer's warnings go to stderr.
+Network Read(const std::string& file, bool notes = false) {
+  ImportReport report;
+  Network net = ReadAnyNetwork(file, &report);
+  for (const std::string& w : report.warnings)
+    std::fprintf(stderr, "kron: warning: %s\n", w.c_str());
+  for (const std::string& n : report.notes)
+    if (notes) std::fprintf(stderr, "kron: %s\n", n.c_str());
+  return net;
+}
+
+}  // namespace
+
+int NetworkImport(const std::string& file, const std::string& out) {
+  const Network net = Read(file, true);
+  WriteNetwork(net, out);
+  const Topology t = AnalyzeTopology(net);
+  std::printf(
+      "wrote %s: %zu buses, %zu lines, %s, %zu island%s, load %.6g pu + j%.6g pu on %g MVA\n",
+      out.c_str(), net.buses.size(), net.lines.size(), t.radial ? "radial" : "meshed", t.n_islands,
+      t.n_islands == 1 ? "" : "s", net.TotalLoad(),
+      [&] {
+        double q = 0;
+        for (const Bus& b : net.buses) q += b.q_load;
+        return q;
+      }(),
+      net.base_mva);
+  return 0;
+}
+
 int NetworkInfo(const std::string& file, bool json) {
-  const Network net = ReadNetwork(file);
+  const Network net = Read(file);
   const Topology t = AnalyzeTopology(net);
   double q = 0;
   size_t sources = 0, loaded = 0;
@@ -78,7 +110,7 @@ int NetworkInfo(const std::string& file, bool json) {
 
 int NetworkExport(const std::string& file, const std::string& incidence,
                   const std::string& laplacian) {
-  const Network net = ReadNetwork(file);
+  const Network net = Read(file);
   if (!incidence.empty()) ExportIncidence(net, incidence);
   if (!laplacian.empty()) ExportLaplacian(net, laplacian);
   std::printf("wrote %s\n", (incidence.empty() ? laplacian : incidence).c_str());

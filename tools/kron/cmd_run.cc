@@ -17,7 +17,10 @@ namespace {
 std::unique_ptr<Study> Load(const Common& c, const std::string& path, PluginRegistry& registry) {
   registry.LoadDefault(c.plugins);
   const Scenario sc = ReadScenario(path);
-  return Study::Build(sc, registry);
+  std::unique_ptr<Study> study = Study::Build(sc, registry);
+  for (const std::string& w : study->import_report().warnings)
+    std::fprintf(stderr, "kron: warning: %s\n", w.c_str());
+  return study;
 }
 
 void PrintFrequencies(const Network& net, const std::vector<double>& omega) {

@@ -47,16 +47,19 @@ int main(int argc, char** argv) {
   steady->add_option("scenario", scenario, "scenario file (TOML)")->required();
   steady->add_flag("--json", json, "print JSON");
 
-  auto* network = app.add_subcommand("network", "inspect a network file");
+  auto* network = app.add_subcommand("network", "inspect, export or import a network file");
   network->require_subcommand(1);
-  auto* info = network->add_subcommand("info", "buses, lines, topology, load");
-  info->add_option("file", file, "network file (kron-network/1)")->required();
+  auto* info = network->add_subcommand("info", "buses, lines, topology, load, R/X");
+  info->add_option("file", file, "network file (kron-network/1, or MATPOWER .m)")->required();
   info->add_flag("--json", json, "print JSON");
   auto* exp = network->add_subcommand("export", "write B or L as Matrix Market");
-  exp->add_option("file", file, "network file (kron-network/1)")->required();
+  exp->add_option("file", file, "network file (kron-network/1, or MATPOWER .m)")->required();
   auto* inc_opt = exp->add_option("--incidence", incidence, "write the incidence matrix B here");
   auto* lap_opt = exp->add_option("--laplacian", laplacian, "write the Laplacian L = B A Bᵀ here");
   inc_opt->excludes(lap_opt);
+  auto* import = network->add_subcommand("import", "convert a MATPOWER case to kron-network/1");
+  import->add_option("file", file, "MATPOWER case (.m)")->required();
+  import->add_option("--out", out, "kron-network/1 file to write")->required();
 
   auto* plugins = app.add_subcommand("plugins", "plugin models");
   plugins->require_subcommand(1);
@@ -81,6 +84,7 @@ int main(int argc, char** argv) {
     if (*sim) return kron::cli::Simulate(common, scenario, out, quiet);
     if (*steady) return kron::cli::Steady(common, scenario, json);
     if (*info) return kron::cli::NetworkInfo(file, json);
+    if (*import) return kron::cli::NetworkImport(file, out);
     if (*exp) {
       if (incidence.empty() && laplacian.empty())
         throw kron::Error("network export: give --incidence OUT or --laplacian OUT");

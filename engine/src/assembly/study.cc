@@ -22,6 +22,7 @@ namespace kron {
 struct Study::Impl {
   Scenario scenario;
   Network network;
+  ImportReport import_report;  // when the network came from a foreign format
   Topology topology;
   assembly::System system;
   // Per layer: the node block and instance on each bus (−1: none).
@@ -253,6 +254,18 @@ std::vector<size_t> SelectBuses(const Network& net, const Selector& s, const std
       for (size_t b = 0; b < net.buses.size(); ++b)
         if (net.buses[b].p_load != 0) out.push_back(b);
       break;
+    case Selector::Kind::kMostLoaded: {
+      for (size_t b = 0; b < net.buses.size(); ++b) out.push_back(b);
+      std::stable_sort(out.begin(), out.end(), [&](size_t a, size_t b) {
+        return net.buses[a].p_load > net.buses[b].p_load;
+      });
+      if (s.count > out.size())
+        throw Error(context + ": " + s.text + " asks for more buses than the network's " +
+                    std::to_string(out.size()));
+      out.resize(s.count);
+      std::sort(out.begin(), out.end());
+      break;
+    }
     default:
       throw Error(context + ": selector \"" + s.text + "\" cannot be used here");
   }
@@ -267,7 +280,7 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
   std::unique_ptr<Study> study(new Study());
   Impl& s = *study->impl_;
   s.scenario = sc;
-  s.network = ReadNetwork(sc.network_path);
+  s.network = ReadAnyNetwork(sc.network_path, &s.import_report);
   s.topology = AnalyzeTopology(s.network);
   const Network& net = s.network;
   const size_t n_buses = net.buses.size();
@@ -408,6 +421,7 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
 
 const Scenario& Study::scenario() const { return impl_->scenario; }
 const Network& Study::network() const { return impl_->network; }
+const ImportReport& Study::import_report() const { return impl_->import_report; }
 const Topology& Study::topology() const { return impl_->topology; }
 size_t Study::size() const { return impl_->system.size(); }
 

@@ -58,6 +58,17 @@ class Reader {
       s.text = "[list of " + std::to_string(s.ids.size()) + " ids]";
       return s;
     }
+    if (const toml::table* t = n.as_table()) {
+      const toml::node* k = t->get("most_loaded");
+      if (t->size() != 1 || !k) Fail(n, "'" + key + "' as a table must be {most_loaded = <count>}");
+      const double count = Number(*k, "most_loaded");
+      if (!(count >= 1) || count != std::floor(count))
+        Fail(*k, "'most_loaded' must be a whole number >= 1");
+      s.kind = Selector::Kind::kMostLoaded;
+      s.count = size_t(count);
+      s.text = "{most_loaded = " + std::to_string(s.count) + "}";
+      return s;
+    }
     s.text = Text(n, key);
     if (s.text == "all")
       s.kind = Selector::Kind::kAll;
@@ -69,8 +80,8 @@ class Reader {
       s.kind = Selector::Kind::kRest;
     else
       Fail(n, "'" + key +
-                  "' must be \"all\", \"sources\", \"loaded\", \"rest\" or a list of bus "
-                  "ids, got \"" +
+                  "' must be \"all\", \"sources\", \"loaded\", \"rest\", {most_loaded = K} or a "
+                  "list of bus ids, got \"" +
                   s.text + "\"");
     return s;
   }

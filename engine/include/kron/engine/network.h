@@ -62,6 +62,22 @@ bool FindAttribute(const Line& line, const std::string& key, double* value);
 /// errors) or the element and what is wrong.
 Network ReadNetwork(const std::string& path);
 
+/// What an importer simplified (warnings) and what it applied (notes), for the user.
+struct ImportReport {
+  std::vector<std::string> warnings;
+  std::vector<std::string> notes;
+};
+
+/// Read a MATPOWER case (format v2, .m): the file's statements after the data (unit
+/// conversions) are evaluated as written; a statement outside the supported forms is
+/// refused naming its line. Loads and impedances are per unit on baseMVA; generators in
+/// service give their bus a rating of Pmax; out-of-service branches are left out.
+Network ReadMatpower(const std::string& path, ImportReport* report = nullptr);
+
+/// Read a network in any supported format, by extension: .m (MATPOWER), else
+/// kron-network/1 JSON.
+Network ReadAnyNetwork(const std::string& path, ImportReport* report = nullptr);
+
 /// Write a kron-network/1 file (one bus or line per text line, 12 significant digits).
 void WriteNetwork(const Network& net, const std::string& path);
 

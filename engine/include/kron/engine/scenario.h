@@ -12,11 +12,13 @@
 namespace kron {
 
 /// Which buses: "all", "sources" (rating > 0), "loaded" (p_load ≠ 0), "rest" (buses no
-/// other node block claims), or an explicit list of bus ids.
+/// other node block claims), {most_loaded = K} (the K buses with the largest p_load, ties
+/// in file order), or an explicit list of bus ids.
 struct Selector {
-  enum class Kind { kAll, kSources, kLoaded, kRest, kIds, kNone };
+  enum class Kind { kAll, kSources, kLoaded, kRest, kIds, kMostLoaded, kNone };
   Kind kind = Kind::kNone;
   std::vector<std::string> ids;
+  size_t count = 0;  ///< kMostLoaded
   std::string text;  ///< as written, for messages
 };
 

@@ -41,6 +41,8 @@ class Study {
 
   const Scenario& scenario() const;
   const Network& network() const;
+  /// What the importer simplified, when the scenario names a foreign network file.
+  const ImportReport& import_report() const;
   const Topology& topology() const;
 
   /// Whether a bus has a node on `layer`.
