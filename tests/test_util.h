@@ -74,6 +74,18 @@ inline std::string DroopScenario(const TempDir& dir, const std::string& network,
           extra);
 }
 
+/// TOML for DAPI (kron.secondary.dapi with gain k, a rule) on the buses `select` picks,
+/// linked by kron.link.consensus links of weight w over a generated `graph`; D is the rule
+/// of the droop coefficients of the inverters the controllers drive.
+inline std::string DapiBlocks(const std::string& select = "\"sources\"",
+                              const std::string& graph = "ring", const std::string& k = "0.2",
+                              double w = 5.0, const std::string& D = "rating / 3.7699111843") {
+  return "[[layer]]\nname = \"comm\"\nselect = " + select + "\ngraph = \"" + graph +
+         "\"\nmodel = \"kron.link.consensus\"\nw = " + std::to_string(w) +
+         "\n[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = " + select +
+         "\nk = \"" + k + "\"\nD = \"" + D + "\"\n";
+}
+
 /// Expect `f` to throw kron::Error whose message contains every one of `parts`.
 template <class F>
 void ExpectError(F&& f, std::initializer_list<std::string> parts) {

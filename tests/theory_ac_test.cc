@@ -153,17 +153,11 @@ TEST(AcLine, QuadraticVoltageDroop) {
 
 TEST(AcLine, DapiRestoresTheFrequencyOnTheRealFeeder) {
   TempDir dir;
-  auto study = test::BuildStudy(AcScenario(
-      dir, test::Ieee37(), "n_Q = 0.05\n", "Q_star = \"-q_load\"\n",
-      std::string(
-          "[[layer]]\nname = \"comm\"\nselect = \"sources\"\ngraph = \"ring\"\n"
-          "model = \"kron.link.consensus\"\nw = 5.0\n"
-          "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = \"sources\"\n"
-          "k = 0.2\nD = \"") +
-          kD +
-          "\"\n"
-          "[[event]]\nt = 0.5\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
-          "[solver]\nt_end = 15\nrtol = 1e-10\natol = 1e-12\n"));
+  auto study = test::BuildStudy(
+      AcScenario(dir, test::Ieee37(), "n_Q = 0.05\n", "Q_star = \"-q_load\"\n",
+                 test::DapiBlocks() +
+                     "[[event]]\nt = 0.5\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
+                     "[solver]\nt_end = 15\nrtol = 1e-10\natol = 1e-12\n"));
   const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
   ASSERT_TRUE(r.ok) << r.error;
   const Network& net = study->network();

@@ -30,13 +30,7 @@ std::string Capi(const std::string& select, double k, const std::string& D = kD)
 }
 
 std::string Dapi(const std::string& k, double w) {
-  return "[[layer]]\nname = \"comm\"\nselect = \"sources\"\ngraph = \"complete\"\n"
-         "model = \"kron.link.consensus\"\nw = " +
-         std::to_string(w) +
-         "\n"
-         "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = \"sources\"\n"
-         "k = \"" +
-         k + "\"\nD = \"" + kD + "\"\n";
+  return test::DapiBlocks("\"sources\"", "complete", k, w);
 }
 
 // Theorem 4.2 / Corollary 4.5 for the participants `part` (empty: every inverter).

@@ -18,13 +18,8 @@ using test::TempDir;
 
 std::string DapiScenario(const TempDir& dir, const std::string& select, const std::string& graph,
                          double k, double w, const std::string& extra = "") {
-  return test::DroopScenario(
-      dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
-      "[[layer]]\nname = \"comm\"\nselect = " + select + "\ngraph = \"" + graph +
-          "\"\nmodel = \"kron.link.consensus\"\nw = " + std::to_string(w) +
-          "\n"
-          "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = " +
-          select + "\nk = " + std::to_string(k) + "\nD = \"rating / 3.7699111843\"\n" + extra);
+  return test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+                             test::DapiBlocks(select, graph, std::to_string(k), w) + extra);
 }
 
 // Σ_V P* and Σ_{V_IS} D.

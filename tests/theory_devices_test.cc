@@ -172,17 +172,11 @@ TEST(Devices, MixedMicrogridUnderDapi) {
     }
   }
   ASSERT_GT(machines.size(), 5u);
-  auto study = test::BuildStudy(Mixed(
-      dir, dir.Path("feeder.json"), machines, lags, droops, freq,
-      std::string(
-          "[[layer]]\nname = \"comm\"\nselect = \"sources\"\ngraph = \"ring\"\n"
-          "model = \"kron.link.consensus\"\nw = 5.0\n"
-          "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = \"sources\"\n"
-          "k = 0.2\nD = \"") +
-          kD +
-          "\"\n"
-          "[[event]]\nt = 0.5\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
-          "[solver]\nt_end = 30\nrtol = 1e-10\natol = 1e-12\n"));
+  auto study = test::BuildStudy(
+      Mixed(dir, dir.Path("feeder.json"), machines, lags, droops, freq,
+            test::DapiBlocks() +
+                "[[event]]\nt = 0.5\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
+                "[solver]\nt_end = 30\nrtol = 1e-10\natol = 1e-12\n"));
   const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
   ASSERT_TRUE(r.ok) << r.error;
   double sum_p = 0, sum_d = 0, p = 0, d = 0;

@@ -25,13 +25,7 @@ using test::TempDir;
 
 constexpr const char* kD = "rating / 3.7699111843";
 
-std::string Dapi(const std::string& graph) {
-  return std::string("[[layer]]\nname = \"comm\"\nselect = \"sources\"\ngraph = \"") + graph +
-         "\"\nmodel = \"kron.link.consensus\"\nw = 5.0\n"
-         "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\nselect = \"sources\"\n"
-         "k = 0.2\nD = \"" +
-         kD + "\"\n";
-}
+std::string Dapi(const std::string& graph) { return test::DapiBlocks("\"sources\"", graph); }
 
 std::string Solver(double t_end) {
   return "[solver]\nt_end = " + std::to_string(t_end) + "\nrtol = 1e-10\natol = 1e-12\n";
@@ -176,17 +170,25 @@ TEST(Events, AnIslandWithoutDroopStopsTheRunAndKeepsTheOutput) {
   EXPECT_EQ(rows, 1 + 6);  // header, t = 0 ... 0.5
 }
 
-TEST(Events, OneFailedLinkOfARingKeepsTheSharing) {
-  TempDir dir;
-  auto study = test::BuildStudy(test::DroopScenario(
+// A DAPI layer over `graph`, the link DG712–DG742 failed at 1 s, DG712's gain changed at
+// 1.5 s, every load +20 % at 2 s: the final state.
+SimulationResult LinkFailureThenLoadStep(const TempDir& dir, const std::string& graph,
+                                         std::unique_ptr<Study>* study) {
+  *study = test::BuildStudy(test::DroopScenario(
       dir, test::Ieee37(), kD, "0.6 * rating",
-      Dapi("ring") +
+      Dapi(graph) +
           "[[event]]\nt = 1.0\naction = \"link_down\"\nlayer = \"comm\"\n"
           "link = [\"DG712\", \"DG742\"]\n"
           "[[event]]\nt = 1.5\nlayer = \"comm\"\nselect = [\"DG712\"]\nparam = \"k\"\nset = 2.0\n"
           "[[event]]\nt = 2.0\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n" +
           Solver(15.0)));
-  const SimulationResult r = RunToEnd(*study);
+  return RunToEnd(**study);
+}
+
+TEST(Events, OneFailedLinkOfARingKeepsTheSharing) {
+  TempDir dir;
+  std::unique_ptr<Study> study;
+  const SimulationResult r = LinkFailureThenLoadStep(dir, "ring", &study);
   Expectation e;
   Share(*study, AllBuses(study->network()), {}, true, &e);
   ExpectState(*study, r, e, 1e-8);
@@ -194,15 +196,8 @@ TEST(Events, OneFailedLinkOfARingKeepsTheSharing) {
 
 TEST(Events, AFailedLinkOfAPathSplitsTheConsensus) {
   TempDir dir;
-  auto study = test::BuildStudy(test::DroopScenario(
-      dir, test::Ieee37(), kD, "0.6 * rating",
-      Dapi("path") +
-          "[[event]]\nt = 1.0\naction = \"link_down\"\nlayer = \"comm\"\n"
-          "link = [\"DG712\", \"DG742\"]\n"
-          "[[event]]\nt = 1.5\nlayer = \"comm\"\nselect = [\"DG712\"]\nparam = \"k\"\nset = 2.0\n"
-          "[[event]]\nt = 2.0\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n" +
-          Solver(15.0)));
-  const SimulationResult r = RunToEnd(*study);
+  std::unique_ptr<Study> study;
+  const SimulationResult r = LinkFailureThenLoadStep(dir, "path", &study);
   const Network& net = study->network();
   // Frequency restored everywhere ...
   for (size_t b = 0; b < net.buses.size(); ++b)
