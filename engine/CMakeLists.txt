@@ -1,4 +1,4 @@
-find_package(Boost 1.74 REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS graph)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tomlplusplus REQUIRED)
@@ -16,6 +16,7 @@ add_library(kron_engine STATIC
   src/network/network_reader.cc
   src/network/matlab_subset.cc
   src/network/matpower_reader.cc
+  src/network/graphml_reader.cc
   src/network/topology.cc
   src/network/matrices.cc
   src/network/feeder_generator.cc
@@ -41,6 +42,6 @@ add_library(kron::engine ALIAS kron_engine)
 target_include_directories(kron_engine PUBLIC include PRIVATE src ${KLU_INCLUDE_DIR} ${SUNDIALS_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})
 target_link_libraries(kron_engine
   PUBLIC kron::sdk
-  PRIVATE Boost::headers Eigen3::Eigen nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
+  PRIVATE Boost::headers Boost::graph Eigen3::Eigen nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
           ${SUNDIALS_LIBRARIES} ${KLU_LIBRARY} ${CMAKE_DL_LIBS})
 set_source_files_properties(src/solver/fast_vector_ops.cc PROPERTIES COMPILE_OPTIONS "-O3")

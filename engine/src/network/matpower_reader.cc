@@ -134,6 +134,7 @@ Network ReadAnyNetwork(const std::string& path, ImportReport* report) {
   const std::string ext = Lower(path.substr(
       path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.')));
   if (ext == ".m") return ReadMatpower(path, report);
+  if (ext == ".graphml") return ReadGraphml(path, report);
   return ReadNetwork(path);
 }
 

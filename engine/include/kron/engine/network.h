@@ -74,7 +74,11 @@ struct ImportReport {
 /// service give their bus a rating of Pmax; out-of-service branches are left out.
 Network ReadMatpower(const std::string& path, ImportReport* report = nullptr);
 
-/// Read a network in any supported format, by extension: .m (MATPOWER), else
+/// Read a GraphML network with Boost.Graph (attribute names in docs/formats.md). Throws
+/// Error naming the file and the node or edge.
+Network ReadGraphml(const std::string& path, ImportReport* report = nullptr);
+
+/// Read a network in any supported format, by extension: .m (MATPOWER), .graphml, else
 /// kron-network/1 JSON.
 Network ReadAnyNetwork(const std::string& path, ImportReport* report = nullptr);
 
