@@ -50,18 +50,21 @@ int main(int argc, char** argv) {
   auto* network = app.add_subcommand("network", "inspect, export or import a network file");
   network->require_subcommand(1);
   auto* info = network->add_subcommand("info", "buses, lines, topology, load, R/X");
-  info->add_option("file", file, "network file (kron-network/1, MATPOWER .m or .graphml)")
+  info->add_option("file", file,
+                   "network file (kron-network/1, MATPOWER .m, .graphml or OpenDSS .dss)")
       ->required();
   info->add_flag("--json", json, "print JSON");
   auto* exp = network->add_subcommand("export", "write B or L as Matrix Market");
-  exp->add_option("file", file, "network file (kron-network/1, MATPOWER .m or .graphml)")
+  exp->add_option("file", file,
+                  "network file (kron-network/1, MATPOWER .m, .graphml or OpenDSS .dss)")
       ->required();
   auto* inc_opt = exp->add_option("--incidence", incidence, "write the incidence matrix B here");
   auto* lap_opt = exp->add_option("--laplacian", laplacian, "write the Laplacian L = B A Bᵀ here");
   inc_opt->excludes(lap_opt);
-  auto* import =
-      network->add_subcommand("import", "convert a MATPOWER or GraphML file to kron-network/1");
-  import->add_option("file", file, "MATPOWER case (.m) or GraphML (.graphml)")->required();
+  auto* import = network->add_subcommand(
+      "import", "convert a MATPOWER, GraphML or OpenDSS file to kron-network/1");
+  import->add_option("file", file, "MATPOWER case (.m), GraphML (.graphml) or OpenDSS (.dss)")
+      ->required();
   import->add_option("--out", out, "kron-network/1 file to write")->required();
 
   auto* plugins = app.add_subcommand("plugins", "plugin models");

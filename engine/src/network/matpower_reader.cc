@@ -135,6 +135,7 @@ Network ReadAnyNetwork(const std::string& path, ImportReport* report) {
       path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.')));
   if (ext == ".m") return ReadMatpower(path, report);
   if (ext == ".graphml") return ReadGraphml(path, report);
+  if (ext == ".dss") return ReadOpenDss(path, report);
   return ReadNetwork(path);
 }
 

@@ -78,8 +78,12 @@ Network ReadMatpower(const std::string& path, ImportReport* report = nullptr);
 /// Error naming the file and the node or edge.
 Network ReadGraphml(const std::string& path, ImportReport* report = nullptr);
 
-/// Read a network in any supported format, by extension: .m (MATPOWER), .graphml, else
-/// kron-network/1 JSON.
+/// Read an OpenDSS feeder (.dss, with its Redirect chain) as a balanced
+/// positive-sequence network (the reduction is described in docs/formats.md).
+Network ReadOpenDss(const std::string& path, ImportReport* report = nullptr);
+
+/// Read a network in any supported format, by extension: .m (MATPOWER), .graphml, .dss
+/// (OpenDSS), else kron-network/1 JSON.
 Network ReadAnyNetwork(const std::string& path, ImportReport* report = nullptr);
 
 /// Write a kron-network/1 file (one bus or line per text line, 12 significant digits).

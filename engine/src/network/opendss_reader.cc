@@ -1,0 +1,487 @@
+// OpenDSS feeders to a balanced positive-sequence kron-network/1 (docs/formats.md):
+//
+//  - commands: New (with ~ / More continuations and like=), Redirect and Compile (paths
+//    relative to the file), Clear; Set, Solve, CalcVoltageBases, BusCoords and the like
+//    are ignored with a note; anything else is refused naming file and line;
+//  - Circuit: its source bus (bus1, default "sourcebus") is upstream of the feeder: the
+//    transformers at it are left out and their other bus is the feeder head, whose kV is
+//    the voltage base (S_base 1 MVA three-phase);
+//  - LineCode and Line: phase matrices (rmatrix, xmatrix, cmatrix, lower triangle or
+//    full) or sequence values (r1, x1, c1); z1 = Zs − Zm (mean diagonal minus mean
+//    off-diagonal, element (1,1) of A⁻¹ Z A for a symmetric Z), c1 = Cs − Cm; lengths in
+//    ft, kft, mi, m, km or none (then in the line code's unit); the charging b goes to the
+//    line's extra key "b" (pu, total);
+//  - Transformer: a branch from winding 1 to winding 2 with %r of both windings and Xhl on
+//    winding 1's kVA, referred to the system base; one named by a RegControl or in a bank
+//    is a voltage regulator, taken as ideal: its two buses are merged into one (lines that
+//    then join a bus to itself, such as a regulator jumper, are dropped);
+//  - Load: kW and kvar (or pf) summed per bus, all phases (delta and wye alike), at the
+//    nominal values whatever the load model;
+//  - Capacitor, CapControl, EnergyMeter, Monitor, LoadShape, Spectrum, GrowthShape,
+//    XYCurve, TCC_Curve are ignored with a warning; other element types are refused.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "kron/engine/error.h"
+#include "kron/engine/network.h"
+
+namespace kron {
+namespace {
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+struct Element {
+  std::string type, name, where;  // type and name lowercase; where = file:line
+  std::map<std::string, std::string> props;
+  std::vector<std::string> positional;
+};
+
+class Parser {
+ public:
+  explicit Parser(ImportReport* report) : report_(report) {}
+
+  void File(const std::string& path, const std::string& from) {
+    std::ifstream in(path);
+    if (!in) throw Error(from + ": cannot open " + path);
+    int line_no = 0;
+    bool block_comment = false;
+    for (std::string line; std::getline(in, line);) {
+      ++line_no;
+      const std::string where = path + ":" + std::to_string(line_no);
+      if (block_comment) {
+        if (line.find("*/") != std::string::npos) block_comment = false;
+        continue;
+      }
+      if (line.rfind("/*", 0) == 0) {
+        block_comment = line.find("*/") == std::string::npos;
+        continue;
+      }
+      const std::vector<std::string> tokens = Tokens(line);
+      if (tokens.empty()) continue;
+      const std::string cmd = Lower(tokens[0]);
+      if (cmd == "new") {
+        New(tokens, where);
+      } else if (cmd == "~" || cmd == "more") {
+        if (!last_) throw Error(where + ": a continuation (~) before any New");
+        Properties(tokens, 1, last_, where);
+      } else if (cmd == "redirect" || cmd == "compile") {
+        if (tokens.size() < 2) throw Error(where + ": " + tokens[0] + " needs a file");
+        const std::filesystem::path target =
+            std::filesystem::path(path).parent_path() / Unquote(tokens[1]);
+        if (!std::filesystem::exists(target))
+          throw Error(where + ": " + tokens[0] + " to a missing file: " + target.string());
+        File(target.string(), where);
+      } else if (cmd == "clear") {
+        elements_.clear();
+        last_ = nullptr;
+      } else if (kIgnored.count(cmd)) {
+        if (report_) report_->notes.push_back(where + ": '" + tokens[0] + "' ignored");
+      } else {
+        throw Error(where + ": unknown OpenDSS command '" + tokens[0] + "'");
+      }
+    }
+  }
+
+  std::vector<Element>& elements() { return elements_; }
+
+ private:
+  static inline const std::set<std::string> kIgnored = {
+      "set",    "solve", "calcvoltagebases", "calcv",     "buscoords", "show",
+      "export", "plot",  "makebuslist",      "batchedit", "sample",    "closedi",
+      "open",   "close", "disable",          "enable"};
+
+  // Splits a line into tokens; a token keeps its quotes or brackets, and "k = v" is
+  // joined into "k=v". Comments start with ! or //.
+  static std::vector<std::string> Tokens(const std::string& line) {
+    std::vector<std::string> out;
+    std::string cur;
+    int depth = 0;
+    char quote = 0;
+    for (size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (!quote && depth == 0 &&
+          (c == '!' || (c == '/' && i + 1 < line.size() && line[i + 1] == '/')))
+        break;
+      if (quote) {
+        cur += c;
+        if (c == quote) quote = 0;
+        continue;
+      }
+      if (c == '"' || c == '\'') quote = c;
+      if (c == '(' || c == '[' || c == '{') ++depth;
+      if (c == ')' || c == ']' || c == '}') --depth;
+      if (depth == 0 && (c == ' ' || c == '\t' || c == '\r' || c == ',')) {
+        if (!cur.empty()) out.push_back(cur), cur.clear();
+        continue;
+      }
+      cur += c;
+    }
+    if (!cur.empty()) out.push_back(cur);
+    // Join "k", "=", "v" and "k=", "v" and "k", "=v".
+    std::vector<std::string> joined;
+    for (size_t i = 0; i < out.size(); ++i) {
+      if (out[i] == "=" && !joined.empty() && i + 1 < out.size()) {
+        joined.back() += "=" + out[++i];
+      } else if (!joined.empty() && joined.back().back() == '=') {
+        joined.back() += out[i];
+      } else if (out[i].front() == '=' && !joined.empty()) {
+        joined.back() += out[i];
+      } else {
+        joined.push_back(out[i]);
+      }
+    }
+    return joined;
+  }
+
+  static std::string Unquote(std::string v) {
+    if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front())
+      return v.substr(1, v.size() - 2);
+    return v;
+  }
+
+  void New(const std::vector<std::string>& tokens, const std::string& where) {
+    if (tokens.size() < 2) throw Error(where + ": New needs Type.Name");
+    std::string spec = tokens[1];
+    size_t first = 2;
+    if (Lower(spec).rfind("object=", 0) == 0) spec = spec.substr(7);
+    const size_t dot = spec.find('.');
+    if (dot == std::string::npos) throw Error(where + ": '" + spec + "' is not Type.Name");
+    Element e;
+    e.type = Lower(spec.substr(0, dot));
+    e.name = Lower(spec.substr(dot + 1));
+    e.where = where;
+    elements_.push_back(std::move(e));
+    last_ = &elements_.back();
+    Properties(tokens, first, last_, where);
+  }
+
+  void Properties(const std::vector<std::string>& tokens, size_t first, Element* e,
+                  const std::string& where) {
+    for (size_t i = first; i < tokens.size(); ++i) {
+      const size_t eq = tokens[i].find('=');
+      if (eq == std::string::npos) {
+        e->positional.push_back(tokens[i]);
+        continue;
+      }
+      const std::string key = Lower(tokens[i].substr(0, eq)),
+                        value = Unquote(tokens[i].substr(eq + 1));
+      if (key == "like") {
+        const Element* src = nullptr;
+        for (const Element& o : elements_)
+          if (o.type == e->type && o.name == Lower(value)) src = &o;
+        if (!src) throw Error(where + ": like=" + value + " names no earlier " + e->type);
+        for (const auto& [k, v] : src->props) e->props.try_emplace(k, v);
+        continue;
+      }
+      // A transformer's winding properties follow "wdg=N": store them as bus1, kv2, ...
+      static const std::set<std::string> kPerWinding = {"bus", "kv", "kva", "%r", "conn", "r"};
+      if (e->type == "transformer" && key == "wdg") e->props["wdg"] = value;
+      if (e->type == "transformer" && kPerWinding.count(key) && e->props.count("wdg")) {
+        e->props[(key == "r" ? "%r" : key) + e->props["wdg"]] = value;
+        continue;
+      }
+      e->props[key] = value;
+    }
+  }
+
+  ImportReport* report_;
+  std::vector<Element> elements_;
+  Element* last_ = nullptr;
+};
+
+double Number(const Element& e, const std::string& key, double fallback, bool required = false) {
+  auto it = e.props.find(key);
+  if (it == e.props.end()) {
+    if (required) throw Error(e.where + ": " + e.type + "." + e.name + " needs " + key);
+    return fallback;
+  }
+  char* end = nullptr;
+  const double v = std::strtod(it->second.c_str(), &end);
+  if (it->second.empty() || *end != '\0' || !std::isfinite(v))
+    throw Error(e.where + ": " + e.type + "." + e.name + ": " + key + " = '" + it->second +
+                "' is not a number");
+  return v;
+}
+
+// A matrix property "[a | b c | d e f]" (lower triangle) or full rows; n × n.
+std::vector<double> MatrixProp(const Element& e, const std::string& key, size_t n) {
+  std::string text = e.props.at(key);
+  for (char& c : text)
+    if (c == '[' || c == ']' || c == '(' || c == ')' || c == '"' || c == '\'') c = ' ';
+  std::vector<std::vector<double>> rows(1);
+  std::stringstream in(text);
+  for (std::string tok; in >> tok;) {
+    if (tok == "|") {
+      rows.emplace_back();
+      continue;
+    }
+    for (size_t bar; (bar = tok.find('|')) != std::string::npos;) {
+      if (bar > 0) rows.back().push_back(std::stod(tok.substr(0, bar)));
+      rows.emplace_back();
+      tok = tok.substr(bar + 1);
+    }
+    if (!tok.empty()) rows.back().push_back(std::stod(tok));
+  }
+  std::vector<double> m(n * n, 0.0);
+  if (rows.size() != n)
+    throw Error(e.where + ": " + e.type + "." + e.name + ": " + key + " has " +
+                std::to_string(rows.size()) + " rows for " + std::to_string(n) + " phases");
+  for (size_t i = 0; i < n; ++i) {
+    const bool lower = rows[i].size() == i + 1;
+    if (!lower && rows[i].size() != n)
+      throw Error(e.where + ": " + e.type + "." + e.name + ": row " + std::to_string(i + 1) +
+                  " of " + key + " has " + std::to_string(rows[i].size()) + " entries");
+    for (size_t j = 0; j < rows[i].size(); ++j) m[i * n + j] = m[j * n + i] = rows[i][j];
+  }
+  return m;
+}
+
+// Positive-sequence value of a phase matrix: mean diagonal − mean off-diagonal.
+double Sequence(const std::vector<double>& m, size_t n) {
+  double s = 0, o = 0;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j) (i == j ? s : o) += m[i * n + j];
+  return n == 1 ? s : s / double(n) - o / double(n * (n - 1));
+}
+
+// Length units in metres; "none" is 0.
+double UnitMetres(const std::string& u, const std::string& where) {
+  static const std::map<std::string, double> k = {{"none", 0},    {"", 0},          {"ft", 0.3048},
+                                                  {"kft", 304.8}, {"mi", 1609.344}, {"m", 1.0},
+                                                  {"km", 1000.0}, {"in", 0.0254},   {"cm", 0.01}};
+  auto it = k.find(Lower(u));
+  if (it == k.end()) throw Error(where + ": unknown length unit '" + u + "'");
+  return it->second;
+}
+
+std::string BusName(const std::string& spec) { return Lower(spec.substr(0, spec.find('.'))); }
+
+}  // namespace
+
+Network ReadOpenDss(const std::string& path, ImportReport* report) {
+  Parser parser(report);
+  parser.File(path, path);
+  std::vector<Element>& els = parser.elements();
+  auto warn = [&](const std::string& w) {
+    if (report) report->warnings.push_back(w);
+  };
+
+  const Element* circuit = nullptr;
+  std::map<std::string, const Element*> codes;
+  std::set<std::string> regulated;  // transformers named by a RegControl or in a bank
+  static const std::set<std::string> kIgnoredTypes = {"capacitor",   "capcontrol", "energymeter",
+                                                      "monitor",     "loadshape",  "spectrum",
+                                                      "growthshape", "xycurve",    "tcc_curve"};
+  static const std::set<std::string> kKnownTypes = {"circuit", "linecode",    "line",
+                                                    "load",    "transformer", "regcontrol"};
+  for (const Element& e : els) {
+    if (e.type == "circuit") circuit = &e;
+    if (e.type == "linecode") codes[e.name] = &e;
+    if (e.type == "regcontrol" && e.props.count("transformer"))
+      regulated.insert(Lower(e.props.at("transformer")));
+    if (e.type == "transformer" && e.props.count("bank")) regulated.insert(e.name);
+    if (kIgnoredTypes.count(e.type))
+      warn(e.where + ": " + e.type + "." + e.name + " ignored (not modelled)");
+    else if (!kKnownTypes.count(e.type))
+      throw Error(e.where + ": unknown or unsupported OpenDSS element " + e.type + "." + e.name);
+  }
+  if (!circuit) throw Error(path + ": no Circuit (New Circuit.NAME)");
+  const std::string source =
+      circuit->props.count("bus1") ? BusName(circuit->props.at("bus1")) : "sourcebus";
+
+  // Transformer windings: buses, kV, kVA, %r.
+  struct Winding {
+    std::string bus;
+    double kv = 0, kva = 0, r_pct = 0;
+  };
+  auto windings = [&](const Element& t) {
+    std::vector<Winding> w(2);
+    std::vector<std::string> buses;
+    if (t.props.count("buses")) {
+      std::string b = t.props.at("buses");
+      for (char& c : b)
+        if (c == '(' || c == ')' || c == '[' || c == ']' || c == ',' || c == '"' || c == '\'')
+          c = ' ';
+      std::stringstream in(b);
+      for (std::string s; in >> s;) buses.push_back(BusName(s));
+    }
+    // Per winding: "wdg=N bus= kv= kva= %r=" (stored as bus1, kv2, ...), or the arrays
+    // kvs=(a b), kvas=(a b), %rs=(a b).
+    auto array = [&](const std::string& key) {
+      std::vector<double> v;
+      if (!t.props.count(key)) return v;
+      std::string a = t.props.at(key);
+      for (char& c : a)
+        if (c == '(' || c == ')' || c == '[' || c == ']' || c == ',' || c == '"' || c == '\'')
+          c = ' ';
+      std::stringstream in(a);
+      for (double x; in >> x;) v.push_back(x);
+      return v;
+    };
+    const std::vector<double> kvs = array("kvs"), kvas = array("kvas"), rs = array("%rs");
+    for (size_t i = 0; i < 2; ++i) {
+      const std::string n = std::to_string(i + 1);
+      if (buses.size() > i) w[i].bus = buses[i];
+      if (t.props.count("bus" + n)) w[i].bus = BusName(t.props.at("bus" + n));
+      w[i].kv = Number(t, "kv" + n, kvs.size() > i ? kvs[i] : Number(t, "kv", 0));
+      w[i].kva = Number(t, "kva" + n, kvas.size() > i ? kvas[i] : Number(t, "kva", 0));
+      w[i].r_pct = Number(t, "%r" + n, rs.size() > i ? rs[i] : Number(t, "%r", 0));
+    }
+    if (w[0].bus.empty() || w[1].bus.empty())
+      throw Error(t.where + ": transformer." + t.name + " needs the buses of both windings");
+    return w;
+  };
+
+  // Bus merges (regulators), with the winding-1 bus kept.
+  std::map<std::string, std::string> parent;
+  std::function<std::string(const std::string&)> find = [&](const std::string& b) -> std::string {
+    auto it = parent.find(b);
+    if (it == parent.end() || it->second == b) return b;
+    return it->second = find(it->second);
+  };
+  double vbase_kv = Number(*circuit, "basekv", 0);
+  std::string head;
+  for (const Element& t : els) {
+    if (t.type != "transformer") continue;
+    const std::vector<Winding> w = windings(t);
+    if (w[0].bus == source || w[1].bus == source) {
+      const Winding& feeder = w[0].bus == source ? w[1] : w[0];
+      head = feeder.bus;
+      if (feeder.kv > 0) vbase_kv = feeder.kv;
+      if (report)
+        report->notes.push_back(t.where + ": transformer." + t.name +
+                                " is upstream of the feeder (at the source bus): left out; " +
+                                head + " is the feeder head");
+    } else if (regulated.count(t.name)) {
+      parent[find(w[1].bus)] = find(w[0].bus);
+      if (report)
+        report->notes.push_back(t.where + ": regulator transformer." + t.name +
+                                " taken as ideal: bus " + w[1].bus + " merged into " + w[0].bus);
+    }
+  }
+  if (!(vbase_kv > 0))
+    throw Error(path + ": no voltage base (the circuit's basekv or its source transformer's kV)");
+  const double sbase_mva = 1.0, zbase = vbase_kv * vbase_kv / sbase_mva;
+  const double omega = 2 * M_PI * Number(*circuit, "basefreq", 60);
+
+  Network net;
+  net.name = circuit->name;
+  net.source = path;
+  net.base_mva = sbase_mva;
+  net.base_kv = vbase_kv;
+  net.frequency_hz = omega / (2 * M_PI);
+  auto bus = [&](const std::string& raw) {
+    const std::string b = find(raw);
+    auto [it, added] = net.bus_index.emplace(b, net.buses.size());
+    if (added) {
+      Bus nb;
+      nb.id = b;
+      net.buses.push_back(nb);
+    }
+    return it->second;
+  };
+  if (!head.empty()) bus(head);
+  size_t dropped_self = 0;
+  for (const Element& e : els) {
+    if (e.type == "line") {
+      const std::string b1 = find(BusName(e.props.count("bus1") ? e.props.at("bus1") : "")),
+                        b2 = find(BusName(e.props.count("bus2") ? e.props.at("bus2") : ""));
+      if (b1.empty() || b2.empty())
+        throw Error(e.where + ": line." + e.name + " needs bus1 and bus2");
+      if (b1 == b2) {
+        ++dropped_self;
+        continue;
+      }
+      const Element* code = nullptr;
+      if (e.props.count("linecode")) {
+        auto it = codes.find(Lower(e.props.at("linecode")));
+        if (it == codes.end())
+          throw Error(e.where + ": line." + e.name + " names linecode " + e.props.at("linecode") +
+                      ", which is not defined");
+        code = it->second;
+      }
+      // Series z1 and shunt c1 per unit length of `src`'s unit.
+      auto sequence = [&](const Element& src, double* r1, double* x1, double* c1) {
+        const size_t n = size_t(Number(src, "nphases", Number(e, "phases", 3)));
+        if (src.props.count("rmatrix")) {
+          *r1 = Sequence(MatrixProp(src, "rmatrix", n), n);
+          *x1 = src.props.count("xmatrix") ? Sequence(MatrixProp(src, "xmatrix", n), n) : 0;
+          *c1 = src.props.count("cmatrix") ? Sequence(MatrixProp(src, "cmatrix", n), n) : 0;
+        } else {
+          *r1 = Number(src, "r1", 0.058);
+          *x1 = Number(src, "x1", 0.1206);
+          *c1 = Number(src, "c1", 3.4);
+        }
+      };
+      double r1 = 0, x1 = 0, c1 = 0;
+      sequence(code ? *code : e, &r1, &x1, &c1);
+      const std::string code_units =
+          code && code->props.count("units") ? code->props.at("units") : "none";
+      const std::string line_units = e.props.count("units") ? e.props.at("units") : "none";
+      double length = Number(e, "length", 1.0);
+      const double cu = UnitMetres(code_units, code ? code->where : e.where),
+                   lu = UnitMetres(line_units, e.where);
+      if (cu > 0 && lu > 0) length *= lu / cu;  // into the code's unit
+      Line l;
+      l.from = bus(b1);
+      l.to = bus(b2);
+      l.r = r1 * length / zbase;
+      l.x = x1 * length / zbase;
+      l.extra.emplace_back("b", omega * c1 * 1e-9 * length * zbase);
+      if (!(l.x > 0))
+        throw Error(e.where + ": line." + e.name + " has x = " + std::to_string(l.x) +
+                    " (kron needs x > 0)");
+      net.lines.push_back(std::move(l));
+    } else if (e.type == "transformer") {
+      const std::vector<Winding> w = windings(e);
+      if (w[0].bus == source || w[1].bus == source || regulated.count(e.name)) continue;
+      const double kva = w[0].kva > 0 ? w[0].kva : 1000;
+      const double scale = sbase_mva / (kva / 1000.0);
+      Line l;
+      l.from = bus(w[0].bus);
+      l.to = bus(w[1].bus);
+      l.r = (w[0].r_pct + w[1].r_pct) / 100 * scale;
+      l.x = Number(e, "xhl", 7) / 100 * scale;
+      net.lines.push_back(std::move(l));
+      if (report)
+        report->notes.push_back(e.where + ": transformer." + e.name + " kept as a branch " +
+                                net.buses[net.lines.back().from].id + "–" +
+                                net.buses[net.lines.back().to].id + " (ideal ratio)");
+    }
+  }
+  double kw = 0;
+  for (const Element& e : els) {
+    if (e.type != "load") continue;
+    if (!e.props.count("bus1")) throw Error(e.where + ": load." + e.name + " needs bus1");
+    Bus& b = net.buses[bus(BusName(e.props.at("bus1")))];
+    const double p = Number(e, "kw", 0, true);
+    double q = Number(e, "kvar", std::nan(""));
+    if (std::isnan(q)) {
+      const double pf = Number(e, "pf", 0.88);
+      q = p * std::tan(std::acos(std::fabs(pf))) * (pf < 0 ? -1 : 1);
+    }
+    b.p_load += p / 1000 / sbase_mva;
+    b.q_load += q / 1000 / sbase_mva;
+    kw += p;
+  }
+  if (dropped_self && report)
+    report->notes.push_back(path + ": " + std::to_string(dropped_self) +
+                            " line(s) inside a merged regulator bus dropped (jumpers)");
+  warn(path +
+       ": reduced to a balanced positive-sequence equivalent: phase unbalance, sequence coupling, "
+       "load models (Z, I) and regulator taps are not represented");
+  (void)kw;
+  return net;
+}
+
+}  // namespace kron

@@ -1,0 +1,159 @@
+// OpenDSS import: the IEEE 37 feeder (the upstream file with its Redirect chain) reduces
+// to the balanced positive-sequence network of networks/ieee37/derived/ (the CSVs of the
+// shared data, written with 8 decimals for r, x, b and 4 for the per-phase kW, so equal to
+// half their last digit); units convert; malformed input is refused with file and line.
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "test_util.h"
+
+namespace kron {
+namespace {
+
+using test::TempDir;
+
+const std::string kIeee37Dss =
+    std::string(KRON_TEST_SOURCE_DIR) + "/networks/opendss/IEEETestCases/37Bus/ieee37.dss";
+const std::string kDerived = std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee37/derived/";
+
+std::vector<std::map<std::string, std::string>> Csv(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  auto next = [&] {
+    if (!std::getline(in, line)) return false;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return true;
+  };
+  next();
+  std::vector<std::string> head;
+  std::stringstream h(line);
+  for (std::string c; std::getline(h, c, ',');) head.push_back(c);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (next()) {
+    if (line.empty()) continue;
+    std::stringstream r(line);
+    std::map<std::string, std::string> row;
+    size_t i = 0;
+    for (std::string c; std::getline(r, c, ',');) row[head[i++]] = c;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(OpenDss, Ieee37ReducesToTheDerivedPositiveSequenceData) {
+  ImportReport report;
+  const Network net = ReadAnyNetwork(kIeee37Dss, &report);
+  EXPECT_EQ(net.buses.size(), 37u);
+  EXPECT_EQ(net.lines.size(), 36u);
+  EXPECT_TRUE(AnalyzeTopology(net).radial);
+  EXPECT_EQ(net.base_kv, 4.8);
+  EXPECT_EQ(net.base_mva, 1.0);
+  std::map<std::pair<std::string, std::string>, const Line*> by_ends;
+  for (const Line& l : net.lines) {
+    by_ends[{net.buses[l.from].id, net.buses[l.to].id}] = &l;
+    by_ends[{net.buses[l.to].id, net.buses[l.from].id}] = &l;
+  }
+  const auto rows = Csv(kDerived + "ieee37_positive_sequence_pu.csv");
+  ASSERT_EQ(rows.size(), 36u);
+  for (const auto& row : rows) {
+    const Line* l = by_ends[{row.at("from"), row.at("to")}];
+    ASSERT_NE(l, nullptr) << row.at("from") << "–" << row.at("to");
+    double b = 0;
+    FindAttribute(*l, "b", &b);
+    EXPECT_NEAR(l->r, std::stod(row.at("r_pu")), 5e-9) << row.at("from") << "–" << row.at("to");
+    EXPECT_NEAR(l->x, std::stod(row.at("x_pu")), 5e-9) << row.at("from") << "–" << row.at("to");
+    EXPECT_NEAR(b, std::stod(row.at("b_pu")), 5e-9) << row.at("from") << "–" << row.at("to");
+  }
+  // Loads: the CSV holds per-phase averages in kW; p_load is three-phase pu on 1 MVA.
+  std::map<std::string, std::pair<double, double>> loads;
+  for (const auto& row : Csv(kDerived + "ieee37_loads.csv"))
+    loads[row.at("bus")] = {std::stod(row.at("p_kw")), std::stod(row.at("q_kvar"))};
+  for (const Bus& b : net.buses) {
+    const auto [p, q] = loads.count(b.id) ? loads[b.id] : std::pair{0.0, 0.0};
+    EXPECT_NEAR(b.p_load, 3 * p / 1000, 1.5e-7) << b.id;
+    EXPECT_NEAR(b.q_load, 3 * q / 1000, 1.5e-7) << b.id;
+  }
+  EXPECT_NEAR(net.TotalLoad(), 2.457, 1e-12);
+  // It says what it did: source transformer out, regulator ideal, XFM1 kept, reduction.
+  std::string all;
+  for (const std::string& s : report.notes) all += s + "\n";
+  for (const std::string& s : report.warnings) all += s + "\n";
+  for (const char* part :
+       {"transformer.subxf is upstream", "799r merged into 799", "xfm1 kept as a branch 709–775",
+        "balanced positive-sequence equivalent"})
+    EXPECT_NE(all.find(part), std::string::npos) << part;
+}
+
+// The project's networks/ieee37/ieee37.json holds the same feeder (plus its DG buses).
+TEST(OpenDss, ProjectFeederEqualsTheImport) {
+  const Network dss = ReadOpenDss(kIeee37Dss);
+  const Network json = ReadNetwork(test::Ieee37());
+  for (const Line& l : dss.lines) {
+    bool found = false;
+    for (const Line& m : json.lines) {
+      const bool same = (json.buses[m.from].id == dss.buses[l.from].id &&
+                         json.buses[m.to].id == dss.buses[l.to].id) ||
+                        (json.buses[m.to].id == dss.buses[l.from].id &&
+                         json.buses[m.from].id == dss.buses[l.to].id);
+      if (!same) continue;
+      found = true;
+      EXPECT_NEAR(m.r, l.r, 5e-9);
+      EXPECT_NEAR(m.x, l.x, 5e-9);
+    }
+    EXPECT_TRUE(found) << dss.LineName(&l - dss.lines.data());
+  }
+}
+
+std::string Circuit(const std::string& body) {
+  return "Clear\nNew Circuit.t basekv=12.47 bus1=src\n"
+         "New Transformer.sub Phases=3 Windings=2 Xhl=6\n"
+         "~ wdg=1 bus=src kv=115 kva=5000 %r=0.5\n~ wdg=2 bus=head kv=4.16 kva=5000 %r=0.5\n"
+         "New Linecode.c nphases=3 units=kft\n"
+         "~ rmatrix=[0.3 | 0.1 0.3 | 0.1 0.1 0.3] xmatrix=[0.6 | 0.2 0.6 | 0.2 0.2 0.6]\n" +
+         body;
+}
+
+TEST(OpenDss, LengthUnitsAreConverted) {
+  TempDir dir;
+  const std::string p = dir.File(
+      "u.dss", Circuit("New Line.a Bus1=head.1.2.3 Bus2=a LineCode=c Length=1000 units=ft\n"
+                       "New Line.b Bus1=a Bus2=b LineCode=c Length=0.3048 units=km\n"
+                       "New Line.m Bus1=b Bus2=m LineCode=c Length=1 units=mi\n"
+                       "New Line.s Bus1=m Bus2=s Phases=3 r1=0.2 x1=0.4 c1=0 Length=2\n"
+                       "New Load.l Bus1=s.1 kW=30 kvar=10\nNew Load.l2 Bus1=s.2 kW=30 pf=0.9\n"));
+  const Network net = ReadOpenDss(p);
+  const double zbase = 4.16 * 4.16, z1r = 0.3 - 0.1, z1x = 0.6 - 0.2;  // Ω/kft
+  ASSERT_EQ(net.lines.size(), 4u);
+  EXPECT_NEAR(net.lines[0].r, z1r * 1.0 / zbase, 1e-15);   // 1000 ft = 1 kft
+  EXPECT_NEAR(net.lines[1].r, z1r * 1.0 / zbase, 1e-15);   // 0.3048 km = 1 kft
+  EXPECT_NEAR(net.lines[2].x, z1x * 5.28 / zbase, 1e-14);  // 1 mi = 5.28 kft
+  EXPECT_NEAR(net.lines[3].r, 0.2 * 2 / zbase, 1e-15);     // inline r1, no units
+  const Bus& s = net.buses[net.BusIndex("s", "test")];
+  EXPECT_NEAR(s.p_load, 0.060, 1e-15);
+  EXPECT_NEAR(s.q_load, 0.010 + 0.030 * std::tan(std::acos(0.9)), 1e-15);
+}
+
+TEST(OpenDss, MalformedInputIsRefusedWithFileAndLine) {
+  TempDir dir;
+  auto refuse = [&](const std::string& body, std::initializer_list<std::string> parts) {
+    const std::string p = dir.File("bad.dss", Circuit(body));
+    test::ExpectError([&] { ReadOpenDss(p); }, parts);
+  };
+  refuse("New Line.a Bus1=head Bus2=a LineCode=nope Length=1\n",
+         {"bad.dss:8", "line.a names linecode nope, which is not defined"});
+  refuse("New Widget.w Bus1=head\n",
+         {"bad.dss:8", "unknown or unsupported OpenDSS element widget.w"});
+  refuse("New Line.a Bus1=head Bus2=a LineCode=c Length=1 units=furlong\n",
+         {"bad.dss:8", "unknown length unit 'furlong'"});
+  refuse("Redirect missing.dss\n", {"bad.dss:8", "Redirect to a missing file", "missing.dss"});
+  refuse("Frobnicate now\n", {"bad.dss:8", "unknown OpenDSS command 'Frobnicate'"});
+  refuse("New Load.l Bus1=head kW=abc\n", {"bad.dss:8", "load.l: kw = 'abc' is not a number"});
+  refuse(
+      "New Linecode.d nphases=3 rmatrix=[0.3 | 0.1 0.3]\nNew Line.a Bus1=head Bus2=a LineCode=d\n",
+      {"bad.dss:8", "rmatrix has 2 rows for 3 phases"});
+}
+
+}  // namespace
+}  // namespace kron
