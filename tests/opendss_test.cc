@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "kron/engine/steady_state.h"
 #include "test_util.h"
 
 namespace kron {
@@ -104,6 +105,34 @@ TEST(OpenDss, ProjectFeederEqualsTheImport) {
     }
     EXPECT_TRUE(found) << dss.LineName(&l - dss.lines.data());
   }
+}
+
+// IEEE 123: the upstream graph's 132 buses less the 4 regulator dummies (150r, 9r, 25r,
+// 160r) merged by the ideal regulators and the 8 buses behind switches (149, 152, 135,
+// 160, 197, 61s, 300_OPEN, 94_OPEN); 3490 kW + j1920 kvar; and a droop steady state with
+// inverters on its ten most loaded buses.
+TEST(OpenDss, Ieee123ImportsAndSolves) {
+  const std::string dss = std::string(KRON_TEST_SOURCE_DIR) +
+                          "/networks/opendss/IEEETestCases/123Bus/IEEE123Master.dss";
+  const Network net = ReadAnyNetwork(dss);
+  EXPECT_EQ(net.buses.size(), 120u);
+  EXPECT_EQ(net.lines.size(), 119u);
+  EXPECT_TRUE(AnalyzeTopology(net).radial);
+  EXPECT_NEAR(net.TotalLoad(), 3.490, 1e-12);
+  double q = 0;
+  for (const Bus& b : net.buses) q += b.q_load;
+  EXPECT_NEAR(q, 1.920, 1e-12);
+  TempDir dir;
+  const std::string scenario = dir.File(
+      "s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + dss +
+                    "\"\n[[node]]\nmodel = \"kron.inverter.droop\"\nselect = {most_loaded = 10}\n"
+                    "D = \"total_load / 0.1\"\nP_star = \"-p_load\"\n"
+                    "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = "
+                    "\"-p_load\"\n");
+  auto study = test::BuildStudy(scenario);
+  const SteadyState s = SteadySolver(*study).Solve();
+  EXPECT_LT(s.feasibility.gamma, 1.0);
+  EXPECT_NEAR(s.omega[0], -3.49 / (10 * 3.49 / 0.1), 1e-12);  // ω_sync = Σ P* / Σ D
 }
 
 std::string Circuit(const std::string& body) {

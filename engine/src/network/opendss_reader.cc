@@ -14,7 +14,10 @@
 //  - Transformer: a branch from winding 1 to winding 2 with %r of both windings and Xhl on
 //    winding 1's kVA, referred to the system base; one named by a RegControl or in a bank
 //    is a voltage regulator, taken as ideal: its two buses are merged into one (lines that
-//    then join a bus to itself, such as a regulator jumper, are dropped);
+//    then join a bus to itself, such as a regulator jumper, are dropped); lines with
+//    switch=yes are ideal closed switches, merged the same way; lines with
+//    switch=yes are ideal closed switches, merged the same way;
+//  - elements with enabled=no are left out;
 //  - Load: kW and kvar (or pf) summed per bus, all phases (delta and wye alike), at the
 //    nominal values whatever the load model;
 //  - Capacitor, CapControl, EnergyMeter, Monitor, LoadShape, Spectrum, GrowthShape,
@@ -272,6 +275,17 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
   Parser parser(report);
   parser.File(path, path);
   std::vector<Element>& els = parser.elements();
+  // Elements with enabled=no (normally-open ties, say) are not part of the circuit.
+  size_t disabled = 0;
+  for (size_t i = els.size(); i-- > 0;) {
+    auto it = els[i].props.find("enabled");
+    if (it == els[i].props.end()) continue;
+    const std::string v = Lower(it->second);
+    if (!v.empty() && (v[0] == 'n' || v[0] == 'f')) els.erase(els.begin() + long(i)), ++disabled;
+  }
+  if (disabled && report)
+    report->notes.push_back(path + ": " + std::to_string(disabled) +
+                            " disabled element(s) (enabled=no) left out");
   auto warn = [&](const std::string& w) {
     if (report) report->warnings.push_back(w);
   };
@@ -369,6 +383,21 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
                                 " taken as ideal: bus " + w[1].bus + " merged into " + w[0].bus);
     }
   }
+  // Switches (switch=yes lines) are ideal and closed: their ends are merged too.
+  size_t switches = 0;
+  for (const Element& e : els) {
+    if (e.type != "line" || !e.props.count("switch")) continue;
+    const std::string v = Lower(e.props.at("switch"));
+    if (v.empty() || (v[0] != 'y' && v[0] != 't')) continue;
+    if (!e.props.count("bus1") || !e.props.count("bus2"))
+      throw Error(e.where + ": line." + e.name + " needs bus1 and bus2");
+    const std::string a = find(BusName(e.props.at("bus1"))), b = find(BusName(e.props.at("bus2")));
+    if (a != b) parent[b] = a;
+    ++switches;
+  }
+  if (switches && report)
+    report->notes.push_back(path + ": " + std::to_string(switches) +
+                            " switch line(s) taken as ideal closed switches: their buses merged");
   if (!(vbase_kv > 0))
     throw Error(path + ": no voltage base (the circuit's basekv or its source transformer's kV)");
   const double sbase_mva = 1.0, zbase = vbase_kv * vbase_kv / sbase_mva;
