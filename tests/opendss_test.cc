@@ -135,6 +135,29 @@ TEST(OpenDss, Ieee123ImportsAndSolves) {
   EXPECT_NEAR(s.omega[0], -3.49 / (10 * 3.49 / 0.1), 1e-12);  // ω_sync = Σ P* / Σ D
 }
 
+// European LV test feeder: 906 buses and 905 lines behind the 11/0.416 kV transformer
+// (left out, upstream of the feeder), 55 loads of 1 kW at pf 0.95, 50 Hz, lines in m
+// against line codes in Ω/km.
+TEST(OpenDss, EuropeanLvFeeder) {
+  const std::string dss =
+      std::string(KRON_TEST_SOURCE_DIR) + "/networks/opendss/IEEETestCases/LVTestCase/Master.dss";
+  const Network net = ReadAnyNetwork(dss);
+  EXPECT_EQ(net.buses.size(), 906u);
+  EXPECT_EQ(net.lines.size(), 905u);
+  EXPECT_TRUE(AnalyzeTopology(net).radial);
+  EXPECT_EQ(net.frequency_hz, 50.0);
+  EXPECT_EQ(net.base_kv, 0.416);
+  EXPECT_NEAR(net.TotalLoad(), 0.055, 1e-15);
+  double q = 0;
+  for (const Bus& b : net.buses) q += b.q_load;
+  EXPECT_NEAR(q, 0.055 * std::tan(std::acos(0.95)), 1e-15);
+  // LINE1 (1–2): line code 4c_70, R1 = 0.446 Ω/km, X1 = 0.071 Ω/km, 1.098 m.
+  const Line& l = net.lines[0];
+  EXPECT_EQ(net.LineName(0), "1–2");
+  EXPECT_NEAR(l.r, 0.446 * 1.098e-3 / (0.416 * 0.416), 1e-15);
+  EXPECT_NEAR(l.x, 0.071 * 1.098e-3 / (0.416 * 0.416), 1e-15);
+}
+
 std::string Circuit(const std::string& body) {
   return "Clear\nNew Circuit.t basekv=12.47 bus1=src\n"
          "New Transformer.sub Phases=3 Windings=2 Xhl=6\n"

@@ -1,6 +1,6 @@
 // OpenDSS feeders to a balanced positive-sequence kron-network/1 (docs/formats.md):
 //
-//  - commands: New (with ~ / More continuations and like=), Redirect and Compile (paths
+//  - commands: New (with ~ / More continuations and like=), Edit, Redirect and Compile (paths
 //    relative to the file), Clear; Set, Solve, CalcVoltageBases, BusCoords and the like
 //    are ignored with a note; anything else is refused naming file and line;
 //  - Circuit: its source bus (bus1, default "sourcebus") is upstream of the feeder: the
@@ -84,9 +84,14 @@ class Parser {
         if (!std::filesystem::exists(target))
           throw Error(where + ": " + tokens[0] + " to a missing file: " + target.string());
         File(target.string(), where);
+      } else if (cmd == "edit") {
+        Edit(tokens, where);
       } else if (cmd == "clear") {
         elements_.clear();
         last_ = nullptr;
+      } else if (cmd == "set" && tokens.size() > 1 &&
+                 Lower(tokens[1]).rfind("defaultbasefrequency=", 0) == 0) {
+        base_frequency_ = std::stod(tokens[1].substr(tokens[1].find('=') + 1));
       } else if (kIgnored.count(cmd)) {
         if (report_) report_->notes.push_back(where + ": '" + tokens[0] + "' ignored");
       } else {
@@ -96,6 +101,7 @@ class Parser {
   }
 
   std::vector<Element>& elements() { return elements_; }
+  double base_frequency() const { return base_frequency_; }
 
  private:
   static inline const std::set<std::string> kIgnored = {
@@ -152,6 +158,27 @@ class Parser {
     return v;
   }
 
+  // Edit Type.Name props...: onto an element defined before; the source (Vsource) is not
+  // modelled, so its edits are noted and skipped.
+  void Edit(const std::vector<std::string>& tokens, const std::string& where) {
+    if (tokens.size() < 2) throw Error(where + ": Edit needs Type.Name");
+    const std::string spec = Lower(tokens[1]);
+    const size_t dot = spec.find('.');
+    const std::string type = spec.substr(0, dot),
+                      name = dot == std::string::npos ? "" : spec.substr(dot + 1);
+    if (type == "vsource") {
+      if (report_)
+        report_->notes.push_back(where + ": Edit of the source " + tokens[1] + " ignored");
+      return;
+    }
+    for (Element& e : elements_)
+      if (e.type == type && e.name == name) {
+        last_ = &e;
+        return Properties(tokens, 2, &e, where);
+      }
+    throw Error(where + ": Edit of " + tokens[1] + ", which is not defined before");
+  }
+
   void New(const std::vector<std::string>& tokens, const std::string& where) {
     if (tokens.size() < 2) throw Error(where + ": New needs Type.Name");
     std::string spec = tokens[1];
@@ -198,6 +225,7 @@ class Parser {
   }
 
   ImportReport* report_;
+  double base_frequency_ = 60.0;  // Set DefaultBaseFrequency=
   std::vector<Element> elements_;
   Element* last_ = nullptr;
 };
@@ -401,7 +429,7 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
   if (!(vbase_kv > 0))
     throw Error(path + ": no voltage base (the circuit's basekv or its source transformer's kV)");
   const double sbase_mva = 1.0, zbase = vbase_kv * vbase_kv / sbase_mva;
-  const double omega = 2 * M_PI * Number(*circuit, "basefreq", 60);
+  const double omega = 2 * M_PI * Number(*circuit, "basefreq", parser.base_frequency());
 
   Network net;
   net.name = circuit->name;
