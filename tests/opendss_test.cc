@@ -187,6 +187,27 @@ TEST(OpenDss, LengthUnitsAreConverted) {
   EXPECT_NEAR(s.q_load, 0.010 + 0.030 * std::tan(std::acos(0.9)), 1e-15);
 }
 
+// Below a transformer inside the feeder, lines are per-unitized on that level's kV:
+// 4.16 kV at the head, 0.48 kV behind a 4.16/0.48 kV transformer.
+TEST(OpenDss, VoltageLevelsFollowTheTransformers) {
+  TempDir dir;
+  const std::string p = dir.File(
+      "v.dss",
+      Circuit("New Line.mv Bus1=head Bus2=t LineCode=c Length=1\n"
+              "New Transformer.x Phases=3 Windings=2 Xhl=2\n"
+              "~ wdg=1 bus=t kv=4.16 kva=500 %r=0.5\n~ wdg=2 bus=lv kv=0.48 kva=500 %r=0.5\n"
+              "New Line.lv Bus1=lv Bus2=end Phases=3 r1=0.01 x1=0.02 c1=0 Length=1\n"));
+  const Network net = ReadOpenDss(p);
+  ASSERT_EQ(net.lines.size(), 3u);
+  EXPECT_NEAR(net.lines[0].r, 0.2 / (4.16 * 4.16), 1e-15);
+  EXPECT_NEAR(net.lines[1].x, 0.02 * (1.0 / 0.5), 1e-15);  // 2 % on 500 kVA, 1 MVA base
+  EXPECT_NEAR(net.lines[1].r, 0.01 * (1.0 / 0.5), 1e-15);
+  EXPECT_NEAR(net.lines[2].r, 0.01 / (0.48 * 0.48), 1e-15);
+  double kv = 0;
+  EXPECT_TRUE(FindAttribute(net.lines[2], "base_kv", &kv));
+  EXPECT_NEAR(kv, 0.48, 1e-15);
+}
+
 TEST(OpenDss, MalformedInputIsRefusedWithFileAndLine) {
   TempDir dir;
   auto refuse = [&](const std::string& body, std::initializer_list<std::string> parts) {

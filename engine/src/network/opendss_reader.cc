@@ -18,6 +18,9 @@
 //    switch=yes are ideal closed switches, merged the same way; lines with
 //    switch=yes are ideal closed switches, merged the same way;
 //  - elements with enabled=no are left out;
+//  - voltage levels: each line is per-unitized on the kV of its own level (the head's,
+//    times the ratios of the transformers between), which it records as "base_kv" when it
+//    differs from the head's;
 //  - Load: kW and kvar (or pf) summed per bus, all phases (delta and wye alike), at the
 //    nominal values whatever the load model;
 //  - Capacitor, CapControl, EnergyMeter, Monitor, LoadShape, Spectrum, GrowthShape,
@@ -428,7 +431,7 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
                             " switch line(s) taken as ideal closed switches: their buses merged");
   if (!(vbase_kv > 0))
     throw Error(path + ": no voltage base (the circuit's basekv or its source transformer's kV)");
-  const double sbase_mva = 1.0, zbase = vbase_kv * vbase_kv / sbase_mva;
+  const double sbase_mva = 1.0;
   const double omega = 2 * M_PI * Number(*circuit, "basefreq", parser.base_frequency());
 
   Network net;
@@ -449,6 +452,14 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
   };
   if (!head.empty()) bus(head);
   size_t dropped_self = 0;
+  // Lines are per-unitized on the kV of their own voltage level, known once the
+  // transformers' ratios are: their ohms and siemens wait here.
+  struct Ohmic {
+    size_t line;
+    double r, x, b;
+  };
+  std::vector<Ohmic> ohmic;
+  std::vector<std::pair<size_t, double>> ratio;  // per branch: kV(to) / kV(from), 1 for lines
   for (const Element& e : els) {
     if (e.type == "line") {
       const std::string b1 = find(BusName(e.props.count("bus1") ? e.props.at("bus1") : "")),
@@ -492,12 +503,11 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
       Line l;
       l.from = bus(b1);
       l.to = bus(b2);
-      l.r = r1 * length / zbase;
-      l.x = x1 * length / zbase;
-      l.extra.emplace_back("b", omega * c1 * 1e-9 * length * zbase);
-      if (!(l.x > 0))
-        throw Error(e.where + ": line." + e.name + " has x = " + std::to_string(l.x) +
-                    " (kron needs x > 0)");
+      if (!(x1 * length > 0))
+        throw Error(e.where + ": line." + e.name + " has x = " + std::to_string(x1 * length) +
+                    " Ω (kron needs x > 0)");
+      ohmic.push_back({net.lines.size(), r1 * length, x1 * length, omega * c1 * 1e-9 * length});
+      ratio.emplace_back(net.lines.size(), 1.0);
       net.lines.push_back(std::move(l));
     } else if (e.type == "transformer") {
       const std::vector<Winding> w = windings(e);
@@ -509,12 +519,39 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
       l.to = bus(w[1].bus);
       l.r = (w[0].r_pct + w[1].r_pct) / 100 * scale;
       l.x = Number(e, "xhl", 7) / 100 * scale;
+      ratio.emplace_back(net.lines.size(), w[0].kv > 0 && w[1].kv > 0 ? w[1].kv / w[0].kv : 1.0);
       net.lines.push_back(std::move(l));
       if (report)
         report->notes.push_back(e.where + ": transformer." + e.name + " kept as a branch " +
                                 net.buses[net.lines.back().from].id + "–" +
                                 net.buses[net.lines.back().to].id + " (ideal ratio)");
     }
+  }
+  // Voltage levels: from the head, across lines unchanged, across transformers by ratio.
+  std::vector<double> kv(net.buses.size(), 0.0);
+  std::vector<std::vector<std::pair<size_t, double>>> adj(net.buses.size());
+  for (const auto& [l, k] : ratio) {
+    adj[net.lines[l].from].emplace_back(net.lines[l].to, k);
+    adj[net.lines[l].to].emplace_back(net.lines[l].from, 1.0 / k);
+  }
+  for (size_t start = 0; start < net.buses.size(); ++start) {
+    if (kv[start] > 0) continue;
+    kv[start] = vbase_kv;  // the head first (bus 0), then any island
+    std::vector<size_t> stack{start};
+    while (!stack.empty()) {
+      const size_t v = stack.back();
+      stack.pop_back();
+      for (const auto& [w, k] : adj[v])
+        if (kv[w] == 0) kv[w] = kv[v] * k, stack.push_back(w);
+    }
+  }
+  for (const Ohmic& o : ohmic) {
+    Line& l = net.lines[o.line];
+    const double zbase = kv[l.from] * kv[l.from] / sbase_mva;
+    l.r = o.r / zbase;
+    l.x = o.x / zbase;
+    l.extra.emplace_back("b", o.b * zbase);
+    if (kv[l.from] != vbase_kv) l.extra.emplace_back("base_kv", kv[l.from]);
   }
   double kw = 0;
   for (const Element& e : els) {
