@@ -2,6 +2,7 @@
 // to the balanced positive-sequence network of networks/ieee37/derived/ (the CSVs of the
 // shared data, written with 8 decimals for r, x, b and 4 for the per-phase kW, so equal to
 // half their last digit); units convert; malformed input is refused with file and line.
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -14,6 +15,11 @@ namespace kron {
 namespace {
 
 using test::TempDir;
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
 
 const std::string kIeee37Dss =
     std::string(KRON_TEST_SOURCE_DIR) + "/networks/opendss/IEEETestCases/37Bus/ieee37.dss";
@@ -156,6 +162,49 @@ TEST(OpenDss, EuropeanLvFeeder) {
   EXPECT_EQ(net.LineName(0), "1–2");
   EXPECT_NEAR(l.r, 0.446 * 1.098e-3 / (0.416 * 0.416), 1e-15);
   EXPECT_NEAR(l.x, 0.071 * 1.098e-3 / (0.416 * 0.416), 1e-15);
+}
+
+// IEEE 8500-node: the reactor and substation transformer upstream, 4 regulator banks
+// ideal, 38 closed switches merged and 5 disabled ties left out, split-phase service
+// transformers to their secondaries, per-phase runs joined: a radial 4832-bus network
+// carrying the 1177 loads of Loads.dss (their kW summed here from the file), which
+// solves a droop steady state.
+TEST(OpenDss, Ieee8500ImportsAndSolves) {
+  const std::string folder =
+      std::string(KRON_TEST_SOURCE_DIR) + "/networks/opendss/IEEETestCases/8500-Node/";
+  ImportReport report;
+  const Network net = ReadAnyNetwork(folder + "Master.dss", &report);
+  EXPECT_EQ(net.buses.size(), 4832u);
+  EXPECT_EQ(net.lines.size(), 4831u);
+  const Topology t = AnalyzeTopology(net);
+  EXPECT_TRUE(t.radial);
+  EXPECT_EQ(t.n_islands, 1u);
+  double kw = 0;
+  size_t loads = 0;
+  std::ifstream in(folder + "Loads.dss");
+  for (std::string line; std::getline(in, line);) {
+    const size_t at = Lower(line).find("kw=");
+    if (line.rfind("New Load", 0) != 0 || at == std::string::npos) continue;
+    kw += std::stod(line.substr(at + 3));
+    ++loads;
+  }
+  EXPECT_EQ(loads, 1177u);
+  EXPECT_NEAR(net.TotalLoad(), kw / 1000, 1e-9);
+  size_t loaded = 0;
+  for (const Bus& b : net.buses) loaded += b.p_load != 0;
+  EXPECT_EQ(loaded, 1177u);
+  TempDir dir;
+  const std::string scenario = dir.File(
+      "s.toml",
+      "format = \"kron-scenario/1\"\nnetwork = \"" + folder +
+          "Master.dss\"\n[[node]]\nmodel = \"kron.inverter.droop\"\nselect = {most_loaded = 40}\n"
+          "D = \"total_load / 0.4\"\nP_star = \"-p_load\"\n"
+          "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = "
+          "\"-p_load\"\n");
+  auto study = test::BuildStudy(scenario);
+  const SteadyState s = SteadySolver(*study).Solve();
+  EXPECT_LT(s.feasibility.gamma, 1.0);
+  EXPECT_LT(s.residual_norm, 1e-9);
 }
 
 std::string Circuit(const std::string& body) {

@@ -3,20 +3,24 @@
 //  - commands: New (with ~ / More continuations and like=), Edit, Redirect and Compile (paths
 //    relative to the file), Clear; Set, Solve, CalcVoltageBases, BusCoords and the like
 //    are ignored with a note; anything else is refused naming file and line;
-//  - Circuit: its source bus (bus1, default "sourcebus") is upstream of the feeder: the
-//    transformers at it are left out and their other bus is the feeder head, whose kV is
-//    the voltage base (S_base 1 MVA three-phase);
+//  - Circuit: its source bus (bus1, default "sourcebus"), and what Reactors join to it,
+//    are upstream of the feeder: the transformers at them are left out and their other bus is the
+//    feeder head, whose kV is the voltage base (S_base 1 MVA three-phase);
 //  - LineCode and Line: phase matrices (rmatrix, xmatrix, cmatrix, lower triangle or
 //    full) or sequence values (r1, x1, c1); z1 = Zs − Zm (mean diagonal minus mean
 //    off-diagonal, element (1,1) of A⁻¹ Z A for a symmetric Z), c1 = Cs − Cm; lengths in
 //    ft, kft, mi, m, km or none (then in the line code's unit); the charging b goes to the
 //    line's extra key "b" (pu, total);
-//  - Transformer: a branch from winding 1 to winding 2 with %r of both windings and Xhl on
-//    winding 1's kVA, referred to the system base; one named by a RegControl or in a bank
-//    is a voltage regulator, taken as ideal: its two buses are merged into one (lines that
-//    then join a bus to itself, such as a regulator jumper, are dropped); lines with
-//    switch=yes are ideal closed switches, merged the same way; lines with
-//    switch=yes are ideal closed switches, merged the same way;
+//  - Reactor inside the feeder: a series r + jx in ohms;
+//    single-phase lines for different phases between the same two buses are one branch
+//    (the mean impedance);
+//  - Transformer (with XfmrCode= defaults): a branch from winding 1 to winding 2 (a split-
+//    phase service transformer, windings 2 and 3 on one bus, likewise) with %r of both windings and
+//    Xhl on winding 1's kVA, referred to the system base; one named by a RegControl or in a bank is
+//    a voltage regulator, taken as ideal: its two buses are merged into one (lines that then join a
+//    bus to itself, such as a regulator jumper, are dropped); lines with switch=yes are ideal
+//    closed switches, merged the same way; lines with switch=yes are ideal closed switches, merged
+//    the same way;
 //  - elements with enabled=no are left out;
 //  - voltage levels: each line is per-unitized on the kV of its own level (the head's,
 //    times the ratios of the transformers between), which it records as "base_kv" when it
@@ -300,6 +304,17 @@ double UnitMetres(const std::string& u, const std::string& where) {
 
 std::string BusName(const std::string& spec) { return Lower(spec.substr(0, spec.find('.'))); }
 
+// The phases a bus spec names ("701.1.2" → {1, 2}; none → {1, 2, 3}); node 0 is ground.
+std::set<int> Phases(const std::string& spec) {
+  std::set<int> out;
+  std::stringstream in(
+      spec.substr(spec.find('.') == std::string::npos ? spec.size() : spec.find('.') + 1));
+  for (std::string t; std::getline(in, t, '.');)
+    if (!t.empty() && std::isdigit(static_cast<unsigned char>(t[0])) && std::stoi(t) > 0)
+      out.insert(std::stoi(t));
+  return out.empty() ? std::set<int>{1, 2, 3} : out;
+}
+
 }  // namespace
 
 Network ReadOpenDss(const std::string& path, ImportReport* report) {
@@ -327,11 +342,21 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
   static const std::set<std::string> kIgnoredTypes = {"capacitor",   "capcontrol", "energymeter",
                                                       "monitor",     "loadshape",  "spectrum",
                                                       "growthshape", "xycurve",    "tcc_curve"};
-  static const std::set<std::string> kKnownTypes = {"circuit", "linecode",    "line",
-                                                    "load",    "transformer", "regcontrol"};
-  for (const Element& e : els) {
+  static const std::set<std::string> kKnownTypes = {
+      "circuit", "linecode", "line", "load", "transformer", "regcontrol", "xfmrcode", "reactor"};
+  std::map<std::string, const Element*> xfmr_codes;
+  for (Element& e : els) {
     if (e.type == "circuit") circuit = &e;
     if (e.type == "linecode") codes[e.name] = &e;
+    if (e.type == "xfmrcode") xfmr_codes[e.name] = &e;
+    // A transformer with XfmrCode= takes the code's properties it does not set itself.
+    if (e.type == "transformer" && e.props.count("xfmrcode")) {
+      auto it = xfmr_codes.find(Lower(e.props.at("xfmrcode")));
+      if (it == xfmr_codes.end())
+        throw Error(e.where + ": transformer." + e.name + " names xfmrcode " +
+                    e.props.at("xfmrcode") + ", which is not defined before");
+      for (const auto& [k, v] : it->second->props) e.props.try_emplace(k, v);
+    }
     if (e.type == "regcontrol" && e.props.count("transformer"))
       regulated.insert(Lower(e.props.at("transformer")));
     if (e.type == "transformer" && e.props.count("bank")) regulated.insert(e.name);
@@ -384,6 +409,16 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
     }
     if (w[0].bus.empty() || w[1].bus.empty())
       throw Error(t.where + ": transformer." + t.name + " needs the buses of both windings");
+    // A split-phase service transformer (windings 2 and 3 on one secondary bus) is a
+    // two-winding one to that bus; three distinct buses are not read.
+    if (Number(t, "windings", 2) == 3) {
+      const std::string third = buses.size() > 2        ? buses[2]
+                                : t.props.count("bus3") ? BusName(t.props.at("bus3"))
+                                                        : "";
+      if (third != w[1].bus)
+        throw Error(t.where + ": transformer." + t.name +
+                    " has three windings on three buses, which kron does not reduce");
+    }
     return w;
   };
 
@@ -396,11 +431,26 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
   };
   double vbase_kv = Number(*circuit, "basekv", 0);
   std::string head;
+  // The source side: the source bus and what reactors join to it (source impedances).
+  std::set<std::string> upstream{source};
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const Element& r : els) {
+      if (r.type != "reactor" || !r.props.count("bus1") || !r.props.count("bus2")) continue;
+      const std::string a = BusName(r.props.at("bus1")), b = BusName(r.props.at("bus2"));
+      if (upstream.count(a) != upstream.count(b)) {
+        upstream.insert(a), upstream.insert(b), grew = true;
+        if (report)
+          report->notes.push_back(r.where + ": reactor." + r.name +
+                                  " is part of the source impedance: left out");
+      }
+    }
+  }
   for (const Element& t : els) {
     if (t.type != "transformer") continue;
     const std::vector<Winding> w = windings(t);
-    if (w[0].bus == source || w[1].bus == source) {
-      const Winding& feeder = w[0].bus == source ? w[1] : w[0];
+    if (upstream.count(w[0].bus) || upstream.count(w[1].bus)) {
+      const Winding& feeder = upstream.count(w[0].bus) ? w[1] : w[0];
       head = feeder.bus;
       if (feeder.kv > 0) vbase_kv = feeder.kv;
       if (report)
@@ -460,6 +510,10 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
   };
   std::vector<Ohmic> ohmic;
   std::vector<std::pair<size_t, double>> ratio;  // per branch: kV(to) / kV(from), 1 for lines
+  // Lines already between a pair of buses, with the phases they carry: single-phase lines
+  // for the phases of one three-phase run become one branch.
+  std::map<std::pair<std::string, std::string>, std::pair<size_t, std::set<int>>> between;
+  size_t phase_runs = 0;
   for (const Element& e : els) {
     if (e.type == "line") {
       const std::string b1 = find(BusName(e.props.count("bus1") ? e.props.at("bus1") : "")),
@@ -500,18 +554,52 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
       const double cu = UnitMetres(code_units, code ? code->where : e.where),
                    lu = UnitMetres(line_units, e.where);
       if (cu > 0 && lu > 0) length *= lu / cu;  // into the code's unit
-      Line l;
-      l.from = bus(b1);
-      l.to = bus(b2);
       if (!(x1 * length > 0))
         throw Error(e.where + ": line." + e.name + " has x = " + std::to_string(x1 * length) +
                     " Ω (kron needs x > 0)");
+      const std::set<int> phases = Phases(e.props.at("bus1"));
+      auto key = std::minmax(b1, b2);
+      if (auto it = between.find({key.first, key.second}); it != between.end()) {
+        bool disjoint = true;
+        for (int ph : phases) disjoint &= !it->second.second.count(ph);
+        if (disjoint) {
+          // Another phase of the same run: the branch keeps the mean impedance.
+          for (Ohmic& o : ohmic)
+            if (o.line == it->second.first) {
+              const double k = double(it->second.second.size()), n = double(phases.size());
+              o.r = (o.r * k + r1 * length * n) / (k + n);
+              o.x = (o.x * k + x1 * length * n) / (k + n);
+              o.b += omega * c1 * 1e-9 * length;
+            }
+          it->second.second.insert(phases.begin(), phases.end());
+          ++phase_runs;
+          continue;
+        }
+      }
+      between[{key.first, key.second}] = {net.lines.size(), phases};
+      Line l;
+      l.from = bus(b1);
+      l.to = bus(b2);
       ohmic.push_back({net.lines.size(), r1 * length, x1 * length, omega * c1 * 1e-9 * length});
+      ratio.emplace_back(net.lines.size(), 1.0);
+      net.lines.push_back(std::move(l));
+    } else if (e.type == "reactor") {
+      if (!e.props.count("bus1") || !e.props.count("bus2"))
+        throw Error(e.where + ": reactor." + e.name +
+                    " needs bus1 and bus2 (a shunt reactor is not read)");
+      const std::string a = BusName(e.props.at("bus1")), b = BusName(e.props.at("bus2"));
+      if (upstream.count(a) || upstream.count(b) || find(a) == find(b)) continue;
+      Line l;
+      l.from = bus(a);
+      l.to = bus(b);
+      const double x = Number(e, "x", 0, true);
+      if (!(x > 0)) throw Error(e.where + ": reactor." + e.name + " needs x > 0");
+      ohmic.push_back({net.lines.size(), Number(e, "r", 0), x, 0.0});
       ratio.emplace_back(net.lines.size(), 1.0);
       net.lines.push_back(std::move(l));
     } else if (e.type == "transformer") {
       const std::vector<Winding> w = windings(e);
-      if (w[0].bus == source || w[1].bus == source || regulated.count(e.name)) continue;
+      if (upstream.count(w[0].bus) || upstream.count(w[1].bus) || regulated.count(e.name)) continue;
       const double kva = w[0].kva > 0 ? w[0].kva : 1000;
       const double scale = sbase_mva / (kva / 1000.0);
       Line l;
@@ -568,6 +656,10 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
     b.q_load += q / 1000 / sbase_mva;
     kw += p;
   }
+  if (phase_runs && report)
+    report->notes.push_back(
+        path + ": " + std::to_string(phase_runs) +
+        " single-phase line(s) joined to the other phases of their run (one branch)");
   if (dropped_self && report)
     report->notes.push_back(path + ": " + std::to_string(dropped_self) +
                             " line(s) inside a merged regulator bus dropped (jumpers)");
