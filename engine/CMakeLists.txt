@@ -17,6 +17,7 @@ add_library(kron_engine STATIC
   src/network/matlab_subset.cc
   src/network/matpower_reader.cc
   src/network/graphml_reader.cc
+  src/network/line_constants.cc
   src/network/opendss_reader.cc
   src/network/topology.cc
   src/network/matrices.cc

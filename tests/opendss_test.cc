@@ -4,11 +4,13 @@
 // half their last digit); units convert; malformed input is refused with file and line.
 #include <cctype>
 #include <cmath>
+#include <complex>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "kron/engine/steady_state.h"
+#include "network/line_constants.h"
 #include "test_util.h"
 
 namespace kron {
@@ -166,7 +168,8 @@ TEST(OpenDss, EuropeanLvFeeder) {
 
 // IEEE 8500-node: the reactor and substation transformer upstream, 4 regulator banks
 // ideal, 38 closed switches merged and 5 disabled ties left out, split-phase service
-// transformers to their secondaries, per-phase runs joined: a radial 4832-bus network
+// transformers to their secondaries, per-phase runs joined, 2 branches under 1e-6 pu
+// contracted: a radial 4830-bus network
 // carrying the 1177 loads of Loads.dss (their kW summed here from the file), which
 // solves a droop steady state.
 TEST(OpenDss, Ieee8500ImportsAndSolves) {
@@ -174,8 +177,8 @@ TEST(OpenDss, Ieee8500ImportsAndSolves) {
       std::string(KRON_TEST_SOURCE_DIR) + "/networks/opendss/IEEETestCases/8500-Node/";
   ImportReport report;
   const Network net = ReadAnyNetwork(folder + "Master.dss", &report);
-  EXPECT_EQ(net.buses.size(), 4832u);
-  EXPECT_EQ(net.lines.size(), 4831u);
+  EXPECT_EQ(net.buses.size(), 4830u);
+  EXPECT_EQ(net.lines.size(), 4829u);
   const Topology t = AnalyzeTopology(net);
   EXPECT_TRUE(t.radial);
   EXPECT_EQ(t.n_islands, 1u);
@@ -201,6 +204,70 @@ TEST(OpenDss, Ieee8500ImportsAndSolves) {
           "D = \"total_load / 0.4\"\nP_star = \"-p_load\"\n"
           "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = "
           "\"-p_load\"\n");
+  auto study = test::BuildStudy(scenario);
+  const SteadyState s = SteadySolver(*study).Solve();
+  EXPECT_LT(s.feasibility.gamma, 1.0);
+  EXPECT_LT(s.residual_norm, 1e-9);
+}
+
+// The modified Carson equations against Kersting's Example 4.1 (Distribution System
+// Modeling and Analysis): 336,400 26/7 ACSR phases (GMR 0.0244 ft, 0.306 Ω/mile) at
+// (0, 29), (2.5, 29), (7, 29) ft, a 4/0 6/1 ACSR neutral (GMR 0.00814 ft, 0.592 Ω/mile)
+// at (4, 25) ft; his Z_abc in Ω/mile, to its 4 decimals.
+TEST(OpenDss, CarsonEquationsReproduceKerstingsExample) {
+  constexpr double ft = 0.3048, mile = 1609.344;
+  std::vector<Conductor> c(4);
+  const double xs[4] = {0, 2.5, 7, 4}, hs[4] = {29, 29, 29, 25};
+  for (int i = 0; i < 4; ++i) {
+    c[i].x_m = xs[i] * ft;
+    c[i].h_m = hs[i] * ft;
+    c[i].gmr_m = (i < 3 ? 0.0244 : 0.00814) * ft;
+    c[i].r_ohm_per_m = (i < 3 ? 0.306 : 0.592) / mile;
+  }
+  const std::vector<std::complex<double>> z = PhaseImpedance(c, 3, 60, 100);
+  const std::complex<double> kersting[9] = {{0.4576, 1.0780}, {0.1560, 0.5017}, {0.1535, 0.3849},
+                                            {0.1560, 0.5017}, {0.4666, 1.0482}, {0.1580, 0.4236},
+                                            {0.1535, 0.3849}, {0.1580, 0.4236}, {0.4615, 1.0651}};
+  for (int k = 0; k < 9; ++k) {
+    EXPECT_NEAR(z[k].real() * mile, kersting[k].real(), 1e-4) << k;
+    EXPECT_NEAR(z[k].imag() * mile, kersting[k].imag(), 1e-4) << k;
+  }
+}
+
+// EPRI ckt5: geometry lines through Carson's equations, the substation transformer with
+// RPN-valued %r upstream, banks of single-phase service transformers combined: radial,
+// with the loads of its two load files, and a droop steady state.
+TEST(OpenDss, EpriCkt5ImportsAndSolves) {
+  const std::string folder =
+      std::string(KRON_TEST_SOURCE_DIR) + "/networks/opendss/EPRITestCircuits/ckt5/";
+  ImportReport report;
+  const Network net = ReadAnyNetwork(folder + "Master_ckt5.dss", &report);
+  const Topology t = AnalyzeTopology(net);
+  EXPECT_TRUE(t.radial);
+  EXPECT_EQ(t.n_islands, 1u);
+  EXPECT_EQ(net.base_kv, 12.47);
+  bool carson = false;
+  for (const std::string& n : report.notes)
+    carson |= n.find("modified Carson equations") != std::string::npos;
+  EXPECT_TRUE(carson);
+  double kw = 0;
+  for (const char* file : {"Loads_ckt5.dss", "XFR_Loads_ckt5.dss"}) {
+    std::ifstream in(folder + file);
+    for (std::string line; std::getline(in, line);) {
+      const size_t at = Lower(line).find("kw=");
+      if (Lower(line).rfind("new load", 0) != 0 || at == std::string::npos) continue;
+      kw += std::stod(line.substr(at + 3));
+    }
+  }
+  EXPECT_NEAR(net.TotalLoad(), kw / 1000, 1e-9);
+  TempDir dir;
+  const std::string scenario =
+      dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + folder +
+                             "Master_ckt5.dss\"\n[[node]]\nmodel = \"kron.inverter.droop\"\nselect "
+                             "= {most_loaded = 40}\n"
+                             "D = \"total_load / 0.4\"\nP_star = \"-p_load\"\n"
+                             "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = "
+                             "\"rest\"\nP_star = \"-p_load\"\n");
   auto study = test::BuildStudy(scenario);
   const SteadyState s = SteadySolver(*study).Solve();
   EXPECT_LT(s.feasibility.gamma, 1.0);

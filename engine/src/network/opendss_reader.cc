@@ -12,8 +12,12 @@
 //    ft, kft, mi, m, km or none (then in the line code's unit); the charging b goes to the
 //    line's extra key "b" (pu, total);
 //  - Reactor inside the feeder: a series r + jx in ohms;
-//    single-phase lines for different phases between the same two buses are one branch
-//    (the mean impedance);
+//    a line on k < 3 phases gets 3/k times its impedance (the same voltage drop for its
+//    load in the balanced equivalent, where loads are summed over the phases); elements
+//    between the same two buses (the phases of one run, a bank of single-phase
+//    transformers) are combined in parallel;
+//    a line with geometry= takes its z1 from the LineGeometry's conductors and their
+//    WireData by the modified Carson equations (line_constants.h), charging ignored;
 //  - Transformer (with XfmrCode= defaults): a branch from winding 1 to winding 2 (a split-
 //    phase service transformer, windings 2 and 3 on one bus, likewise) with %r of both windings and
 //    Xhl on winding 1's kVA, referred to the system base; one named by a RegControl or in a bank is
@@ -22,6 +26,7 @@
 //    closed switches, merged the same way; lines with switch=yes are ideal closed switches, merged
 //    the same way;
 //  - elements with enabled=no are left out;
+//  - branches with |z| < 1e-6 pu (busbars, connectors) are ideal: their buses merged;
 //  - voltage levels: each line is per-unitized on the kV of its own level (the head's,
 //    times the ratios of the transformers between), which it records as "base_kv" when it
 //    differs from the head's;
@@ -32,6 +37,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <complex>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -41,6 +48,7 @@
 
 #include "kron/engine/error.h"
 #include "kron/engine/network.h"
+#include "line_constants.h"
 
 namespace kron {
 namespace {
@@ -222,6 +230,13 @@ class Parser {
       }
       // A transformer's winding properties follow "wdg=N": store them as bus1, kv2, ...
       static const std::set<std::string> kPerWinding = {"bus", "kv", "kva", "%r", "conn", "r"};
+      // Likewise a line geometry's conductor properties after "cond=N": wire1, x1, h1, ...
+      static const std::set<std::string> kPerConductor = {"wire", "x", "h", "units"};
+      if (e->type == "linegeometry" && key == "cond") e->props["cond"] = value;
+      if (e->type == "linegeometry" && kPerConductor.count(key) && e->props.count("cond")) {
+        e->props[key + e->props["cond"]] = value;
+        continue;
+      }
       if (e->type == "transformer" && key == "wdg") e->props["wdg"] = value;
       if (e->type == "transformer" && kPerWinding.count(key) && e->props.count("wdg")) {
         e->props[(key == "r" ? "%r" : key) + e->props["wdg"]] = value;
@@ -237,6 +252,47 @@ class Parser {
   Element* last_ = nullptr;
 };
 
+// OpenDSS's in-line RPN arithmetic, "(0.103 10000 1000 / * 12.47 sqr / 2 / 100 *)":
+// numbers and + - * / ^ sqr sqrt inv ln exp. NaN when it is not such an expression.
+double Rpn(const std::string& text) {
+  std::stringstream in(text.substr(1, text.size() - 2));
+  std::vector<double> st;
+  for (std::string t; in >> t;) {
+    const std::string op = Lower(t);
+    auto pop = [&] {
+      if (st.empty()) throw std::runtime_error("stack");
+      const double v = st.back();
+      st.pop_back();
+      return v;
+    };
+    try {
+      if (op == "+" || op == "-" || op == "*" || op == "/" || op == "^") {
+        const double b = pop(), a = pop();
+        st.push_back(op == "+"   ? a + b
+                     : op == "-" ? a - b
+                     : op == "*" ? a * b
+                     : op == "/" ? a / b
+                                 : std::pow(a, b));
+      } else if (op == "sqr" || op == "sqrt" || op == "inv" || op == "ln" || op == "exp") {
+        const double a = pop();
+        st.push_back(op == "sqr"    ? a * a
+                     : op == "sqrt" ? std::sqrt(a)
+                     : op == "inv"  ? 1 / a
+                     : op == "ln"   ? std::log(a)
+                                    : std::exp(a));
+      } else {
+        char* end = nullptr;
+        const double v = std::strtod(t.c_str(), &end);
+        if (*end != '\0') return std::nan("");
+        st.push_back(v);
+      }
+    } catch (const std::runtime_error&) {
+      return std::nan("");
+    }
+  }
+  return st.size() == 1 ? st[0] : std::nan("");
+}
+
 double Number(const Element& e, const std::string& key, double fallback, bool required = false) {
   auto it = e.props.find(key);
   if (it == e.props.end()) {
@@ -244,8 +300,12 @@ double Number(const Element& e, const std::string& key, double fallback, bool re
     return fallback;
   }
   char* end = nullptr;
-  const double v = std::strtod(it->second.c_str(), &end);
-  if (it->second.empty() || *end != '\0' || !std::isfinite(v))
+  double v = std::strtod(it->second.c_str(), &end);
+  const std::string& text = it->second;
+  if (!text.empty() && (text.front() == '(' || text.front() == '[') && text.size() > 2)
+    v = Rpn(text), end = nullptr;
+  if (end == nullptr ? !std::isfinite(v)
+                     : (it->second.empty() || *end != '\0' || !std::isfinite(v)))
     throw Error(e.where + ": " + e.type + "." + e.name + ": " + key + " = '" + it->second +
                 "' is not a number");
   return v;
@@ -302,6 +362,48 @@ double UnitMetres(const std::string& u, const std::string& where) {
   return it->second;
 }
 
+// Contracts every branch with |z| < `tiny` pu (busbars, connectors of a few millimetres):
+// such a branch is an ideal connection, and left in it would make the network's
+// equations ill-conditioned (slopes of 10⁸ pu and more). Returns how many.
+size_t ContractTinyBranches(Network* net, double tiny) {
+  std::vector<size_t> parent(net->buses.size());
+  for (size_t i = 0; i < parent.size(); ++i) parent[i] = i;
+  std::function<size_t(size_t)> root = [&](size_t i) {
+    return parent[i] == i ? i : parent[i] = root(parent[i]);
+  };
+  size_t n = 0;
+  for (const Line& l : net->lines)
+    if (std::hypot(l.r, l.x) < tiny && root(l.from) != root(l.to))
+      parent[root(l.to)] = root(l.from), ++n;
+  if (n == 0) return 0;
+  Network out = *net;
+  out.buses.clear();
+  out.lines.clear();
+  out.bus_index.clear();
+  std::vector<size_t> index(net->buses.size(), SIZE_MAX);
+  for (size_t i = 0; i < net->buses.size(); ++i) {
+    const size_t r = root(i);
+    if (index[r] == SIZE_MAX) {
+      index[r] = out.buses.size();
+      out.bus_index[net->buses[r].id] = out.buses.size();
+      Bus b = net->buses[r];
+      b.p_load = b.q_load = 0;
+      out.buses.push_back(b);
+    }
+    Bus& b = out.buses[index[r]];
+    b.p_load += net->buses[i].p_load;
+    b.q_load += net->buses[i].q_load;
+  }
+  for (const Line& l : net->lines) {
+    Line m = l;
+    m.from = index[root(l.from)];
+    m.to = index[root(l.to)];
+    if (m.from != m.to) out.lines.push_back(std::move(m));
+  }
+  *net = std::move(out);
+  return n;
+}
+
 std::string BusName(const std::string& spec) { return Lower(spec.substr(0, spec.find('.'))); }
 
 // The phases a bus spec names ("701.1.2" → {1, 2}; none → {1, 2, 3}); node 0 is ground.
@@ -343,12 +445,15 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
                                                       "monitor",     "loadshape",  "spectrum",
                                                       "growthshape", "xycurve",    "tcc_curve"};
   static const std::set<std::string> kKnownTypes = {
-      "circuit", "linecode", "line", "load", "transformer", "regcontrol", "xfmrcode", "reactor"};
-  std::map<std::string, const Element*> xfmr_codes;
+      "circuit",    "linecode", "line",    "load",     "transformer",
+      "regcontrol", "xfmrcode", "reactor", "wiredata", "linegeometry"};
+  std::map<std::string, const Element*> xfmr_codes, wires, geometries;
   for (Element& e : els) {
     if (e.type == "circuit") circuit = &e;
     if (e.type == "linecode") codes[e.name] = &e;
     if (e.type == "xfmrcode") xfmr_codes[e.name] = &e;
+    if (e.type == "wiredata") wires[e.name] = &e;
+    if (e.type == "linegeometry") geometries[e.name] = &e;
     // A transformer with XfmrCode= takes the code's properties it does not set itself.
     if (e.type == "transformer" && e.props.count("xfmrcode")) {
       auto it = xfmr_codes.find(Lower(e.props.at("xfmrcode")));
@@ -512,8 +617,8 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
   std::vector<std::pair<size_t, double>> ratio;  // per branch: kV(to) / kV(from), 1 for lines
   // Lines already between a pair of buses, with the phases they carry: single-phase lines
   // for the phases of one three-phase run become one branch.
-  std::map<std::pair<std::string, std::string>, std::pair<size_t, std::set<int>>> between;
-  size_t phase_runs = 0;
+  std::map<std::pair<std::string, std::string>, std::pair<size_t, bool>> between;  // bool: a line
+  size_t phase_runs = 0, geometry_lines = 0, banked = 0;
   for (const Element& e : els) {
     if (e.type == "line") {
       const std::string b1 = find(BusName(e.props.count("bus1") ? e.props.at("bus1") : "")),
@@ -547,8 +652,49 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
       };
       double r1 = 0, x1 = 0, c1 = 0;
       sequence(code ? *code : e, &r1, &x1, &c1);
-      const std::string code_units =
-          code && code->props.count("units") ? code->props.at("units") : "none";
+      std::string geometry_units;  // a geometry line: r1, x1 in Ω per metre
+      if (e.props.count("geometry")) {
+        auto g = geometries.find(Lower(e.props.at("geometry")));
+        if (g == geometries.end())
+          throw Error(e.where + ": line." + e.name + " names geometry " + e.props.at("geometry") +
+                      ", which is not defined");
+        const Element& geo = *g->second;
+        const size_t nconds = size_t(Number(geo, "nconds", 0, true)),
+                     nph = size_t(Number(geo, "nphases", double(nconds)));
+        std::vector<Conductor> conds(nconds);
+        for (size_t k = 0; k < nconds; ++k) {
+          const std::string n = std::to_string(k + 1);
+          if (!geo.props.count("wire" + n))
+            throw Error(geo.where + ": linegeometry." + geo.name + " has no wire for cond=" + n);
+          auto w = wires.find(Lower(geo.props.at("wire" + n)));
+          if (w == wires.end())
+            throw Error(geo.where + ": linegeometry." + geo.name + " names wiredata " +
+                        geo.props.at("wire" + n) + ", which is not defined");
+          const Element& wd = *w->second;
+          const double pos = UnitMetres(
+              geo.props.count("units" + n) ? geo.props.at("units" + n) : "ft", geo.where);
+          conds[k].x_m = Number(geo, "x" + n, 0) * pos;
+          conds[k].h_m = Number(geo, "h" + n, 0, true) * pos;
+          const double gmr_unit =
+              UnitMetres(wd.props.count("gmrunits") ? wd.props.at("gmrunits") : "ft", wd.where);
+          const double r_unit =
+              UnitMetres(wd.props.count("runits") ? wd.props.at("runits") : "mi", wd.where);
+          conds[k].gmr_m = Number(wd, "gmrac", 0, true) * gmr_unit;
+          conds[k].r_ohm_per_m = Number(wd, "rac", 0, true) / r_unit;
+        }
+        const std::vector<std::complex<double>> z =
+            PhaseImpedance(conds, nph, omega / (2 * M_PI), Number(e, "rho", 100));
+        std::vector<double> re(z.size()), im(z.size());
+        for (size_t k = 0; k < z.size(); ++k) re[k] = z[k].real(), im[k] = z[k].imag();
+        r1 = Sequence(re, nph);
+        x1 = Sequence(im, nph);
+        c1 = 0;
+        geometry_units = "m";
+        ++geometry_lines;
+      }
+      const std::string code_units = !geometry_units.empty()              ? geometry_units
+                                     : code && code->props.count("units") ? code->props.at("units")
+                                                                          : "none";
       const std::string line_units = e.props.count("units") ? e.props.at("units") : "none";
       double length = Number(e, "length", 1.0);
       const double cu = UnitMetres(code_units, code ? code->where : e.where),
@@ -557,30 +703,29 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
       if (!(x1 * length > 0))
         throw Error(e.where + ": line." + e.name + " has x = " + std::to_string(x1 * length) +
                     " Ω (kron needs x > 0)");
-      const std::set<int> phases = Phases(e.props.at("bus1"));
+      // A line on k of the three phases carries its load's current on k conductors; in
+      // the balanced equivalent (loads summed over the phases) the same voltage drop
+      // needs 3/k times its impedance. Elements between the same two buses (the phases
+      // of one run, say) are in parallel.
+      const double k = double(std::min<size_t>(3, Phases(e.props.at("bus1")).size()));
+      const std::complex<double> z = std::complex<double>(r1, x1) * length * 3.0 / k;
+      const double b = omega * c1 * 1e-9 * length * k / 3.0;
       auto key = std::minmax(b1, b2);
-      if (auto it = between.find({key.first, key.second}); it != between.end()) {
-        bool disjoint = true;
-        for (int ph : phases) disjoint &= !it->second.second.count(ph);
-        if (disjoint) {
-          // Another phase of the same run: the branch keeps the mean impedance.
-          for (Ohmic& o : ohmic)
-            if (o.line == it->second.first) {
-              const double k = double(it->second.second.size()), n = double(phases.size());
-              o.r = (o.r * k + r1 * length * n) / (k + n);
-              o.x = (o.x * k + x1 * length * n) / (k + n);
-              o.b += omega * c1 * 1e-9 * length;
-            }
-          it->second.second.insert(phases.begin(), phases.end());
-          ++phase_runs;
-          continue;
-        }
+      if (auto it = between.find({key.first, key.second});
+          it != between.end() && it->second.second) {
+        for (Ohmic& o : ohmic)
+          if (o.line == it->second.first) {
+            const std::complex<double> zp = 1.0 / (1.0 / std::complex<double>(o.r, o.x) + 1.0 / z);
+            o.r = zp.real(), o.x = zp.imag(), o.b += b;
+          }
+        ++phase_runs;
+        continue;
       }
-      between[{key.first, key.second}] = {net.lines.size(), phases};
+      between[{key.first, key.second}] = {net.lines.size(), true};
       Line l;
       l.from = bus(b1);
       l.to = bus(b2);
-      ohmic.push_back({net.lines.size(), r1 * length, x1 * length, omega * c1 * 1e-9 * length});
+      ohmic.push_back({net.lines.size(), z.real(), z.imag(), b});
       ratio.emplace_back(net.lines.size(), 1.0);
       net.lines.push_back(std::move(l));
     } else if (e.type == "reactor") {
@@ -602,11 +747,26 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
       if (upstream.count(w[0].bus) || upstream.count(w[1].bus) || regulated.count(e.name)) continue;
       const double kva = w[0].kva > 0 ? w[0].kva : 1000;
       const double scale = sbase_mva / (kva / 1000.0);
+      const std::complex<double> z((w[0].r_pct + w[1].r_pct) / 100 * scale,
+                                   Number(e, "xhl", 7) / 100 * scale);
+      const std::string t1 = find(w[0].bus), t2 = find(w[1].bus);
+      const auto key = std::minmax(t1, t2);  // references to t1, t2
+      if (auto it = between.find({key.first, key.second});
+          it != between.end() && !it->second.second) {
+        // A bank of single-phase units between the same buses: in parallel.
+        Line& bank = net.lines[it->second.first];
+        const std::complex<double> zp =
+            1.0 / (1.0 / std::complex<double>(bank.r, bank.x) + 1.0 / z);
+        bank.r = zp.real(), bank.x = zp.imag();
+        ++banked;
+        continue;
+      }
+      between[{key.first, key.second}] = {net.lines.size(), false};
       Line l;
       l.from = bus(w[0].bus);
       l.to = bus(w[1].bus);
-      l.r = (w[0].r_pct + w[1].r_pct) / 100 * scale;
-      l.x = Number(e, "xhl", 7) / 100 * scale;
+      l.r = z.real();
+      l.x = z.imag();
       ratio.emplace_back(net.lines.size(), w[0].kv > 0 && w[1].kv > 0 ? w[1].kv / w[0].kv : 1.0);
       net.lines.push_back(std::move(l));
       if (report)
@@ -656,6 +816,10 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
     b.q_load += q / 1000 / sbase_mva;
     kw += p;
   }
+  if (geometry_lines && report)
+    report->notes.push_back(path + ": " + std::to_string(geometry_lines) +
+                            " line(s) from conductor geometry: modified Carson equations (earth "
+                            "resistivity 100 Ω·m unless rho= is given), charging ignored");
   if (phase_runs && report)
     report->notes.push_back(
         path + ": " + std::to_string(phase_runs) +
@@ -663,6 +827,10 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
   if (dropped_self && report)
     report->notes.push_back(path + ": " + std::to_string(dropped_self) +
                             " line(s) inside a merged regulator bus dropped (jumpers)");
+  if (const size_t n = ContractTinyBranches(&net, 1e-6); n && report)
+    report->notes.push_back(path + ": " + std::to_string(n) +
+                            " branch(es) with |z| < 1e-6 pu (busbars, connectors) taken as ideal: "
+                            "buses merged");
   warn(path +
        ": reduced to a balanced positive-sequence equivalent: phase unbalance, sequence coupling, "
        "load models (Z, I) and regulator taps are not represented");
