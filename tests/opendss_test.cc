@@ -314,13 +314,13 @@ TEST(OpenDss, VoltageLevelsFollowTheTransformers) {
               "~ wdg=1 bus=t kv=4.16 kva=500 %r=0.5\n~ wdg=2 bus=lv kv=0.48 kva=500 %r=0.5\n"
               "New Line.lv Bus1=lv Bus2=end Phases=3 r1=0.01 x1=0.02 c1=0 Length=1\n"));
   const Network net = ReadOpenDss(p);
-  ASSERT_EQ(net.lines.size(), 3u);
+  ASSERT_EQ(net.lines.size(), 3u);  // the lines in file order, then the transformer
   EXPECT_NEAR(net.lines[0].r, 0.2 / (4.16 * 4.16), 1e-15);
-  EXPECT_NEAR(net.lines[1].x, 0.02 * (1.0 / 0.5), 1e-15);  // 2 % on 500 kVA, 1 MVA base
-  EXPECT_NEAR(net.lines[1].r, 0.01 * (1.0 / 0.5), 1e-15);
-  EXPECT_NEAR(net.lines[2].r, 0.01 / (0.48 * 0.48), 1e-15);
+  EXPECT_NEAR(net.lines[1].r, 0.01 / (0.48 * 0.48), 1e-15);
+  EXPECT_NEAR(net.lines[2].x, 0.02 * (1.0 / 0.5), 1e-15);  // 2 % on 500 kVA, 1 MVA base
+  EXPECT_NEAR(net.lines[2].r, 0.01 * (1.0 / 0.5), 1e-15);
   double kv = 0;
-  EXPECT_TRUE(FindAttribute(net.lines[2], "base_kv", &kv));
+  EXPECT_TRUE(FindAttribute(net.lines[1], "base_kv", &kv));
   EXPECT_NEAR(kv, 0.48, 1e-15);
 }
 

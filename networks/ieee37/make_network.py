@@ -1,18 +1,22 @@
 #!/usr/bin/env python3
-"""Write networks/ieee37/ieee37.json (kron-network/1) from the derived IEEE 37 data.
+"""Write networks/ieee37/ieee37.json (kron-network/1) from the upstream OpenDSS feeder.
 
-Inputs (derived/, copied unchanged from the project's shared network data; see README.md):
-  ieee37_positive_sequence_pu.csv  from,to,config,r_pu,x_pu,b_pu  (36 branches, 1 MVA / 4.8 kV)
-  ieee37_loads.csv                 bus,p_kw,q_kvar                  (per-phase averages)
+Input: ../opendss/IEEETestCases/37Bus/ieee37.dss (the upstream file, unchanged), reduced
+to its balanced positive-sequence equivalent by kron's importer (build kron first):
+    build/bin/kron network import networks/opendss/IEEETestCases/37Bus/ieee37.dss --out …
+which reproduces derived/ieee37_positive_sequence_pu.csv and derived/ieee37_loads.csv
+(tests/opendss_test.cc; 37 buses, 36 branches, 1 MVA / 4.8 kV).
 
 What this script adds: 16 inverter buses "DG<host>", each joined to its host feeder bus by
 the inverter's coupling reactance x_c = 0.10 pu on its own rating (0.10 / rating on the
 1 MVA system base; r = 0). Python 3 standard library only. Run from this folder:
-    python3 make_network.py
+    python3 make_network.py [--kron ../../build/bin/kron]
 """
-import csv
+import argparse
 import json
 import os
+import subprocess
+import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -27,18 +31,24 @@ COUPLING_X_ON_RATING = 0.10
 
 
 def main():
-    lines, buses = [], {}
-    with open(os.path.join(HERE, "derived", "ieee37_positive_sequence_pu.csv")) as f:
-        for row in csv.DictReader(f):
-            for b in (row["from"], row["to"]):
-                buses.setdefault(b, {"id": b, "p_load": 0.0, "q_load": 0.0, "rating": 0.0})
-            lines.append({"from": row["from"], "to": row["to"],
-                          "r": float(row["r_pu"]), "x": float(row["x_pu"])})
-    with open(os.path.join(HERE, "derived", "ieee37_loads.csv")) as f:
-        for row in csv.DictReader(f):
-            # per-phase kW -> three-phase pu on 1 MVA: 3 * p_kw / 1000
-            buses[row["bus"]]["p_load"] = round(3 * float(row["p_kw"]) / 1000, 9)
-            buses[row["bus"]]["q_load"] = round(3 * float(row["q_kvar"]) / 1000, 9)
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--kron", default=os.path.join(HERE, "..", "..", "build", "bin", "kron"))
+    args = ap.parse_args()
+    dss = os.path.join(HERE, "..", "opendss", "IEEETestCases", "37Bus", "ieee37.dss")
+    with tempfile.TemporaryDirectory() as tmp:
+        feeder = os.path.join(tmp, "feeder.json")
+        subprocess.run([args.kron, "network", "import", dss, "--out", feeder], check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        with open(feeder) as f:
+            imported = json.load(f)
+    # Buses in the order the lines first name them (the feeder's file order).
+    by_id = {b["id"]: b for b in imported["buses"]}
+    buses = {}
+    for l in imported["lines"]:
+        for i in (l["from"], l["to"]):
+            b = by_id[i]
+            buses.setdefault(i, {"id": i, "p_load": b["p_load"], "q_load": b["q_load"], "rating": 0.0})
+    lines = [{"from": l["from"], "to": l["to"], "r": l["r"], "x": l["x"]} for l in imported["lines"]]
     for host, rating in INVERTERS.items():
         dg = "DG" + host
         buses[dg] = {"id": dg, "p_load": 0.0, "q_load": 0.0, "rating": rating}

@@ -742,7 +742,11 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
       ohmic.push_back({net.lines.size(), Number(e, "r", 0), x, 0.0});
       ratio.emplace_back(net.lines.size(), 1.0);
       net.lines.push_back(std::move(l));
-    } else if (e.type == "transformer") {
+    }
+  }
+  // Transformers after the lines, in file order.
+  for (const Element& e : els) {
+    if (e.type == "transformer") {
       const std::vector<Winding> w = windings(e);
       if (upstream.count(w[0].bus) || upstream.count(w[1].bus) || regulated.count(e.name)) continue;
       const double kva = w[0].kva > 0 ? w[0].kva : 1000;
