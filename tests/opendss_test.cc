@@ -164,6 +164,17 @@ TEST(OpenDss, EuropeanLvFeeder) {
   EXPECT_EQ(net.LineName(0), "1–2");
   EXPECT_NEAR(l.r, 0.446 * 1.098e-3 / (0.416 * 0.416), 1e-15);
   EXPECT_NEAR(l.x, 0.071 * 1.098e-3 / (0.416 * 0.416), 1e-15);
+  // And a droop steady state with inverters at the ten most loaded buses.
+  TempDir dir;
+  auto study = test::BuildStudy(dir.File(
+      "s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + dss +
+                    "\"\n[[node]]\nmodel = \"kron.inverter.droop\"\nselect = {most_loaded = 10}\n"
+                    "D = \"total_load / 0.1\"\nP_star = \"-p_load\"\n"
+                    "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = "
+                    "\"-p_load\"\n"));
+  const SteadyState s = SteadySolver(*study).Solve();
+  EXPECT_LT(s.feasibility.gamma, 1.0);
+  EXPECT_LT(s.residual_norm, 1e-9);
 }
 
 // IEEE 8500-node: the reactor and substation transformer upstream, 4 regulator banks
@@ -235,14 +246,17 @@ TEST(OpenDss, CarsonEquationsReproduceKerstingsExample) {
 }
 
 // EPRI ckt5: geometry lines through Carson's equations, the substation transformer with
-// RPN-valued %r upstream, banks of single-phase service transformers combined: radial,
-// with the loads of its two load files, and a droop steady state.
+// RPN-valued %r upstream, banks of single-phase service transformers combined: the
+// upstream graph's 2998 buses less the source side (2), the 67 switches and 62 busbar
+// or connector branches under 1e-6 pu merged, radial, with the loads of its two load
+// files, and a droop steady state.
 TEST(OpenDss, EpriCkt5ImportsAndSolves) {
   const std::string folder =
       std::string(KRON_TEST_SOURCE_DIR) + "/networks/opendss/EPRITestCircuits/ckt5/";
   ImportReport report;
   const Network net = ReadAnyNetwork(folder + "Master_ckt5.dss", &report);
   const Topology t = AnalyzeTopology(net);
+  EXPECT_EQ(net.buses.size(), 2998u - 2 - 67 - 62);
   EXPECT_TRUE(t.radial);
   EXPECT_EQ(t.n_islands, 1u);
   EXPECT_EQ(net.base_kv, 12.47);

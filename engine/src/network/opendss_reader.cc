@@ -618,7 +618,7 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
   // Lines already between a pair of buses, with the phases they carry: single-phase lines
   // for the phases of one three-phase run become one branch.
   std::map<std::pair<std::string, std::string>, std::pair<size_t, bool>> between;  // bool: a line
-  size_t phase_runs = 0, geometry_lines = 0, banked = 0;
+  size_t phase_runs = 0, geometry_lines = 0, banked = 0, kept_transformers = 0;
   for (const Element& e : els) {
     if (e.type == "line") {
       const std::string b1 = find(BusName(e.props.count("bus1") ? e.props.at("bus1") : "")),
@@ -773,7 +773,7 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
       l.x = z.imag();
       ratio.emplace_back(net.lines.size(), w[0].kv > 0 && w[1].kv > 0 ? w[1].kv / w[0].kv : 1.0);
       net.lines.push_back(std::move(l));
-      if (report)
+      if (++kept_transformers <= 3 && report)
         report->notes.push_back(e.where + ": transformer." + e.name + " kept as a branch " +
                                 net.buses[net.lines.back().from].id + "–" +
                                 net.buses[net.lines.back().to].id + " (ideal ratio)");
@@ -830,7 +830,11 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
         " single-phase line(s) joined to the other phases of their run (one branch)");
   if (dropped_self && report)
     report->notes.push_back(path + ": " + std::to_string(dropped_self) +
-                            " line(s) inside a merged regulator bus dropped (jumpers)");
+                            " line(s) joining a bus to itself after the merges dropped (the "
+                            "switches themselves, regulator jumpers)");
+  if (kept_transformers > 3 && report)
+    report->notes.push_back(path + ": " + std::to_string(kept_transformers) +
+                            " transformers kept as branches in all (ideal ratio)");
   if (const size_t n = ContractTinyBranches(&net, 1e-6); n && report)
     report->notes.push_back(path + ": " + std::to_string(n) +
                             " branch(es) with |z| < 1e-6 pu (busbars, connectors) taken as ideal: "
