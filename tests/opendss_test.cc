@@ -51,6 +51,33 @@ std::vector<std::map<std::string, std::string>> Csv(const std::string& path) {
   return rows;
 }
 
+// The steady state with droop inverters (P* = −p_load, D = total_load / d) on the
+// `count` most loaded buses of `network`, constant-power loads elsewhere.
+SteadyState DroopAtMostLoaded(const std::string& network, int count, const std::string& d) {
+  TempDir dir;
+  auto study = test::BuildStudy(dir.File(
+      "s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + network +
+                    "\"\n[[node]]\nmodel = \"kron.inverter.droop\"\nselect = {most_loaded = " +
+                    std::to_string(count) + "}\nD = \"total_load / " + d +
+                    "\"\nP_star = \"-p_load\"\n[[node]]\nmodel = \"kron.load.constant_power\"\n"
+                    "select = \"rest\"\nP_star = \"-p_load\"\n"));
+  return SteadySolver(*study).Solve();
+}
+
+// Σ kW of the "New Load" lines of some files, read directly.
+double LoadKw(const std::string& folder, std::initializer_list<const char*> files) {
+  double kw = 0;
+  for (const char* file : files) {
+    std::ifstream in(folder + file);
+    for (std::string line; std::getline(in, line);) {
+      const size_t at = Lower(line).find("kw=");
+      if (Lower(line).rfind("new load", 0) == 0 && at != std::string::npos)
+        kw += std::stod(line.substr(at + 3));
+    }
+  }
+  return kw;
+}
+
 TEST(OpenDss, Ieee37ReducesToTheDerivedPositiveSequenceData) {
   ImportReport report;
   const Network net = ReadAnyNetwork(kIeee37Dss, &report);
@@ -130,15 +157,7 @@ TEST(OpenDss, Ieee123ImportsAndSolves) {
   double q = 0;
   for (const Bus& b : net.buses) q += b.q_load;
   EXPECT_NEAR(q, 1.920, 1e-12);
-  TempDir dir;
-  const std::string scenario = dir.File(
-      "s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + dss +
-                    "\"\n[[node]]\nmodel = \"kron.inverter.droop\"\nselect = {most_loaded = 10}\n"
-                    "D = \"total_load / 0.1\"\nP_star = \"-p_load\"\n"
-                    "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = "
-                    "\"-p_load\"\n");
-  auto study = test::BuildStudy(scenario);
-  const SteadyState s = SteadySolver(*study).Solve();
+  const SteadyState s = DroopAtMostLoaded(dss, 10, "0.1");
   EXPECT_LT(s.feasibility.gamma, 1.0);
   EXPECT_NEAR(s.omega[0], -3.49 / (10 * 3.49 / 0.1), 1e-12);  // ω_sync = Σ P* / Σ D
 }
@@ -165,14 +184,7 @@ TEST(OpenDss, EuropeanLvFeeder) {
   EXPECT_NEAR(l.r, 0.446 * 1.098e-3 / (0.416 * 0.416), 1e-15);
   EXPECT_NEAR(l.x, 0.071 * 1.098e-3 / (0.416 * 0.416), 1e-15);
   // And a droop steady state with inverters at the ten most loaded buses.
-  TempDir dir;
-  auto study = test::BuildStudy(dir.File(
-      "s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + dss +
-                    "\"\n[[node]]\nmodel = \"kron.inverter.droop\"\nselect = {most_loaded = 10}\n"
-                    "D = \"total_load / 0.1\"\nP_star = \"-p_load\"\n"
-                    "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = "
-                    "\"-p_load\"\n"));
-  const SteadyState s = SteadySolver(*study).Solve();
+  const SteadyState s = DroopAtMostLoaded(dss, 10, "0.1");
   EXPECT_LT(s.feasibility.gamma, 1.0);
   EXPECT_LT(s.residual_norm, 1e-9);
 }
@@ -181,7 +193,8 @@ TEST(OpenDss, EuropeanLvFeeder) {
 // ideal, 38 closed switches merged and 5 disabled ties left out, split-phase service
 // transformers to their secondaries, per-phase runs joined, 2 branches under 1e-6 pu
 // contracted: a radial 4830-bus network
-// carrying the 1177 loads of Loads.dss (their kW summed here from the file), which
+// carrying the 1177 loads of Loads.dss (their kW summed here from the file, 1177 loaded
+// buses), which
 // solves a droop steady state.
 TEST(OpenDss, Ieee8500ImportsAndSolves) {
   const std::string folder =
@@ -193,30 +206,11 @@ TEST(OpenDss, Ieee8500ImportsAndSolves) {
   const Topology t = AnalyzeTopology(net);
   EXPECT_TRUE(t.radial);
   EXPECT_EQ(t.n_islands, 1u);
-  double kw = 0;
-  size_t loads = 0;
-  std::ifstream in(folder + "Loads.dss");
-  for (std::string line; std::getline(in, line);) {
-    const size_t at = Lower(line).find("kw=");
-    if (line.rfind("New Load", 0) != 0 || at == std::string::npos) continue;
-    kw += std::stod(line.substr(at + 3));
-    ++loads;
-  }
-  EXPECT_EQ(loads, 1177u);
-  EXPECT_NEAR(net.TotalLoad(), kw / 1000, 1e-9);
+  EXPECT_NEAR(net.TotalLoad(), LoadKw(folder, {"Loads.dss"}) / 1000, 1e-9);
   size_t loaded = 0;
   for (const Bus& b : net.buses) loaded += b.p_load != 0;
   EXPECT_EQ(loaded, 1177u);
-  TempDir dir;
-  const std::string scenario = dir.File(
-      "s.toml",
-      "format = \"kron-scenario/1\"\nnetwork = \"" + folder +
-          "Master.dss\"\n[[node]]\nmodel = \"kron.inverter.droop\"\nselect = {most_loaded = 40}\n"
-          "D = \"total_load / 0.4\"\nP_star = \"-p_load\"\n"
-          "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = "
-          "\"-p_load\"\n");
-  auto study = test::BuildStudy(scenario);
-  const SteadyState s = SteadySolver(*study).Solve();
+  const SteadyState s = DroopAtMostLoaded(folder + "Master.dss", 40, "0.4");
   EXPECT_LT(s.feasibility.gamma, 1.0);
   EXPECT_LT(s.residual_norm, 1e-9);
 }
@@ -264,26 +258,9 @@ TEST(OpenDss, EpriCkt5ImportsAndSolves) {
   for (const std::string& n : report.notes)
     carson |= n.find("modified Carson equations") != std::string::npos;
   EXPECT_TRUE(carson);
-  double kw = 0;
-  for (const char* file : {"Loads_ckt5.dss", "XFR_Loads_ckt5.dss"}) {
-    std::ifstream in(folder + file);
-    for (std::string line; std::getline(in, line);) {
-      const size_t at = Lower(line).find("kw=");
-      if (Lower(line).rfind("new load", 0) != 0 || at == std::string::npos) continue;
-      kw += std::stod(line.substr(at + 3));
-    }
-  }
-  EXPECT_NEAR(net.TotalLoad(), kw / 1000, 1e-9);
-  TempDir dir;
-  const std::string scenario =
-      dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + folder +
-                             "Master_ckt5.dss\"\n[[node]]\nmodel = \"kron.inverter.droop\"\nselect "
-                             "= {most_loaded = 40}\n"
-                             "D = \"total_load / 0.4\"\nP_star = \"-p_load\"\n"
-                             "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = "
-                             "\"rest\"\nP_star = \"-p_load\"\n");
-  auto study = test::BuildStudy(scenario);
-  const SteadyState s = SteadySolver(*study).Solve();
+  EXPECT_NEAR(net.TotalLoad(), LoadKw(folder, {"Loads_ckt5.dss", "XFR_Loads_ckt5.dss"}) / 1000,
+              1e-9);
+  const SteadyState s = DroopAtMostLoaded(folder + "Master_ckt5.dss", 40, "0.4");
   EXPECT_LT(s.feasibility.gamma, 1.0);
   EXPECT_LT(s.residual_norm, 1e-9);
 }
