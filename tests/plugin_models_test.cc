@@ -115,31 +115,44 @@ TEST(InductiveLine, DeclarationsAndFlows) {
 }
 
 // Integral control at its leaky equilibrium: ω = ε p, ṗ = 0, u = −p (eq. 21).
+// The output u of a model: its variable, and the gain (constant × parameter) applied.
+void ExpectOutput(const kron_model& m, const char* name, int var, double gain, int gain_param) {
+  kron_layout layout{};
+  layout.struct_size = sizeof layout;
+  char err[256];
+  ASSERT_EQ(m.bind(m.model_data, &layout, err, sizeof err), 0);
+  ASSERT_EQ(layout.n_outputs, 1u);
+  EXPECT_STREQ(layout.outputs[0].name, name);
+  EXPECT_EQ(layout.outputs[0].var, var);
+  EXPECT_EQ(layout.outputs[0].gain, gain);
+  EXPECT_EQ(layout.outputs[0].gain_param, gain_param);
+}
+
 TEST(IntegralControl, ResidualVanishesAtEquilibrium) {
   const kron_model& m = Model("kron.secondary.integral");
-  const double params[2] = {0.5, 0.2}, y[2] = {0.3, -0.3}, yp[2] = {0, 0}, omega = 0.2 * 0.3;
-  kron_batch b{sizeof b, 1, params, y, yp, &omega};
-  double r[2] = {99, 99};
-  ASSERT_EQ(m.residual(m.model_data, &b, 0.0, r), 0);
-  EXPECT_NEAR(r[0], 0.0, 1e-16);
-  EXPECT_EQ(r[1], 0.0);
+  const double params[2] = {0.5, 0.2}, y = 0.3, yp = 0, omega = 0.2 * 0.3;
+  kron_batch b{sizeof b, 1, params, &y, &yp, &omega};
+  double r = 99;
+  ASSERT_EQ(m.residual(m.model_data, &b, 0.0, &r), 0);
+  EXPECT_NEAR(r, 0.0, 1e-16);
   // A positive frequency error drives p up: k ṗ = ω − ε p.
-  const double yp2[2] = {0.1, 0};
-  kron_batch b2{sizeof b2, 1, params, y, yp2, &omega};
-  m.residual(m.model_data, &b2, 0.0, r);
-  EXPECT_NEAR(r[0], 0.5 * 0.1, 1e-16);
+  const double yp2 = 0.1;
+  kron_batch b2{sizeof b2, 1, params, &y, &yp2, &omega};
+  m.residual(m.model_data, &b2, 0.0, &r);
+  EXPECT_NEAR(r, 0.5 * 0.1, 1e-16);
+  ExpectOutput(m, "u", 0, -1.0, -1);  // u = −p
 }
 
 // DAPI at consensus: z the same at both ends of a link (no flow), ω = 0, ż = 0, u = −D z.
 TEST(Dapi, ResidualVanishesAtEquilibrium) {
   const kron_model& m = Model("kron.secondary.dapi");
   const kron_model& link = Model("kron.link.consensus");
-  const double params[2] = {1.5, 0.05}, y[2] = {0.4, -0.05 * 0.4}, yp[2] = {0, 0}, omega = 0;
-  kron_batch b{sizeof b, 1, params, y, yp, &omega};
-  double r[2] = {99, 99};
-  ASSERT_EQ(m.residual(m.model_data, &b, 0.0, r), 0);
-  EXPECT_EQ(r[0], 0.0);
-  EXPECT_NEAR(r[1], 0.0, 1e-17);
+  const double params[2] = {1.5, 0.05}, y = 0.4, yp = 0, omega = 0;
+  kron_batch b{sizeof b, 1, params, &y, &yp, &omega};
+  double r = 99;
+  ASSERT_EQ(m.residual(m.model_data, &b, 0.0, &r), 0);
+  EXPECT_EQ(r, 0.0);
+  ExpectOutput(m, "u", 0, -1.0, 1);  // u = −D z, D being parameter 1
   const double w = 2.0, pots[2] = {0.4, 0.4};
   double flows[2] = {99, 99};
   kron_batch bl{sizeof bl, 1, &w, pots, nullptr, nullptr};

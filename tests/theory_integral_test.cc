@@ -184,7 +184,7 @@ TEST(IntegralControl, InitialValuesAreCheckedAndOnlyForTheFlatStart) {
       [&] {
         Simulate(*study, SimulationOptions{"", false});
       },
-      {"bus DG799", "kron.secondary.integral has no variable 'q'", "variables: p, u"});
+      {"bus DG799", "kron.secondary.integral has no variable 'q'", "variables: p)"});
 }
 
 TEST(IntegralControl, ControllerOnABusWithNothingToControlIsRefused) {

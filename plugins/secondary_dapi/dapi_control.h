@@ -10,7 +10,8 @@
 /// variable z_i = p_i / D_i that the links compare:
 ///
 ///     F_z = k D ż − D ω   (+ Σ_j w_ij (z_i − z_j), added by the engine through the port)
-///     F_u = u + D z
+///
+/// and publishes u = −D z as an output with gain −1 times its parameter D (no variable).
 ///
 /// Steady state (Theorem 4.3), for a connected graph among the participants V_IS:
 /// ω = 0 and z_i = Σ_V P* / Σ_{V_IS} D_i, so the participants inject P*_i − D_i z and share
@@ -19,9 +20,8 @@
 /// | kind      | name  | unit      | meaning                                      |
 /// |-----------|-------|-----------|----------------------------------------------|
 /// | variable  | z     | rad/s     | p_i / D_i, differential; the layer potential |
-/// | variable  | u     | pu        | control input to the inverter, algebraic     |
 /// | input     | omega | rad/s     | the inverter's frequency θ̇                   |
-/// | output    | u     | pu        | = −p = −D z                                  |
+/// | output    | u     | pu        | = −p = −D z (output gain −D)                 |
 /// | parameter | k     | rad/pu    | integral gain k_i, > 0                       |
 /// | parameter | D     | pu·s/rad  | the inverter's droop coefficient D_i, > 0    |
 #ifndef KRON_PLUGINS_SECONDARY_DAPI_DAPI_CONTROL_H_
@@ -45,22 +45,21 @@ struct DapiControl {
       sdk::Required("D", "pu*s/rad", "droop coefficient D_i of the inverter", 0.0, sdk::kInf,
                     KRON_PARAM_MIN_EXCLUSIVE),
   }};
-  enum VarIndex { kZ, kU };
-  static constexpr std::array<sdk::Var, 2> kVars{{
+  enum VarIndex { kZ };
+  static constexpr std::array<sdk::Var, 1> kVars{{
       {"z", "rad/s", KRON_VAR_DIFFERENTIAL, 0},
-      {"u", "pu", KRON_VAR_ALGEBRAIC, 0},
   }};
   static constexpr std::array<sdk::Input, 1> kInputs{{
       {"omega", "rad/s", "frequency of the controlled inverter", 0.0},
   }};
-  static constexpr std::array<sdk::Output, 1> kOutputs{{{"u", "pu", kU, 0}}};
+  static constexpr std::array<sdk::Output, 1> kOutputs{{{"u", "pu", kZ, 0, -1.0, kD}}};
   static constexpr const char* kLayer = "comm";
   static constexpr std::array<sdk::PortQuantity, 1> kPort{{{"z", kZ, kZ, +1.0}}};
 
   template <class T>
   static void Residual(const double* p, const T* y, const T* yp, const T* in, T* r) {
+    (void)y;
     r[kZ] = p[kK] * p[kD] * yp[kZ] - p[kD] * in[0];
-    r[kU] = y[kU] + p[kD] * y[kZ];
   }
 };
 

@@ -12,15 +12,15 @@
 ///
 /// Placed on its own layer at the bus of the device it controls; its input "omega" is
 /// wired to the device's output "omega", the device's input "u" to its output "u".
-/// Residual rows:
-///     F_p = k ṗ − ω + ε p,     F_u = u + p
+/// Residual row:
+///     F_p = k ṗ − ω + ε p
+/// and u = −p is published as an output with gain −1 (no variable of its own).
 ///
 /// | kind      | name    | unit        | meaning                                   |
 /// |-----------|---------|-------------|-------------------------------------------|
 /// | variable  | p       | pu          | integral state, differential              |
-/// | variable  | u       | pu          | control input to the device, algebraic    |
 /// | input     | omega   | rad/s       | the device's frequency θ̇                  |
-/// | output    | u       | pu          | = −p                                      |
+/// | output    | u       | pu          | = −p (an output gain, no variable)        |
 /// | parameter | k       | rad/pu      | integral gain k_i, > 0                    |
 /// | parameter | epsilon | rad/(s·pu)  | leak ε ≥ 0 (eq. 21); 0: pure integral     |
 #ifndef KRON_PLUGINS_SECONDARY_INTEGRAL_INTEGRAL_CONTROL_H_
@@ -44,22 +44,20 @@ struct IntegralControl {
       sdk::Optional("epsilon", "rad/(s*pu)", "leak of eq. (21); 0 for pure integral control", 0.0,
                     0.0),
   }};
-  enum VarIndex { kP, kU };
-  static constexpr std::array<sdk::Var, 2> kVars{{
+  enum VarIndex { kP };
+  static constexpr std::array<sdk::Var, 1> kVars{{
       {"p", "pu", KRON_VAR_DIFFERENTIAL, 0},
-      {"u", "pu", KRON_VAR_ALGEBRAIC, 0},
   }};
   static constexpr std::array<sdk::Input, 1> kInputs{{
       {"omega", "rad/s", "frequency of the controlled device", 0.0},
   }};
-  static constexpr std::array<sdk::Output, 1> kOutputs{{{"u", "pu", kU, 0}}};
+  static constexpr std::array<sdk::Output, 1> kOutputs{{{"u", "pu", kP, 0, -1.0}}};
   static constexpr const char* kLayer = "control";
   static constexpr std::array<sdk::PortQuantity, 0> kPort{};
 
   template <class T>
   static void Residual(const double* p, const T* y, const T* yp, const T* in, T* r) {
     r[kP] = p[kK] * yp[kP] - in[0] + p[kEpsilon] * y[kP];
-    r[kU] = y[kU] + y[kP];
   }
 };
 

@@ -206,6 +206,8 @@ void System::WireInputs(size_t n_buses) {
     NodeBlock& b = nodes_[bi];
     b.input_src.assign(b.count * b.ni, -1);
     b.input_dot.assign(b.count * b.ni, 0);
+    b.input_gain.assign(b.count * b.ni, 1.0);
+    b.input_gain_param.assign(b.count * b.ni, nullptr);
     for (size_t k = 0; k < b.count; ++k) {
       for (size_t j = 0; j < b.ni; ++j) {
         const std::string name = b.layout.inputs[j].name;
@@ -223,6 +225,13 @@ void System::WireInputs(size_t n_buses) {
             found = here;
             b.input_src[k * b.ni + j] = static_cast<long>(o.var0 + ok * o.nv + out.var);
             b.input_dot[k * b.ni + j] = out.derivative != 0;
+            // ABI 1.1 gains; the parameter is read at each evaluation (events change it).
+            if (out.struct_size >= offsetof(kron_output_spec, gain_param) + sizeof(int32_t)) {
+              b.input_gain[k * b.ni + j] = out.gain;
+              if (out.gain_param >= 0)
+                b.input_gain_param[k * b.ni + j] =
+                    o.params.data() + ok * o.np + size_t(out.gain_param);
+            }
             consumed[oi][ok * o.layout.n_outputs + q] = 1;
           }
         }
@@ -248,8 +257,9 @@ void System::GatherInputs(NodeBlock& b, const double* y, const double* yp) {
   for (size_t k = 0; k < b.count; ++k)
     for (size_t j = 0; j < b.ni; ++j) {
       const long src = b.input_src[k * b.ni + j];
-      b.inputs[k * b.ni + j] = src < 0 ? b.layout.inputs[j].unconnected_value
-                                       : (b.input_dot[k * b.ni + j] ? yp[src] : y[src]);
+      b.inputs[k * b.ni + j] =
+          src < 0 ? b.layout.inputs[j].unconnected_value
+                  : InputGain(b, k * b.ni + j) * (b.input_dot[k * b.ni + j] ? yp[src] : y[src]);
     }
 }
 
@@ -401,7 +411,7 @@ int System::Jacobian(double t, const double* y, const double* yp) {
       for (size_t i = 0; i < b.nv; ++i)
         for (size_t j = 0; j < b.ni; ++j) {
           const size_t c = in0 + (k * b.nv + i) * b.ni + j;
-          const double d = b.d_in[(k * b.nv + i) * b.ni + j];
+          const double d = b.d_in[(k * b.nv + i) * b.ni + j] * InputGain(b, k * b.ni + j);
           const bool dot = b.input_dot[k * b.ni + j];
           dy_[c] = dot ? 0.0 : d;
           dyp_[c] = dot ? d : 0.0;

@@ -44,13 +44,15 @@ struct NodeBlock {
   std::string layer;
   kron_layout layout{};
   size_t nv = 0, ni = 0, np = 0, count = 0;
-  std::vector<size_t> bus;          // bus of each instance
-  std::vector<double> params;       // count × np
-  size_t var0 = 0;                  // first global variable
-  std::vector<long> input_src;      // count × ni: global variable, or -1 if unconnected
-  std::vector<uint8_t> input_dot;   // count × ni: 1 when the input is that variable's y'
-  std::vector<double> inputs;       // count × ni, gathered before each call
-  std::vector<double> d_in;         // count × nv × ni, Jacobian scratch
+  std::vector<size_t> bus;         // bus of each instance
+  std::vector<double> params;      // count × np
+  size_t var0 = 0;                 // first global variable
+  std::vector<long> input_src;     // count × ni: global variable, or -1 if unconnected
+  std::vector<uint8_t> input_dot;  // count × ni: 1 when the input is that variable's y'
+  std::vector<double> input_gain;  // count × ni: the output's constant gain
+  std::vector<const double*> input_gain_param;  // count × ni: its parameter factor, or null
+  std::vector<double> inputs;                   // count × ni, gathered before each call
+  std::vector<double> d_in;                     // count × nv × ni, Jacobian scratch
   size_t contrib0 = 0;              // first contribution: count × nv × nv local, then inputs
   std::vector<uint8_t> in_service;  // per instance
   std::vector<double> hold;         // count × nv: the values held while out of service
@@ -153,6 +155,10 @@ class System {
   void HeldResidual(const NodeBlock& b, const double* y, double* res) const;
   void HeldJacobian(const NodeBlock& b);
   void GatherInputs(NodeBlock& b, const double* y, const double* yp);
+  // The factor an input sees its source with (the output's gain).
+  static double InputGain(const NodeBlock& b, size_t i) {
+    return b.input_gain[i] * (b.input_gain_param[i] ? *b.input_gain_param[i] : 1.0);
+  }
   // The model's Jacobian callback, or finite differences when it has none.
   int NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, double* d_y, double* d_yp,
                    double* d_in);

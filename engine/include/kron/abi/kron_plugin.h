@@ -20,8 +20,8 @@
  *    The electrical injection P_e,i(theta) of eq. (1a) enters every node this way.
  *  - through named *inputs* (for example the secondary-control input u) that the
  *    engine wires to *outputs* published by other nodes. An output is one of the
- *    publisher's variables or the time derivative of one, so every coupling is a
- *    column of the sparse Jacobian.
+ *    publisher's variables or the time derivative of one, times a gain, so every
+ *    coupling is a column of the sparse Jacobian.
  *
  * An edge model owns no variables: it reads the potentials at both ends and returns
  * the flow leaving each end (for kron.line.inductive: a sin(theta_i - theta_j)).
@@ -123,13 +123,18 @@ typedef struct kron_input_spec {
   double unconnected_value; /**< value seen when nothing is wired to the input */
 } kron_input_spec;
 
-/** One published output of a node model: a variable, or its time derivative. */
+/** One published output of a node model: a variable, or its time derivative, times a
+ *  gain (ABI 1.1): gain, times the publisher's parameter gain_param when that is >= 0.
+ *  So u = -D z is published without a variable of its own. */
 typedef struct kron_output_spec {
   uint32_t struct_size;
   const char* name;
   const char* unit;
   int32_t var;        /**< index into the model's variables */
   int32_t derivative; /**< 0: the variable itself; 1: its time derivative */
+  /* ABI 1.1 (absent in 1.0: gain 1, no parameter) */
+  double gain;        /**< constant factor */
+  int32_t gain_param; /**< index of a parameter of the publisher that multiplies too, or -1 */
 } kron_output_spec;
 
 /** One quantity of a port: a potential read by edges and the row their flow enters. */

@@ -91,6 +91,8 @@ struct Output {
   const char* unit;
   int32_t var;
   int32_t derivative;
+  double gain = 1.0;        ///< see kron_output_spec::gain
+  int32_t gain_param = -1;  ///< see kron_output_spec::gain_param
 };
 /// A port quantity of a node; see kron_port_quantity.
 struct PortQuantity {
@@ -131,7 +133,8 @@ template <std::size_t N>
 std::array<kron_output_spec, N> ToAbi(const std::array<Output, N>& in) {
   std::array<kron_output_spec, N> out{};
   for (std::size_t i = 0; i < N; ++i)
-    out[i] = {sizeof(kron_output_spec), in[i].name, in[i].unit, in[i].var, in[i].derivative};
+    out[i] = {sizeof(kron_output_spec), in[i].name, in[i].unit,      in[i].var,
+              in[i].derivative,         in[i].gain, in[i].gain_param};
   return out;
 }
 template <std::size_t N>
