@@ -53,6 +53,18 @@ TEST(Cli, NetworkImportFromMatpower) {
   EXPECT_NE(e.out.find("bad.m:3: 'foo' is not defined"), std::string::npos) << e.out;
 }
 
+TEST(Cli, Analyze) {
+  const KronRun r = Kron("analyze " + kPrimary);
+  EXPECT_EQ(r.code, 0) << r.out;
+  for (const char* s :
+       {"ω_sync = -0.1755984946 rad/s", "Γ = 0.0646579 (binding line 701–DG701",
+        "loading margin: every load × 15.466", "(equal: Theorem 3.3)", "met at every source"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+  const KronRun j = Kron("analyze " + kPrimary + " --json");
+  EXPECT_EQ(j.code, 0);
+  EXPECT_NE(j.out.find("\"loading_margin_line\": \"701–DG701\""), std::string::npos) << j.out;
+}
+
 TEST(Cli, NetworkInfo) {
   const KronRun r = Kron("network info " + test::Ieee37());
   EXPECT_EQ(r.code, 0) << r.out;

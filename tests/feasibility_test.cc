@@ -111,3 +111,40 @@ TEST(Feasibility, IslandWithoutDroopIsRefused) {
 
 }  // namespace
 }  // namespace kron
+
+namespace kron {
+namespace {
+
+// The loading margin of `kron analyze`: the closed form from two DC solves against a
+// bisection on the load scale with the steady-state feasibility test (Γ < 1), to 1e-6.
+TEST(Feasibility, LoadingMarginMatchesABisectionWithSteady) {
+  test::TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37()));
+  const LoadingMargin m = ComputeLoadingMargin(*study);
+  ASSERT_GT(m.scale, 1.0);
+  const Network& net = study->network();
+  std::vector<std::pair<size_t, double>> loads;
+  double p = 0;
+  for (size_t b = 0; b < net.buses.size(); ++b)
+    if (study->NodeParam(b, "P_star", &p) && p < 0) loads.emplace_back(b, p);
+  auto feasible = [&](double s) {
+    for (const auto& [b, p0] : loads) study->SetNodeParam(b, "P_star", s * p0);
+    try {
+      SteadySolver(*study).Check();
+      return true;
+    } catch (const Error&) {
+      return false;
+    }
+  };
+  double lo = 1.0, hi = 2 * m.scale;
+  ASSERT_TRUE(feasible(lo));
+  ASSERT_FALSE(feasible(hi));
+  for (int i = 0; i < 60; ++i) (feasible(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
+  EXPECT_NEAR(m.scale, 0.5 * (lo + hi), 1e-6);
+  // The binding line is the one Γ names at the margin.
+  for (const auto& [b, p0] : loads) study->SetNodeParam(b, "P_star", 0.999999 * m.scale * p0);
+  EXPECT_EQ(SteadySolver(*study).Check().binding_line, m.binding_line);
+}
+
+}  // namespace
+}  // namespace kron

@@ -3,6 +3,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 add_executable(kron
   kron/main.cc
   kron/cmd_run.cc
+  kron/cmd_analyze.cc
   kron/cmd_network.cc
   kron/cmd_plugins.cc
   kron/cmd_generate.cc)

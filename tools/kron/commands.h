@@ -15,6 +15,7 @@ struct Common {
 
 int Simulate(const Common& c, const std::string& scenario, const std::string& out, bool quiet);
 int Steady(const Common& c, const std::string& scenario, bool json);
+int Analyze(const Common& c, const std::string& scenario, bool json);
 int NetworkInfo(const std::string& file, bool json);
 int NetworkImport(const std::string& file, const std::string& out);
 int NetworkExport(const std::string& file, const std::string& incidence,

@@ -47,6 +47,10 @@ int main(int argc, char** argv) {
   steady->add_option("scenario", scenario, "scenario file (TOML)")->required();
   steady->add_flag("--json", json, "print JSON");
 
+  auto* analyze = app.add_subcommand("analyze", "Γ, loading margin, sharing, limits, layer λ2");
+  analyze->add_option("scenario", scenario, "scenario file (TOML)")->required();
+  analyze->add_flag("--json", json, "print JSON");
+
   auto* network = app.add_subcommand("network", "inspect, export or import a network file");
   network->require_subcommand(1);
   auto* info = network->add_subcommand("info", "buses, lines, topology, load, R/X");
@@ -89,6 +93,7 @@ int main(int argc, char** argv) {
   try {
     if (*sim) return kron::cli::Simulate(common, scenario, out, quiet);
     if (*steady) return kron::cli::Steady(common, scenario, json);
+    if (*analyze) return kron::cli::Analyze(common, scenario, json);
     if (*info) return kron::cli::NetworkInfo(file, json);
     if (*import) return kron::cli::NetworkImport(file, out);
     if (*exp) {

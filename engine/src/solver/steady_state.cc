@@ -171,10 +171,10 @@ std::string DescribeFeasibility(const Study& study, const Feasibility& f) {
 
 namespace {
 
-// Steps 1 and 2: solve the DC network from x = 0 and test Γ; leaves the DC solution
-// in x and the DC line flows in *flow.
-Feasibility DcFeasibility(Study& study, ShiftedSystem& shifted, solver::KluSolver& klu,
-                          std::vector<double>& x, std::vector<double>* flow, int* iterations) {
+// Step 1: solve the DC network from the nominal state; leaves the DC solution in x and
+// the DC line flows in *flow.
+void DcSolve(Study& study, ShiftedSystem& shifted, solver::KluSolver& klu, std::vector<double>& x,
+             std::vector<double>* flow, int* iterations) {
   assembly::System& sys = study.system();
   const Network& net = study.network();
   shifted.RequireDroop();
@@ -190,6 +190,13 @@ Feasibility DcFeasibility(Study& study, ShiftedSystem& shifted, solver::KluSolve
   flow->resize(net.lines.size());
   sys.LineFlows(x.data(), flow->data());
   sys.set_linear_edges(false);
+}
+
+// Steps 1 and 2: the DC solve, then the test Γ < 1.
+Feasibility DcFeasibility(Study& study, ShiftedSystem& shifted, solver::KluSolver& klu,
+                          std::vector<double>& x, std::vector<double>* flow, int* iterations) {
+  DcSolve(study, shifted, klu, x, flow, iterations);
+  const assembly::System& sys = study.system();
 
   // Γ = max |ξ_ij| / a_ij (Theorem 3.2).
   const std::vector<double> a = sys.LineSlopes();
@@ -234,6 +241,53 @@ Feasibility SteadySolver::Check(double t) {
   m.shifted.set_time(t);
   int iterations = 0;
   return DcFeasibility(m.study, m.shifted, m.klu, m.x, &m.flow, &iterations);
+}
+
+std::vector<double> SteadySolver::DcLineFlows(double t) {
+  Impl& m = *impl_;
+  m.shifted.set_time(t);
+  int iterations = 0;
+  DcSolve(m.study, m.shifted, m.klu, m.x, &m.flow, &iterations);
+  return m.flow;
+}
+
+LoadingMargin ComputeLoadingMargin(Study& study) {
+  const Network& net = study.network();
+  // The loads: electrical nodes with P_star < 0.
+  std::vector<std::pair<size_t, double>> loads;
+  double p = 0;
+  for (size_t b = 0; b < net.buses.size(); ++b)
+    if (study.NodeParam(b, "P_star", &p) && p < 0) loads.emplace_back(b, p);
+  if (loads.empty())
+    throw Error(study.scenario().path + ": no load (no node with P_star < 0) to scale");
+  auto scale = [&](double s) {
+    for (const auto& [b, p0] : loads) study.SetNodeParam(b, "P_star", s * p0);
+  };
+  SteadySolver solver(study);
+  std::vector<double> at0, at1;
+  try {
+    scale(0.0);
+    at0 = solver.DcLineFlows();
+    scale(1.0);
+    at1 = solver.DcLineFlows();
+  } catch (...) {
+    scale(1.0);
+    throw;
+  }
+  // The DC flows are affine in the scale s (ω_sync is): ξ(s) = ξ0 + s (ξ1 − ξ0); the
+  // margin is the smallest s > 0 with |ξ_l(s)| = a_l on some line.
+  const std::vector<double> a = study.system().LineSlopes();
+  LoadingMargin out;
+  out.scale = HUGE_VAL;
+  for (size_t l = 0; l < a.size(); ++l) {
+    const double d = at1[l] - at0[l];
+    if (d == 0 || !(a[l] > 0)) continue;
+    for (double target : {a[l], -a[l]}) {
+      const double s = (target - at0[l]) / d;
+      if (s > 0 && s < out.scale) out.scale = s, out.binding_line = long(l);
+    }
+  }
+  return out;
 }
 
 SteadyState SteadySolver::Solve(double t) {

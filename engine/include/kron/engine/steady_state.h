@@ -63,6 +63,8 @@ class SteadySolver {
   /// All steps. Throws Error when Γ ≥ 1, an island has no unit with droop, or Newton
   /// does not converge (naming the worst residual component).
   SteadyState Solve(double t = 0.0);
+  /// Step 1 only: the DC line flows ξ (pu, from → to), whatever Γ.
+  std::vector<double> DcLineFlows(double t = 0.0);
 
  private:
   struct Impl;
@@ -72,6 +74,16 @@ class SteadySolver {
 /// Solve for the synchronized state. Throws Error when Γ ≥ 1, an island has no unit
 /// with droop, or Newton does not converge (naming the worst residual component).
 SteadyState SolveSteadyState(Study& study, double t = 0.0);
+
+/// The loading margin: the largest factor s by which every load (an electrical node with
+/// P_star < 0) can be scaled with Γ < 1, and the line that binds there. The DC flows are
+/// affine in s, so two DC solves give it in closed form. The study's parameters are left
+/// as they were.
+struct LoadingMargin {
+  double scale = 0.0;
+  long binding_line = -1;
+};
+LoadingMargin ComputeLoadingMargin(Study& study);
 
 /// Human-readable feasibility line: "Γ = 0.123 (binding line 701–702, ξ = ..., a = ...)".
 std::string DescribeFeasibility(const Study& study, const Feasibility& f);

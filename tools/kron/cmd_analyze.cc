@@ -1,0 +1,75 @@
+// kron analyze: the paper's steady-state quantities for a scenario, without integration.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "kron/engine/plugin_registry.h"
+#include "kron/engine/scenario.h"
+#include "kron/engine/steady_state.h"
+#include "kron/engine/study.h"
+
+namespace kron::cli {
+
+int Analyze(const Common& c, const std::string& scenario, bool json) {
+  PluginRegistry registry;
+  registry.LoadDefault(c.plugins);
+  auto study = Study::Build(ReadScenario(scenario), registry);
+  const Network& net = study->network();
+  const LoadingMargin margin = ComputeLoadingMargin(*study);
+  const SteadyState s = SteadySolver(*study).Solve();
+  // Sharing (Theorem 3.3) and injection limits 0 ≤ P_e,i ≤ P̄_i over the sources.
+  double share_min = HUGE_VAL, share_max = -HUGE_VAL;
+  std::vector<std::string> over;
+  for (size_t b = 0; b < net.buses.size(); ++b) {
+    if (net.buses[b].rating <= 0) continue;
+    const double share = s.p_e[b] / net.buses[b].rating;
+    share_min = std::min(share_min, share), share_max = std::max(share_max, share);
+    if (s.p_e[b] < 0 || s.p_e[b] > net.buses[b].rating) over.push_back(net.buses[b].id);
+  }
+  const std::vector<LayerSummary> layers = study->Layers(true);
+  if (json) {
+    nlohmann::ordered_json j;
+    j["omega_sync"] = s.omega;
+    j["gamma"] = s.feasibility.gamma;
+    j["gamma_exact"] = s.feasibility.exact;
+    j["binding_line"] =
+        s.feasibility.binding_line >= 0 ? net.LineName(s.feasibility.binding_line) : "";
+    j["loading_margin"] = margin.scale;
+    j["loading_margin_line"] = margin.binding_line >= 0 ? net.LineName(margin.binding_line) : "";
+    j["share_min"] = share_min;
+    j["share_max"] = share_max;
+    j["outside_limits"] = over;
+    nlohmann::ordered_json ls = nlohmann::ordered_json::array();
+    for (const LayerSummary& l : layers)
+      ls.push_back(
+          {{"name", l.name},
+           {"algebraic_connectivity", std::isnan(l.algebraic_connectivity)
+                                          ? nlohmann::ordered_json()
+                                          : nlohmann::ordered_json(l.algebraic_connectivity)}});
+    j["layers"] = ls;
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  for (size_t i = 0; i < s.omega.size(); ++i)
+    std::printf("ω_sync%s = %+.10f rad/s\n",
+                s.omega.size() > 1 ? ("[" + std::to_string(i) + "]").c_str() : "", s.omega[i]);
+  std::printf("%s\n", DescribeFeasibility(*study, s.feasibility).c_str());
+  std::printf("loading margin: every load × %.6f reaches Γ = 1 (binding line %s)\n", margin.scale,
+              margin.binding_line >= 0 ? net.LineName(margin.binding_line).c_str() : "-");
+  if (share_min <= share_max)
+    std::printf("sharing P_e,i / P̄_i over the sources: %.6f … %.6f%s\n", share_min, share_max,
+                share_max - share_min < 1e-9 ? " (equal: Theorem 3.3)" : "");
+  if (over.empty())
+    std::printf("injection limits 0 ≤ P_e,i ≤ P̄_i: met at every source\n");
+  else
+    for (const std::string& id : over)
+      std::printf("injection limits: bus %s outside [0, P̄]\n", id.c_str());
+  for (const LayerSummary& l : layers)
+    std::printf("layer %s: algebraic connectivity λ2 = %.6g\n", l.name.c_str(),
+                l.algebraic_connectivity);
+  return 0;
+}
+
+}  // namespace kron::cli
