@@ -38,6 +38,7 @@ add_library(kron_engine STATIC
   src/solver/klu_linear_solver.cc
   src/solver/fast_vector_ops.cc
   src/solver/steady_state.cc
+  src/solver/small_signal.cc
   src/solver/tree_ordering.cc
   src/solver/simulation.cc)
 add_library(kron::engine ALIAS kron_engine)

@@ -148,3 +148,58 @@ TEST(Feasibility, LoadingMarginMatchesABisectionWithSteady) {
 
 }  // namespace
 }  // namespace kron
+
+#include <Eigen/Dense>
+
+namespace kron {
+namespace {
+
+// Small-signal eigenvalues under primary droop against the closed form: with
+// L = B diag(a_ij cos(θ_i − θ_j)) Bᵀ Kron-reduced onto the inverters,
+// L_red = L_II − L_IL L_LL⁻¹ L_LI, the linearization is D δθ̇ = −L_red δθ, whose
+// eigenvalues are those of −D⁻¹ L_red: real, ≤ 0, one zero (the rotation), built here
+// from the network data alone.
+TEST(Feasibility, SmallSignalEigenvaluesMatchTheKronReducedLaplacian) {
+  test::TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37()));
+  const SteadyState s = SteadySolver(*study).Solve();
+  const std::vector<std::complex<double>> ev = SmallSignalEigenvalues(*study, s);
+  const Network& net = study->network();
+  const size_t n = net.buses.size();
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(long(n), long(n));
+  const std::vector<double> a = LineWeights(net);
+  for (size_t l = 0; l < net.lines.size(); ++l) {
+    const long i = long(net.lines[l].from), j = long(net.lines[l].to);
+    const double w = a[l] * std::cos(s.theta[size_t(i)] - s.theta[size_t(j)]);
+    L(i, i) += w, L(j, j) += w, L(i, j) -= w, L(j, i) -= w;
+  }
+  std::vector<long> inv, load;
+  for (size_t b = 0; b < n; ++b) (net.buses[b].rating > 0 ? inv : load).push_back(long(b));
+  auto block = [&](const std::vector<long>& r, const std::vector<long>& c) {
+    Eigen::MatrixXd m(long(r.size()), long(c.size()));
+    for (size_t i = 0; i < r.size(); ++i)
+      for (size_t j = 0; j < c.size(); ++j) m(long(i), long(j)) = L(r[i], c[j]);
+    return m;
+  };
+  const Eigen::MatrixXd red =
+      block(inv, inv) - block(inv, load) * block(load, load).ldlt().solve(block(load, inv));
+  Eigen::VectorXd d_inv_sqrt(long(inv.size()));
+  for (size_t i = 0; i < inv.size(); ++i) {
+    double d = 0;
+    study->NodeParam(size_t(inv[i]), "D", &d);
+    d_inv_sqrt(long(i)) = 1 / std::sqrt(d);
+  }
+  const Eigen::MatrixXd sym = -(d_inv_sqrt.asDiagonal() * red * d_inv_sqrt.asDiagonal());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> closed(sym);
+  ASSERT_EQ(ev.size(), inv.size());
+  for (size_t i = 0; i < ev.size(); ++i) {
+    const double expected = closed.eigenvalues()(long(ev.size() - 1 - i));  // descending
+    EXPECT_NEAR(ev[i].imag(), 0.0, 1e-9 * std::abs(expected) + 1e-9);
+    EXPECT_NEAR(ev[i].real(), expected, 1e-8 * std::abs(expected) + 1e-9) << i;
+  }
+  EXPECT_NEAR(ev[0].real(), 0.0, 1e-9);  // the rotation
+  EXPECT_LT(ev[1].real(), -1e-3);
+}
+
+}  // namespace
+}  // namespace kron

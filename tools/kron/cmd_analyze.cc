@@ -1,6 +1,7 @@
 // kron analyze: the paper's steady-state quantities for a scenario, without integration.
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -29,6 +30,17 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
     if (s.p_e[b] < 0 || s.p_e[b] > net.buses[b].rating) over.push_back(net.buses[b].id);
   }
   const std::vector<LayerSummary> layers = study->Layers(true);
+  // Small-signal stability: the rightmost eigenvalues after the rotation zeros (one per
+  // island); dense, so up to a few thousand differential variables.
+  std::vector<std::complex<double>> ev;
+  std::string ev_note;
+  try {
+    ev = SmallSignalEigenvalues(*study, s);
+  } catch (const Error& e) {
+    ev_note = e.what();
+  }
+  const size_t zeros = std::min(ev.size(), s.omega.size());
+  const bool stable = ev.size() > zeros && ev[zeros].real() < 0;
   if (json) {
     nlohmann::ordered_json j;
     j["omega_sync"] = s.omega;
@@ -49,6 +61,12 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
                                           ? nlohmann::ordered_json()
                                           : nlohmann::ordered_json(l.algebraic_connectivity)}});
     j["layers"] = ls;
+    nlohmann::ordered_json rightmost = nlohmann::ordered_json::array();
+    for (size_t i = zeros; i < std::min(ev.size(), zeros + 5); ++i)
+      rightmost.push_back({ev[i].real(), ev[i].imag()});
+    j["eigenvalues_rightmost"] = rightmost;
+    if (!ev.empty()) j["small_signal_stable"] = stable;
+    if (!ev_note.empty()) j["eigenvalues_note"] = ev_note;
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
@@ -69,6 +87,16 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
   for (const LayerSummary& l : layers)
     std::printf("layer %s: algebraic connectivity λ2 = %.6g\n", l.name.c_str(),
                 l.algebraic_connectivity);
+  if (ev.empty()) {
+    std::printf("small-signal eigenvalues: not computed (%s)\n", ev_note.c_str());
+  } else {
+    std::printf(
+        "small-signal eigenvalues (Kron-reduced, %zu, after %zu rotation zero%s): %s; rightmost",
+        ev.size(), zeros, zeros == 1 ? "" : "s", stable ? "stable" : "NOT stable");
+    for (size_t i = zeros; i < std::min(ev.size(), zeros + 5); ++i)
+      std::printf(" %.6g%+.6gi", ev[i].real(), ev[i].imag());
+    std::printf("\n");
+  }
   return 0;
 }
 

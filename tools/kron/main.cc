@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   steady->add_option("scenario", scenario, "scenario file (TOML)")->required();
   steady->add_flag("--json", json, "print JSON");
 
-  auto* analyze = app.add_subcommand("analyze", "Γ, loading margin, sharing, limits, layer λ2");
+  auto* analyze = app.add_subcommand("analyze", "Γ, loading margin, sharing, limits, eigenvalues, layer λ2");
   analyze->add_option("scenario", scenario, "scenario file (TOML)")->required();
   analyze->add_flag("--json", json, "print JSON");
 

@@ -16,6 +16,7 @@
 #ifndef KRON_ENGINE_STEADY_STATE_H_
 #define KRON_ENGINE_STEADY_STATE_H_
 
+#include <complex>
 #include <memory>
 #include <string>
 #include <vector>
@@ -84,6 +85,14 @@ struct LoadingMargin {
   long binding_line = -1;
 };
 LoadingMargin ComputeLoadingMargin(Study& study);
+
+/// Eigenvalues of the linearization at the synchronized state `s`: the algebraic
+/// variables (load angles among them) eliminated by the Schur complement (Kron
+/// reduction), then the eigenvalues of −E_dd⁻¹ J_red, rightmost first. The rotation of all
+/// angles gives one zero per island. Dense: refused above `max_size` differential
+/// variables.
+std::vector<std::complex<double>> SmallSignalEigenvalues(Study& study, const SteadyState& s,
+                                                         size_t max_size = 3000);
 
 /// Human-readable feasibility line: "Γ = 0.123 (binding line 701–702, ξ = ..., a = ...)".
 std::string DescribeFeasibility(const Study& study, const Feasibility& f);
