@@ -71,7 +71,7 @@ std::vector<LayerFacts> DescribeLayers(const System& sys, bool algebraic_connect
   std::map<std::string, std::vector<Eigen::Triplet<double>>> laplacian;
   for (auto& [layer, v] : vertex) {
     graphs.emplace(layer, Graph(v.size()));
-    laplacian[layer];
+    if (algebraic_connectivity) laplacian[layer];  // the weights only when λ2 is asked for
   }
   for (const EdgeBlock& e : sys.edges()) {
     if (e.layer == "electrical" || !vertex.count(e.layer)) continue;
@@ -106,7 +106,7 @@ std::vector<LayerFacts> DescribeLayers(const System& sys, bool algebraic_connect
     f.components.assign(size_t(n_comp), {});
     for (const auto& [bus, i] : v) f.components[size_t(comp[i])].push_back(bus);
     auto it = laplacian.find(layer);
-    if (it == laplacian.end() || !algebraic_connectivity) {
+    if (it == laplacian.end()) {
       f.algebraic_connectivity = std::nan("");
     } else if (n_comp > 1) {
       f.algebraic_connectivity = 0.0;

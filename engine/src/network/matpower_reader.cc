@@ -10,6 +10,7 @@
 
 #include "kron/engine/error.h"
 #include "kron/engine/network.h"
+#include "lowercase.h"
 #include "matlab_subset.h"
 
 namespace kron {
@@ -19,11 +20,6 @@ std::string Id(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.15g", x);
   return buf;
-}
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
 }
 
 // Whether any comment of the file speaks of ohms.
@@ -128,15 +124,6 @@ Network ReadMatpower(const std::string& path, ImportReport* report) {
   for (const auto& [line, text] : mpc.statements)
     if (report) report->notes.push_back(path + ":" + std::to_string(line) + ": applied " + text);
   return net;
-}
-
-Network ReadAnyNetwork(const std::string& path, ImportReport* report) {
-  const std::string ext = Lower(path.substr(
-      path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.')));
-  if (ext == ".m") return ReadMatpower(path, report);
-  if (ext == ".graphml") return ReadGraphml(path, report);
-  if (ext == ".dss") return ReadOpenDss(path, report);
-  return ReadNetwork(path);
 }
 
 }  // namespace kron

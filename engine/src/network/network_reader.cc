@@ -8,6 +8,7 @@
 
 #include "kron/engine/error.h"
 #include "kron/engine/network.h"
+#include "lowercase.h"
 
 namespace kron {
 namespace {
@@ -232,6 +233,15 @@ Network ReadNetwork(const std::string& path) {
   if (!(net.base_kv > 0)) throw Error(path + ": base_kv must be > 0");
   if (!(net.frequency_hz > 0)) throw Error(path + ": frequency_hz must be > 0");
   return net;
+}
+
+Network ReadAnyNetwork(const std::string& path, ImportReport* report) {
+  const std::string ext = Lower(path.substr(
+      path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.')));
+  if (ext == ".m") return ReadMatpower(path, report);
+  if (ext == ".graphml") return ReadGraphml(path, report);
+  if (ext == ".dss") return ReadOpenDss(path, report);
+  return ReadNetwork(path);
 }
 
 }  // namespace kron

@@ -49,14 +49,10 @@
 #include "kron/engine/error.h"
 #include "kron/engine/network.h"
 #include "line_constants.h"
+#include "lowercase.h"
 
 namespace kron {
 namespace {
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 struct Element {
   std::string type, name, where;  // type and name lowercase; where = file:line
@@ -805,7 +801,6 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
     l.extra.emplace_back("b", o.b * zbase);
     if (kv[l.from] != vbase_kv) l.extra.emplace_back("base_kv", kv[l.from]);
   }
-  double kw = 0;
   for (const Element& e : els) {
     if (e.type != "load") continue;
     if (!e.props.count("bus1")) throw Error(e.where + ": load." + e.name + " needs bus1");
@@ -818,7 +813,6 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
     }
     b.p_load += p / 1000 / sbase_mva;
     b.q_load += q / 1000 / sbase_mva;
-    kw += p;
   }
   if (geometry_lines && report)
     report->notes.push_back(path + ": " + std::to_string(geometry_lines) +
@@ -842,7 +836,6 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
   warn(path +
        ": reduced to a balanced positive-sequence equivalent: phase unbalance, sequence coupling, "
        "load models (Z, I) and regulator taps are not represented");
-  (void)kw;
   return net;
 }
 

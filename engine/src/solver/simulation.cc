@@ -268,7 +268,12 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   double* yp = N_VGetArrayPointer(ida.yp);
   std::copy(y0.begin(), y0.end(), y);
   std::copy(yp0.begin(), yp0.end(), yp);
-  for (size_t k = 0; k < n; ++k) N_VGetArrayPointer(ida.id)[k] = sys.differential()[k] ? 1.0 : 0.0;
+  // IDA's id vector: 1 for differential variables (which change when units switch).
+  auto set_id = [&] {
+    for (size_t k = 0; k < n; ++k)
+      N_VGetArrayPointer(ida.id)[k] = sys.differential()[k] ? 1.0 : 0.0;
+  };
+  set_id();
   solver::UseFastVectorOps(ida.y);  // IDA clones its work vectors from y, ops included
   ida.mem = IDACreate(ida.ctx);
   IDASetErrHandlerFn(ida.mem, &ErrorHandler, &c);
@@ -410,8 +415,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
                 "after the event at t = " + Num(t) + " s: layer '" + l.name + "' is split into " +
                 std::to_string(l.components) + " groups (containing buses " + l.component_buses[0] +
                 " and " + l.component_buses[1] + "): p_i/D_i is equalized only within each group");
-        for (size_t k = 0; k < n; ++k)
-          N_VGetArrayPointer(ida.id)[k] = sys.differential()[k] ? 1.0 : 0.0;
+        set_id();
         Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
         Check(IDASetId(ida.mem, ida.id), "id", c);
         consistent_ic(t);
