@@ -10,6 +10,8 @@ foreach(lib ida nvecserial sunmatrixsparse)
 endforeach()
 find_path(SUNDIALS_INCLUDE_DIR ida/ida.h REQUIRED)
 find_path(SPECTRA_INCLUDE_DIR Spectra/SymEigsSolver.h REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_library(kron_engine STATIC
   src/network/network.cc
@@ -25,7 +27,10 @@ add_library(kron_engine STATIC
   src/plugins/abi_note.cc
   src/plugins/plugin_registry.cc
   src/io/expression.cc
+  src/io/param_rule.cc
   src/io/scenario_reader.cc
+  src/io/scenario_writer.cc
+  src/io/setpoint_reader.cc
   src/io/output.cc
   src/io/progress.cc
   src/assembly/sparse_pattern.cc
@@ -39,6 +44,8 @@ add_library(kron_engine STATIC
   src/solver/fast_vector_ops.cc
   src/solver/steady_state.cc
   src/solver/small_signal.cc
+  src/solver/dispatch.cc
+  src/solver/droop_design.cc
   src/solver/tree_ordering.cc
   src/solver/simulation.cc)
 add_library(kron::engine ALIAS kron_engine)
@@ -46,5 +53,5 @@ target_include_directories(kron_engine PUBLIC include PRIVATE src ${KLU_INCLUDE_
 target_link_libraries(kron_engine
   PUBLIC kron::sdk
   PRIVATE Boost::headers Boost::graph Eigen3::Eigen nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
-          ${SUNDIALS_LIBRARIES} ${KLU_LIBRARY} ${CMAKE_DL_LIBS})
+          PkgConfig::IPOPT ${SUNDIALS_LIBRARIES} ${KLU_LIBRARY} ${CMAKE_DL_LIBS})
 set_source_files_properties(src/solver/fast_vector_ops.cc PROPERTIES COMPILE_OPTIONS "-O3")

@@ -33,7 +33,8 @@ add_executable(kron_tests
   theory_ac_test.cc
   matpower_test.cc
   graphml_test.cc
-  opendss_test.cc)
+  opendss_test.cc
+  theory_dispatch_test.cc)
 target_include_directories(kron_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_SOURCE_DIR}/plugins)
 target_link_libraries(kron_tests PRIVATE kron::engine GTest::gtest_main Eigen3::Eigen)
 target_compile_definitions(kron_tests PRIVATE

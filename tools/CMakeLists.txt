@@ -4,6 +4,7 @@ add_executable(kron
   kron/main.cc
   kron/cmd_run.cc
   kron/cmd_analyze.cc
+  kron/cmd_dispatch.cc
   kron/cmd_network.cc
   kron/cmd_plugins.cc
   kron/cmd_generate.cc)

@@ -6,6 +6,7 @@ packages=(
   cmake g++ make ccache binutils
   libboost-graph-dev libeigen3-dev libsuitesparse-dev libsundials-dev
   libgtest-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libspectra-dev
+  coinor-libipopt-dev pkg-config
   python3 python3-matplotlib
 )
 missing=()

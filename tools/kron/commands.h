@@ -16,6 +16,15 @@ struct Common {
 int Simulate(const Common& c, const std::string& scenario, const std::string& out, bool quiet);
 int Steady(const Common& c, const std::string& scenario, bool json);
 int Analyze(const Common& c, const std::string& scenario, bool json);
+struct DispatchOptions {
+  std::string scenario;
+  std::string problem = "both";  // dc, ac or both
+  bool json = false;
+  double beta = 0;        // D_i = β/α_i; 0: keep Σ D_i
+  std::string write;      // write the scenario with the designed D here
+  std::string setpoint;   // design for this setpoint (Theorem 3.4) instead
+};
+int Dispatch(const Common& c, const DispatchOptions& o);
 int NetworkInfo(const std::string& file, bool json);
 int NetworkImport(const std::string& file, const std::string& out);
 int NetworkExport(const std::string& file, const std::string& incidence,

@@ -51,6 +51,22 @@ int main(int argc, char** argv) {
   analyze->add_option("scenario", scenario, "scenario file (TOML)")->required();
   analyze->add_flag("--json", json, "print JSON");
 
+  kron::cli::DispatchOptions dispatch_options;
+  auto* dispatch = app.add_subcommand(
+      "dispatch", "economic dispatch (DC QP, AC NLP), Theorem 5.1, droop design D = β/α");
+  dispatch->add_option("scenario", dispatch_options.scenario, "scenario file with [dispatch]")
+      ->required();
+  dispatch->add_option("--problem", dispatch_options.problem, "dc, ac or both")
+      ->check(CLI::IsMember({"dc", "ac", "both"}));
+  dispatch->add_flag("--json", dispatch_options.json, "print JSON");
+  dispatch->add_option("--write", dispatch_options.write,
+                       "write the scenario with D_i = β/α_i (or the setpoint design) here");
+  dispatch->add_option("--beta", dispatch_options.beta,
+                       "β of D_i = β/α_i (> 0; default: keep the sum of the units' D)")
+      ->check(CLI::PositiveNumber);
+  dispatch->add_option("--setpoint", dispatch_options.setpoint,
+                       "CSV bus,P_set: design D_i = β(P*_i − P_set,i) instead (Theorem 3.4)");
+
   auto* network = app.add_subcommand("network", "inspect, export or import a network file");
   network->require_subcommand(1);
   auto* info = network->add_subcommand("info", "buses, lines, topology, load, R/X");
@@ -94,6 +110,7 @@ int main(int argc, char** argv) {
     if (*sim) return kron::cli::Simulate(common, scenario, out, quiet);
     if (*steady) return kron::cli::Steady(common, scenario, json);
     if (*analyze) return kron::cli::Analyze(common, scenario, json);
+    if (*dispatch) return kron::cli::Dispatch(common, dispatch_options);
     if (*info) return kron::cli::NetworkInfo(file, json);
     if (*import) return kron::cli::NetworkImport(file, out);
     if (*exp) {

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "../io/expression.h"
+#include "../io/param_rule.h"
 #include "../io/number.h"
 #include "kron/engine/error.h"
 #include "layer_graph.h"
@@ -338,12 +339,14 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     blk.count = chosen[i].size();
     blk.bus = chosen[i];
     blk.params.resize(blk.count * blk.np);
-    std::vector<io::Expression> exprs;
+    std::vector<io::RuleValue> rules;
+    std::vector<std::string> ids;
+    for (size_t b : blk.bus) ids.push_back(net.buses[b].id);
     std::vector<long> rule_of(blk.np, -1);
     for (uint32_t p = 0; p < m.n_params; ++p) {
       if (const ParamRule* r = FindRule(nb.params, m.params[p].name)) {
-        rule_of[p] = static_cast<long>(exprs.size());
-        exprs.emplace_back(r->expression, r->where);
+        rule_of[p] = static_cast<long>(rules.size());
+        rules.emplace_back(*r).RequireWithin(ids, "the block");
       } else if (m.params[p].flags & KRON_PARAM_REQUIRED) {
         throw Error(nb.where + ": " + nb.model + " needs parameter '" + m.params[p].name + "' (" +
                     m.params[p].unit + ", " + m.params[p].doc + ")");
@@ -360,7 +363,7 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
       bus = &net.buses[blk.bus[k]];
       for (uint32_t p = 0; p < m.n_params; ++p) {
         const double v =
-            rule_of[p] >= 0 ? exprs[rule_of[p]].Evaluate(lookup) : m.params[p].default_value;
+            rule_of[p] >= 0 ? rules[rule_of[p]].At(bus->id, lookup) : m.params[p].default_value;
         CheckParam(m.params[p], v,
                    [&] { return nb.where + ": bus " + bus->id + " (" + nb.model + ")"; });
         blk.params[k * blk.np + p] = v;

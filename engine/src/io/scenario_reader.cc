@@ -86,10 +86,16 @@ class Reader {
     return s;
   }
 
-  // A parameter rule: a number, or a string holding an expression.
-  ParamRule Rule(const std::string& key, const toml::node& n) const {
-    ParamRule r{key, "", Where(n)};
-    if (auto v = n.value<double>()) {
+  // A parameter rule: a number, a string holding an expression, or (when `tables`) a
+  // table of one number per bus id.
+  ParamRule Rule(const std::string& key, const toml::node& n, bool tables = false) const {
+    ParamRule r{key, "", {}, Where(n)};
+    if (const toml::table* t = n.as_table(); t && tables) {
+      if (t->empty()) Fail(n, "parameter '" + key + "' has an empty table of bus values");
+      for (auto&& [id, v] : *t)
+        r.per_bus.emplace_back(std::string(id.str()), Number(v, key + "." + std::string(id.str())));
+      r.expression = "{table of " + std::to_string(r.per_bus.size()) + " bus values}";
+    } else if (auto v = n.value<double>()) {
       char buf[40];
       std::snprintf(buf, sizeof buf, "%.17g", *v);
       r.expression = buf;
@@ -97,7 +103,8 @@ class Reader {
     } else if (auto s = n.value<std::string>()) {
       r.expression = *s;
     } else {
-      Fail(n, "parameter '" + key + "' must be a number or an expression string");
+      Fail(n, "parameter '" + key + "' must be a number or an expression string" +
+                  std::string(tables ? " or a table {bus_id = number, ...}" : ""));
     }
     return r;
   }
@@ -151,6 +158,8 @@ class Reader {
         ReadSolver(Table(v, key), &sc.solver);
       } else if (key == "record") {
         ReadRecord(Table(v, key), &sc.record);
+      } else if (key == "dispatch") {
+        ReadDispatch(Table(v, key), &sc.dispatch);
       } else {
         Fail(v, "unknown key '" + key + "'");
       }
@@ -243,7 +252,7 @@ class Reader {
       else if (key == "select")
         b.select = ReadSelector(v, key);
       else
-        b.params.push_back(Rule(key, v));
+        b.params.push_back(Rule(key, v, true));
     }
     if (b.model.empty()) throw Error(b.where + ": [[node]] needs 'model'");
     if (b.layer.empty()) throw Error(b.where + ": [[node]] 'layer' must not be empty");
@@ -376,6 +385,35 @@ class Reader {
       else
         Fail(v, "unknown key '" + key + "' in [record]");
     }
+  }
+
+  void ReadDispatch(const toml::table& t, DispatchSpec* d) const {
+    d->given = true;
+    d->where = Where(t);
+    d->select.kind = Selector::Kind::kSources;
+    d->select.text = "sources";
+    bool has_alpha = false;
+    for (auto&& [k, v] : t) {
+      const std::string key(k.str());
+      if (key == "select") {
+        d->select = ReadSelector(v, key);
+        if (d->select.kind == Selector::Kind::kRest) Fail(v, "'select' cannot be \"rest\" here");
+      } else if (key == "alpha") {
+        d->alpha = Rule(key, v, true), has_alpha = true;
+      } else if (key == "gamma") {
+        d->gamma = Number(v, key);
+        if (!(d->gamma > 0 && d->gamma < M_PI / 2))
+          Fail(v, "'gamma' (the line angle limit, rad) must be in (0, π/2), got " +
+                      std::to_string(d->gamma));
+      } else if (key == "generation_limits") {
+        auto b = v.value<bool>();
+        if (!b) Fail(v, "'generation_limits' must be true or false");
+        d->generation_limits = *b;
+      } else {
+        Fail(v, "unknown key '" + key + "' in [dispatch]");
+      }
+    }
+    if (!has_alpha) throw Error(d->where + ": [dispatch] needs alpha (the cost coefficients)");
   }
 
   std::string path_;

@@ -7,6 +7,7 @@
 #define KRON_ENGINE_SCENARIO_H_
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace kron {
@@ -22,11 +23,13 @@ struct Selector {
   std::string text;  ///< as written, for messages
 };
 
-/// name = number | "expression over bus attributes and network totals".
+/// name = number | "expression over bus attributes and network totals"
+///      | { bus_id = number, ... }  (node parameters only: one value per bus of the block).
 struct ParamRule {
   std::string name;
   std::string expression;
-  std::string where;  ///< file:line
+  std::vector<std::pair<std::string, double>> per_bus;  ///< the table form, in file order
+  std::string where;                                    ///< file:line
 };
 
 /// Models placed on buses. Every bus has one node on the electrical layer; other layers
@@ -105,6 +108,18 @@ struct RecordOptions {
   Selector buses;  ///< default: sources
 };
 
+/// [dispatch]: the economic dispatch problems (9) and (31) of `kron dispatch`.
+struct DispatchSpec {
+  bool given = false;
+  Selector select;  ///< the dispatchable units (default: sources)
+  ParamRule alpha;  ///< the cost coefficient α_i > 0 of C_i(u_i) = ½ α_i u_i², per bus
+  /// Line angle limit |θ_i − θ_j| ≤ γ < π/2 of the AC problem; the DC problem bounds
+  /// |δ_i − δ_j| by sin γ (Theorem 5.1). Default: just below π/2 (Γ < 1).
+  double gamma = 1.5607963267948966;  // π/2 − 0.01
+  bool generation_limits = true;      ///< 0 ≤ P_e,i ≤ P̄_i (the bus rating) for every unit
+  std::string where;
+};
+
 struct Scenario {
   std::string path;
   std::string name;
@@ -116,6 +131,7 @@ struct Scenario {
   std::vector<InitialSpec> initial;
   SolverOptions solver;
   RecordOptions record;
+  DispatchSpec dispatch;
 };
 
 /// Read a scenario. Throws Error with file:line for syntax errors and unknown or

@@ -1,0 +1,139 @@
+// kron dispatch: the economic dispatch (9)/(31), Theorem 5.1 on trees, and the droop
+// coefficients that reach the optimum (Theorem 5.2) or a setpoint (Theorem 3.4).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "kron/engine/dispatch.h"
+#include "kron/engine/error.h"
+#include "kron/engine/plugin_registry.h"
+#include "kron/engine/scenario.h"
+#include "kron/engine/study.h"
+
+namespace kron::cli {
+namespace {
+
+// Marginal costs α_i u_i of the units off their limits: equal at the optimum.
+std::pair<double, double> MarginalCostRange(const DispatchResult& r) {
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (size_t k = 0; k < r.units.size(); ++k) {
+    if (std::find(r.units_at_limit.begin(), r.units_at_limit.end(), k) != r.units_at_limit.end())
+      continue;
+    lo = std::min(lo, r.alpha[k] * r.u[k]), hi = std::max(hi, r.alpha[k] * r.u[k]);
+  }
+  return {lo, hi};
+}
+
+nlohmann::ordered_json ToJson(const Network& net, const DispatchResult& r) {
+  nlohmann::ordered_json j;
+  j["cost"] = r.cost;
+  j["iterations"] = r.iterations;
+  const auto [lo, hi] = MarginalCostRange(r);
+  j["marginal_cost_min"] = lo;
+  j["marginal_cost_max"] = hi;
+  nlohmann::ordered_json units = nlohmann::ordered_json::array();
+  for (size_t k = 0; k < r.units.size(); ++k)
+    units.push_back({{"bus", net.buses[r.units[k]].id},
+                     {"alpha", r.alpha[k]},
+                     {"u", r.u[k]},
+                     {"p_e", r.p_e[r.units[k]]},
+                     {"marginal_cost", r.alpha[k] * r.u[k]}});
+  j["units"] = units;
+  std::vector<std::string> at_limit, lines;
+  for (size_t k : r.units_at_limit) at_limit.push_back(net.buses[r.units[k]].id);
+  for (size_t l : r.lines_at_limit) lines.push_back(net.LineName(l));
+  j["units_at_limit"] = at_limit;
+  j["lines_at_limit"] = lines;
+  return j;
+}
+
+void Print(const Network& net, const char* name, const DispatchResult& r) {
+  const auto [lo, hi] = MarginalCostRange(r);
+  std::printf("%s: cost %.10g, %d Ipopt iterations; marginal costs α_i u_i %.8g … %.8g%s\n", name,
+              r.cost, r.iterations, lo, hi, hi - lo < 1e-8 ? " (equal)" : "");
+  std::printf("  %-12s %12s %14s %14s %14s\n", "unit", "alpha", "u", "P_e", "alpha*u");
+  for (size_t k = 0; k < r.units.size(); ++k) {
+    const bool limit = std::find(r.units_at_limit.begin(), r.units_at_limit.end(), k) !=
+                       r.units_at_limit.end();
+    std::printf("  %-12s %12.6g %+14.8f %+14.8f %+14.8f%s\n", net.buses[r.units[k]].id.c_str(),
+                r.alpha[k], r.u[k], r.p_e[r.units[k]], r.alpha[k] * r.u[k],
+                limit ? "  at its limit" : "");
+  }
+  for (size_t l : r.lines_at_limit)
+    std::printf("  line %s at its angle limit\n", net.LineName(l).c_str());
+}
+
+}  // namespace
+
+int Dispatch(const Common& c, const DispatchOptions& o) {
+  if (!o.setpoint.empty() && o.write.empty())
+    throw Error("dispatch --setpoint: give --write OUT.toml for the designed scenario");
+  PluginRegistry registry;
+  registry.LoadDefault(c.plugins);
+  auto study = Study::Build(ReadScenario(o.scenario), registry);
+  const Network& net = study->network();
+  const bool lossless = study->scenario().lines.model == "kron.line.inductive";
+  const bool want_dc = o.problem != "ac", want_ac = o.problem != "dc";
+  if (o.problem == "ac" && !lossless)
+    throw Error("dispatch --problem ac: the AC problem (9) needs kron.line.inductive lines, the "
+                "scenario has " + study->scenario().lines.model);
+  DispatchResult dc, ac;
+  if (want_dc) dc = SolveDispatch(*study, false);
+  if (want_ac && lossless) ac = SolveDispatch(*study, true);
+  const bool both = want_dc && want_ac && lossless;
+  // Theorem 5.1: on a tree the two minimizers coincide and a sin(Δθ) = a Δδ.
+  double du = 0, dflow = 0;
+  if (both) {
+    for (size_t k = 0; k < dc.u.size(); ++k) du = std::max(du, std::abs(dc.u[k] - ac.u[k]));
+    for (size_t l = 0; l < net.lines.size(); ++l)
+      dflow = std::max(dflow, std::abs(dc.flow[l] - ac.flow[l]));
+  }
+  const UnconstrainedDispatch closed = SolveUnconstrainedDispatch(*study);
+  std::vector<std::pair<size_t, double>> droop;
+  std::string how;
+  if (!o.setpoint.empty()) {
+    droop = SetpointDroop(*study, ReadSetpoint(o.setpoint, net));
+    how = "D_i = β (P*_i − P_set,i) for the setpoint in " + o.setpoint + " (Theorem 3.4)";
+  } else if (!o.write.empty()) {
+    droop = EconomicDroop(*study, o.beta);
+    how = "D_i = β / α_i (Theorem 5.2), β = " +
+          std::to_string(droop[0].second * DispatchCosts(*study)[0].second);
+  }
+  if (!o.write.empty()) {
+    WriteScenarioWithDroop(*study, droop, o.write,
+                           "written by kron dispatch from " + o.scenario + ":\n" + how);
+  }
+
+  if (o.json) {
+    nlohmann::ordered_json j;
+    j["unconstrained_lambda"] = closed.lambda;
+    if (want_dc) j["dc"] = ToJson(net, dc);
+    if (want_ac && lossless) j["ac"] = ToJson(net, ac);
+    if (both) {
+      j["radial"] = study->topology().radial;
+      j["max_u_difference"] = du;
+      j["max_flow_difference"] = dflow;
+    }
+    if (!o.write.empty()) j["written"] = o.write;
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("closed form without binding limits (Theorem 5.2): λ = %.10g, u*_i = −λ/α_i\n",
+              closed.lambda);
+  if (want_dc) Print(net, "DC dispatch (31)", dc);
+  if (want_ac && lossless) Print(net, "AC dispatch (9)", ac);
+  if (want_ac && !lossless)
+    std::printf("AC dispatch (9): not solved (it is the lossless problem; the lines are %s)\n",
+                study->scenario().lines.model.c_str());
+  if (both)
+    std::printf("%s: max |u_DC − u_AC| = %.3g pu, max |a Δδ − a sin Δθ| = %.3g pu\n",
+                study->topology().radial ? "Theorem 5.1 (tree: the two agree)"
+                                         : "meshed network (Theorem 5.1 does not apply)",
+                du, dflow);
+  if (!o.write.empty()) std::printf("wrote %s: %s\n", o.write.c_str(), how.c_str());
+  return 0;
+}
+
+}  // namespace kron::cli
