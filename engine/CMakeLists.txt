@@ -38,6 +38,7 @@ add_library(kron_engine STATIC
   src/assembly/system.cc
   src/assembly/layer_graph.cc
   src/assembly/layer_links.cc
+  src/assembly/supervisors.cc
   src/assembly/study.cc
   src/solver/klu_solver.cc
   src/solver/klu_linear_solver.cc

@@ -45,7 +45,7 @@ target_compile_definitions(kron_tests PRIVATE
 add_dependencies(kron_tests kron kron_inverter_droop kron_load_constant_power kron_line_inductive
   kron_secondary_integral kron_secondary_dapi kron_link_consensus kron_secondary_capi
   kron_machine_sync2 kron_inverter_droop_lag kron_load_frequency_dependent kron_line_uniform_rx
-  kron_line_ac kron_inverter_droop_qv kron_load_pq
+  kron_line_ac kron_inverter_droop_qv kron_load_pq kron_tertiary_economic
   bad_wrong_abi bad_no_entry bad_no_note bad_duplicate_id bad_ramping_load bad_no_jacobian bad_wrong_jacobian)
 gtest_discover_tests(kron_tests DISCOVERY_TIMEOUT 60)
 

@@ -212,8 +212,9 @@ TEST(Dispatch, GenerationLimitSatisfiesKkt) {
     for (size_t k = 0; k < r.units.size(); ++k)
       if (k != sat) inv += 1 / r.alpha[k];
     const double m = need / inv;
-    for (size_t k = 0; k < r.units.size(); ++k)
+    for (size_t k = 0; k < r.units.size(); ++k) {
       if (k != sat) EXPECT_NEAR(r.alpha[k] * r.u[k], m, 1e-8) << k;
+    }
     EXPECT_LT(r.alpha[sat] * r.u[sat], m);
   }
 }
@@ -313,6 +314,75 @@ TEST(Dispatch, BadRequestsAreRefusedWithTheReason) {
                     {"bad.csv:2", "not a finite number"});
   test::ExpectError([&] { ReadSetpoint(dir.File("bad.csv", "bus,P_set\nNOPE,0.1\n"), net); },
                     {"bad.csv:2", "NOPE"});
+}
+
+// kron.tertiary.economic: D_i = β/α_i set when the study is built, and after a cost change
+// at the next discrete step only; the run ends at the dispatch optimum of the new costs.
+TEST(Tertiary, SetsDroopFromCostsAndRedispatchesDuringARun) {
+  const std::string scenario =
+      std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee37/economic.toml";
+  auto study = test::BuildStudy(scenario);
+  const Network& net = study->network();
+  const size_t dg799 = net.BusIndex("DG799", "");
+  double alpha = 0, beta = 0, d = 0;
+  for (const auto& [b, a] : DispatchCosts(*study)) {
+    ASSERT_TRUE(study->NodeParam(b, "alpha", &alpha, "tertiary"));
+    ASSERT_TRUE(study->NodeParam(b, "beta", &beta, "tertiary"));
+    EXPECT_EQ(alpha, a);  // the [dispatch] costs are the supervisors' costs
+    ASSERT_TRUE(study->NodeParam(b, "D", &d));
+    EXPECT_DOUBLE_EQ(d, beta / alpha);
+    ASSERT_TRUE(study->NodeParam(b, "D", &d, "comm"));
+    EXPECT_DOUBLE_EQ(d, beta / alpha);
+  }
+  // At t = 0 the DAPI steady state is the dispatch optimum (ω = 0).
+  const SteadyState s0 = SolveSteadyState(*study);
+  const DispatchResult opt0 = SolveDispatch(*study, true);
+  for (size_t b : opt0.units) EXPECT_NEAR(s0.p_e[b], opt0.p_e[b], 1e-9);
+
+  // Stopped at 6.8 s, after the cost change at 6.5 s but before the step at 7 s: D of
+  // DG799 is still the old one.
+  {
+    auto early = test::BuildStudy(scenario);
+    Scenario sc = early->scenario();
+    sc.solver.t_end = 6.8;
+    auto part = Study::Build(sc, test::Plugins());
+    ASSERT_TRUE(Simulate(*part, SimulationOptions{"", false}).ok);
+    part->NodeParam(dg799, "alpha", &alpha, "tertiary");
+    part->NodeParam(dg799, "D", &d);
+    EXPECT_DOUBLE_EQ(alpha, 4.0);
+    EXPECT_DOUBLE_EQ(d, beta / 1.0);
+  }
+  Scenario sc = study->scenario();
+  sc.solver.t_end = 30.0, sc.solver.rtol = 1e-10, sc.solver.atol = 1e-12;
+  auto run = Study::Build(sc, test::Plugins());
+  const SimulationResult r = Simulate(*run, SimulationOptions{"", false});
+  ASSERT_TRUE(r.ok) << r.error;
+  run->NodeParam(dg799, "D", &d);
+  EXPECT_DOUBLE_EQ(d, beta / 4.0);
+  // The closed form with the new cost and the stepped loads: λ = Σ P* / Σ 1/α.
+  double total = 0, inv = 0, v = 0;
+  for (size_t b = 0; b < net.buses.size(); ++b)
+    if (run->NodeParam(b, "P_star", &v)) total += v;
+  const auto costs = DispatchCosts(*run);  // [dispatch] still has the old cost of DG799
+  for (const auto& [b, a] : costs) inv += 1 / (b == dg799 ? 4 * a : a);
+  const double lambda = total / inv;
+  for (const auto& [b, a0] : costs) {
+    const double a = b == dg799 ? 4 * a0 : a0;
+    run->NodeParam(b, "P_star", &v);
+    EXPECT_NEAR(r.p_e[b], v - lambda / a, 1e-8) << net.buses[b].id;
+    // The supervisors' marginal costs α_i u_i − β ω_i: equal, at −λ.
+    EXPECT_NEAR(r.y[run->VariableIndex(b, "lambda", "tertiary", "test")], -lambda, 1e-8);
+  }
+  // A supervisor where nothing has a droop coefficient is refused.
+  test::TempDir dir;
+  test::ExpectError(
+      [&] {
+        test::BuildStudy(test::DroopScenario(
+            dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+            "[[node]]\nlayer = \"tertiary\"\nmodel = \"kron.tertiary.economic\"\n"
+            "select = [\"701\"]\nalpha = 1.0\nbeta = 0.1\n"));
+      },
+      {"bus 701", "kron.tertiary.economic", "sets parameter 'D', which no other node"});
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "../io/expression.h"
 #include "../io/param_rule.h"
+#include "supervisors.h"
 #include "../io/number.h"
 #include "kron/engine/error.h"
 #include "layer_graph.h"
@@ -418,6 +419,13 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
                 " nodes form " + std::to_string(l.components) + " groups (containing buses " +
                 l.component_buses[0] + " and " + l.component_buses[1] +
                 "); a consensus such as DAPI (Theorem 4.3) needs one connected graph");
+  }
+  // Supervisors take their first step now (t = 0, on the nominal state), so that every
+  // command (steady, analyze, dispatch, simulate) sees what they set.
+  assembly::Supervisors supervisors(*study);
+  if (!supervisors.empty()) {
+    const std::vector<double> zeros(study->size(), 0.0);
+    supervisors.Run(0.0, s.system.nominal_state().data(), zeros.data());
   }
   return study;
 }

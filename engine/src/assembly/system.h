@@ -145,6 +145,9 @@ class System {
   /// edge linearizations. Throws Error when an edge end has no matching port.
   void Finalize(const std::vector<std::string>& bus_ids, size_t n_lines);
 
+  /// Fill b.inputs from the outputs wired to them.
+  void GatherInputs(NodeBlock& b, const double* y, const double* yp);
+
  private:
   // Wires each node input to the output of the same name of another node at its bus.
   void WireInputs(size_t n_buses);
@@ -154,7 +157,6 @@ class System {
   // Overwrite the rows and local Jacobian blocks of the instances out of service.
   void HeldResidual(const NodeBlock& b, const double* y, double* res) const;
   void HeldJacobian(const NodeBlock& b);
-  void GatherInputs(NodeBlock& b, const double* y, const double* yp);
   // The factor an input sees its source with (the output's gain).
   static double InputGain(const NodeBlock& b, size_t i) {
     return b.input_gain[i] * (b.input_gain_param[i] ? *b.input_gain_param[i] : 1.0);

@@ -15,6 +15,7 @@
 #include <memory>
 
 #include "../assembly/sparse_pattern.h"
+#include "../assembly/supervisors.h"
 #include "../assembly/system.h"
 #include "../io/expression.h"
 #include "../io/number.h"
@@ -331,9 +332,13 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   double t = 0.0;
   record(0.0), ++next_row;
   size_t next_event = 0;
+  assembly::Supervisors supervisors(study);  // their t = 0 step ran when the study was built
+  double next_supervisor = supervisors.Next(0.0);
   try {
     while (t < t_end) {
-      const double t_stop = next_event < events.size() ? events[next_event].t : t_end;
+      const double t_stop =
+          std::min({next_event < events.size() ? events[next_event].t : t_end, next_supervisor,
+                    t_end});
       if (t_stop > t) {
         Check(IDASetStopTime(ida.mem, t_stop), "stop time", c);
         while (t < t_stop) {
@@ -396,6 +401,11 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
             break;
         }
         changed = true;
+      }
+      // Then the supervisors' discrete steps due now (tertiary after the physical events).
+      if (next_supervisor <= t) {
+        changed |= supervisors.Run(t, y, yp);
+        next_supervisor = supervisors.Next(t);
       }
       if (changed && t < t_end) {
         try {

@@ -40,8 +40,9 @@
  *      [hot]   per residual/Jacobian evaluation, batched over all instances of a model
  *              type; no allocation, I/O or exceptions; returns 0 ok, > 0 recoverable
  *              (the solver retries with a smaller step), < 0 fatal (as in IDA).
- *      [event] when the engine stops at an event; may change parameters. (Reserved:
- *              ABI 1.0 has no callback in this phase yet; it will be appended.)
+ *      [event] (ABI 1.2) at discrete times: when the study is built (t = 0) and
+ *              every period after; may change parameters of the other nodes at its
+ *              bus (its declared targets). May allocate; returns 0 or an error message.
  *  - Plugins are stateless with respect to the simulation: the engine owns all
  *    variables and parameters and passes them in. Plugins never hold pointers to each
  *    other.
@@ -55,7 +56,7 @@
 #include <stdint.h>
 
 #define KRON_ABI_MAJOR 1
-#define KRON_ABI_MINOR 1
+#define KRON_ABI_MINOR 2
 
 #if defined(__GNUC__)
 #define KRON_PLUGIN_EXPORT __attribute__((visibility("default")))
@@ -159,6 +160,28 @@ typedef struct kron_port_spec {
   const kron_port_quantity* quantities;
 } kron_port_spec;
 
+/** ABI 1.2: a parameter that a node's [event] callback sets in the other nodes at its
+ *  bus: every node there (any layer but the caller's) with a parameter of this name. */
+typedef struct kron_target_spec {
+  uint32_t struct_size;
+  const char* param; /**< parameter name, e.g. "D" */
+  const char* doc;   /**< one sentence */
+} kron_target_spec;
+
+/**
+ * [event] ABI 1.2. A discrete step of a supervisor (tertiary control, a scheduler): all
+ * instances of the model type, with their parameters and, during a run, their variables
+ * and inputs (at t = 0, when the study is built, y is the nominal state, yp and inputs
+ * 0). `targets` is count x n_targets, filled with the current values (the first node at
+ * the bus that has the parameter; NaN when none); the callback overwrites the values it
+ * sets. The engine writes each target into every other node at the bus that has the
+ * parameter (checked against its bounds) and re-initializes the run. Return 0, or
+ * non-zero with a message in `err`.
+ */
+struct kron_batch;
+typedef int (*kron_event_fn)(void* model_data, const struct kron_batch* batch, double t,
+                             double* targets, char* err, size_t err_len);
+
 /** What a model type declares when the engine binds it (filled by kron_model::bind). */
 typedef struct kron_layout {
   uint32_t struct_size;
@@ -170,6 +193,14 @@ typedef struct kron_layout {
   const kron_output_spec* outputs;
   uint32_t n_ports; /**< node: 0 or 1 in ABI v1; edge: exactly 1 */
   const kron_port_spec* ports;
+  /* ABI 1.2: a discrete step. The engine zeroes the layout before bind, so a 1.0/1.1
+     plugin declares none. (In the layout, not in kron_model, because the engine owns the
+     layout while kron_model arrays are laid out by the plugin.) */
+  kron_event_fn event; /**< node: NULL when the model has no discrete step */
+  int32_t period_param; /**< with event: the parameter holding the period (s) between calls
+                             after t = 0; a period <= 0 means at t = 0 only */
+  uint32_t n_targets;   /**< the parameters the event callback sets */
+  const kron_target_spec* targets;
 } kron_layout;
 
 /**

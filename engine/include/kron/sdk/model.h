@@ -18,6 +18,14 @@
 ///   static std::string ValidateAll(const double* params, size_t count, size_t* bad)
 /// ("" when valid; else the message, with *bad the offending instance).
 ///
+/// A node may also take discrete steps (ABI 1.2; a supervisor such as tertiary control):
+///   kTargets      std::array<sdk::Target, T>  parameters it sets in the other nodes at its bus
+///   kPeriodParam  int                         index of its parameter holding the period (s)
+///   static const char* Event(const double* p, const double* y, const double* yp,
+///                            const double* in, double t, double* targets)
+/// called per instance at t = 0 and every period; it overwrites the targets it sets and
+/// returns nullptr, or an error message.
+///
 /// An edge model has kId, kVersion, kDoc, kParams, kLayer, kQuantities
 /// (std::array<const char*, Q>: the potentials it reads at each end) and
 ///
@@ -37,6 +45,7 @@
 #include <array>
 #include <cmath>
 #include <concepts>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -93,6 +102,11 @@ struct Output {
   int32_t derivative;
   double gain = 1.0;        ///< see kron_output_spec::gain
   int32_t gain_param = -1;  ///< see kron_output_spec::gain_param
+};
+/// A parameter set by a node's discrete step; see kron_target_spec.
+struct Target {
+  const char* param;
+  const char* doc;
 };
 /// A port quantity of a node; see kron_port_quantity.
 struct PortQuantity {
@@ -152,7 +166,14 @@ std::array<kron_port_quantity, N> ToAbi(const std::array<PortQuantity, N>& in) {
 template <std::size_t N>
 std::array<kron_port_quantity, N> ToAbi(const std::array<const char*, N>& in) {
   std::array<kron_port_quantity, N> out{};
-  for (std::size_t i = 0; i < N; ++i) out[i] = {sizeof(kron_port_quantity), in[i], -1, -1, 0.0};
+  for (std::size_t i = 0; i < N; ++i) out[i] = {sizeof(kron_port_quantity), in[i], -1, -1, 0.0, 0.0};
+  return out;
+}
+
+template <std::size_t N>
+std::array<kron_target_spec, N> ToAbi(const std::array<Target, N>& in) {
+  std::array<kron_target_spec, N> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = {sizeof(kron_target_spec), in[i].param, in[i].doc};
   return out;
 }
 
@@ -195,6 +216,22 @@ int Validate(void*, const double* params, size_t count, size_t* bad, char* err, 
 // Node models --------------------------------------------------------------------
 
 template <class M>
+concept HasEvent = requires(const double* p, double t, double* targets) {
+  M::kTargets;
+  M::kPeriodParam;
+  { M::Event(p, p, p, p, t, targets) } -> std::same_as<const char*>;
+};
+
+template <class M>
+struct TargetTables {
+  static constexpr std::array<kron_target_spec, 0> Make() { return {}; }
+};
+template <HasEvent M>
+struct TargetTables<M> {
+  static constexpr auto Make() { return ToAbi(M::kTargets); }
+};
+
+template <class M>
 struct NodeTables {
   static constexpr std::size_t nv = M::kVars.size();
   static constexpr std::size_t ni = M::kInputs.size();
@@ -206,12 +243,26 @@ struct NodeTables {
   std::array<kron_port_quantity, M::kPort.size()> quantities = ToAbi(M::kPort);
   kron_port_spec port{sizeof(kron_port_spec), M::kLayer, static_cast<uint32_t>(M::kPort.size()),
                       quantities.data()};
+  decltype(TargetTables<M>::Make()) targets = TargetTables<M>::Make();
 
   static NodeTables& Get() {
     static NodeTables tables;
     return tables;
   }
 };
+
+template <class M>
+int NodeEvent(void*, const kron_batch* b, double t, double* targets, char* err, size_t err_len) {
+  using Tb = NodeTables<M>;
+  constexpr std::size_t nv = Tb::nv, ni = Tb::ni, np = Tb::np, nt = M::kTargets.size();
+  for (size_t k = 0; k < b->count; ++k)
+    if (const char* msg = M::Event(b->params + k * np, b->y + k * nv, b->yp + k * nv,
+                                   b->inputs + k * ni, t, targets + k * nt)) {
+      CopyMessage(msg, err, err_len);
+      return 1;
+    }
+  return 0;
+}
 
 template <class M>
 int BindNode(void*, kron_layout* layout, char*, size_t) {
@@ -224,6 +275,14 @@ int BindNode(void*, kron_layout* layout, char*, size_t) {
   layout->outputs = t.outputs.data();
   layout->n_ports = M::kPort.empty() ? 0u : 1u;
   layout->ports = &t.port;
+  if constexpr (HasEvent<M>) {
+    if (layout->struct_size >= offsetof(kron_layout, targets) + sizeof(layout->targets)) {
+      layout->event = &NodeEvent<M>;
+      layout->period_param = M::kPeriodParam;
+      layout->n_targets = static_cast<uint32_t>(t.targets.size());
+      layout->targets = t.targets.data();
+    }
+  }
   return 0;
 }
 

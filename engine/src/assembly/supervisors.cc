@@ -1,0 +1,106 @@
+#include "supervisors.h"
+
+#include <cmath>
+#include <set>
+
+#include "../io/number.h"
+#include "kron/engine/error.h"
+#include "system.h"
+
+namespace kron::assembly {
+namespace {
+
+bool Due(double t, double period) {
+  if (t == 0) return true;
+  if (!(period > 0)) return false;
+  const double k = std::round(t / period);
+  return k >= 1 && std::abs(t - k * period) <= 1e-9 * std::max(1.0, t);
+}
+
+}  // namespace
+
+Supervisors::Supervisors(Study& study) : study_(study) {
+  std::set<std::string> layers;
+  for (const kron::NodeBlock& nb : study.scenario().nodes) layers.insert(nb.layer);
+  layers_.assign(layers.begin(), layers.end());
+  const auto& nodes = study.system().nodes();
+  const Network& net = study.network();
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const NodeBlock& b = nodes[i];
+    if (!b.layout.event) continue;
+    const std::string id = b.model->id;
+    if (b.layout.period_param < 0 || uint32_t(b.layout.period_param) >= b.np)
+      throw Error(id + ": its period parameter index is out of range");
+    const double period = b.params[size_t(b.layout.period_param)];
+    for (size_t k = 0; k < b.count; ++k) {
+      const std::string at = "bus " + net.buses[b.bus[k]].id + ": " + id;
+      if (b.params[k * b.np + size_t(b.layout.period_param)] != period)
+        throw Error(at + ": every instance of a supervisor must have the same period '" +
+                    b.model->params[b.layout.period_param].name + "'");
+      for (uint32_t j = 0; j < b.layout.n_targets; ++j) {
+        const std::string param = b.layout.targets[j].param;
+        bool found = false;
+        double v = 0;
+        for (const std::string& layer : layers_)
+          found |= layer != b.layer && study.NodeParam(b.bus[k], param, &v, layer);
+        if (!found)
+          throw Error(at + " (layer '" + b.layer + "') sets parameter '" + param +
+                      "', which no other node at this bus has");
+      }
+    }
+    blocks_.push_back({i, period});
+  }
+}
+
+double Supervisors::Next(double t) const {
+  double next = HUGE_VAL;
+  for (const Block& s : blocks_)
+    if (s.period > 0) next = std::min(next, (std::floor(t / s.period + 1e-9) + 1) * s.period);
+  return next;
+}
+
+bool Supervisors::Run(double t, const double* y, const double* yp) {
+  System& sys = study_.system();
+  bool changed = false;
+  for (const Block& s : blocks_) {
+    if (!Due(t, s.period)) continue;
+    NodeBlock& b = sys.nodes()[s.index];
+    const size_t nt = b.layout.n_targets;
+    sys.GatherInputs(b, y, yp);
+    // Current values: the first other node at the bus with the parameter.
+    std::vector<double> targets(b.count * nt, std::nan(""));
+    for (size_t k = 0; k < b.count; ++k)
+      for (size_t j = 0; j < nt; ++j)
+        for (const std::string& layer : layers_)
+          if (layer != b.layer &&
+              study_.NodeParam(b.bus[k], b.layout.targets[j].param, &targets[k * nt + j], layer))
+            break;
+    const std::vector<double> before = targets;
+    kron_batch batch{sizeof(kron_batch), b.count, b.params.data(), y + b.var0, yp + b.var0,
+                     b.inputs.data()};
+    char err[512] = {0};
+    if (b.layout.event(b.model->model_data, &batch, t, targets.data(), err, sizeof err) != 0)
+      throw Error(std::string(b.model->id) + " (layer '" + b.layer + "') at t = " + io::Num(t) +
+                  " s: " + err);
+    for (size_t k = 0; k < b.count; ++k)
+      for (size_t j = 0; j < nt; ++j) {
+        const double v = targets[k * nt + j];
+        if (v == before[k * nt + j] || (std::isnan(v) && std::isnan(before[k * nt + j]))) continue;
+        const std::string param = b.layout.targets[j].param;
+        double old = 0;
+        for (const std::string& layer : layers_)
+          if (layer != b.layer && study_.NodeParam(b.bus[k], param, &old, layer)) {
+            try {
+              study_.SetNodeParam(b.bus[k], param, v, layer);
+            } catch (const Error& e) {
+              throw Error(std::string(b.model->id) + " at t = " + io::Num(t) + " s set " + param +
+                          " = " + io::Num(v) + " on layer '" + layer + "': " + e.what());
+            }
+            changed = true;
+          }
+      }
+  }
+  return changed;
+}
+
+}  // namespace kron::assembly
