@@ -65,6 +65,40 @@ TEST(Cli, Analyze) {
   EXPECT_NE(j.out.find("\"loading_margin_line\": \"701–DG701\""), std::string::npos) << j.out;
 }
 
+TEST(Cli, Dispatch) {
+  test::TempDir dir;
+  const std::string econ = std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee37/economic.toml";
+  const KronRun r = Kron("dispatch " + econ + " --write " + dir.Path("opt.toml") + " --beta 0.3");
+  EXPECT_EQ(r.code, 0) << r.out;
+  for (const char* s : {"λ = -0.02515033229", "DC dispatch (31)", "AC dispatch (9)", "(equal)",
+                        "Theorem 5.1 (tree: the two agree)", "D_i = β / α_i (Theorem 5.2), β = 0.3"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+  const KronRun s = Kron("steady " + dir.Path("opt.toml"));
+  EXPECT_EQ(s.code, 0) << s.out;
+  EXPECT_EQ(Kron("dispatch " + econ + " --setpoint x.csv").code, 1);
+  EXPECT_EQ(Kron("dispatch " + kPrimary).code, 1);  // no [dispatch]
+
+  // A meshed network: the two problems differ in the loop flows, and kron says so.
+  const std::string net = dir.File(
+      "mesh.json",
+      R"({"format": "kron-network/1", "name": "mesh", "buses": [
+  {"id": "A", "p_load": 0, "rating": 1.0}, {"id": "B", "p_load": 0, "rating": 1.0},
+  {"id": "C", "p_load": 1.2, "rating": 0}, {"id": "D", "p_load": 0.3, "rating": 0}],
+ "lines": [{"from": "A", "to": "C", "r": 0, "x": 0.5}, {"from": "B", "to": "C", "r": 0, "x": 0.5},
+  {"from": "A", "to": "B", "r": 0, "x": 1.0}, {"from": "C", "to": "D", "r": 0, "x": 0.5}]})");
+  const std::string mesh = test::DroopScenario(
+      dir, net, "rating", "0.5 * rating",
+      "[dispatch]\nalpha = { A = 1.0, B = 3.0 }\n");
+  const KronRun m = Kron("dispatch " + mesh + " --json");
+  ASSERT_EQ(m.code, 0) << m.out;
+  const auto j = nlohmann::json::parse(m.out);
+  EXPECT_FALSE(j["radial"].get<bool>());
+  EXPECT_LT(j["max_u_difference"].get<double>(), 1e-7);   // u is set by the balance alone
+  EXPECT_GT(j["max_flow_difference"].get<double>(), 1e-4);  // the loop flows are not
+  const KronRun t = Kron("dispatch " + mesh);
+  EXPECT_NE(t.out.find("meshed network (Theorem 5.1 does not apply)"), std::string::npos) << t.out;
+}
+
 TEST(Cli, NetworkInfo) {
   const KronRun r = Kron("network info " + test::Ieee37());
   EXPECT_EQ(r.code, 0) << r.out;
