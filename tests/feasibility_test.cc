@@ -5,6 +5,7 @@
 
 #include "kron/engine/simulation.h"
 #include "kron/engine/steady_state.h"
+#include "kron/engine/generator.h"
 #include "test_util.h"
 
 namespace kron {
@@ -199,6 +200,38 @@ TEST(Feasibility, SmallSignalEigenvaluesMatchTheKronReducedLaplacian) {
   }
   EXPECT_NEAR(ev[0].real(), 0.0, 1e-9);  // the rotation
   EXPECT_LT(ev[1].real(), -1e-3);
+}
+
+// The rightmost eigenvalues by shift-invert Arnoldi on the sparse pencil equal the dense
+// Kron-reduced ones, under droop and under DAPI; above the dense limit the analysis
+// falls back to them.
+TEST(Feasibility, SparseRightmostEigenvaluesMatchTheDenseOnes) {
+  test::TempDir dir;
+  for (const std::string& extra : {std::string(), test::DapiBlocks()}) {
+    auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843",
+                                                      "0.6 * rating", extra));
+    const SteadyState s = SteadySolver(*study).Solve();
+    const std::vector<std::complex<double>> dense = SmallSignalEigenvalues(*study, s);
+    const std::vector<std::complex<double>> sparse = RightmostEigenvalues(*study, s, 6);
+    ASSERT_EQ(sparse.size(), 6u);
+    for (size_t i = 0; i < sparse.size(); ++i) {
+      EXPECT_NEAR(sparse[i].real(), dense[i].real(), 1e-8 * (1 + std::abs(dense[i]))) << i;
+      EXPECT_NEAR(std::abs(sparse[i].imag()), std::abs(dense[i].imag()), 1e-8 * (1 + std::abs(dense[i])));
+    }
+  }
+  // A generated feeder with 3600 inverters: past the dense limit, the rightmost few.
+  const std::string net = dir.Path("f.json");
+  WriteNetwork(GenerateFeeder({12000, 3, 0.3, 0.3}), net);
+  auto big = test::BuildStudy(test::DroopScenario(dir, net, "rating", "0.5 * rating"));
+  const SteadyState s = SteadySolver(*big).Solve();
+  const Spectrum spectrum = SmallSignalSpectrum(*big, s);
+  EXPECT_FALSE(spectrum.complete);
+  ASSERT_EQ(spectrum.eigenvalues.size(), 8u);
+  EXPECT_NEAR(spectrum.eigenvalues[0].real(), 0.0, 1e-9);  // the rotation
+  for (size_t i = 1; i < 8; ++i) {
+    EXPECT_LT(spectrum.eigenvalues[i].real(), 0.0);
+    EXPECT_NEAR(spectrum.eigenvalues[i].imag(), 0.0, 1e-9);  // droop: real spectrum
+  }
 }
 
 }  // namespace

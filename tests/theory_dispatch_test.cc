@@ -291,8 +291,18 @@ TEST(Dispatch, BadRequestsAreRefusedWithTheReason) {
   for (auto& [b, p] : set) p = net.buses[b].rating * net.TotalLoad() / net.TotalRating();
   auto indefinite = set;
   indefinite[0].second -= 0.4, indefinite[1].second += 0.4;  // DG799 now above its P*
-  test::ExpectError([&] { SetpointDroop(*ok, indefinite); },
-                    {"sign-indefinite", "bus DG799", "Theorem 3.4"});
+  // A negative D_i is reported unstable, with the positive eigenvalue of −D⁻¹ L_red.
+  try {
+    SetpointDroop(*ok, indefinite);
+    ADD_FAILURE() << "a sign-indefinite setpoint was accepted";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    for (const char* part : {"sign-indefinite", "bus DG799", ": unstable", "Theorem 3.4"})
+      EXPECT_NE(msg.find(part), std::string::npos) << part << "\n" << msg;
+    const size_t at = msg.find("setpoint is ", msg.find("eigenvalue"));
+    ASSERT_NE(at, std::string::npos) << msg;
+    EXPECT_GT(std::stod(msg.substr(at + 12)), 1e-6) << msg;
+  }
   // On a feeder with 10× the reactances (Γ = 0.67 under droop), nearly all of the extra
   // load from DG730, whose line then carries 1.8× its droop flow: one sign, but not
   // γ-feasible.

@@ -34,8 +34,11 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
   // island); dense, so up to a few thousand differential variables.
   std::vector<std::complex<double>> ev;
   std::string ev_note;
+  bool complete = true;
   try {
-    ev = SmallSignalEigenvalues(*study, s);
+    Spectrum spectrum = SmallSignalSpectrum(*study, s);
+    ev = std::move(spectrum.eigenvalues);
+    complete = spectrum.complete;
   } catch (const Error& e) {
     ev_note = e.what();
   }
@@ -66,6 +69,7 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
       rightmost.push_back({ev[i].real(), ev[i].imag()});
     j["eigenvalues_rightmost"] = rightmost;
     if (!ev.empty()) j["small_signal_stable"] = stable;
+    if (!ev.empty()) j["eigenvalues_complete"] = complete;
     if (!ev_note.empty()) j["eigenvalues_note"] = ev_note;
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
@@ -90,9 +94,9 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
   if (ev.empty()) {
     std::printf("small-signal eigenvalues: not computed (%s)\n", ev_note.c_str());
   } else {
-    std::printf(
-        "small-signal eigenvalues (Kron-reduced, %zu, after %zu rotation zero%s): %s; rightmost",
-        ev.size(), zeros, zeros == 1 ? "" : "s", stable ? "stable" : "NOT stable");
+    std::printf("small-signal eigenvalues (%s %zu, after %zu rotation zero%s): %s; rightmost",
+                complete ? "Kron-reduced, all" : "sparse shift-invert Arnoldi, the rightmost",
+                ev.size(), zeros, zeros == 1 ? "" : "s", stable ? "stable" : "NOT stable");
     for (size_t i = zeros; i < std::min(ev.size(), zeros + 5); ++i)
       std::printf(" %.6g%+.6gi", ev[i].real(), ev[i].imag());
     std::printf("\n");

@@ -1,4 +1,5 @@
 // Droop coefficients from costs (Theorem 5.2) and for a setpoint (Theorem 3.4).
+#include <Eigen/Dense>
 #include <cmath>
 #include <set>
 
@@ -35,6 +36,50 @@ std::vector<std::pair<size_t, double>> CurrentDroop(const Study& study,
   double v = 0;
   for (size_t b : buses) d.emplace_back(b, study.NodeParam(b, "D", &v) ? v : 0.0);
   return d;
+}
+
+// The rightmost eigenvalue of the droop linearization D δθ̇ = −L_red δθ at the setpoint
+// (Theorem 3.4), for a design with D_i of both signs: on a tree the setpoint's flows are
+// subtree sums and a_ij cos(θ_i − θ_j) = √(a_ij² − ξ_ij²); L is Kron-reduced onto the
+// units. NaN when it does not apply (meshed, not γ-feasible, or too large).
+double RightmostDesignEigenvalue(const Study& study, const std::vector<double>& injection,
+                                 const std::vector<std::pair<size_t, double>>& d) {
+  const Network& net = study.network();
+  const Topology& topo = study.topology();
+  const size_t n = net.buses.size();
+  if (!topo.radial || topo.n_islands != 1 || d.size() > 3000) return std::nan("");
+  const std::vector<double> a = study.system().LineSlopes();
+  std::vector<double> subtree = injection;
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(long(n), long(n));
+  for (auto it = topo.bfs_order.rbegin(); it != topo.bfs_order.rend(); ++it) {
+    const long l = topo.parent_line[*it];
+    if (l < 0) continue;
+    const Line& line = net.lines[size_t(l)];
+    const size_t parent = line.from == *it ? line.to : line.from;
+    subtree[parent] += subtree[*it];
+    const double xi = subtree[*it], cap = a[size_t(l)];
+    if (!(std::abs(xi) < cap)) return std::nan("");
+    const double w = std::sqrt(cap * cap - xi * xi);
+    const long i = long(*it), j = long(parent);
+    L(i, i) += w, L(j, j) += w, L(i, j) -= w, L(j, i) -= w;
+  }
+  std::vector<long> unit_index(n, -1), units, rest;
+  for (const auto& [b, v] : d) unit_index[b] = long(units.size()), units.push_back(long(b));
+  for (size_t b = 0; b < n; ++b)
+    if (unit_index[b] < 0) rest.push_back(long(b));
+  auto block = [&](const std::vector<long>& r, const std::vector<long>& c) {
+    Eigen::MatrixXd m(long(r.size()), long(c.size()));
+    for (size_t i = 0; i < r.size(); ++i)
+      for (size_t j = 0; j < c.size(); ++j) m(long(i), long(j)) = L(r[i], c[j]);
+    return m;
+  };
+  Eigen::MatrixXd red = block(units, units);
+  if (!rest.empty()) red -= block(units, rest) * block(rest, rest).ldlt().solve(block(rest, units));
+  for (size_t i = 0; i < d.size(); ++i) red.row(long(i)) /= -d[i].second;
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(red, false).eigenvalues();
+  double right = -HUGE_VAL;
+  for (long i = 0; i < ev.size(); ++i) right = std::max(right, ev(i).real());
+  return right;
 }
 
 }  // namespace
@@ -90,15 +135,31 @@ std::vector<std::pair<size_t, double>> SetpointDroop(
   // D_i = β (P*_i − P_set,i), β keeping Σ D_i; one sign, or no stable droop reaches it.
   const double beta = sum_d / sum_gap;
   std::vector<std::pair<size_t, double>> out;
+  std::vector<double> injection(net.buses.size(), 0.0);
+  long bad = -1;
   for (const auto& [b, p_set] : setpoint) {
     study.NodeParam(b, "P_star", &v);
     const double d = beta * (v - p_set);
-    if (!(d > 0))
-      throw Error("the setpoint is sign-indefinite: at bus " + net.buses[b].id + " P* − P_set = " +
-                  Num(v - p_set) + " pu has the opposite sign (or is 0) to the sum " +
-                  Num(sum_gap) + " pu, so D_i = β (P*_i − P_set,i) cannot be > 0 at every unit " +
-                  "(Theorem 3.4)");
+    if (!(d > 0) && bad < 0) bad = long(out.size());
     out.emplace_back(b, d);
+    injection[b] = p_set;
+  }
+  if (bad >= 0) {
+    const size_t b = out[size_t(bad)].first;
+    study.NodeParam(b, "P_star", &v);
+    for (size_t k = 0; k < net.buses.size(); ++k)
+      if (!has_setpoint[k] && sys.BusInService(k) && study.NodeParam(k, "P_star", &v)) injection[k] = v;
+    const double right = RightmostDesignEigenvalue(study, injection, out);
+    study.NodeParam(b, "P_star", &v);
+    throw Error("the setpoint is sign-indefinite: at bus " + net.buses[b].id + " P* − P_set = " +
+                Num(v - setpoint[size_t(bad)].second) + " pu has the opposite sign (or is 0) to the sum " +
+                Num(sum_gap) + " pu, so D_i = β (P*_i − P_set,i) = " + Num(out[size_t(bad)].second) +
+                " there" +
+                (std::isnan(right) ? std::string()
+                                   : std::string(right > 0 ? ": unstable" : "") +
+                                         ", the rightmost eigenvalue of the droop linearization "
+                                         "at the setpoint is " + Num(right) + " /s") +
+                " (Theorem 3.4: stable iff every D_i > 0)");
   }
   // γ-feasibility: with these D the droop steady state injects P_set; its Γ must be < 1.
   std::vector<size_t> buses;

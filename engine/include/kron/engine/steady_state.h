@@ -94,6 +94,22 @@ LoadingMargin ComputeLoadingMargin(Study& study);
 std::vector<std::complex<double>> SmallSignalEigenvalues(Study& study, const SteadyState& s,
                                                          size_t max_size = 3000);
 
+/// The `count` eigenvalues of the same linearization nearest the shift σ > 0, rightmost
+/// first, for networks too large for the dense solver: shift-invert Arnoldi (Spectra) on
+/// the sparse DAE pencil F_y + λ F_y', with F_y + σ F_y' factored once by KLU. Near σ
+/// (just right of the imaginary axis) are the rotation zeros and the slowest modes.
+std::vector<std::complex<double>> RightmostEigenvalues(Study& study, const SteadyState& s,
+                                                       size_t count = 6, double sigma = 0.1);
+
+/// What `kron analyze` reports: every eigenvalue (dense) up to `max_dense` differential
+/// variables, else the `count` rightmost (RightmostEigenvalues).
+struct Spectrum {
+  std::vector<std::complex<double>> eigenvalues;  ///< rightmost first
+  bool complete = true;                           ///< false: the rightmost few only
+};
+Spectrum SmallSignalSpectrum(Study& study, const SteadyState& s, size_t max_dense = 3000,
+                             size_t count = 8);
+
 /// Human-readable feasibility line: "Γ = 0.123 (binding line 701–702, ξ = ..., a = ...)".
 std::string DescribeFeasibility(const Study& study, const Feasibility& f);
 
