@@ -1,6 +1,7 @@
 // The kron program as a user runs it: exit codes and what it prints.
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -63,6 +64,19 @@ TEST(Cli, Analyze) {
   const KronRun j = Kron("analyze " + kPrimary + " --json");
   EXPECT_EQ(j.code, 0);
   EXPECT_NE(j.out.find("\"loading_margin_line\": \"701–DG701\""), std::string::npos) << j.out;
+  // Theorem 3.2's shifted injections P̃_i = P*_i − D_i ω_sync and flows with B ξ = P̃.
+  const auto a = nlohmann::json::parse(j.out);
+  const double omega = a["omega_sync"][0].get<double>();
+  EXPECT_NEAR(a["shifted_injections"]["DG701"].get<double>(),
+              0.6 * 0.35 - 0.35 / 3.7699111843 * omega, 1e-10);
+  EXPECT_NEAR(a["shifted_injections"]["701"].get<double>(), -0.63, 1e-10);
+  for (const auto& f : a["branch_flows"])
+    if (f["line"] == "701–DG701") {
+      EXPECT_NEAR(f["xi"].get<double>(), -a["shifted_injections"]["DG701"].get<double>(), 1e-10);
+      EXPECT_NEAR(f["theta_difference"].get<double>(),
+                  std::asin(f["xi"].get<double>() / f["a"].get<double>()), 1e-10);
+    }
+  EXPECT_NE(r.out.find("most loaded lines"), std::string::npos) << r.out;
 }
 
 TEST(Cli, Dispatch) {

@@ -19,7 +19,15 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
   auto study = Study::Build(ReadScenario(scenario), registry);
   const Network& net = study->network();
   const LoadingMargin margin = ComputeLoadingMargin(*study);
-  const SteadyState s = SteadySolver(*study).Solve();
+  SteadySolver solver(*study);
+  const SteadyState s = solver.Solve();
+  const SteadySolver::DcNetwork dc = solver.Dc();  // P̃ and ξ of Theorem 3.2
+  // The most loaded lines, |ξ| / a descending.
+  std::vector<size_t> by_load(net.lines.size());
+  for (size_t l = 0; l < by_load.size(); ++l) by_load[l] = l;
+  auto load_of = [&](size_t l) { return std::abs(dc.flows[l]) / dc.capacities[l]; };
+  std::sort(by_load.begin(), by_load.end(),
+            [&](size_t x, size_t y) { return load_of(x) > load_of(y); });
   // Sharing (Theorem 3.3) and injection limits 0 ≤ P_e,i ≤ P̄_i over the sources.
   double share_min = HUGE_VAL, share_max = -HUGE_VAL;
   std::vector<std::string> over;
@@ -64,6 +72,15 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
                                           ? nlohmann::ordered_json()
                                           : nlohmann::ordered_json(l.algebraic_connectivity)}});
     j["layers"] = ls;
+    nlohmann::ordered_json injections, flows = nlohmann::ordered_json::array();
+    for (size_t b = 0; b < net.buses.size(); ++b) injections[net.buses[b].id] = dc.injections[b];
+    for (size_t l = 0; l < net.lines.size(); ++l)
+      flows.push_back({{"line", net.LineName(l)},
+                       {"xi", dc.flows[l]},
+                       {"a", dc.capacities[l]},
+                       {"theta_difference", s.theta[net.lines[l].from] - s.theta[net.lines[l].to]}});
+    j["shifted_injections"] = injections;
+    j["branch_flows"] = flows;
     nlohmann::ordered_json rightmost = nlohmann::ordered_json::array();
     for (size_t i = zeros; i < std::min(ev.size(), zeros + 5); ++i)
       rightmost.push_back({ev[i].real(), ev[i].imag()});
@@ -78,6 +95,13 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
     std::printf("ω_sync%s = %+.10f rad/s\n",
                 s.omega.size() > 1 ? ("[" + std::to_string(i) + "]").c_str() : "", s.omega[i]);
   std::printf("%s\n", DescribeFeasibility(*study, s.feasibility).c_str());
+  std::printf("most loaded lines (ξ from → to, a, |ξ|/a, θ_i − θ_j = arcsin(ξ/a) on a tree):\n");
+  for (size_t i = 0; i < std::min<size_t>(5, by_load.size()); ++i) {
+    const size_t l = by_load[i];
+    std::printf("  %-16s ξ = %+.6f pu  a = %.6g pu  %.6f  Δθ = %+.8f rad\n",
+                net.LineName(l).c_str(), dc.flows[l], dc.capacities[l], load_of(l),
+                s.theta[net.lines[l].from] - s.theta[net.lines[l].to]);
+  }
   std::printf("loading margin: every load × %.6f reaches Γ = 1 (binding line %s)\n", margin.scale,
               margin.binding_line >= 0 ? net.LineName(margin.binding_line).c_str() : "-");
   if (share_min <= share_max)

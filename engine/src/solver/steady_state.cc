@@ -243,12 +243,21 @@ Feasibility SteadySolver::Check(double t) {
   return DcFeasibility(m.study, m.shifted, m.klu, m.x, &m.flow, &iterations);
 }
 
-std::vector<double> SteadySolver::DcLineFlows(double t) {
+SteadySolver::DcNetwork SteadySolver::Dc(double t) {
   Impl& m = *impl_;
   m.shifted.set_time(t);
   int iterations = 0;
   DcSolve(m.study, m.shifted, m.klu, m.x, &m.flow, &iterations);
-  return m.flow;
+  const Network& net = m.study.network();
+  DcNetwork dc;
+  dc.flows = m.flow;
+  dc.capacities = m.study.system().LineSlopes();
+  dc.injections.assign(net.buses.size(), 0.0);
+  for (size_t l = 0; l < net.lines.size(); ++l) {
+    dc.injections[net.lines[l].from] += dc.flows[l];
+    dc.injections[net.lines[l].to] -= dc.flows[l];
+  }
+  return dc;
 }
 
 LoadingMargin ComputeLoadingMargin(Study& study) {
@@ -267,9 +276,9 @@ LoadingMargin ComputeLoadingMargin(Study& study) {
   std::vector<double> at0, at1;
   try {
     scale(0.0);
-    at0 = solver.DcLineFlows();
+    at0 = solver.Dc().flows;
     scale(1.0);
-    at1 = solver.DcLineFlows();
+    at1 = solver.Dc().flows;
   } catch (...) {
     scale(1.0);
     throw;

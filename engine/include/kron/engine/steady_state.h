@@ -64,8 +64,13 @@ class SteadySolver {
   /// All steps. Throws Error when Γ ≥ 1, an island has no unit with droop, or Newton
   /// does not converge (naming the worst residual component).
   SteadyState Solve(double t = 0.0);
-  /// Step 1 only: the DC line flows ξ (pu, from → to), whatever Γ.
-  std::vector<double> DcLineFlows(double t = 0.0);
+  /// Step 1 only, whatever Γ: the DC network of Theorem 3.2.
+  struct DcNetwork {
+    std::vector<double> injections;  ///< P̃ per bus: P*_i − D_i ω_sync at droop units, P*_i else
+    std::vector<double> flows;       ///< ξ per line, pu, from → to (B ξ = P̃)
+    std::vector<double> capacities;  ///< a_ij per line, pu (the slope at zero)
+  };
+  DcNetwork Dc(double t = 0.0);
 
  private:
   struct Impl;
