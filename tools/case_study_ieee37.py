@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The IEEE 37 plug-and-play case study: the events of dapi_pnp.toml under four controls.
+"""The IEEE 37 case studies: plug-and-play under four controls, and economic dispatch.
 
     tools/case_study_ieee37.py [--kron build/bin/kron] [--out docs/images]
 
@@ -9,6 +9,10 @@ decentralized integral control (eq. 20, same gain k, from a flat start since its
 equilibria are not unique). Draws the frequency and the
 injection per rating P_e,i / P̄_i of the 16 inverters for each into
 OUT/ieee37-pnp.png, and prints the figures docs/case-study-ieee37.md quotes.
+
+Then runs networks/ieee37/economic.toml (DAPI with the tertiary supervisor) and draws
+the frequency, the injections and the marginal costs α_i (P_e,i − P*_i) into
+OUT/ieee37-economic.png.
 """
 import argparse
 import csv
@@ -86,6 +90,54 @@ def read(results):
     return cols
 
 
+def economic(args, rating):
+    """The economic.toml run: marginal costs α_i (P_e,i − P*_i) with α_i as the events set it."""
+    scenario = os.path.join(IEEE37, "economic.toml")
+    with open(scenario, "rb") as f:
+        doc = tomllib.load(f)
+    tertiary = next(n for n in doc["node"] if n.get("layer") == "tertiary")
+    cost_events = [e for e in doc["event"] if e.get("layer") == "tertiary"]
+    p_star = {b: 0.6 * r for b, r in rating.items()}  # the scenario's P_star rule
+    with tempfile.TemporaryDirectory() as scratch:
+        subprocess.run([args.kron, "simulate", scenario, "--out", scratch, "--quiet"], check=True)
+        cols = read(scratch)
+    t = cols["t"]
+
+    def alpha(b, time):
+        a = tertiary["alpha"][b]
+        for e in cost_events:
+            if b in e["select"] and time >= e["t"]:
+                a *= e["scale"]
+        return a
+
+    fig, axes = plt.subplots(3, 1, figsize=(10, 10), sharex=True)
+    for b in rating:
+        mc = [alpha(b, ti) * (p - p_star[b]) for ti, p in zip(t, cols[f"P_e:{b}"])]
+        axes[0].plot(t, [w / (2 * 3.141592653589793) for w in cols[f"omega:{b}"]], lw=0.8)
+        axes[1].plot(t, cols[f"P_e:{b}"], lw=0.8, label=b)
+        axes[2].plot(t, mc, lw=0.8 if b != "DG799" else 2.0, label=b)
+    for probe in (1.9, 6.4, 6.9, 12.0):
+        k = min(range(len(t)), key=lambda i: abs(t[i] - probe))
+        mc = [alpha(b, t[k]) * (cols[f"P_e:{b}"][k] - p_star[b]) for b in rating]
+        print(f"economic: t = {t[k]:5.2f} s  marginal costs in [{min(mc):.9f}, {max(mc):.9f}]  "
+              f"P_e(DG799) = {cols['P_e:DG799'][k]:.9f}")
+    axes[0].set_ylabel("frequency deviation [Hz]")
+    axes[1].set_ylabel("P_e,i [pu]")
+    axes[2].set_ylabel("marginal cost α_i (P_e,i − P*_i)")
+    axes[1].legend(ncol=4, fontsize=7)
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        for te in (2, 6.5, 7):
+            ax.axvline(te, color="grey", lw=0.5, ls=":")
+    axes[-1].set_xlabel("t [s]")
+    fig.suptitle("IEEE 37 under DAPI with tertiary D_i = β/α_i: load +20 % at 2 s, "
+                 "α(DG799) × 4 at 6.5 s, re-dispatch at 7 s")
+    fig.tight_layout()
+    png = os.path.join(args.out, "ieee37-economic.png")
+    fig.savefig(png, dpi=90)
+    print(f"wrote {png}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--kron", default=os.path.join(HERE, "..", "build", "bin", "kron"))
@@ -126,6 +178,7 @@ def main():
     png = os.path.join(args.out, "ieee37-pnp.png")
     fig.savefig(png, dpi=90)
     print(f"wrote {png}")
+    economic(args, rating)
 
 
 if __name__ == "__main__":
