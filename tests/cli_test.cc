@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "test_util.h"
@@ -67,12 +68,13 @@ TEST(Cli, Analyze) {
   // Theorem 3.2's shifted injections P̃_i = P*_i − D_i ω_sync and flows with B ξ = P̃.
   const auto a = nlohmann::json::parse(j.out);
   const double omega = a["omega_sync"][0].get<double>();
-  EXPECT_NEAR(a["shifted_injections"]["DG701"].get<double>(),
-              0.6 * 0.35 - 0.35 / 3.7699111843 * omega, 1e-10);
-  EXPECT_NEAR(a["shifted_injections"]["701"].get<double>(), -0.63, 1e-10);
+  std::map<std::string, double> p_shifted;
+  for (const auto& e : a["shifted_injections"]) p_shifted[e["bus"]] = e["p"].get<double>();
+  EXPECT_NEAR(p_shifted["DG701"], 0.6 * 0.35 - 0.35 / 3.7699111843 * omega, 1e-10);
+  EXPECT_NEAR(p_shifted["701"], -0.63, 1e-10);
   for (const auto& f : a["branch_flows"])
     if (f["line"] == "701–DG701") {
-      EXPECT_NEAR(f["xi"].get<double>(), -a["shifted_injections"]["DG701"].get<double>(), 1e-10);
+      EXPECT_NEAR(f["xi"].get<double>(), -p_shifted["DG701"], 1e-10);
       EXPECT_NEAR(f["theta_difference"].get<double>(),
                   std::asin(f["xi"].get<double>() / f["a"].get<double>()), 1e-10);
     }

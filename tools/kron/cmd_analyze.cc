@@ -72,8 +72,11 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
                                           ? nlohmann::ordered_json()
                                           : nlohmann::ordered_json(l.algebraic_connectivity)}});
     j["layers"] = ls;
-    nlohmann::ordered_json injections, flows = nlohmann::ordered_json::array();
-    for (size_t b = 0; b < net.buses.size(); ++b) injections[net.buses[b].id] = dc.injections[b];
+    // Arrays, not objects: an ordered object's insertion is linear in its size.
+    nlohmann::ordered_json injections = nlohmann::ordered_json::array(),
+                           flows = nlohmann::ordered_json::array();
+    for (size_t b = 0; b < net.buses.size(); ++b)
+      injections.push_back({{"bus", net.buses[b].id}, {"p", dc.injections[b]}});
     for (size_t l = 0; l < net.lines.size(); ++l)
       flows.push_back({{"line", net.LineName(l)},
                        {"xi", dc.flows[l]},

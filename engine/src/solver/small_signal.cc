@@ -90,10 +90,9 @@ std::vector<std::complex<double>> SmallSignalEigenvalues(Study& study, const Ste
   size_t nd = 0, na = 0;
   for (size_t v = 0; v < n; ++v)
     (sys.differential()[v] ? dof[v] = long(nd++) : alg[v] = long(na++));
-  if (nd > max_size)
-    throw Error("small-signal analysis: " + std::to_string(nd) +
-                " differential variables, more than " + std::to_string(max_size) +
-                " for the dense eigensolver");
+  if (n > max_size)
+    throw Error("small-signal analysis: " + std::to_string(n) + " variables, more than " +
+                std::to_string(max_size) + " for the dense eigensolver");
   Eigen::MatrixXd Jdd = Eigen::MatrixXd::Zero(long(nd), long(nd)),
                   Jda = Eigen::MatrixXd::Zero(long(nd), long(na)),
                   Jad = Eigen::MatrixXd::Zero(long(na), long(nd)),
@@ -132,9 +131,7 @@ std::vector<std::complex<double>> SmallSignalEigenvalues(Study& study, const Ste
 
 Spectrum SmallSignalSpectrum(Study& study, const SteadyState& s, size_t max_dense,
                              size_t count) {
-  size_t nd = 0;
-  for (uint8_t d : study.system().differential()) nd += d ? 1 : 0;
-  if (nd <= max_dense) return {SmallSignalEigenvalues(study, s, max_dense), true};
+  if (study.size() <= max_dense) return {SmallSignalEigenvalues(study, s, max_dense), true};
   return {RightmostEigenvalues(study, s, count), false};
 }
 

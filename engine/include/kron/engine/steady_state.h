@@ -94,8 +94,8 @@ LoadingMargin ComputeLoadingMargin(Study& study);
 /// Eigenvalues of the linearization at the synchronized state `s`: the algebraic
 /// variables (load angles among them) eliminated by the Schur complement (Kron
 /// reduction), then the eigenvalues of −E_dd⁻¹ J_red, rightmost first. The rotation of all
-/// angles gives one zero per island. Dense: refused above `max_size` differential
-/// variables.
+/// angles gives one zero per island. Dense (cubic in the algebraic variables too):
+/// refused above `max_size` variables in all.
 std::vector<std::complex<double>> SmallSignalEigenvalues(Study& study, const SteadyState& s,
                                                          size_t max_size = 3000);
 
@@ -106,8 +106,8 @@ std::vector<std::complex<double>> SmallSignalEigenvalues(Study& study, const Ste
 std::vector<std::complex<double>> RightmostEigenvalues(Study& study, const SteadyState& s,
                                                        size_t count = 6, double sigma = 0.1);
 
-/// What `kron analyze` reports: every eigenvalue (dense) up to `max_dense` differential
-/// variables, else the `count` rightmost (RightmostEigenvalues).
+/// What `kron analyze` reports: every eigenvalue (dense) up to `max_dense` variables in
+/// all, else the `count` rightmost (RightmostEigenvalues).
 struct Spectrum {
   std::vector<std::complex<double>> eigenvalues;  ///< rightmost first
   bool complete = true;                           ///< false: the rightmost few only
