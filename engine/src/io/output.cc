@@ -78,6 +78,8 @@ void WriteSummary(const std::string& dir, const Study& study, const SimulationRe
                  {"newton_iters", r.stats.newton_iters},
                  {"residual_evals", r.stats.residual_evals},
                  {"jacobian_evals", r.stats.jacobian_evals},
+                 {"error_test_failures", r.stats.error_test_failures},
+                 {"convergence_failures", r.stats.convergence_failures},
                  {"wall_s", r.stats.wall_s},
                  {"steady_s", r.stats.steady_s},
                  {"setup_s", r.stats.setup_s},

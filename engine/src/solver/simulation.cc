@@ -324,6 +324,8 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
     IDAGetNumNonlinSolvIters(ida.mem, &v), res.stats.newton_iters = v;
     IDAGetNumResEvals(ida.mem, &v), res.stats.residual_evals = v;
     IDAGetNumJacEvals(ida.mem, &v), res.stats.jacobian_evals = v;
+    IDAGetNumErrTestFails(ida.mem, &v), res.stats.error_test_failures = v;
+    IDAGetNumNonlinSolvConvFails(ida.mem, &v), res.stats.convergence_failures = v;
   };
 
   // Integrate segment by segment between events, writing a row every interval.

@@ -28,6 +28,8 @@ struct SolverStats {
   long newton_iters = 0;
   long residual_evals = 0;
   long jacobian_evals = 0;
+  long error_test_failures = 0;
+  long convergence_failures = 0;
   double wall_s = 0.0;    ///< the whole Simulate call
   double steady_s = 0.0;  ///< of which steady state and feasibility checks
   double setup_s = 0.0;   ///< of which pattern, KLU analysis and IDA setup
