@@ -67,6 +67,17 @@ TEST(Dispatch, UnconstrainedEqualsTheClosedForm) {
   EXPECT_NEAR(closed.lambda, lambda, 1e-14);
 }
 
+// The designed D_i add up to the study's D_i at the same buses.
+void ExpectSumOfDroopKept(const Study& study, const std::vector<std::pair<size_t, double>>& droop) {
+  double designed = 0, before = 0, v = 0;
+  for (const auto& [b, d] : droop) {
+    designed += d;
+    ASSERT_TRUE(study.NodeParam(b, "D", &v));
+    before += v;
+  }
+  EXPECT_NEAR(designed, before, 1e-12);
+}
+
 // The IEEE 37 droop scenario with the costs, optionally under DAPI over a ring.
 std::string EconomicScenario(const test::TempDir& dir, bool dapi, const std::string& more = "") {
   return dir.File(
@@ -120,13 +131,7 @@ TEST(Dispatch, DroopWithBetaOverAlphaReachesTheOptimum) {
   for (size_t k = 0; k < opt.units.size(); ++k)
     EXPECT_NEAR(s.p_e[opt.units[k]], opt.p_e[opt.units[k]], 1e-9);
   // β ≤ 0 keeps Σ D_i: ω_sync of the original droop is kept.
-  double kept = 0, before = 0, v = 0;
-  for (const auto& [b, d] : EconomicDroop(*primary, 0.0)) {
-    kept += d;
-    primary->NodeParam(b, "D", &v);
-    before += v;
-  }
-  EXPECT_NEAR(kept, before, 1e-12);
+  ExpectSumOfDroopKept(*primary, EconomicDroop(*primary, 0.0));
 }
 
 // Theorem 5.1: on a tree the DC and AC problems have the same minimizer, also when a line
@@ -242,15 +247,8 @@ TEST(Dispatch, SetpointDesignReachesTheSetpoint) {
   auto shaped = test::BuildStudy(designed);
   const SteadyState s = SolveSteadyState(*shaped);
   for (const auto& [b, p_set] : setpoint) EXPECT_NEAR(s.p_e[b], p_set, 1e-9) << net.buses[b].id;
-  // The sum of the D_i is kept.
-  double sum = 0, before = 0, v = 0;
-  for (const auto& [b, d] : droop) {
-    EXPECT_GT(d, 0);
-    sum += d;
-    study->NodeParam(b, "D", &v);
-    before += v;
-  }
-  EXPECT_NEAR(sum, before, 1e-12);
+  for (const auto& [b, d] : droop) EXPECT_GT(d, 0);
+  ExpectSumOfDroopKept(*study, droop);
 }
 
 TEST(Dispatch, BadRequestsAreRefusedWithTheReason) {

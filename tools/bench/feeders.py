@@ -20,8 +20,9 @@ import sys
 import tempfile
 import time
 
-SCENARIO = """format = "kron-scenario/1"
-name = "bench-{n}"
+# The generated feeder under proportional droop (Theorem 3.3); tertiary.py uses it too.
+DROOP = """format = "kron-scenario/1"
+name = "bench"
 network = "feeder.json"
 
 [[node]]
@@ -35,7 +36,9 @@ P_star = "0.6 * rating"
 model = "kron.load.constant_power"
 select = "rest"
 P_star = "-p_load"
+"""
 
+SCENARIO = DROOP + """
 [[event]]
 t = 1.0
 select = "loaded"
@@ -90,7 +93,7 @@ def main():
                             "--out", os.path.join(d, "feeder.json")], check=True, stdout=subprocess.DEVNULL)
             t_gen = time.perf_counter() - t0
             with open(os.path.join(d, "s.toml"), "w") as f:
-                f.write(SCENARIO.format(n=n, dapi=DAPI if args.dapi else ""))
+                f.write(SCENARIO.format(dapi=DAPI if args.dapi else ""))
             t0 = time.perf_counter()
             r = subprocess.run([args.kron, "simulate", os.path.join(d, "s.toml"), "--out", os.path.join(d, "out"),
                                 "--quiet"])

@@ -19,22 +19,9 @@ import subprocess
 import tempfile
 import time
 
-SCENARIO = """format = "kron-scenario/1"
-name = "bench-tertiary"
-network = "feeder.json"
+from feeders import DROOP
 
-[[node]]
-model = "kron.inverter.droop"
-select = "sources"
-rating = "rating"
-D = "rating / 3.7699111843"
-P_star = "0.6 * rating"
-
-[[node]]
-model = "kron.load.constant_power"
-select = "rest"
-P_star = "-p_load"
-
+SCENARIO = DROOP + """
 [dispatch]
 alpha = "1 / rating"
 """
