@@ -5,7 +5,7 @@ include(GoogleTest)
 # Deliberately broken plugins for the loader tests (not built with kron_add_plugin,
 # because each breaks one of its rules).
 set(KRON_BAD_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/bad_plugins)
-foreach(bad wrong_abi no_entry no_note duplicate_id ramping_load no_jacobian wrong_jacobian)
+foreach(bad wrong_abi no_entry no_note duplicate_id ramping_load no_jacobian wrong_jacobian abi10_droop)
   add_library(bad_${bad} MODULE plugins_bad/${bad}.cc)
   target_link_libraries(bad_${bad} PRIVATE kron::sdk)
   target_include_directories(bad_${bad} PRIVATE ${CMAKE_SOURCE_DIR}/plugins)
@@ -46,7 +46,7 @@ add_dependencies(kron_tests kron kron_inverter_droop kron_load_constant_power kr
   kron_secondary_integral kron_secondary_dapi kron_link_consensus kron_secondary_capi
   kron_machine_sync2 kron_inverter_droop_lag kron_load_frequency_dependent kron_line_uniform_rx
   kron_line_ac kron_inverter_droop_qv kron_load_pq kron_tertiary_economic
-  bad_wrong_abi bad_no_entry bad_no_note bad_duplicate_id bad_ramping_load bad_no_jacobian bad_wrong_jacobian)
+  bad_wrong_abi bad_no_entry bad_no_note bad_duplicate_id bad_ramping_load bad_no_jacobian bad_wrong_jacobian bad_abi10_droop)
 gtest_discover_tests(kron_tests DISCOVERY_TIMEOUT 60)
 
 # An outside plugin project built against a staged install with find_package(kron).

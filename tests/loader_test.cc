@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "kron/engine/error.h"
+#include "kron/engine/steady_state.h"
 #include "test_util.h"
 
 namespace kron {
@@ -70,6 +71,30 @@ TEST(Loader, DuplicateModelIdRefusedOthersKept) {
   EXPECT_NE(why.find("duplicate model id 'kron.inverter.droop'"), std::string::npos) << why;
   EXPECT_NE(why.find("libkron_inverter_droop.so"), std::string::npos) << why;
   EXPECT_EQ(r.models().size(), before);
+}
+
+// A plugin built for ABI 1.0 lays out its output and port-quantity arrays with the 1.0
+// struct sizes: read at the plugin's stride, its second output (omega) drives DAPI, and
+// the study has the same steady state as with the first-party droop inverter.
+TEST(Loader, Abi10PluginArraysAreReadAtTheirOwnStride) {
+  PluginRegistry r;
+  r.LoadDirectory(KRON_TEST_PLUGIN_DIR);
+  ASSERT_TRUE(r.LoadFile(kBad + "/libbad_abi10_droop.so")) << Reason(r, kBad + "/libbad_abi10_droop.so");
+  test::TempDir dir;
+  auto scenario = [&](const std::string& model) {
+    return dir.File(model + ".toml",
+                    "format = \"kron-scenario/1\"\nname = \"abi\"\nnetwork = \"" + test::Ieee37() +
+                        "\"\n[[node]]\nmodel = \"" + model +
+                        "\"\nselect = \"sources\"\nD = \"rating / 3.7699111843\"\n"
+                        "P_star = \"0.6 * rating\"\n[[node]]\nmodel = \"kron.load.constant_power\"\n"
+                        "select = \"rest\"\nP_star = \"-p_load\"\n" +
+                        test::DapiBlocks());
+  };
+  auto old_abi = Study::Build(ReadScenario(scenario("test.inverter.droop10")), r);
+  auto current = Study::Build(ReadScenario(scenario("kron.inverter.droop")), r);
+  const SteadyState a = SolveSteadyState(*old_abi), b = SolveSteadyState(*current);
+  EXPECT_NEAR(a.omega[0], 0.0, 1e-12);  // DAPI restored it: omega reached the controller
+  for (size_t bus = 0; bus < a.p_e.size(); ++bus) EXPECT_NEAR(a.p_e[bus], b.p_e[bus], 1e-10);
 }
 
 TEST(Loader, DirectoryWithBrokenPluginsLoadsTheGoodOnes) {

@@ -7,19 +7,33 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <list>
 #include <map>
 #include <set>
 
 #include "../io/expression.h"
-#include "../io/param_rule.h"
-#include "supervisors.h"
 #include "../io/number.h"
+#include "../io/param_rule.h"
+#include "../plugins/abi_arrays.h"
 #include "kron/engine/error.h"
 #include "layer_graph.h"
 #include "layer_links.h"
+#include "supervisors.h"
 #include "system.h"
 
 namespace kron {
+
+namespace {
+// The arrays of one bound layout, copied into the engine's struct layout.
+struct LayoutStore {
+  std::vector<kron_var_spec> vars;
+  std::vector<kron_input_spec> inputs;
+  std::vector<kron_output_spec> outputs;
+  std::vector<kron_port_spec> ports;
+  std::vector<std::vector<kron_port_quantity>> quantities;
+  std::vector<kron_target_spec> targets;
+};
+}  // namespace
 
 struct Study::Impl {
   Scenario scenario;
@@ -32,6 +46,8 @@ struct Study::Impl {
     std::vector<long> block, instance;
   };
   std::map<std::string, Placement> placement;
+  // The bound layouts' arrays, in the engine's struct layout; a list keeps them in place.
+  std::list<LayoutStore> layouts;
   const assembly::NodeBlock* Find(size_t bus, const std::string& layer, long* k) const {
     auto it = placement.find(layer);
     if (it == placement.end() || it->second.block[bus] < 0) return nullptr;
@@ -85,12 +101,28 @@ const ParamRule* FindRule(const std::vector<ParamRule>& rules, const std::string
   return nullptr;
 }
 
-kron_layout Bind(const kron_model& m, const std::string& where) {
+// Bind a model type: its layout, with the plugin's arrays copied into the engine's struct
+// layout (see plugins/abi_arrays.h) in `store`, which must outlive the layout.
+kron_layout Bind(const kron_model& m, const std::string& where, LayoutStore* store) {
   kron_layout layout{};
   layout.struct_size = sizeof(kron_layout);
   char err[512] = {0};
   if (m.bind(m.model_data, &layout, err, sizeof err) != 0)
     throw Error(where + ": " + m.id + " refused to bind: " + err);
+  auto copy = [&](const auto* array, size_t count, auto* out, const char* what) {
+    if (!plugins::CopyAbiArray(array, count, out))
+      throw Error(where + ": " + m.id + ": its " + what + " table is missing or older than ABI 1.0");
+    return out->data();
+  };
+  layout.vars = copy(layout.vars, layout.n_vars, &store->vars, "variable");
+  layout.inputs = copy(layout.inputs, layout.n_inputs, &store->inputs, "input");
+  layout.outputs = copy(layout.outputs, layout.n_outputs, &store->outputs, "output");
+  layout.ports = copy(layout.ports, layout.n_ports, &store->ports, "port");
+  store->quantities.resize(layout.n_ports);
+  for (uint32_t p = 0; p < layout.n_ports; ++p)
+    store->ports[p].quantities = copy(store->ports[p].quantities, store->ports[p].n_quantities,
+                                      &store->quantities[p], "port quantity");
+  layout.targets = copy(layout.targets, layout.n_targets, &store->targets, "target");
   return layout;
 }
 
@@ -153,14 +185,14 @@ assembly::EdgeBlock BuildEdges(const PluginRegistry& registry, const std::string
                                const std::vector<ParamRule>& rules, const std::string& where,
                                const std::string& layer, const std::vector<Line>& lines,
                                const Network& net, const std::string& element,
-                               const std::vector<size_t>& dfs) {
+                               const std::vector<size_t>& dfs, LayoutStore* store) {
   const kron_model& m = registry.Require(model, where);
   if (m.kind != KRON_MODEL_EDGE) throw Error(where + ": " + model + " is not an edge model");
   CheckRuleNames(m, rules);
   assembly::EdgeBlock e;
   e.model = &m;
   e.layer = layer;
-  e.layout = Bind(m, where);
+  e.layout = Bind(m, where, store);
   // An edge model on the electrical layer must say so; one for a communication layer
   // binds to the layer it is placed on.
   if (e.layout.n_ports != 1 ||
@@ -332,7 +364,7 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     CheckRuleNames(m, nb.params);
     assembly::NodeBlock blk;
     blk.model = &m;
-    blk.layout = Bind(m, nb.where);
+    blk.layout = Bind(m, nb.where, &s.layouts.emplace_back());
     CheckNodeLayout(m, blk.layout, nb.layer, nb.where);
     blk.nv = blk.layout.n_vars;
     blk.ni = blk.layout.n_inputs;
@@ -396,14 +428,16 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     const LineBlock& lb = sc.lines;
     const std::string where = lb.where.empty() ? sc.path + ": [lines]" : lb.where;
     s.system.edges().push_back(BuildEdges(registry, lb.model, lb.params, where, "electrical",
-                                          net.lines, net, net.source + ": line ", dfs));
+                                          net.lines, net, net.source + ": line ", dfs,
+                                          &s.layouts.emplace_back()));
   }
   // Communication layers: generated over their participants, or read from a file.
   for (const LayerBlock& lb : sc.layers) {
     const std::vector<Line> links = assembly::LayerLinks(lb, net, s.topology);
     const std::string element = (lb.graph == "file" ? lb.file : lb.where) + ": link ";
     s.system.edges().push_back(
-        BuildEdges(registry, lb.model, lb.params, lb.where, lb.name, links, net, element, dfs));
+        BuildEdges(registry, lb.model, lb.params, lb.where, lb.name, links, net, element, dfs,
+                   &s.layouts.emplace_back()));
   }
 
   std::vector<std::string> ids(n_buses);

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "abi_arrays.h"
 #include "kron/engine/error.h"
 
 namespace kron {
@@ -18,6 +19,10 @@ namespace fs = std::filesystem;
 
 struct PluginRegistry::Library {
   void* handle = nullptr;
+  // The plugin's model table and parameter schemas in the engine's struct layout
+  // (abi_arrays.h); ModelInfo points here.
+  std::vector<kron_model> models;
+  std::vector<std::vector<kron_param_spec>> params;
   ~Library() {
     if (handle) dlclose(handle);
   }
@@ -95,18 +100,24 @@ bool PluginRegistry::LoadFile(const std::string& path) {
                 " or an unknown layout");
 
   // Check every model before accepting any, so a plugin is taken whole or not at all.
+  if (!plugins::CopyAbiArray(table->models, table->n_models, &lib->models))
+    return fail("its model table is missing or older than ABI 1.0");
+  lib->params.resize(lib->models.size());
   for (uint32_t k = 0; k < table->n_models; ++k) {
-    const kron_model& m = table->models[k];
+    kron_model& m = lib->models[k];
     const std::string id = m.id ? m.id : "";
-    if (m.struct_size < sizeof(kron_model) || id.empty() || !m.bind || !m.residual)
+    if (id.empty() || !m.bind || !m.residual)
       return fail("model " + std::to_string(k) + " ('" + id +
                   "') is incomplete: needs an id, bind and residual");
+    if (!plugins::CopyAbiArray(m.params, m.n_params, &lib->params[k]))
+      return fail("model '" + id + "': its parameter table is missing or older than ABI 1.0");
+    m.params = lib->params[k].data();
     if (const ModelInfo* other = Find(id))
       return fail("duplicate model id '" + id + "' (already provided by " + other->library + ")");
     for (uint32_t j = 0; j < k; ++j)
-      if (id == table->models[j].id) return fail("duplicate model id '" + id + "' in one plugin");
+      if (id == lib->models[j].id) return fail("duplicate model id '" + id + "' in one plugin");
   }
-  for (uint32_t k = 0; k < table->n_models; ++k) models_.push_back({&table->models[k], path});
+  for (const kron_model& m : lib->models) models_.push_back({&m, path});
   libraries_.push_back(std::move(lib));
   loaded_paths_.push_back(canonical);
   return true;
