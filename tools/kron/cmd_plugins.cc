@@ -1,6 +1,7 @@
 // kron plugins list, kron plugins check.
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "commands.h"
 #include "kron/engine/error.h"
@@ -29,13 +30,14 @@ int PluginsList(const Common& c) {
                   hi_open ? ")" : "]", p.doc);
     }
     // What it declares when bound: variables, inputs, outputs.
-    kron_layout l{};
-    l.struct_size = sizeof l;
-    char err[256] = {0};
-    if (m.bind(m.model_data, &l, err, sizeof err) != 0) {
-      std::printf("    (bind failed: %s)\n", err);
+    std::unique_ptr<BoundModel> bound;
+    try {
+      bound = std::make_unique<BoundModel>(m, "bind");
+    } catch (const Error& e) {
+      std::printf("    (%s)\n", e.what());
       continue;
     }
+    const kron_layout& l = bound->layout();
     for (uint32_t k = 0; k < l.n_vars; ++k)
       std::printf("    variable %s [%s], %s%s\n", l.vars[k].name, l.vars[k].unit,
                   l.vars[k].kind == KRON_VAR_DIFFERENTIAL ? "differential" : "algebraic",
@@ -46,6 +48,14 @@ int PluginsList(const Common& c) {
     for (uint32_t k = 0; k < l.n_outputs; ++k)
       std::printf("    output   %s [%s] = %s%s\n", l.outputs[k].name, l.outputs[k].unit,
                   l.outputs[k].derivative ? "d/dt " : "", l.vars[l.outputs[k].var].name);
+    for (uint32_t k = 0; l.event && k < l.n_targets; ++k)
+      std::printf("    sets     %s of the other nodes at its bus: %s\n", l.targets[k].param,
+                  l.targets[k].doc);
+    if (l.event)
+      std::printf("    discrete step at t = 0 and every '%s'\n",
+                  l.period_param >= 0 && uint32_t(l.period_param) < m.n_params
+                      ? m.params[l.period_param].name
+                      : "?");
   }
   for (const LoadFailure& f : registry.failures())
     std::printf("not loaded: %s: %s\n", f.path.c_str(), f.reason.c_str());

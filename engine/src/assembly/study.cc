@@ -14,7 +14,6 @@
 #include "../io/expression.h"
 #include "../io/number.h"
 #include "../io/param_rule.h"
-#include "../plugins/abi_arrays.h"
 #include "kron/engine/error.h"
 #include "layer_graph.h"
 #include "layer_links.h"
@@ -23,17 +22,6 @@
 
 namespace kron {
 
-namespace {
-// The arrays of one bound layout, copied into the engine's struct layout.
-struct LayoutStore {
-  std::vector<kron_var_spec> vars;
-  std::vector<kron_input_spec> inputs;
-  std::vector<kron_output_spec> outputs;
-  std::vector<kron_port_spec> ports;
-  std::vector<std::vector<kron_port_quantity>> quantities;
-  std::vector<kron_target_spec> targets;
-};
-}  // namespace
 
 struct Study::Impl {
   Scenario scenario;
@@ -46,8 +34,8 @@ struct Study::Impl {
     std::vector<long> block, instance;
   };
   std::map<std::string, Placement> placement;
-  // The bound layouts' arrays, in the engine's struct layout; a list keeps them in place.
-  std::list<LayoutStore> layouts;
+  // The bound model types, which own the arrays their layouts point into.
+  std::list<BoundModel> layouts;
   const assembly::NodeBlock* Find(size_t bus, const std::string& layer, long* k) const {
     auto it = placement.find(layer);
     if (it == placement.end() || it->second.block[bus] < 0) return nullptr;
@@ -101,29 +89,9 @@ const ParamRule* FindRule(const std::vector<ParamRule>& rules, const std::string
   return nullptr;
 }
 
-// Bind a model type: its layout, with the plugin's arrays copied into the engine's struct
-// layout (see plugins/abi_arrays.h) in `store`, which must outlive the layout.
-kron_layout Bind(const kron_model& m, const std::string& where, LayoutStore* store) {
-  kron_layout layout{};
-  layout.struct_size = sizeof(kron_layout);
-  char err[512] = {0};
-  if (m.bind(m.model_data, &layout, err, sizeof err) != 0)
-    throw Error(where + ": " + m.id + " refused to bind: " + err);
-  auto copy = [&](const auto* array, size_t count, auto* out, const char* what) {
-    if (!plugins::CopyAbiArray(array, count, out))
-      throw Error(where + ": " + m.id + ": its " + what + " table is missing or older than ABI 1.0");
-    return out->data();
-  };
-  layout.vars = copy(layout.vars, layout.n_vars, &store->vars, "variable");
-  layout.inputs = copy(layout.inputs, layout.n_inputs, &store->inputs, "input");
-  layout.outputs = copy(layout.outputs, layout.n_outputs, &store->outputs, "output");
-  layout.ports = copy(layout.ports, layout.n_ports, &store->ports, "port");
-  store->quantities.resize(layout.n_ports);
-  for (uint32_t p = 0; p < layout.n_ports; ++p)
-    store->ports[p].quantities = copy(store->ports[p].quantities, store->ports[p].n_quantities,
-                                      &store->quantities[p], "port quantity");
-  layout.targets = copy(layout.targets, layout.n_targets, &store->targets, "target");
-  return layout;
+// Bind a model type; `store` keeps the bound arrays the layout points into.
+kron_layout Bind(const kron_model& m, const std::string& where, std::list<BoundModel>* store) {
+  return store->emplace_back(m, where).layout();
 }
 
 // A node on the electrical layer has exactly one port, on that layer; a node on another
@@ -185,7 +153,7 @@ assembly::EdgeBlock BuildEdges(const PluginRegistry& registry, const std::string
                                const std::vector<ParamRule>& rules, const std::string& where,
                                const std::string& layer, const std::vector<Line>& lines,
                                const Network& net, const std::string& element,
-                               const std::vector<size_t>& dfs, LayoutStore* store) {
+                               const std::vector<size_t>& dfs, std::list<BoundModel>* store) {
   const kron_model& m = registry.Require(model, where);
   if (m.kind != KRON_MODEL_EDGE) throw Error(where + ": " + model + " is not an edge model");
   CheckRuleNames(m, rules);
@@ -364,7 +332,7 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     CheckRuleNames(m, nb.params);
     assembly::NodeBlock blk;
     blk.model = &m;
-    blk.layout = Bind(m, nb.where, &s.layouts.emplace_back());
+    blk.layout = Bind(m, nb.where, &s.layouts);
     CheckNodeLayout(m, blk.layout, nb.layer, nb.where);
     blk.nv = blk.layout.n_vars;
     blk.ni = blk.layout.n_inputs;
@@ -429,7 +397,7 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     const std::string where = lb.where.empty() ? sc.path + ": [lines]" : lb.where;
     s.system.edges().push_back(BuildEdges(registry, lb.model, lb.params, where, "electrical",
                                           net.lines, net, net.source + ": line ", dfs,
-                                          &s.layouts.emplace_back()));
+                                          &s.layouts));
   }
   // Communication layers: generated over their participants, or read from a file.
   for (const LayerBlock& lb : sc.layers) {
@@ -437,7 +405,7 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
     const std::string element = (lb.graph == "file" ? lb.file : lb.where) + ": link ";
     s.system.edges().push_back(
         BuildEdges(registry, lb.model, lb.params, lb.where, lb.name, links, net, element, dfs,
-                   &s.layouts.emplace_back()));
+                   &s.layouts));
   }
 
   std::vector<std::string> ids(n_buses);

@@ -123,6 +123,42 @@ bool PluginRegistry::LoadFile(const std::string& path) {
   return true;
 }
 
+struct BoundModel::Arrays {
+  std::vector<kron_var_spec> vars;
+  std::vector<kron_input_spec> inputs;
+  std::vector<kron_output_spec> outputs;
+  std::vector<kron_port_spec> ports;
+  std::vector<std::vector<kron_port_quantity>> quantities;
+  std::vector<kron_target_spec> targets;
+};
+
+BoundModel::BoundModel(const kron_model& m, const std::string& where)
+    : arrays_(std::make_unique<Arrays>()) {
+  layout_.struct_size = sizeof(kron_layout);
+  char err[512] = {0};
+  if (m.bind(m.model_data, &layout_, err, sizeof err) != 0)
+    throw Error(where + ": " + m.id + " refused to bind: " + err);
+  auto copy = [&](const auto* array, size_t count, auto* out, const char* what) {
+    if (!plugins::CopyAbiArray(array, count, out))
+      throw Error(where + ": " + m.id + ": its " + what + " table is missing or older than ABI 1.0");
+    return out->data();
+  };
+  Arrays& a = *arrays_;
+  layout_.vars = copy(layout_.vars, layout_.n_vars, &a.vars, "variable");
+  layout_.inputs = copy(layout_.inputs, layout_.n_inputs, &a.inputs, "input");
+  layout_.outputs = copy(layout_.outputs, layout_.n_outputs, &a.outputs, "output");
+  layout_.ports = copy(layout_.ports, layout_.n_ports, &a.ports, "port");
+  a.quantities.resize(layout_.n_ports);
+  for (uint32_t p = 0; p < layout_.n_ports; ++p)
+    a.ports[p].quantities =
+        copy(a.ports[p].quantities, a.ports[p].n_quantities, &a.quantities[p], "port quantity");
+  layout_.targets = copy(layout_.targets, layout_.n_targets, &a.targets, "target");
+}
+
+BoundModel::~BoundModel() = default;
+BoundModel::BoundModel(BoundModel&&) noexcept = default;
+BoundModel& BoundModel::operator=(BoundModel&&) noexcept = default;
+
 const ModelInfo* PluginRegistry::Find(const std::string& id) const {
   for (const ModelInfo& m : models_)
     if (id == m.model->id) return &m;

@@ -21,6 +21,25 @@ struct ModelInfo {
   std::string library;  ///< file it came from
 };
 
+/// A model type bound once (kron_model::bind), with the arrays of its layout copied into
+/// the engine's struct layout, whatever ABI minor the plugin was built for (a plugin lays
+/// out its arrays with its own struct sizes). Throws Error naming `where` when the plugin
+/// refuses to bind or a table is missing or older than ABI 1.0.
+class BoundModel {
+ public:
+  BoundModel(const kron_model& model, const std::string& where);
+  ~BoundModel();
+  BoundModel(BoundModel&&) noexcept;
+  BoundModel& operator=(BoundModel&&) noexcept;
+  /// Valid as long as this object (its arrays live here).
+  const kron_layout& layout() const { return layout_; }
+
+ private:
+  struct Arrays;
+  std::unique_ptr<Arrays> arrays_;
+  kron_layout layout_{};
+};
+
 struct LoadFailure {
   std::string path;
   std::string reason;
