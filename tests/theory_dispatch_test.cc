@@ -189,6 +189,9 @@ TEST(Dispatch, DcAndAcAgreeOnATreeWithABindingLine) {
   const double m_s = -need_s / inv_s, m_rest = -need_rest / inv_rest;
   for (size_t k = 0; k < dc.units.size(); ++k)
     EXPECT_NEAR(dc.alpha[k] * dc.u[k], in_s[dc.units[k]] ? m_s : m_rest, 1e-8) << k;
+  // The balance multipliers are the nodal prices: the side's marginal cost at every bus.
+  for (size_t b = 0; b < net.buses.size(); ++b)
+    EXPECT_NEAR(dc.price[b], in_s[b] ? m_s : m_rest, 1e-7) << net.buses[b].id;
   // Dual feasibility: the limit binds against the importing side.
   EXPECT_GT(into_s > 0 ? m_s : m_rest, into_s > 0 ? m_rest : m_s);
 }

@@ -46,6 +46,17 @@ nlohmann::ordered_json ToJson(const Network& net, const DispatchResult& r) {
   for (size_t l : r.lines_at_limit) lines.push_back(net.LineName(l));
   j["units_at_limit"] = at_limit;
   j["lines_at_limit"] = lines;
+  nlohmann::ordered_json buses = nlohmann::ordered_json::array(),
+                         flows = nlohmann::ordered_json::array();
+  for (size_t b = 0; b < net.buses.size(); ++b)
+    buses.push_back({{"bus", net.buses[b].id},
+                     {r.ac ? "theta" : "delta", r.angle[b]},
+                     {"p_e", r.p_e[b]},
+                     {"price", r.price[b]}});
+  for (size_t l = 0; l < net.lines.size(); ++l)
+    flows.push_back({{"line", net.LineName(l)}, {"flow", r.flow[l]}});
+  j["buses"] = buses;
+  j["flows"] = flows;
   return j;
 }
 
