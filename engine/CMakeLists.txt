@@ -45,6 +45,7 @@ add_library(kron_engine STATIC
   src/solver/fast_vector_ops.cc
   src/solver/steady_state.cc
   src/solver/small_signal.cc
+  src/solver/rightmost_eigenvalues.cc
   src/solver/dispatch.cc
   src/solver/droop_design.cc
   src/solver/tree_ordering.cc
