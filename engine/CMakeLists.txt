@@ -57,3 +57,6 @@ target_link_libraries(kron_engine
   PRIVATE Boost::headers Boost::graph Eigen3::Eigen nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
           PkgConfig::IPOPT ${SUNDIALS_LIBRARIES} ${KLU_LIBRARY} ${CMAKE_DL_LIBS})
 set_source_files_properties(src/solver/fast_vector_ops.cc PROPERTIES COMPILE_OPTIONS "-O3")
+# GCC 12 reports a use-after-free inside Eigen's aligned_free as Spectra inlines it (a
+# false positive of -Wuse-after-free=2 on Eigen's own allocator).
+set_source_files_properties(src/solver/rightmost_eigenvalues.cc PROPERTIES COMPILE_OPTIONS "-Wno-use-after-free")
