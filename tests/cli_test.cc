@@ -92,6 +92,19 @@ TEST(Cli, Dispatch) {
   const KronRun s = Kron("steady " + dir.Path("opt.toml"));
   EXPECT_EQ(s.code, 0) << s.out;
   EXPECT_EQ(Kron("dispatch " + econ + " --setpoint x.csv").code, 1);
+  // Droop units without a cost share the load too: said when the design is written.
+  const std::string partial = dir.File(
+      "partial.toml", "format = \"kron-scenario/1\"\nname = \"p\"\nnetwork = \"" +
+                          test::Ieee37() +
+                          "\"\n[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\n"
+                          "D = 0.05\nP_star = \"0.6 * rating\"\n[[node]]\nmodel = "
+                          "\"kron.load.constant_power\"\nselect = \"rest\"\nP_star = \"-p_load\"\n"
+                          "[dispatch]\nselect = [\"DG799\", \"DG701\"]\nalpha = 1.0\n"
+                          "generation_limits = false\n");
+  const KronRun p = Kron("dispatch " + partial + " --write " + dir.Path("p.toml"));
+  EXPECT_EQ(p.code, 0) << p.out;
+  EXPECT_NE(p.out.find("warning: bus DG712 has droop (D = 0.05) but no cost"), std::string::npos)
+      << p.out;
   EXPECT_EQ(Kron("dispatch " + kPrimary).code, 1);  // no [dispatch]
 
   // A meshed network: the two problems differ in the loop flows, and kron says so.

@@ -112,6 +112,19 @@ int Dispatch(const Common& c, const DispatchOptions& o) {
     how = "D_i = β / α_i (Theorem 5.2), β = " +
           std::to_string(droop[0].second * DispatchCosts(*study)[0].second);
   }
+  if (!o.write.empty() && o.setpoint.empty()) {
+    // Theorem 5.2 holds when every droop unit is a dispatchable one.
+    std::vector<bool> unit(net.buses.size(), false);
+    for (const auto& [b, d] : droop) unit[b] = true;
+    double d = 0;
+    for (size_t b = 0; b < net.buses.size(); ++b)
+      if (!unit[b] && study->NodeParam(b, "D", &d) && d != 0)
+        std::fprintf(stderr,
+                     "kron: warning: bus %s has droop (D = %g) but no cost in [dispatch]: it "
+                     "shares the load too, so the written scenario's steady state is not the "
+                     "dispatch optimum\n",
+                     net.buses[b].id.c_str(), d);
+  }
   if (!o.write.empty()) {
     WriteScenarioWithDroop(*study, droop, o.write,
                            "written by kron dispatch from " + o.scenario + ":\n" + how);
