@@ -264,6 +264,8 @@ std::vector<std::pair<size_t, double>> DispatchCosts(const Study& study) {
                   " has no parameter D)");
     if (!study.system().BusInService(b)) continue;  // unplugged: not dispatchable now
     const double v = alpha.At(bus.id, [&](const std::string& name, double* x) {
+      if (name == "total_load") return *x = net.TotalLoad(), true;  // as in node rules
+      if (name == "total_rating") return *x = net.TotalRating(), true;
       return FindAttribute(bus, name, x);
     });
     if (!(v > 0) || !std::isfinite(v))
