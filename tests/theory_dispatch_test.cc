@@ -4,6 +4,8 @@
 // refusal of bad requests.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <algorithm>
 #include <numeric>
 
@@ -194,6 +196,43 @@ TEST(Dispatch, DcAndAcAgreeOnATreeWithABindingLine) {
     EXPECT_NEAR(dc.price[b], in_s[b] ? m_s : m_rest, 1e-7) << net.buses[b].id;
   // Dual feasibility: the limit binds against the importing side.
   EXPECT_GT(into_s > 0 ? m_s : m_rest, into_s > 0 ? m_rest : m_s);
+}
+
+// A line's own angle limit (its attribute gamma) overrides the [dispatch] one: the line
+// to DG799, limited to 60 % of its unconstrained flow, binds alone.
+TEST(Dispatch, LineOwnAngleLimitBinds) {
+  test::TempDir dir;
+  auto free_study = test::BuildStudy(EconomicScenario(dir, false));
+  const Network& net = free_study->network();
+  const DispatchResult free_dc = SolveDispatch(*free_study, false);
+  const size_t dg799 = net.BusIndex("DG799", "");
+  size_t line = 0;
+  while (net.lines[line].from != dg799 && net.lines[line].to != dg799) ++line;
+  const double a = free_study->system().LineSlopes()[line];
+  const double sin_gamma = 0.6 * std::abs(free_dc.flow[line]) / a;
+  Network limited = net;
+  limited.lines[line].extra.emplace_back("gamma", std::asin(sin_gamma));
+  const std::string path = dir.Path("limited.json");
+  WriteNetwork(limited, path);
+  std::string text;
+  {
+    std::ifstream in(EconomicScenario(dir, false));
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const size_t at = text.find(test::Ieee37());
+  text.replace(at, test::Ieee37().size(), path);
+  auto study = test::BuildStudy(dir.File("limited.toml", text));
+  for (bool ac : {false, true}) {
+    const DispatchResult r = SolveDispatch(*study, ac);
+    ASSERT_EQ(r.lines_at_limit, std::vector<size_t>{line}) << (ac ? "AC" : "DC");
+    EXPECT_NEAR(std::abs(r.flow[line]), sin_gamma * a, 1e-8);
+  }
+  Network bad = net;
+  bad.lines[line].extra.emplace_back("gamma", 2.0);
+  WriteNetwork(bad, path);
+  auto refused = test::BuildStudy(dir.File("limited.toml", text));
+  test::ExpectError([&] { SolveDispatch(*refused, false); },
+                    {"limited.json", "angle limit gamma = 2", "(0, π/2)"});
 }
 
 // A generation limit: the cheap unit saturates at P̄; KKT: the free units share at one

@@ -31,8 +31,8 @@ struct Problem {
   std::vector<size_t> lines;    // in service
   std::vector<size_t> from, to;
   std::vector<double> a;        // slope a_ij per line in `lines`
+  std::vector<double> limit;    // per line in `lines`: on |θ_i − θ_j| (AC), |δ_i − δ_j| (DC)
   std::vector<bool> reference;  // per bus: fixed angle 0
-  double angle_limit = 0;       // on |θ_i − θ_j| (AC) or |δ_i − δ_j| (DC)
   bool ac = false;
 };
 
@@ -88,19 +88,24 @@ Problem Gather(Study& study, bool ac) {
     throw Error("dispatch: the AC problem (9) is that of lossless lines with fixed voltages "
                 "(kron.line.inductive); the scenario's lines are " +
                 study.scenario().lines.model + " (the DC problem (31) takes any line model)");
+  // A line's own angle limit (its attribute gamma, rad) overrides the [dispatch] one.
   const std::vector<double> slope = sys.LineSlopes();
   for (size_t l = 0; l < net.lines.size(); ++l) {
     if (!sys.LineInService(l)) continue;
+    double gamma = spec.gamma;
+    if (FindAttribute(net.lines[l], "gamma", &gamma) && !(gamma > 0 && gamma < M_PI / 2))
+      throw Error(net.source + ": line " + net.LineName(l) + ": angle limit gamma = " +
+                  Num(gamma) + " must be in (0, π/2)");
     p.lines.push_back(l);
     p.from.push_back(net.lines[l].from);
     p.to.push_back(net.lines[l].to);
     p.a.push_back(slope[l]);
+    p.limit.push_back(ac ? gamma : std::sin(gamma));
   }
   p.reference.assign(p.n, false);
   std::vector<bool> seen(topo.n_islands, false);
   for (size_t b : topo.bfs_order)
     if (!seen[topo.island[b]]) seen[topo.island[b]] = true, p.reference[b] = true;
-  p.angle_limit = ac ? spec.gamma : std::sin(spec.gamma);
   return p;
 }
 
@@ -128,7 +133,7 @@ class DispatchNlp : public Ipopt::TNLP {
     }
     for (size_t k = 0; k < p_.units.size(); ++k) x_l[p_.n + k] = p_.u_lo[k], x_u[p_.n + k] = p_.u_hi[k];
     for (size_t l = 0; l < p_.lines.size(); ++l)
-      g_l[p_.n + l] = -p_.angle_limit, g_u[p_.n + l] = p_.angle_limit;
+      g_l[p_.n + l] = -p_.limit[l], g_u[p_.n + l] = p_.limit[l];
     return true;
   }
 
@@ -297,9 +302,9 @@ DispatchResult SolveDispatch(Study& study, bool ac) {
   const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
   const char* problem = ac ? "AC dispatch (9)" : "DC dispatch (31)";
   if (status == Ipopt::Infeasible_Problem_Detected)
-    throw Error(std::string(problem) +
-                " is infeasible: the line angle limit γ = " + Num(study.scenario().dispatch.gamma) +
-                " rad cannot carry the load within the generation limits");
+    throw Error(std::string(problem) + " is infeasible: the line angle limits (γ = " +
+                Num(study.scenario().dispatch.gamma) +
+                " rad, or a line's own gamma) cannot carry the load within the generation limits");
   if (status != Ipopt::Solve_Succeeded && status != Ipopt::Solved_To_Acceptable_Level)
     throw Error(std::string(problem) + ": Ipopt failed (status " + std::to_string(int(status)) +
                 ")");
@@ -315,7 +320,7 @@ DispatchResult SolveDispatch(Study& study, bool ac) {
     r.flow[p.lines[l]] = f;
     r.p_e[p.from[l]] += f;
     r.p_e[p.to[l]] -= f;
-    if (std::abs(d) > p.angle_limit * (1 - tol)) r.lines_at_limit.push_back(p.lines[l]);
+    if (std::abs(d) > p.limit[l] * (1 - tol)) r.lines_at_limit.push_back(p.lines[l]);
   }
   for (size_t k = 0; k < p.units.size(); ++k)
     if (study.scenario().dispatch.generation_limits &&
