@@ -65,15 +65,21 @@ void Print(const Network& net, const char* name, const DispatchResult& r) {
   std::printf("%s: cost %.10g, %d Ipopt iterations; marginal costs α_i u_i %.8g … %.8g%s\n", name,
               r.cost, r.iterations, lo, hi, hi - lo < 1e-8 ? " (equal)" : "");
   std::printf("  %-12s %12s %14s %14s %14s\n", "unit", "alpha", "u", "P_e", "alpha*u");
-  for (size_t k = 0; k < r.units.size(); ++k) {
+  const size_t shown = std::min<size_t>(r.units.size(), 40);
+  for (size_t k = 0; k < shown; ++k) {
     const bool limit = std::find(r.units_at_limit.begin(), r.units_at_limit.end(), k) !=
                        r.units_at_limit.end();
     std::printf("  %-12s %12.6g %+14.8f %+14.8f %+14.8f%s\n", net.buses[r.units[k]].id.c_str(),
                 r.alpha[k], r.u[k], r.p_e[r.units[k]], r.alpha[k] * r.u[k],
                 limit ? "  at its limit" : "");
   }
-  for (size_t l : r.lines_at_limit)
-    std::printf("  line %s at its angle limit\n", net.LineName(l).c_str());
+  if (shown < r.units.size())
+    std::printf("  … %zu more units (--json lists them all), %zu of all at their limits\n",
+                r.units.size() - shown, r.units_at_limit.size());
+  for (size_t i = 0; i < std::min<size_t>(r.lines_at_limit.size(), 40); ++i)
+    std::printf("  line %s at its angle limit\n", net.LineName(r.lines_at_limit[i]).c_str());
+  if (r.lines_at_limit.size() > 40)
+    std::printf("  … %zu lines at their angle limits in all\n", r.lines_at_limit.size());
 }
 
 }  // namespace
