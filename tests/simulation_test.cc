@@ -1,6 +1,8 @@
 // Output files, consistent starts, and what a failed run leaves behind.
 #include "kron/engine/simulation.h"
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -50,6 +52,38 @@ TEST(Simulation, SteadyStartStaysPut) {
   for (double w : r.omega) EXPECT_NEAR(w, r.omega_sync[0], 1e-9);
   // The angles rotate at ω_sync: θ(3) − θ*(0) = 3 ω_sync at the reference bus.
   EXPECT_NEAR(r.theta[0], 3 * r.omega_sync[0], 1e-7);
+}
+
+// Angles are defined up to a rotation, which under droop grows as ω_sync t. The error
+// control takes each island's reference angle out, so the same load step integrates the
+// same way at t = 1 s and at t = 300 s, when every angle has rotated by ~50 rad.
+TEST(Simulation, AccuracyDoesNotDependOnTheRotatingFrame) {
+  TempDir dir;
+  auto run = [&](double t_event) {
+    char extra[512];
+    std::snprintf(extra, sizeof extra,
+                  "[[event]]\nt = %g\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
+                  "[solver]\nt_end = %g\nrtol = 1e-6\natol = 1e-8\n"
+                  "[record]\ninterval = 0.01\nbuses = [\"DG799\"]\n",
+                  t_event, t_event + 1.0);
+    auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843",
+                                                      "0.6 * rating", extra));
+    const std::string out = dir.Path("out" + std::to_string(int(t_event)));
+    const SimulationResult r = Simulate(*study, SimulationOptions{out, false});
+    EXPECT_TRUE(r.ok) << r.error;
+    std::vector<double> omega;  // the second after the event
+    for (const std::string& row : Lines(out + "/timeseries.csv")) {
+      double t = 0, w = 0;
+      if (std::sscanf(row.c_str(), "%lf,%lf", &t, &w) == 2 && t > t_event + 1e-9) omega.push_back(w);
+    }
+    return omega;
+  };
+  const std::vector<double> early = run(1.0), late = run(300.0);
+  ASSERT_EQ(early.size(), late.size());
+  ASSERT_GT(early.size(), 90u);
+  double worst = 0;
+  for (size_t i = 0; i < early.size(); ++i) worst = std::max(worst, std::abs(early[i] - late[i]));
+  EXPECT_LT(worst, 1e-7);  // the frequency dips by 0.5 rad/s; rtol 1e-6
 }
 
 TEST(Simulation, SolverFailureReportsAndKeepsOutput) {

@@ -36,7 +36,40 @@ struct Context {
   assembly::System* sys;
   assembly::SparsePattern pattern;
   std::string last_ida_message;
+  double rtol = 0.0, atol = 0.0;
+  std::vector<long> angle_ref;  // per variable: its island's reference angle, −1 if no angle
 };
+
+// The reference angle of each angle variable: the potential of the first bus of its
+// island, as in the steady state. Recomputed when a line event changes the islands.
+std::vector<long> AngleReferences(const Study& study) {
+  const assembly::System& sys = study.system();
+  const Topology& topo = study.topology();
+  std::vector<long> ref_of_island(topo.n_islands, -1), out(sys.size(), -1);
+  for (size_t b : topo.bfs_order)
+    if (ref_of_island[topo.island[b]] < 0) ref_of_island[topo.island[b]] = sys.bus_potential()[b];
+  for (size_t v = 0; v < sys.size(); ++v)
+    if (sys.angle()[v]) out[v] = ref_of_island[topo.island[sys.bus_of_variable()[v]]];
+  return out;
+}
+
+// IDA's error weights w_i = 1 / (rtol |y_i| + atol), but for an angle with |θ_i − θ_ref|,
+// its island's reference angle taken out. Angles are defined up to a rotation common to
+// the island, which under droop grows as ω_sync t: weighing |θ_i| would loosen the control
+// of every angle as the frame drifts (measured: a load step at t = 900 s on a 10⁴-bus
+// feeder at ω_sync = −0.5 rad/s came out with frequency errors of 3e-3 rad/s against the
+// same step at t = 1 s, for rtol = 1e-6). With the reference out, the weights do not
+// depend on the frame.
+int ErrorWeights(N_Vector y, N_Vector ewt, void* data) {
+  const auto* c = static_cast<const Context*>(data);
+  const double* v = N_VGetArrayPointer(y);
+  double* w = N_VGetArrayPointer(ewt);
+  for (size_t i = 0; i < c->angle_ref.size(); ++i) {
+    const long r = c->angle_ref[i];
+    w[i] = 1.0 / (c->rtol * std::abs(r < 0 ? v[i] : v[i] - v[r]) + c->atol);
+  }
+  return 0;
+}
 
 int ResidualFn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
   auto* c = static_cast<Context*>(data);
@@ -259,7 +292,8 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   io::TimeseriesWriter csv(opt.out_dir, rec_ids);
 
   // SUNDIALS objects.
-  Context c{&sys, assembly::BuildPattern(long(n), sys.contrib_row(), sys.contrib_col()), {}};
+  Context c{&sys, assembly::BuildPattern(long(n), sys.contrib_row(), sys.contrib_col()), {},
+            sc.solver.rtol, sc.solver.atol, AngleReferences(study)};
   Ida ida;
   if (SUNContext_Create(nullptr, &ida.ctx) != 0) throw Error("SUNContext_Create failed");
   ida.y = N_VNew_Serial(long(n), ida.ctx);
@@ -279,8 +313,8 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   ida.mem = IDACreate(ida.ctx);
   IDASetErrHandlerFn(ida.mem, &ErrorHandler, &c);
   Check(IDAInit(ida.mem, &ResidualFn, 0.0, ida.y, ida.yp), "init", c);
-  Check(IDASStolerances(ida.mem, sc.solver.rtol, sc.solver.atol), "tolerances", c);
   Check(IDASetUserData(ida.mem, &c), "user data", c);
+  Check(IDAWFtolerances(ida.mem, &ErrorWeights), "tolerances", c);
   Check(IDASetId(ida.mem, ida.id), "id", c);
   // Index 1: the algebraic variables follow the differential ones; keeping them out of
   // the local error test lets the step size follow the dynamics.
@@ -413,7 +447,10 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
         try {
           timed(&res.stats.steady_s, [&] {
             // New islands need a new shifted system; the integrator keeps its pattern.
-            if (topology_changed) steady_solver = std::make_unique<SteadySolver>(study);
+            if (topology_changed) {
+              steady_solver = std::make_unique<SteadySolver>(study);
+              c.angle_ref = AngleReferences(study);
+            }
             steady_solver->Check(t);
           });
         } catch (const NonUniqueSteadyState&) {
