@@ -291,6 +291,9 @@ DispatchResult SolveDispatch(Study& study, bool ac) {
   app->Options()->SetNumericValue("tol", 1e-12);
   app->Options()->SetNumericValue("constr_viol_tol", 1e-12);
   app->Options()->SetNumericValue("bound_relax_factor", 0.0);  // limits exactly as given
+  // MUMPS with METIS's nested dissection (Debian's MUMPS has it): 8.0 → 5.8 s for the
+  // 10⁵-bus DC problem, against MUMPS's automatic choice (docs/performance.md).
+  app->Options()->SetIntegerValue("mumps_pivot_order", 5);
   app->Options()->SetIntegerValue("max_iter", 500);
   if (!ac) {
     app->Options()->SetStringValue("jac_c_constant", "yes");
