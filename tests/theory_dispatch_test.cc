@@ -314,6 +314,13 @@ TEST(Dispatch, BadRequestsAreRefusedWithTheReason) {
   test::ExpectError(
       [&] { SolveDispatch(*study("[dispatch]\nselect = [\"701\"]\nalpha = 1.0\n"), false); },
       {"bus 701 has no droop unit", "kron.load.constant_power"});
+  test::ExpectError(
+      [&] {
+        SolveDispatch(*study("[[node]]\nmodel = \"kron.inverter.droop\"\nselect = [\"702\"]\n"
+                             "D = 0.05\nP_star = 0.0\n[dispatch]\nselect = [\"702\", \"DG799\"]\nalpha = 1.0\n"),
+                      false);
+      },
+      {"bus 702 has rating 0", "generation_limits = false"});
   test::ExpectError([&] { SolveDispatch(*study(DispatchBlock(), "-2 * p_load"), false); },
                     {"dispatch is infeasible", "must supply 4.914", "outside [0, 3.8]"});
   test::ExpectError([&] { SolveDispatch(*study(DispatchBlock(kAlpha, "gamma = 0.001\n")), true); },

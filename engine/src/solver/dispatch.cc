@@ -81,6 +81,10 @@ Problem Gather(Study& study, bool ac) {
   }
   for (size_t k = 0; k < p.units.size(); ++k) {
     const size_t b = p.units[k];
+    if (spec.generation_limits && !(net.buses[b].rating > 0))
+      throw Error(spec.where + ": [dispatch] bus " + net.buses[b].id +
+                  " has rating 0, so 0 ≤ P_e ≤ P̄ leaves it nothing to dispatch; give the bus a "
+                  "rating or set generation_limits = false");
     p.u_lo.push_back(spec.generation_limits ? -p.p_star[b] : -kInf);
     p.u_hi.push_back(spec.generation_limits ? net.buses[b].rating - p.p_star[b] : kInf);
   }
