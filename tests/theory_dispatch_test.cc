@@ -260,7 +260,8 @@ TEST(Dispatch, GenerationLimitSatisfiesKkt) {
       if (k != sat) inv += 1 / r.alpha[k];
     const double m = need / inv;
     for (size_t k = 0; k < r.units.size(); ++k) {
-      if (k != sat) EXPECT_NEAR(r.alpha[k] * r.u[k], m, 1e-8) << k;
+      if (k == sat) continue;
+      EXPECT_NEAR(r.alpha[k] * r.u[k], m, 1e-8) << k;
     }
     EXPECT_LT(r.alpha[sat] * r.u[sat], m);
   }

@@ -22,12 +22,13 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
   SteadySolver solver(*study);
   const SteadyState s = solver.Solve();
   const SteadySolver::DcNetwork dc = solver.Dc();  // P̃ and ξ of Theorem 3.2
-  // The most loaded lines, |ξ| / a descending.
+  // The five most loaded lines, |ξ| / a descending.
   std::vector<size_t> by_load(net.lines.size());
   for (size_t l = 0; l < by_load.size(); ++l) by_load[l] = l;
   auto load_of = [&](size_t l) { return std::abs(dc.flows[l]) / dc.capacities[l]; };
-  std::sort(by_load.begin(), by_load.end(),
-            [&](size_t x, size_t y) { return load_of(x) > load_of(y); });
+  const size_t shown = std::min<size_t>(5, by_load.size());
+  std::partial_sort(by_load.begin(), by_load.begin() + long(shown), by_load.end(),
+                    [&](size_t x, size_t y) { return load_of(x) > load_of(y); });
   // Sharing (Theorem 3.3) and injection limits 0 ≤ P_e,i ≤ P̄_i over the sources.
   double share_min = HUGE_VAL, share_max = -HUGE_VAL;
   std::vector<std::string> over;
@@ -99,7 +100,7 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
                 s.omega.size() > 1 ? ("[" + std::to_string(i) + "]").c_str() : "", s.omega[i]);
   std::printf("%s\n", DescribeFeasibility(*study, s.feasibility).c_str());
   std::printf("most loaded lines (ξ from → to, a, |ξ|/a, θ_i − θ_j = arcsin(ξ/a) on a tree):\n");
-  for (size_t i = 0; i < std::min<size_t>(5, by_load.size()); ++i) {
+  for (size_t i = 0; i < shown; ++i) {
     const size_t l = by_load[i];
     std::printf("  %-16s ξ = %+.6f pu  a = %.6g pu  %.6f  Δθ = %+.8f rad\n",
                 net.LineName(l).c_str(), dc.flows[l], dc.capacities[l], load_of(l),

@@ -15,14 +15,19 @@
 namespace kron::cli {
 namespace {
 
+// Per unit: whether it is at a generation limit.
+std::vector<bool> AtLimit(const DispatchResult& r) {
+  std::vector<bool> at(r.units.size(), false);
+  for (size_t k : r.units_at_limit) at[k] = true;
+  return at;
+}
+
 // Marginal costs α_i u_i of the units off their limits: equal at the optimum.
 std::pair<double, double> MarginalCostRange(const DispatchResult& r) {
   double lo = HUGE_VAL, hi = -HUGE_VAL;
-  for (size_t k = 0; k < r.units.size(); ++k) {
-    if (std::find(r.units_at_limit.begin(), r.units_at_limit.end(), k) != r.units_at_limit.end())
-      continue;
-    lo = std::min(lo, r.alpha[k] * r.u[k]), hi = std::max(hi, r.alpha[k] * r.u[k]);
-  }
+  const std::vector<bool> at = AtLimit(r);
+  for (size_t k = 0; k < r.units.size(); ++k)
+    if (!at[k]) lo = std::min(lo, r.alpha[k] * r.u[k]), hi = std::max(hi, r.alpha[k] * r.u[k]);
   return {lo, hi};
 }
 
@@ -66,9 +71,9 @@ void Print(const Network& net, const char* name, const DispatchResult& r) {
               r.cost, r.iterations, lo, hi, hi - lo < 1e-8 ? " (equal)" : "");
   std::printf("  %-12s %12s %14s %14s %14s\n", "unit", "alpha", "u", "P_e", "alpha*u");
   const size_t shown = std::min<size_t>(r.units.size(), 40);
+  const std::vector<bool> at = AtLimit(r);
   for (size_t k = 0; k < shown; ++k) {
-    const bool limit = std::find(r.units_at_limit.begin(), r.units_at_limit.end(), k) !=
-                       r.units_at_limit.end();
+    const bool limit = at[k];
     std::printf("  %-12s %12.6g %+14.8f %+14.8f %+14.8f%s\n", net.buses[r.units[k]].id.c_str(),
                 r.alpha[k], r.u[k], r.p_e[r.units[k]], r.alpha[k] * r.u[k],
                 limit ? "  at its limit" : "");
