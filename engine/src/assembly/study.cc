@@ -36,6 +36,7 @@ struct Study::Impl {
   std::map<std::string, Placement> placement;
   // The bound model types, which own the arrays their layouts point into.
   std::list<BoundModel> layouts;
+  std::unique_ptr<assembly::Supervisors> supervisors;
   const assembly::NodeBlock* Find(size_t bus, const std::string& layer, long* k) const {
     auto it = placement.find(layer);
     if (it == placement.end() || it->second.block[bus] < 0) return nullptr;
@@ -286,7 +287,7 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
   s.topology = AnalyzeTopology(s.network);
   const Network& net = s.network;
   const size_t n_buses = net.buses.size();
-  const double total_load = net.TotalLoad(), total_rating = net.TotalRating();
+  const io::BusNames names(net);  // what node parameter rules may name
 
   // Node placement, layer by layer: explicit selectors first, then "rest" takes what is
   // left on its layer. One node per bus and layer; every bus needs an electrical node.
@@ -354,12 +355,8 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
       }
     }
     const Bus* bus = nullptr;  // the bus whose rules are being evaluated
-    const std::function<bool(const std::string&, double*)> lookup = [&](const std::string& name,
-                                                                        double* v) {
-      if (name == "total_load") return *v = total_load, true;
-      if (name == "total_rating") return *v = total_rating, true;
-      return FindAttribute(*bus, name, v);
-    };
+    const std::function<bool(const std::string&, double*)> lookup =
+        [&](const std::string& name, double* v) { return names.Find(*bus, name, v); };
     for (size_t k = 0; k < blk.count; ++k) {
       bus = &net.buses[blk.bus[k]];
       for (uint32_t p = 0; p < m.n_params; ++p) {
@@ -424,10 +421,10 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
   }
   // Supervisors take their first step now (t = 0, on the nominal state), so that every
   // command (steady, analyze, dispatch, simulate) sees what they set.
-  assembly::Supervisors supervisors(*study);
-  if (!supervisors.empty()) {
+  s.supervisors = std::make_unique<assembly::Supervisors>(*study);
+  if (!s.supervisors->empty()) {
     const std::vector<double> zeros(study->size(), 0.0);
-    supervisors.Run(0.0, s.system.nominal_state().data(), zeros.data());
+    s.supervisors->Run(0.0, s.system.nominal_state().data(), zeros.data());
   }
   return study;
 }
@@ -457,6 +454,7 @@ std::vector<LayerSummary> Study::Layers(bool algebraic_connectivity) const {
 }
 assembly::System& Study::system() { return impl_->system; }
 const assembly::System& Study::system() const { return impl_->system; }
+assembly::Supervisors& Study::supervisors() { return *impl_->supervisors; }
 
 bool Study::HasNode(size_t bus, const std::string& layer) const {
   long k = 0;
@@ -492,6 +490,29 @@ void Study::SetNodeParam(size_t bus, const std::string& name, double value,
   }
   throw Error(where + ": " + b->model->id + " has no parameter '" + name +
               "' (parameters: " + KnownParams(*b->model) + ")");
+}
+
+bool Study::BusParam(size_t bus, const std::string& name, double* value,
+                     const std::string& except_layer) const {
+  for (const auto& [layer, place] : impl_->placement)
+    if (layer != except_layer && NodeParam(bus, name, value, layer)) return true;
+  return false;
+}
+
+size_t Study::SetBusParam(size_t bus, const std::string& name, double value,
+                          const std::string& except_layer) {
+  size_t set = 0;
+  double old = 0;
+  for (const auto& [layer, place] : impl_->placement) {
+    if (layer == except_layer || !NodeParam(bus, name, &old, layer)) continue;
+    try {
+      SetNodeParam(bus, name, value, layer);
+    } catch (const Error& e) {
+      throw Error(std::string(e.what()) + " (layer '" + layer + "')");
+    }
+    ++set;
+  }
+  return set;
 }
 
 size_t Study::VariableIndex(size_t bus, const std::string& var, const std::string& layer,

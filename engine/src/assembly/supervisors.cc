@@ -1,7 +1,6 @@
 #include "supervisors.h"
 
 #include <cmath>
-#include <set>
 
 #include "../io/number.h"
 #include "kron/engine/error.h"
@@ -20,9 +19,6 @@ bool Due(double t, double period) {
 }  // namespace
 
 Supervisors::Supervisors(Study& study) : study_(study) {
-  std::set<std::string> layers;
-  for (const kron::NodeBlock& nb : study.scenario().nodes) layers.insert(nb.layer);
-  layers_.assign(layers.begin(), layers.end());
   const auto& nodes = study.system().nodes();
   const Network& net = study.network();
   for (size_t i = 0; i < nodes.size(); ++i) {
@@ -39,11 +35,8 @@ Supervisors::Supervisors(Study& study) : study_(study) {
                     b.model->params[b.layout.period_param].name + "'");
       for (uint32_t j = 0; j < b.layout.n_targets; ++j) {
         const std::string param = b.layout.targets[j].param;
-        bool found = false;
         double v = 0;
-        for (const std::string& layer : layers_)
-          found |= layer != b.layer && study.NodeParam(b.bus[k], param, &v, layer);
-        if (!found)
+        if (!study.BusParam(b.bus[k], param, &v, b.layer))
           throw Error(at + " (layer '" + b.layer + "') sets parameter '" + param +
                       "', which no other node at this bus has");
       }
@@ -71,10 +64,7 @@ bool Supervisors::Run(double t, const double* y, const double* yp) {
     std::vector<double> targets(b.count * nt, std::nan(""));
     for (size_t k = 0; k < b.count; ++k)
       for (size_t j = 0; j < nt; ++j)
-        for (const std::string& layer : layers_)
-          if (layer != b.layer &&
-              study_.NodeParam(b.bus[k], b.layout.targets[j].param, &targets[k * nt + j], layer))
-            break;
+        study_.BusParam(b.bus[k], b.layout.targets[j].param, &targets[k * nt + j], b.layer);
     const std::vector<double> before = targets;
     kron_batch batch{sizeof(kron_batch), b.count, b.params.data(), y + b.var0, yp + b.var0,
                      b.inputs.data()};
@@ -87,17 +77,12 @@ bool Supervisors::Run(double t, const double* y, const double* yp) {
         const double v = targets[k * nt + j];
         if (v == before[k * nt + j] || (std::isnan(v) && std::isnan(before[k * nt + j]))) continue;
         const std::string param = b.layout.targets[j].param;
-        double old = 0;
-        for (const std::string& layer : layers_)
-          if (layer != b.layer && study_.NodeParam(b.bus[k], param, &old, layer)) {
-            try {
-              study_.SetNodeParam(b.bus[k], param, v, layer);
-            } catch (const Error& e) {
-              throw Error(std::string(b.model->id) + " at t = " + io::Num(t) + " s set " + param +
-                          " = " + io::Num(v) + " on layer '" + layer + "': " + e.what());
-            }
-            changed = true;
-          }
+        try {
+          changed |= study_.SetBusParam(b.bus[k], param, v, b.layer) > 0;
+        } catch (const Error& e) {
+          throw Error(std::string(b.model->id) + " at t = " + io::Num(t) + " s set " + param +
+                      " = " + io::Num(v) + ": " + e.what());
+        }
       }
   }
   return changed;

@@ -31,7 +31,6 @@ class Supervisors {
   };
   Study& study_;
   std::vector<Block> blocks_;
-  std::vector<std::string> layers_;  // the layers that carry nodes
 };
 
 }  // namespace kron::assembly

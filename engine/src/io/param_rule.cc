@@ -6,6 +6,12 @@
 
 namespace kron::io {
 
+bool BusNames::Find(const Bus& bus, const std::string& name, double* value) const {
+  if (name == "total_load") return *value = load_, true;
+  if (name == "total_rating") return *value = rating_, true;
+  return FindAttribute(bus, name, value);
+}
+
 RuleValue::RuleValue(const ParamRule& rule) : rule_(rule) {
   if (rule.per_bus.empty()) {
     expression_.emplace(rule.expression, rule.where);

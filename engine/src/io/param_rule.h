@@ -10,9 +10,21 @@
 #include <vector>
 
 #include "expression.h"
+#include "kron/engine/network.h"
 #include "kron/engine/scenario.h"
 
 namespace kron::io {
+
+/// The names a per-bus rule may use: the bus's attributes, and the network totals
+/// total_load (Σ p_load) and total_rating (Σ rating), computed once.
+class BusNames {
+ public:
+  explicit BusNames(const Network& net) : load_(net.TotalLoad()), rating_(net.TotalRating()) {}
+  bool Find(const Bus& bus, const std::string& name, double* value) const;
+
+ private:
+  double load_, rating_;
+};
 
 class RuleValue {
  public:

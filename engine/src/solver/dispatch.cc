@@ -262,6 +262,7 @@ std::vector<std::pair<size_t, double>> DispatchCosts(const Study& study) {
   std::vector<std::string> ids;
   for (size_t b : buses) ids.push_back(net.buses[b].id);
   const io::RuleValue alpha(spec.alpha);
+  const io::BusNames names(net);  // as for node parameter rules
   alpha.RequireWithin(ids, "[dispatch] select");
   std::vector<std::pair<size_t, double>> out;
   for (size_t b : buses) {
@@ -272,11 +273,8 @@ std::vector<std::pair<size_t, double>> DispatchCosts(const Study& study) {
       throw Error(at + " has no droop unit (its model " + study.NodeModel(b) +
                   " has no parameter D)");
     if (!study.system().BusInService(b)) continue;  // unplugged: not dispatchable now
-    const double v = alpha.At(bus.id, [&](const std::string& name, double* x) {
-      if (name == "total_load") return *x = net.TotalLoad(), true;  // as in node rules
-      if (name == "total_rating") return *x = net.TotalRating(), true;
-      return FindAttribute(bus, name, x);
-    });
+    const double v =
+        alpha.At(bus.id, [&](const std::string& name, double* x) { return names.Find(bus, name, x); });
     if (!(v > 0) || !std::isfinite(v))
       throw Error(at + ": cost coefficient alpha = " + Num(v) + " must be finite and > 0");
     out.emplace_back(b, v);

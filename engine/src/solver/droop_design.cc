@@ -1,7 +1,6 @@
 // Droop coefficients from costs (Theorem 5.2) and for a setpoint (Theorem 3.4).
 #include <Eigen/Dense>
 #include <cmath>
-#include <set>
 
 #include "../assembly/system.h"
 #include "../io/number.h"
@@ -14,20 +13,9 @@ namespace {
 
 using io::Num;
 
-// The layers that carry nodes, from the scenario's node blocks.
-std::set<std::string> NodeLayers(const Study& study) {
-  std::set<std::string> layers;
-  for (const NodeBlock& nb : study.scenario().nodes) layers.insert(nb.layer);
-  return layers;
-}
-
-// Set parameter D of every node at each given bus, on every layer that has one.
+// Set parameter D of every node at each given bus (the unit and its controllers).
 void ApplyDroop(Study& study, const std::vector<std::pair<size_t, double>>& d) {
-  const std::set<std::string> layers = NodeLayers(study);
-  double old = 0;
-  for (const auto& [b, v] : d)
-    for (const std::string& layer : layers)
-      if (study.NodeParam(b, "D", &old, layer)) study.SetNodeParam(b, "D", v, layer);
+  for (const auto& [b, v] : d) study.SetBusParam(b, "D", v);
 }
 
 std::vector<std::pair<size_t, double>> CurrentDroop(const Study& study,

@@ -24,6 +24,7 @@
 #include "fast_vector_ops.h"
 #include "klu_linear_solver.h"
 #include "klu_solver.h"
+#include "reference_angles.h"
 #include "kron/engine/error.h"
 #include "tree_ordering.h"
 
@@ -40,14 +41,13 @@ struct Context {
   std::vector<long> angle_ref;  // per variable: its island's reference angle, −1 if no angle
 };
 
-// The reference angle of each angle variable: the potential of the first bus of its
-// island, as in the steady state. Recomputed when a line event changes the islands.
+// The reference angle of each angle variable: its island's (as in the steady state).
+// Recomputed when a line event changes the islands.
 std::vector<long> AngleReferences(const Study& study) {
   const assembly::System& sys = study.system();
   const Topology& topo = study.topology();
-  std::vector<long> ref_of_island(topo.n_islands, -1), out(sys.size(), -1);
-  for (size_t b : topo.bfs_order)
-    if (ref_of_island[topo.island[b]] < 0) ref_of_island[topo.island[b]] = sys.bus_potential()[b];
+  const std::vector<long> ref_of_island = solver::IslandReferenceAngles(study);
+  std::vector<long> out(sys.size(), -1);
   for (size_t v = 0; v < sys.size(); ++v)
     if (sys.angle()[v]) out[v] = ref_of_island[topo.island[sys.bus_of_variable()[v]]];
   return out;
@@ -368,7 +368,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   double t = 0.0;
   record(0.0), ++next_row;
   size_t next_event = 0;
-  assembly::Supervisors supervisors(study);  // their t = 0 step ran when the study was built
+  assembly::Supervisors& supervisors = study.supervisors();  // t = 0 ran in Study::Build
   double next_supervisor = supervisors.Next(0.0);
   try {
     while (t < t_end) {

@@ -8,6 +8,7 @@
 #include "../assembly/system.h"
 #include "../io/number.h"
 #include "klu_solver.h"
+#include "reference_angles.h"
 #include "kron/engine/error.h"
 #include "tree_ordering.h"
 
@@ -28,9 +29,7 @@ class ShiftedSystem {
     island_of_var_.resize(n_);
     for (size_t v = 0; v < n_; ++v) island_of_var_[v] = topo.island[bus[v]];
 
-    ref_var_.assign(k_, -1);
-    for (size_t b : topo.bfs_order)
-      if (ref_var_[topo.island[b]] < 0) ref_var_[topo.island[b]] = sys_.bus_potential()[b];
+    ref_var_ = solver::IslandReferenceAngles(study);
     RequireDroop();
 
     // Pattern: dF/dy at (row, col); dF/dy' of angle columns at (row, n + island); refs.

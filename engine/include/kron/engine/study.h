@@ -16,6 +16,7 @@ namespace kron {
 
 namespace assembly {
 class System;
+class Supervisors;
 }
 
 /// A communication layer as it is now (nodes and links in service).
@@ -56,6 +57,14 @@ class Study {
   /// Set a parameter of the node on a bus and layer (checked against the model's bounds).
   void SetNodeParam(size_t bus, const std::string& name, double value,
                     const std::string& layer = "electrical");
+  /// The first node at `bus` with parameter `name`, over the layers in name order and
+  /// leaving out `except_layer`: its value; false when no node there has it.
+  bool BusParam(size_t bus, const std::string& name, double* value,
+                const std::string& except_layer = "") const;
+  /// Set parameter `name` of every node at `bus` that has one, on every layer but
+  /// `except_layer` (each checked against its model's bounds); returns how many were set.
+  size_t SetBusParam(size_t bus, const std::string& name, double value,
+                     const std::string& except_layer = "");
   /// Index in the DAE state of variable `var` of the node on a bus and layer; throws
   /// Error naming `context`, the bus and the model's variables when there is none.
   size_t VariableIndex(size_t bus, const std::string& var, const std::string& layer,
@@ -70,6 +79,8 @@ class Study {
 
   assembly::System& system();
   const assembly::System& system() const;
+  /// The supervisor nodes (ABI 1.2 discrete steps); their t = 0 step ran in Build.
+  assembly::Supervisors& supervisors();
 
  private:
   Study();
