@@ -120,8 +120,8 @@ int Dispatch(const Common& c, const DispatchOptions& o) {
     how = "D_i = β (P*_i − P_set,i) for the setpoint in " + o.setpoint + " (Theorem 3.4)";
   } else if (!o.write.empty()) {
     droop = EconomicDroop(*study, o.beta);
-    how = "D_i = β / α_i (Theorem 5.2), β = " +
-          std::to_string(droop[0].second * DispatchCosts(*study)[0].second);
+    const DispatchResult& solved = want_dc ? dc : ac;  // its units are the droop's, in order
+    how = "D_i = β / α_i (Theorem 5.2), β = " + std::to_string(droop[0].second * solved.alpha[0]);
   }
   if (!o.write.empty() && o.setpoint.empty()) {
     // Theorem 5.2 holds when every droop unit is a dispatchable one.
