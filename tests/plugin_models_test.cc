@@ -167,6 +167,45 @@ TEST(Dapi, ResidualVanishesAtEquilibrium) {
   EXPECT_NEAR(flows[1], -w * 0.1, 1e-15);
 }
 
+// The tertiary supervisor: λ = α u − β ω (zero residual at that value), and its discrete
+// step writes D = β / α into its one target.
+TEST(EconomicTertiary, MarginalCostAndDiscreteStep) {
+  const kron_model& m = Model("kron.tertiary.economic");
+  const double params[3] = {2.0, 0.3, 1.0}, in[2] = {0.05, -0.1};  // alpha, beta, period; u, ω
+  const double lambda = 2.0 * 0.05 - 0.3 * -0.1, yp = 0;
+  kron_batch b{sizeof b, 1, params, &lambda, &yp, in};
+  double r = 99;
+  ASSERT_EQ(m.residual(m.model_data, &b, 0.0, &r), 0);
+  EXPECT_NEAR(r, 0.0, 1e-16);
+  const BoundModel bound(m, "test");
+  const kron_layout& l = bound.layout();
+  ASSERT_NE(l.event, nullptr);
+  ASSERT_EQ(l.n_targets, 1u);
+  EXPECT_STREQ(l.targets[0].param, "D");
+  EXPECT_STREQ(m.params[l.period_param].name, "period");
+  double target = 99;
+  char err[64] = {0};
+  ASSERT_EQ(l.event(m.model_data, &b, 0.0, &target, err, sizeof err), 0);
+  EXPECT_DOUBLE_EQ(target, 0.3 / 2.0);
+}
+
+TEST(EconomicTertiary, BadParametersAreRefusedNamingTheBus) {
+  TempDir dir;
+  auto build = [&](const std::string& params) {
+    return test::BuildStudy(test::DroopScenario(
+        dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+        "[[node]]\nlayer = \"tertiary\"\nmodel = \"kron.tertiary.economic\"\nselect = "
+        "\"sources\"\n" + params));
+  };
+  ExpectError([&] { build("alpha = 0.0\nbeta = 0.1\n"); },
+              {"bus DG799 (kron.tertiary.economic)", "parameter alpha = 0", "must be > 0"});
+  ExpectError([&] { build("alpha = 1.0\nbeta = -0.1\n"); },
+              {"kron.tertiary.economic", "parameter beta = -0.1", "must be > 0"});
+  ExpectError([&] { build("alpha = 1.0\nbeta = 0.1\nperiod = -1.0\n"); },
+              {"kron.tertiary.economic", "parameter period = -1"});
+  ExpectError([&] { build("beta = 0.1\n"); }, {"kron.tertiary.economic needs parameter 'alpha'"});
+}
+
 TEST(SecondaryControl, BadParametersAreRefusedNamingTheBus) {
   TempDir dir;
   auto layer = [&](const std::string& link_w, const std::string& k, const std::string& D) {
@@ -288,7 +327,7 @@ INSTANTIATE_TEST_SUITE_P(
                       "kron.secondary.capi", "kron.secondary.capi_hub", "kron.link.capi",
                       "kron.machine.sync2", "kron.inverter.droop_lag",
                       "kron.load.frequency_dependent", "kron.line.uniform_rx", "kron.line.ac",
-                      "kron.inverter.droop_qv", "kron.load.pq"));
+                      "kron.inverter.droop_qv", "kron.load.pq", "kron.tertiary.economic"));
 
 TEST(InductiveLine, NonPositiveVoltageRefusedNamingTheLine) {
   TempDir dir;
