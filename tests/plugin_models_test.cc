@@ -204,6 +204,11 @@ TEST(EconomicTertiary, BadParametersAreRefusedNamingTheBus) {
   ExpectError([&] { build("alpha = 1.0\nbeta = 0.1\nperiod = -1.0\n"); },
               {"kron.tertiary.economic", "parameter period = -1"});
   ExpectError([&] { build("beta = 0.1\n"); }, {"kron.tertiary.economic needs parameter 'alpha'"});
+  ExpectError([&] { build("alpha = 1.0\nbeta = 0.1\nperiod = \"rating\"\n"); },
+              {"kron.tertiary.economic", "every instance of a supervisor must have the same "
+                                         "period 'period'"});
+  ExpectError([&] { build("alpha = {}\nbeta = 0.1\n"); },
+              {"scenario.toml:", "parameter 'alpha' has an empty table of bus values"});
 }
 
 TEST(SecondaryControl, BadParametersAreRefusedNamingTheBus) {
