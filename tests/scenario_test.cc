@@ -61,6 +61,14 @@ TEST(ScenarioErrors, UnknownKeyHasLine) {
   ExpectError([&] { ReadScenario(p); }, {"s.toml:4:", "unknown key 't_edn'"});
 }
 
+TEST(ScenarioErrors, UnknownOrderingHasLine) {
+  TempDir dir;
+  const std::string p = dir.File(
+      "s.toml", "format = \"kron-scenario/1\"\nnetwork = \"x.json\"\n[solver]\nordering = \"metis\"\n");
+  ExpectError([&] { ReadScenario(p); },
+              {"s.toml:4:", "'ordering' must be \"auto\", \"tree\" or \"amd\""});
+}
+
 TEST(ScenarioErrors, UnknownModelId) {
   TempDir dir;
   const std::string p =

@@ -86,6 +86,66 @@ TEST(Simulation, AccuracyDoesNotDependOnTheRotatingFrame) {
   EXPECT_LT(worst, 1e-7);  // the frequency dips by 0.5 rad/s; rtol 1e-6
 }
 
+// On a radial network the depth-first postorder is fill-free: L and U hold exactly the
+// Jacobian's entries and the diagonal once more.
+TEST(Simulation, TreeOrderIsFillFree) {
+  TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(
+      dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+      "[solver]\nt_end = 1\n[[event]]\nt = 0.5\nselect = \"loaded\"\nparam = \"P_star\"\n"
+      "scale = 1.2\n"));
+  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.stats.unknowns, long(r.y.size()));
+  EXPECT_EQ(r.stats.factor_nonzeros, r.stats.jacobian_nonzeros + r.stats.unknowns);
+}
+
+// The elimination order changes what a step costs, not the trajectory. A ring of the
+// inverters in depth-first order closes cycles through the feeder: no order is fill-free,
+// and "auto" keeps AMD, which fills less than the tree order.
+TEST(Simulation, OrderingChangesTheCostNotTheResult) {
+  TempDir dir;
+  auto run = [&](const std::string& ordering) {
+    const std::string sub = "o_" + ordering;
+    auto study = test::BuildStudy(test::DroopScenario(
+        dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+        test::DapiBlocks() + "[solver]\nt_end = 3\nordering = \"" + ordering +
+            "\"\n[[event]]\nt = 1\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"));
+    SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+    EXPECT_TRUE(r.ok) << r.error;
+    return r;
+  };
+  const SimulationResult a = run("auto"), m = run("amd"), t = run("tree");
+  EXPECT_EQ(a.stats.factor_nonzeros, m.stats.factor_nonzeros);
+  EXPECT_GT(t.stats.factor_nonzeros, t.stats.jacobian_nonzeros + long(t.y.size()));
+  EXPECT_GT(t.stats.factor_nonzeros, m.stats.factor_nonzeros);
+  ASSERT_EQ(t.omega.size(), m.omega.size());
+  for (size_t b = 0; b < m.omega.size(); ++b) {
+    EXPECT_NEAR(t.omega[b], m.omega[b], 1e-9);
+    EXPECT_NEAR(t.p_e[b], m.p_e[b], 1e-9);
+  }
+  EXPECT_GT(std::abs(m.omega[0]), 1e-6);  // still restoring: the comparison is not of zeros
+}
+
+TEST(Simulation, TreeOrderingOnAMeshIsRefused) {
+  TempDir dir;
+  const std::string net = dir.File(
+      "mesh.json",
+      R"({"format": "kron-network/1", "name": "mesh", "buses": [
+  {"id": "A", "p_load": 0, "rating": 1.0}, {"id": "B", "p_load": 0, "rating": 1.0},
+  {"id": "C", "p_load": 1.2, "rating": 0}],
+ "lines": [{"from": "A", "to": "C", "r": 0, "x": 0.5}, {"from": "B", "to": "C", "r": 0, "x": 0.5},
+  {"from": "A", "to": "B", "r": 0, "x": 1.0}]})");
+  const std::string p = test::DroopScenario(dir, net, "rating", "0.5 * rating",
+                                            "[solver]\nordering = \"tree\"\n");
+  test::ExpectError(
+      [&] {
+        auto study = test::BuildStudy(p);
+        Simulate(*study, SimulationOptions{"", false});
+      },
+      {"scenario.toml", "ordering = \"tree\" needs a radial network", "has a cycle"});
+}
+
 TEST(Simulation, SolverFailureReportsAndKeepsOutput) {
   TempDir dir;
   PluginRegistry reg;

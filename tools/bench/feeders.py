@@ -2,6 +2,7 @@
 """Benchmark: primary droop on generated feeders of 10^3 ... 10^6 buses.
 
     tools/bench/feeders.py [--kron build/bin/kron] [--sizes 1000,10000,100000,1000000]
+                           [--dapi] [--ordering auto|tree|amd] [--t-end 10]
 
 Per size: `kron generate feeder` (30 % of buses are droop inverters, loads elsewhere),
 then `kron simulate` of 10 s from the synchronized state with a 10 % step of every load
@@ -9,8 +10,10 @@ at t = 1 s, rtol 1e-6, atol 1e-8. Prints the wall time of the whole command (run
 reading the network and binding the study included) and of the simulation (solve s),
 split into the steady-state solve and feasibility checks, the setup (pattern, KLU
 analysis, IDA) and the integration proper; steps, Newton iterations, Jacobian
-evaluations, integration time per step per 1000 buses, and peak memory (RSS). Figures go to docs/performance.md by hand,
-with the command line that produced them.
+evaluations, integration time per step per 1000 buses, the entries of KLU's factors per
+unknown (the Jacobian's own, with the diagonal once more, are the fill-free minimum) and
+peak memory (RSS). Figures go to docs/performance.md by hand, with the command line that
+produced them.
 """
 import argparse
 import json
@@ -47,7 +50,8 @@ scale = 1.1
 
 {dapi}
 [solver]
-t_end = 10.0
+t_end = {t_end}
+ordering = "{ordering}"
 rtol = 1e-6
 atol = 1e-8
 init = "steady"
@@ -83,9 +87,14 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--dapi", action="store_true",
                     help="add DAPI secondary control over a ring of the inverters in feeder order")
+    ap.add_argument("--ordering", default="auto", choices=["auto", "tree", "amd"],
+                    help="KLU's elimination order ([solver] ordering)")
+    ap.add_argument("--t-end", type=float, default=10.0,
+                    help="stop earlier to see where the steps go (the load step is at 1 s)")
     args = ap.parse_args()
     print(f"{'buses':>9} {'gen s':>7} {'run s':>7} {'solve s':>8} {'steady s':>9} {'setup s':>8} "
-          f"{'ida s':>7} {'steps':>6} {'newton':>7} {'jac':>5} {'ida us/step/kbus':>17} {'peak MB':>8}")
+          f"{'ida s':>7} {'steps':>6} {'newton':>7} {'jac':>5} {'ida us/step/kbus':>17} "
+          f"{'LU/unknown':>11} {'min':>5} {'peak MB':>8}")
     for n in [int(s) for s in args.sizes.split(",")]:
         with tempfile.TemporaryDirectory() as d:
             t0 = time.perf_counter()
@@ -93,7 +102,8 @@ def main():
                             "--out", os.path.join(d, "feeder.json")], check=True, stdout=subprocess.DEVNULL)
             t_gen = time.perf_counter() - t0
             with open(os.path.join(d, "s.toml"), "w") as f:
-                f.write(SCENARIO.format(dapi=DAPI if args.dapi else ""))
+                f.write(SCENARIO.format(dapi=DAPI if args.dapi else "", t_end=args.t_end,
+                                        ordering=args.ordering))
             t0 = time.perf_counter()
             r = subprocess.run([args.kron, "simulate", os.path.join(d, "s.toml"), "--out", os.path.join(d, "out"),
                                 "--quiet"])
@@ -104,9 +114,12 @@ def main():
                 s = json.load(f)["solver"]
             ida = s["wall_s"] - s["steady_s"] - s["setup_s"]
             per = 1e6 * ida / max(1, s["steps"]) / (n / 1000)
+            lu = s["factor_nonzeros"] / s["unknowns"]
+            lu_min = (s["jacobian_nonzeros"] + s["unknowns"]) / s["unknowns"]
             print(f"{n:>9} {t_gen:>7.2f} {t_run:>7.2f} {s['wall_s']:>8.3f} {s['steady_s']:>9.3f} "
                   f"{s['setup_s']:>8.3f} {ida:>7.3f} {s['steps']:>6} {s['newton_iters']:>7} "
-                  f"{s['jacobian_evals']:>5} {per:>17.1f} {s['peak_rss_mb']:>8.1f}", flush=True)
+                  f"{s['jacobian_evals']:>5} {per:>17.1f} {lu:>11.2f} {lu_min:>5.2f} {s['peak_rss_mb']:>8.1f}",
+                  flush=True)
 
 
 if __name__ == "__main__":

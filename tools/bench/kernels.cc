@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     std::vector<double> v(p.nnz(), 0.0);
     for (size_t q = 0; q < sys.dy().size(); ++q)
       if (p.slot[q] >= 0) v[p.slot[q]] += sys.dy()[q] + 100.0 * sys.dyp()[q];
-    kron::solver::KluSolver klu(p, kron::solver::TreeEliminationOrder(*study));
+    kron::solver::KluSolver klu(p, kron::solver::EliminationOrder(*study));
     klu.Factor(v.data());
     const double refac = PerCall([&] { klu.Factor(v.data()); }, reps);
     std::vector<double> b(r);

@@ -370,6 +370,10 @@ class Reader {
         s->init = Text(v, key);
         if (s->init != "steady" && s->init != "flat")
           Fail(v, "'init' must be \"steady\" or \"flat\"");
+      } else if (key == "ordering") {
+        s->ordering = Text(v, key);
+        if (s->ordering != "auto" && s->ordering != "tree" && s->ordering != "amd")
+          Fail(v, "'ordering' must be \"auto\", \"tree\" or \"amd\"");
       } else
         Fail(v, "unknown key '" + key + "' in [solver]");
     }

@@ -33,15 +33,20 @@ class TreeRecorder : public boost::default_bfs_visitor {
   std::vector<size_t>* order_;
 };
 
-// Numbers the vertices in the order a depth-first search discovers them.
-class PreorderRecorder : public boost::default_dfs_visitor {
+// Numbers the vertices in the order a depth-first search discovers them (preorder) and
+// in the order it finishes them (postorder).
+class DfsRecorder : public boost::default_dfs_visitor {
  public:
-  explicit PreorderRecorder(std::vector<size_t>* position) : position_(position) {}
-  void discover_vertex(Graph::vertex_descriptor v, const Graph&) { (*position_)[v] = next_++; }
+  DfsRecorder(std::vector<size_t>* preorder, std::vector<size_t>* postorder)
+      : preorder_(preorder), postorder_(postorder) {}
+  void discover_vertex(Graph::vertex_descriptor v, const Graph&) { (*preorder_)[v] = discovered_++; }
+  void finish_vertex(Graph::vertex_descriptor v, const Graph&) { (*postorder_)[v] = finished_++; }
 
  private:
-  std::vector<size_t>* position_;
-  size_t next_ = 0;
+  std::vector<size_t>* preorder_;
+  std::vector<size_t>* postorder_;
+  size_t discovered_ = 0;
+  size_t finished_ = 0;
 };
 
 }  // namespace
@@ -79,9 +84,10 @@ Topology AnalyzeTopology(const Network& net, const std::vector<uint8_t>& in_serv
   for (size_t d : depth) t.max_depth = std::max(t.max_depth, d);
 
   t.dfs_position.assign(n, 0);
+  t.dfs_finish.assign(n, 0);
   std::fill(color.begin(), color.end(), boost::white_color);
-  boost::depth_first_search(g,
-                            boost::visitor(PreorderRecorder(&t.dfs_position)).color_map(color_map));
+  boost::depth_first_search(
+      g, boost::visitor(DfsRecorder(&t.dfs_position, &t.dfs_finish)).color_map(color_map));
   return t;
 }
 

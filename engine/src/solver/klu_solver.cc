@@ -54,4 +54,8 @@ void KluSolver::Solve(double* b) {
   klu_l_solve(impl_->symbolic, impl_->numeric, impl_->p.n, 1, b, &impl_->common);
 }
 
+long KluSolver::FactorNonzeros() const {
+  return impl_->numeric ? long(impl_->numeric->lnz + impl_->numeric->unz) : 0;
+}
+
 }  // namespace kron::solver

@@ -25,6 +25,9 @@ class KluSolver {
   bool Factor(const double* values);
   /// Overwrite b with A⁻¹ b.
   void Solve(double* b);
+  /// Entries of L and U, each with its diagonal (0 before the first Factor): on a
+  /// fill-free order, the matrix's own nonzeros plus n.
+  long FactorNonzeros() const;
 
  private:
   struct Impl;

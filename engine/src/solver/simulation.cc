@@ -322,7 +322,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   Check(IDASetMaxNumSteps(ida.mem, 1000000), "max steps", c);
   if (sc.solver.max_step > 0) Check(IDASetMaxStep(ida.mem, sc.solver.max_step), "max step", c);
   ida.A = SUNSparseMatrix(long(n), long(n), std::max<long>(1, c.pattern.nnz()), CSC_MAT, ida.ctx);
-  solver::KluSolver klu(c.pattern, solver::TreeEliminationOrder(study));  // analyzed once per run
+  solver::KluSolver klu(c.pattern, solver::EliminationOrder(study));  // analyzed once per run
   ida.ls = solver::MakeKluLinearSolver(&klu, ida.ctx);
   if (!ida.A || !ida.ls) throw Error("could not create the KLU linear solver");
   Check(IDASetLinearSolver(ida.mem, ida.ls, ida.A), "linear solver", c);
@@ -360,6 +360,9 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
     IDAGetNumJacEvals(ida.mem, &v), res.stats.jacobian_evals = v;
     IDAGetNumErrTestFails(ida.mem, &v), res.stats.error_test_failures = v;
     IDAGetNumNonlinSolvConvFails(ida.mem, &v), res.stats.convergence_failures = v;
+    res.stats.unknowns = long(n);
+    res.stats.jacobian_nonzeros = c.pattern.nnz();
+    res.stats.factor_nonzeros = klu.FactorNonzeros();
   };
 
   // Integrate segment by segment between events, writing a row every interval.

@@ -228,7 +228,7 @@ struct SteadySolver::Impl {
   explicit Impl(Study& s)
       : study(s),
         shifted(s),
-        klu(shifted.pattern(), solver::TreeEliminationOrder(s, shifted.size() - s.size())),
+        klu(shifted.pattern(), solver::EliminationOrder(s, shifted.size() - s.size())),
         x(shifted.size()) {}
 };
 

@@ -1,12 +1,17 @@
-// A fill-free elimination order for the Jacobian of a study on a radial network.
+// The elimination order KLU factors the Jacobian in, from [solver] ordering.
 //
-// On a tree, eliminating every bus after all of its descendants (reverse depth-first
-// preorder) creates no fill: when a bus is eliminated its only remaining neighbour is
-// its parent. Handing this order to KLU saves its AMD ordering, the largest part of the
-// symbolic analysis on big feeders. Meshed networks keep AMD, and so do studies with a
-// communication layer: a ring or path over the inverters in depth-first order, added to
-// the tree, makes this order fill in every ancestor of the current bus (measured: 20x the
-// nonzeros of L at 10^4 buses, against 1.6x with AMD).
+// On a tree, eliminating every bus after all of its descendants creates no fill: when a
+// bus is eliminated its only remaining neighbour is its parent. kron uses the depth-first
+// postorder, which also eliminates each subtree whole before the next sibling's, in the
+// order the variables are laid out in memory. Handing this order to KLU saves its AMD
+// ordering (the largest part of the symbolic analysis on big feeders), and the factors
+// keep the feeder's locality.
+//
+// A communication layer adds cycles: a ring or path over the inverters in depth-first
+// order, added to the tree, closes a cycle through the feeder between each two
+// consecutive inverters, and no order is fill-free any more. There the tree order fills
+// 1.4x what AMD does (10^5 buses: 0.99 against 0.87 million factor entries), so
+// "auto" keeps AMD for studies with a layer and for meshed networks.
 #ifndef KRON_ENGINE_SRC_SOLVER_TREE_ORDERING_H_
 #define KRON_ENGINE_SRC_SOLVER_TREE_ORDERING_H_
 
@@ -17,9 +22,12 @@
 
 namespace kron::solver {
 
-/// The variables of `study` in reverse depth-first preorder of their buses, followed by
-/// `extra` trailing unknowns (n, n+1, ...). Empty when the network is not radial.
-std::vector<int64_t> TreeEliminationOrder(const Study& study, size_t extra = 0);
+/// The variables of `study` in depth-first postorder of their buses (the variables of a
+/// bus together, in their own order), followed by `extra` trailing unknowns (n, n+1, ...),
+/// when the scenario's [solver] ordering asks for it ("tree", or "auto" on a radial
+/// network without communication layers); empty for KLU's AMD. Throws for "tree" on a
+/// meshed network.
+std::vector<int64_t> EliminationOrder(const Study& study, size_t extra = 0);
 
 }  // namespace kron::solver
 

@@ -101,6 +101,9 @@ struct SolverOptions {
   double atol = 1e-8;
   double max_step = 0.0;        ///< 0: no limit
   std::string init = "steady";  ///< "steady" (synchronized state) or "flat" (θ = 0)
+  /// KLU's elimination order: "auto" (the fill-free tree order on a radial network
+  /// without communication layers, AMD otherwise), "tree" (also with layers) or "amd".
+  std::string ordering = "auto";
 };
 
 struct RecordOptions {

@@ -30,6 +30,9 @@ struct SolverStats {
   long jacobian_evals = 0;
   long error_test_failures = 0;
   long convergence_failures = 0;
+  long unknowns = 0;           ///< variables of the DAE
+  long jacobian_nonzeros = 0;  ///< of the Newton matrix's pattern
+  long factor_nonzeros = 0;    ///< of KLU's L and U (each with its diagonal), at the end
   double wall_s = 0.0;    ///< the whole Simulate call
   double steady_s = 0.0;  ///< of which steady state and feasibility checks
   double setup_s = 0.0;   ///< of which pattern, KLU analysis and IDA setup
