@@ -64,7 +64,8 @@ TEST(ScenarioErrors, UnknownKeyHasLine) {
 TEST(ScenarioErrors, UnknownOrderingHasLine) {
   TempDir dir;
   const std::string p = dir.File(
-      "s.toml", "format = \"kron-scenario/1\"\nnetwork = \"x.json\"\n[solver]\nordering = \"metis\"\n");
+      "s.toml",
+      "format = \"kron-scenario/1\"\nnetwork = \"x.json\"\n[solver]\nordering = \"metis\"\n");
   ExpectError([&] { ReadScenario(p); },
               {"s.toml:4:", "'ordering' must be \"auto\", \"tree\" or \"amd\""});
 }

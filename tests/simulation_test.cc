@@ -106,7 +106,6 @@ TEST(Simulation, TreeOrderIsFillFree) {
 TEST(Simulation, OrderingChangesTheCostNotTheResult) {
   TempDir dir;
   auto run = [&](const std::string& ordering) {
-    const std::string sub = "o_" + ordering;
     auto study = test::BuildStudy(test::DroopScenario(
         dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
         test::DapiBlocks() + "[solver]\nt_end = 3\nordering = \"" + ordering +
@@ -117,7 +116,7 @@ TEST(Simulation, OrderingChangesTheCostNotTheResult) {
   };
   const SimulationResult a = run("auto"), m = run("amd"), t = run("tree");
   EXPECT_EQ(a.stats.factor_nonzeros, m.stats.factor_nonzeros);
-  EXPECT_GT(t.stats.factor_nonzeros, t.stats.jacobian_nonzeros + long(t.y.size()));
+  EXPECT_GT(t.stats.factor_nonzeros, t.stats.jacobian_nonzeros + t.stats.unknowns);
   EXPECT_GT(t.stats.factor_nonzeros, m.stats.factor_nonzeros);
   ASSERT_EQ(t.omega.size(), m.omega.size());
   for (size_t b = 0; b < m.omega.size(); ++b) {
@@ -136,8 +135,8 @@ TEST(Simulation, TreeOrderingOnAMeshIsRefused) {
   {"id": "C", "p_load": 1.2, "rating": 0}],
  "lines": [{"from": "A", "to": "C", "r": 0, "x": 0.5}, {"from": "B", "to": "C", "r": 0, "x": 0.5},
   {"from": "A", "to": "B", "r": 0, "x": 1.0}]})");
-  const std::string p = test::DroopScenario(dir, net, "rating", "0.5 * rating",
-                                            "[solver]\nordering = \"tree\"\n");
+  const std::string p =
+      test::DroopScenario(dir, net, "rating", "0.5 * rating", "[solver]\nordering = \"tree\"\n");
   test::ExpectError(
       [&] {
         auto study = test::BuildStudy(p);

@@ -39,7 +39,9 @@ class DfsRecorder : public boost::default_dfs_visitor {
  public:
   DfsRecorder(std::vector<size_t>* preorder, std::vector<size_t>* postorder)
       : preorder_(preorder), postorder_(postorder) {}
-  void discover_vertex(Graph::vertex_descriptor v, const Graph&) { (*preorder_)[v] = discovered_++; }
+  void discover_vertex(Graph::vertex_descriptor v, const Graph&) {
+    (*preorder_)[v] = discovered_++;
+  }
   void finish_vertex(Graph::vertex_descriptor v, const Graph&) { (*postorder_)[v] = finished_++; }
 
  private:

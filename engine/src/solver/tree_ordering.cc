@@ -12,8 +12,7 @@ std::vector<int64_t> EliminationOrder(const Study& study, size_t extra) {
   const SolverOptions& opt = study.scenario().solver;
   if (opt.ordering == "amd") return {};
   if (!study.topology().radial) {
-    if (opt.ordering == "tree")
-    {
+    if (opt.ordering == "tree") {
       const size_t c = study.topology().n_cycles;
       throw Error(study.scenario().path +
                   ": [solver] ordering = \"tree\" needs a radial network, and this one has " +
