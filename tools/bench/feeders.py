@@ -2,7 +2,7 @@
 """Benchmark: primary droop on generated feeders of 10^3 ... 10^6 buses.
 
     tools/bench/feeders.py [--kron build/bin/kron] [--sizes 1000,10000,100000,1000000]
-                           [--dapi] [--ordering auto|tree|amd] [--t-end 10]
+                           [--dapi [--k 1]] [--ordering auto|tree|amd] [--t-end 10]
 
 Per size: `kron generate feeder` (30 % of buses are droop inverters, loads elsewhere),
 then `kron simulate` of 10 s from the synchronized state with a 10 % step of every load
@@ -74,7 +74,7 @@ w = 5.0
 layer = "comm"
 model = "kron.secondary.dapi"
 select = "sources"
-k = 1.0
+k = {k}
 D = "rating / 3.7699111843"
 """
 
@@ -87,6 +87,8 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--dapi", action="store_true",
                     help="add DAPI secondary control over a ring of the inverters in feeder order")
+    ap.add_argument("--k", type=float, default=1.0,
+                    help="DAPI's integral gain k_i: the frequency is restored as exp(-t/k)")
     ap.add_argument("--ordering", default="auto", choices=["auto", "tree", "amd"],
                     help="KLU's elimination order ([solver] ordering)")
     ap.add_argument("--t-end", type=float, default=10.0,
@@ -102,7 +104,7 @@ def main():
                             "--out", os.path.join(d, "feeder.json")], check=True, stdout=subprocess.DEVNULL)
             t_gen = time.perf_counter() - t0
             with open(os.path.join(d, "s.toml"), "w") as f:
-                f.write(SCENARIO.format(dapi=DAPI if args.dapi else "", t_end=args.t_end,
+                f.write(SCENARIO.format(dapi=DAPI.format(k=args.k) if args.dapi else "", t_end=args.t_end,
                                         ordering=args.ordering))
             t0 = time.perf_counter()
             r = subprocess.run([args.kron, "simulate", os.path.join(d, "s.toml"), "--out", os.path.join(d, "out"),
