@@ -70,6 +70,13 @@ TEST(ScenarioErrors, UnknownOrderingHasLine) {
               {"s.toml:4:", "'ordering' must be \"auto\", \"tree\" or \"amd\""});
 }
 
+TEST(ScenarioErrors, StepLogFlagMustBeABoolean) {
+  TempDir dir;
+  const std::string p = dir.File(
+      "s.toml", "format = \"kron-scenario/1\"\nnetwork = \"x.json\"\n[record]\nsteps = \"yes\"\n");
+  ExpectError([&] { ReadScenario(p); }, {"s.toml:4:", "'steps' must be true or false"});
+}
+
 TEST(ScenarioErrors, UnknownModelId) {
   TempDir dir;
   const std::string p =

@@ -145,6 +145,41 @@ TEST(Simulation, TreeOrderingOnAMeshIsRefused) {
       {"scenario.toml", "ordering = \"tree\" needs a radial network", "has a cycle"});
 }
 
+// steps.csv has a row per integration step, and summary.json counts the same steps:
+// IDA's own counters start again at every re-initialization (here two events).
+TEST(Simulation, StepLogAndCountersCoverEverySegment) {
+  TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(
+      dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+      test::DapiBlocks() +
+          "[solver]\nt_end = 3\n[record]\ninterval = 0.1\nbuses = [\"DG799\"]\nsteps = true\n"
+          "[[event]]\nt = 1\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
+          "[[event]]\nt = 2\naction = \"unplug\"\nselect = [\"DG799\"]\n"));
+  const SimulationResult r = Simulate(*study, SimulationOptions{dir.Path("out"), false});
+  ASSERT_TRUE(r.ok) << r.error;
+  const auto rows = Lines(dir.Path("out/steps.csv"));
+  ASSERT_EQ(rows[0], "t,h,order,worst_error,worst_variable");
+  ASSERT_EQ(long(rows.size()) - 1, r.stats.steps);
+  double t_prev = 0;
+  int after_events = 0;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    std::stringstream in(rows[i]);
+    std::string t, h, q, e, var;
+    std::getline(in, t, ','), std::getline(in, h, ','), std::getline(in, q, ','),
+        std::getline(in, e, ','), std::getline(in, var);
+    const double tv = std::stod(t), hv = std::stod(h);
+    EXPECT_NEAR(tv - t_prev, hv, 1e-9 * std::max(1.0, tv)) << rows[i];  // t is the step's end
+    EXPECT_GE(std::stoi(q), 1);
+    EXPECT_LE(std::stoi(q), 5);
+    EXPECT_GE(std::stod(e), 0.0);
+    EXPECT_NE(var.find(" at bus "), std::string::npos) << var;
+    if (t_prev == 1.0 || t_prev == 2.0) ++after_events;
+    t_prev = tv;
+  }
+  EXPECT_EQ(after_events, 2);  // both events end a step exactly
+  EXPECT_DOUBLE_EQ(t_prev, 3.0);
+}
+
 TEST(Simulation, SolverFailureReportsAndKeepsOutput) {
   TempDir dir;
   PluginRegistry reg;

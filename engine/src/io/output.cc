@@ -8,15 +8,24 @@
 #include "kron/engine/error.h"
 
 namespace kron::io {
+namespace {
 
-TimeseriesWriter::TimeseriesWriter(const std::string& dir, const std::vector<std::string>& ids) {
-  if (dir.empty()) return;
+// dir/name opened for writing, the folder created if need be.
+FILE* OpenInResults(const std::string& dir, const char* name) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw Error(dir + ": cannot create the results folder: " + ec.message());
-  const std::string path = dir + "/timeseries.csv";
-  f_ = std::fopen(path.c_str(), "w");
-  if (!f_) throw Error(path + ": cannot write");
+  const std::string path = dir + "/" + name;
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw Error(path + ": cannot write");
+  return f;
+}
+
+}  // namespace
+
+TimeseriesWriter::TimeseriesWriter(const std::string& dir, const std::vector<std::string>& ids) {
+  if (dir.empty()) return;
+  f_ = OpenInResults(dir, "timeseries.csv");
   std::fprintf(f_, "t");
   for (const std::string& id : ids) std::fprintf(f_, ",omega:%s", id.c_str());
   for (const std::string& id : ids) std::fprintf(f_, ",P_e:%s", id.c_str());
@@ -34,6 +43,22 @@ void TimeseriesWriter::Row(double t, const std::vector<double>& omega,
   for (double w : omega) std::fprintf(f_, ",%.12g", w);
   for (double p : p_e) std::fprintf(f_, ",%.12g", p);
   std::fprintf(f_, "\n");
+  std::fflush(f_);  // what was written survives a failure
+}
+
+StepWriter::StepWriter(const std::string& dir) {
+  if (dir.empty()) return;
+  f_ = OpenInResults(dir, "steps.csv");
+  std::fprintf(f_, "t,h,order,worst_error,worst_variable\n");
+}
+
+StepWriter::~StepWriter() {
+  if (f_) std::fclose(f_);
+}
+
+void StepWriter::Row(double t, double h, int order, double worst_error, const std::string& worst) {
+  if (!f_) return;
+  std::fprintf(f_, "%.12g,%.12g,%d,%.4g,\"%s\"\n", t, h, order, worst_error, worst.c_str());
   std::fflush(f_);  // what was written survives a failure
 }
 

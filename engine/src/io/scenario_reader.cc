@@ -386,7 +386,11 @@ class Reader {
         r->interval = Positive(v, key);
       else if (key == "buses")
         r->buses = ReadSelector(v, key);
-      else
+      else if (key == "steps") {
+        auto b = v.value<bool>();
+        if (!b) Fail(v, "'steps' must be true or false");
+        r->steps = *b;
+      } else
         Fail(v, "unknown key '" + key + "' in [record]");
     }
   }

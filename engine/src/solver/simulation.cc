@@ -102,6 +102,8 @@ void ErrorHandler(int, const char*, const char*, char* msg, void* data) {
 struct Ida {
   SUNContext ctx = nullptr;
   N_Vector y = nullptr, yp = nullptr, id = nullptr;
+  N_Vector row_y = nullptr, row_yp = nullptr;  // the solution interpolated at a row time
+  N_Vector ele = nullptr, ewt = nullptr;       // a step's local errors and weights (steps.csv)
   SUNMatrix A = nullptr;
   SUNLinearSolver ls = nullptr;
   void* mem = nullptr;
@@ -109,7 +111,7 @@ struct Ida {
     if (mem) IDAFree(&mem);
     if (ls) SUNLinSolFree(ls);
     if (A) SUNMatDestroy(A);
-    for (N_Vector v : {y, yp, id})
+    for (N_Vector v : {y, yp, id, row_y, row_yp, ele, ewt})
       if (v) N_VDestroy(v);
     if (ctx) SUNContext_Free(&ctx);
   }
@@ -346,20 +348,46 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   }
 
   std::vector<double> rec_w(rec.size()), rec_p(rec.size());
-  auto record = [&](double t) {
+  auto record = [&](double t, const double* y_t, const double* yp_t) {
     if (rec.empty()) return;
-    sys.BusInjections(y, rec, rec_p.data());
-    for (size_t i = 0; i < rec.size(); ++i) rec_w[i] = yp[sys.bus_potential()[rec[i]]];
+    sys.BusInjections(y_t, rec, rec_p.data());
+    for (size_t i = 0; i < rec.size(); ++i) rec_w[i] = yp_t[sys.bus_potential()[rec[i]]];
     csv.Row(t, rec_w, rec_p);
   };
+  ida.row_y = N_VClone(ida.y);
+  ida.row_yp = N_VClone(ida.y);
+  io::StepWriter step_log(sc.record.steps ? opt.out_dir : "");
+  if (step_log.enabled()) ida.ele = N_VClone(ida.y), ida.ewt = N_VClone(ida.y);
+  // steps.csv: the last step, and the differential variable IDA's error test weighs most.
+  auto log_step = [&](double t) {
+    if (!step_log.enabled()) return;
+    double h = 0;
+    int order = 0;
+    IDAGetLastStep(ida.mem, &h);
+    IDAGetLastOrder(ida.mem, &order);
+    IDAGetEstLocalErrors(ida.mem, ida.ele);
+    IDAGetErrWeights(ida.mem, ida.ewt);
+    const double* e = N_VGetArrayPointer(ida.ele);
+    const double* w = N_VGetArrayPointer(ida.ewt);
+    size_t at = 0;
+    double worst = -1;
+    for (size_t k = 0; k < n; ++k)
+      if (sys.differential()[k] && std::abs(e[k] * w[k]) > worst) worst = std::abs(e[k] * w[k]), at = k;
+    step_log.Row(t, h, order, worst, worst < 0 ? "" : sys.VariableName(at));
+  };
+  // IDAReInit zeroes IDA's counters: the segments before the last re-initialization are
+  // carried here.
+  SolverStats carried;
   auto stats = [&]() {
     long v = 0;
-    IDAGetNumSteps(ida.mem, &v), res.stats.steps = v;
-    IDAGetNumNonlinSolvIters(ida.mem, &v), res.stats.newton_iters = v;
-    IDAGetNumResEvals(ida.mem, &v), res.stats.residual_evals = v;
-    IDAGetNumJacEvals(ida.mem, &v), res.stats.jacobian_evals = v;
-    IDAGetNumErrTestFails(ida.mem, &v), res.stats.error_test_failures = v;
-    IDAGetNumNonlinSolvConvFails(ida.mem, &v), res.stats.convergence_failures = v;
+    IDAGetNumSteps(ida.mem, &v), res.stats.steps = carried.steps + v;
+    IDAGetNumNonlinSolvIters(ida.mem, &v), res.stats.newton_iters = carried.newton_iters + v;
+    IDAGetNumResEvals(ida.mem, &v), res.stats.residual_evals = carried.residual_evals + v;
+    IDAGetNumJacEvals(ida.mem, &v), res.stats.jacobian_evals = carried.jacobian_evals + v;
+    IDAGetNumErrTestFails(ida.mem, &v),
+        res.stats.error_test_failures = carried.error_test_failures + v;
+    IDAGetNumNonlinSolvConvFails(ida.mem, &v),
+        res.stats.convergence_failures = carried.convergence_failures + v;
     res.stats.unknowns = long(n);
     res.stats.jacobian_nonzeros = c.pattern.nnz();
     res.stats.factor_nonzeros = klu.FactorNonzeros();
@@ -369,7 +397,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   const double dt = sc.record.interval;
   long next_row = 0;
   double t = 0.0;
-  record(0.0), ++next_row;
+  record(0.0, y, yp), ++next_row;
   size_t next_event = 0;
   assembly::Supervisors& supervisors = study.supervisors();  // t = 0 ran in Study::Build
   double next_supervisor = supervisors.Next(0.0);
@@ -381,10 +409,10 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
       if (t_stop > t) {
         Check(IDASetStopTime(ida.mem, t_stop), "stop time", c);
         while (t < t_stop) {
-          const double t_row = double(next_row) * dt;
-          const double tout = std::min(t_row, t_stop);
+          // One step at a time; tout only sets the first step after a (re)start.
+          const double tout = std::min(double(next_row) * dt, t_stop);
           double tret = t;
-          const int flag = IDASolve(ida.mem, tout, &tret, ida.y, ida.yp, IDA_NORMAL);
+          const int flag = IDASolve(ida.mem, tout, &tret, ida.y, ida.yp, IDA_ONE_STEP);
           if (flag < 0) {
             double tcur = t, h = 0;
             IDAGetCurrentTime(ida.mem, &tcur);
@@ -405,7 +433,15 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
                         " s: " + c.last_ida_message + worst);
           }
           t = tret;
-          if (t >= t_row * (1 - 1e-12)) record(t), ++next_row;
+          // The rows this step crossed, from IDA's interpolating polynomial.
+          for (double t_row = double(next_row) * dt; t >= t_row * (1 - 1e-12);
+               t_row = double(++next_row) * dt) {
+            const double t_at = std::min(t_row, t);
+            Check(IDAGetDky(ida.mem, t_at, 0, ida.row_y), "interpolation", c);
+            Check(IDAGetDky(ida.mem, t_at, 1, ida.row_yp), "interpolation", c);
+            record(t_row, N_VGetArrayPointer(ida.row_y), N_VGetArrayPointer(ida.row_yp));
+          }
+          log_step(t);
           res.t_reached = t;
           stats();
           progress.Update(t, res.stats.steps);
@@ -468,6 +504,8 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
                 std::to_string(l.components) + " groups (containing buses " + l.component_buses[0] +
                 " and " + l.component_buses[1] + "): p_i/D_i is equalized only within each group");
         set_id();
+        stats();
+        carried = res.stats;
         Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
         Check(IDASetId(ida.mem, ida.id), "id", c);
         consistent_ic(t);

@@ -109,6 +109,9 @@ struct SolverOptions {
 struct RecordOptions {
   double interval = 0.01;
   Selector buses;  ///< default: sources
+  /// Also write steps.csv: every integration step's time, size and order, and the
+  /// variable with the largest weighted local error estimate (what limits the step).
+  bool steps = false;
 };
 
 /// [dispatch]: the economic dispatch problems (9) and (31) of `kron dispatch`.
