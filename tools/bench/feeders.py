@@ -2,7 +2,7 @@
 """Benchmark: primary droop on generated feeders of 10^3 ... 10^6 buses.
 
     tools/bench/feeders.py [--kron build/bin/kron] [--sizes 1000,10000,100000,1000000]
-                           [--dapi [--k 1]] [--ordering auto|tree|amd] [--t-end 10]
+                           [--dapi [--k 1]] [--ordering auto|tree|amd] [--t-end 10] [--steps]
 
 Per size: `kron generate feeder` (30 % of buses are droop inverters, loads elsewhere),
 then `kron simulate` of 10 s from the synchronized state with a 10 % step of every load
@@ -18,6 +18,7 @@ produced them.
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -59,6 +60,7 @@ init = "steady"
 [record]
 interval = 0.1
 buses = ["1"]
+steps = {steps}
 """
 
 
@@ -91,6 +93,9 @@ def main():
                     help="DAPI's integral gain k_i: the frequency is restored as exp(-t/k)")
     ap.add_argument("--ordering", default="auto", choices=["auto", "tree", "amd"],
                     help="KLU's elimination order ([solver] ordering)")
+    ap.add_argument("--steps", action="store_true",
+                    help="keep each run's steps.csv (every step's t, h, order and worst variable) "
+                         "as steps-N.csv or steps-N-dapi.csv in this folder")
     ap.add_argument("--t-end", type=float, default=10.0,
                     help="stop earlier to see where the steps go (the load step is at 1 s)")
     args = ap.parse_args()
@@ -105,13 +110,16 @@ def main():
             t_gen = time.perf_counter() - t0
             with open(os.path.join(d, "s.toml"), "w") as f:
                 f.write(SCENARIO.format(dapi=DAPI.format(k=args.k) if args.dapi else "", t_end=args.t_end,
-                                        ordering=args.ordering))
+                                        ordering=args.ordering, steps="true" if args.steps else "false"))
             t0 = time.perf_counter()
             r = subprocess.run([args.kron, "simulate", os.path.join(d, "s.toml"), "--out", os.path.join(d, "out"),
                                 "--quiet"])
             t_run = time.perf_counter() - t0
             if r.returncode != 0:
                 sys.exit(f"kron simulate failed for {n} buses")
+            if args.steps:
+                shutil.copy(os.path.join(d, "out", "steps.csv"),
+                            f"steps-{n}{'-dapi' if args.dapi else ''}.csv")
             with open(os.path.join(d, "out", "summary.json")) as f:
                 s = json.load(f)["solver"]
             ida = s["wall_s"] - s["steady_s"] - s["setup_s"]
