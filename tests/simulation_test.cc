@@ -180,6 +180,22 @@ TEST(Simulation, StepLogAndCountersCoverEverySegment) {
   EXPECT_DOUBLE_EQ(t_prev, 3.0);
 }
 
+// From a synchronized droop state every angle turns at ω_sync ≠ 0, a rotation that moves
+// no angle relative to its island's reference: the first step is IDA's full
+// 0.001 (tout − t), not shrunk by |θ̇| (which gave 3.9e-7 s here).
+TEST(Simulation, SynchronizedStartTakesAFullFirstStep) {
+  TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(
+      dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+      "[solver]\nt_end = 1\n[record]\ninterval = 0.1\nbuses = []\nsteps = true\n"));
+  const SimulationResult r = Simulate(*study, SimulationOptions{dir.Path("out"), false});
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_LT(r.omega_sync[0], -0.1);  // the frame does turn
+  const auto rows = Lines(dir.Path("out/steps.csv"));
+  ASSERT_GE(rows.size(), 2u);
+  EXPECT_EQ(rows[1].substr(0, rows[1].find(',')), "0.0001");
+}
+
 TEST(Simulation, SolverFailureReportsAndKeepsOutput) {
   TempDir dir;
   PluginRegistry reg;

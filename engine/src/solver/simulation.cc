@@ -71,6 +71,28 @@ int ErrorWeights(N_Vector y, N_Vector ewt, void* data) {
   return 0;
 }
 
+// The first step after a (re)start: IDA's rule, h = min(0.001 (tout − t), 0.5 / ‖ẏ‖) in
+// the weighted RMS norm of the differential variables, with each angle's rate taken
+// relative to its island's reference, as in the weights above. A rotation of the whole
+// island (ω_sync under droop) moves no weighted angle, so it must not shrink the first
+// step: with |θ̇_i| IDA started the synchronized IEEE 37 droop study with h = 3.9e-7 s,
+// and the 10⁵-bus benchmark took 10 more steps (190 against 180) to grow out of it.
+double FirstStep(const Context& c, const std::vector<uint8_t>& differential, const double* y,
+                 const double* yp, double tdist) {
+  const size_t n = c.angle_ref.size();
+  double sum = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!differential[i]) continue;
+    const long r = c.angle_ref[i];
+    const double w = 1.0 / (c.rtol * std::abs(r < 0 ? y[i] : y[i] - y[r]) + c.atol);
+    const double rate = (r < 0 ? yp[i] : yp[i] - yp[r]) * w;
+    sum += rate * rate;
+  }
+  const double norm = n > 0 ? std::sqrt(sum / double(n)) : 0.0;
+  const double h = 0.001 * tdist;
+  return norm * h > 0.5 ? 0.5 / norm : h;
+}
+
 int ResidualFn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
   auto* c = static_cast<Context*>(data);
   return c->sys->Residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), N_VGetArrayPointer(r));
@@ -401,6 +423,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   size_t next_event = 0;
   assembly::Supervisors& supervisors = study.supervisors();  // t = 0 ran in Study::Build
   double next_supervisor = supervisors.Next(0.0);
+  bool restart = true;  // the next step is the first after (re)initialization
   try {
     while (t < t_end) {
       const double t_stop =
@@ -411,6 +434,10 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
         while (t < t_stop) {
           // One step at a time; tout only sets the first step after a (re)start.
           const double tout = std::min(double(next_row) * dt, t_stop);
+          if (restart)
+            Check(IDASetInitStep(ida.mem, FirstStep(c, sys.differential(), y, yp, tout - t)),
+                  "initial step", c);
+          restart = false;
           double tret = t;
           const int flag = IDASolve(ida.mem, tout, &tret, ida.y, ida.yp, IDA_ONE_STEP);
           if (flag < 0) {
@@ -509,6 +536,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
         Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
         Check(IDASetId(ida.mem, ida.id), "id", c);
         consistent_ic(t);
+        restart = true;
       }
     }
     res.ok = true;
