@@ -394,7 +394,8 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
     size_t at = 0;
     double worst = -1;
     for (size_t k = 0; k < n; ++k)
-      if (sys.differential()[k] && std::abs(e[k] * w[k]) > worst) worst = std::abs(e[k] * w[k]), at = k;
+      if (sys.differential()[k] && std::abs(e[k] * w[k]) > worst)
+        worst = std::abs(e[k] * w[k]), at = k;
     step_log.Row(t, h, order, worst, worst < 0 ? "" : sys.VariableName(at));
   };
   // IDAReInit zeroes IDA's counters: the segments before the last re-initialization are
@@ -432,7 +433,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
       if (t_stop > t) {
         Check(IDASetStopTime(ida.mem, t_stop), "stop time", c);
         while (t < t_stop) {
-          // One step at a time; tout only sets the first step after a (re)start.
+          // One step at a time; tout, ahead of t, gives IDA the direction.
           const double tout = std::min(double(next_row) * dt, t_stop);
           if (restart)
             Check(IDASetInitStep(ida.mem, FirstStep(c, sys.differential(), y, yp, tout - t)),
