@@ -464,6 +464,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
           // The rows this step crossed, from IDA's interpolating polynomial.
           for (double t_row = double(next_row) * dt; t >= t_row * (1 - 1e-12);
                t_row = double(++next_row) * dt) {
+            if (rec.empty()) continue;
             const double t_at = std::min(t_row, t);
             Check(IDAGetDky(ida.mem, t_at, 0, ida.row_y), "interpolation", c);
             Check(IDAGetDky(ida.mem, t_at, 1, ida.row_yp), "interpolation", c);
