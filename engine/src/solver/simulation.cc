@@ -60,14 +60,21 @@ std::vector<long> AngleReferences(const Study& study) {
 // feeder at ω_sync = −0.5 rad/s came out with frequency errors of 3e-3 rad/s against the
 // same step at t = 1 s, for rtol = 1e-6). With the reference out, the weights do not
 // depend on the frame.
+// Component i of v, an angle taken relative to its island's reference.
+double Relative(const Context& c, const double* v, size_t i) {
+  const long r = c.angle_ref[i];
+  return r < 0 ? v[i] : v[i] - v[r];
+}
+
+double Weight(const Context& c, const double* y, size_t i) {
+  return 1.0 / (c.rtol * std::abs(Relative(c, y, i)) + c.atol);
+}
+
 int ErrorWeights(N_Vector y, N_Vector ewt, void* data) {
   const auto* c = static_cast<const Context*>(data);
   const double* v = N_VGetArrayPointer(y);
   double* w = N_VGetArrayPointer(ewt);
-  for (size_t i = 0; i < c->angle_ref.size(); ++i) {
-    const long r = c->angle_ref[i];
-    w[i] = 1.0 / (c->rtol * std::abs(r < 0 ? v[i] : v[i] - v[r]) + c->atol);
-  }
+  for (size_t i = 0; i < c->angle_ref.size(); ++i) w[i] = Weight(*c, v, i);
   return 0;
 }
 
@@ -83,9 +90,7 @@ double FirstStep(const Context& c, const std::vector<uint8_t>& differential, con
   double sum = 0;
   for (size_t i = 0; i < n; ++i) {
     if (!differential[i]) continue;
-    const long r = c.angle_ref[i];
-    const double w = 1.0 / (c.rtol * std::abs(r < 0 ? y[i] : y[i] - y[r]) + c.atol);
-    const double rate = (r < 0 ? yp[i] : yp[i] - yp[r]) * w;
+    const double rate = Relative(c, yp, i) * Weight(c, y, i);
     sum += rate * rate;
   }
   const double norm = n > 0 ? std::sqrt(sum / double(n)) : 0.0;
