@@ -10,6 +10,7 @@
 #include "../io/number.h"
 #include "../io/param_rule.h"
 #include "kron/engine/error.h"
+#include "reference_angles.h"
 
 namespace kron {
 namespace {
@@ -107,9 +108,7 @@ Problem Gather(Study& study, bool ac) {
     p.limit.push_back(ac ? gamma : std::sin(gamma));
   }
   p.reference.assign(p.n, false);
-  std::vector<bool> seen(topo.n_islands, false);
-  for (size_t b : topo.bfs_order)
-    if (!seen[topo.island[b]]) seen[topo.island[b]] = true, p.reference[b] = true;
+  for (size_t b : solver::IslandReferenceBuses(topo)) p.reference[b] = true;
   return p;
 }
 

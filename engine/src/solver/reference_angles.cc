@@ -1,15 +1,22 @@
 #include "reference_angles.h"
 
+#include <cstdint>
+
 #include "../assembly/system.h"
 
 namespace kron::solver {
 
-std::vector<long> IslandReferenceAngles(const Study& study) {
-  const Topology& topo = study.topology();
-  const std::vector<long>& potential = study.system().bus_potential();
-  std::vector<long> ref(topo.n_islands, -1);
+std::vector<size_t> IslandReferenceBuses(const Topology& topo) {
+  std::vector<size_t> ref(topo.n_islands, SIZE_MAX);
   for (size_t b : topo.bfs_order)
-    if (ref[topo.island[b]] < 0) ref[topo.island[b]] = potential[b];
+    if (ref[topo.island[b]] == SIZE_MAX) ref[topo.island[b]] = b;
+  return ref;
+}
+
+std::vector<long> IslandReferenceAngles(const Study& study) {
+  const std::vector<long>& potential = study.system().bus_potential();
+  std::vector<long> ref;
+  for (size_t b : IslandReferenceBuses(study.topology())) ref.push_back(potential[b]);
   return ref;
 }
 

@@ -1,6 +1,7 @@
-// The reference angle of each island: the bus potential of its first bus in
-// breadth-first order. The steady state fixes it at 0; the integrator's error control
-// measures the island's other angles from it.
+// The reference of each island: its first bus in breadth-first order (the root of its
+// spanning tree). The steady state fixes that bus's angle at 0, the dispatch problems
+// fix it too, and the integrator's error control measures the island's other angles
+// from it.
 #ifndef KRON_ENGINE_SRC_SOLVER_REFERENCE_ANGLES_H_
 #define KRON_ENGINE_SRC_SOLVER_REFERENCE_ANGLES_H_
 
@@ -10,7 +11,10 @@
 
 namespace kron::solver {
 
-/// Per island (as the study's topology is now): the index of its reference variable.
+/// Per island of `topo`: its reference bus.
+std::vector<size_t> IslandReferenceBuses(const Topology& topo);
+
+/// Per island (as the study's topology is now): the index of its reference bus's potential.
 std::vector<long> IslandReferenceAngles(const Study& study);
 
 }  // namespace kron::solver
