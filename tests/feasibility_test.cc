@@ -121,7 +121,7 @@ namespace {
 TEST(Feasibility, LoadingMarginMatchesABisectionWithSteady) {
   test::TempDir dir;
   auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37()));
-  const LoadingMargin m = ComputeLoadingMargin(*study);
+  const LoadingMargin m = SteadySolver(*study).Margin();
   ASSERT_GT(m.scale, 1.0);
   const Network& net = study->network();
   std::vector<std::pair<size_t, double>> loads;

@@ -18,8 +18,8 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
   registry.LoadDefault(c.plugins);
   auto study = Study::Build(ReadScenario(scenario), registry);
   const Network& net = study->network();
-  const LoadingMargin margin = ComputeLoadingMargin(*study);
   SteadySolver solver(*study);
+  const LoadingMargin margin = solver.Margin();
   const SteadyState s = solver.Solve();
   const SteadySolver::DcNetwork dc = solver.Dc();  // P̃ and ξ of Theorem 3.2
   // The five most loaded lines, |ξ| / a descending.
@@ -40,7 +40,7 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
   }
   const std::vector<LayerSummary> layers = study->Layers(true);
   // Small-signal stability: the rightmost eigenvalues after the rotation zeros (one per
-  // island); dense, so up to a few thousand differential variables.
+  // island); all of them up to 3000 variables, the rightmost few above (sparse).
   std::vector<std::complex<double>> ev;
   std::string ev_note;
   bool complete = true;

@@ -259,7 +259,8 @@ SteadySolver::DcNetwork SteadySolver::Dc(double t) {
   return dc;
 }
 
-LoadingMargin ComputeLoadingMargin(Study& study) {
+LoadingMargin SteadySolver::Margin() {
+  Study& study = impl_->study;
   const Network& net = study.network();
   // The loads: electrical nodes with P_star < 0.
   std::vector<std::pair<size_t, double>> loads;
@@ -271,13 +272,12 @@ LoadingMargin ComputeLoadingMargin(Study& study) {
   auto scale = [&](double s) {
     for (const auto& [b, p0] : loads) study.SetNodeParam(b, "P_star", s * p0);
   };
-  SteadySolver solver(study);
   std::vector<double> at0, at1;
   try {
     scale(0.0);
-    at0 = solver.Dc().flows;
+    at0 = Dc().flows;
     scale(1.0);
-    at1 = solver.Dc().flows;
+    at1 = Dc().flows;
   } catch (...) {
     scale(1.0);
     throw;

@@ -52,6 +52,13 @@ struct SteadyState {
   double residual_norm = 0.0;  ///< ‖F‖∞ at the solution
 };
 
+/// The loading margin: the largest factor s by which every load (an electrical node with
+/// P_star < 0) can be scaled with Γ < 1, and the line that binds there.
+struct LoadingMargin {
+  double scale = 0.0;
+  long binding_line = -1;
+};
+
 /// The steady-state solver of one study, reusable: the shifted system's sparse pattern
 /// and KLU's symbolic analysis are built once, so a check after each event costs one
 /// numeric factorization.
@@ -71,6 +78,10 @@ class SteadySolver {
     std::vector<double> capacities;  ///< a_ij per line, pu (the slope at zero)
   };
   DcNetwork Dc(double t = 0.0);
+  /// The loading margin at t = 0. The DC flows are affine in the load scale, so two DC
+  /// solves give it in closed form; the study's parameters are left as they were. Throws
+  /// Error when there is no load to scale.
+  LoadingMargin Margin();
 
  private:
   struct Impl;
@@ -80,16 +91,6 @@ class SteadySolver {
 /// Solve for the synchronized state. Throws Error when Γ ≥ 1, an island has no unit
 /// with droop, or Newton does not converge (naming the worst residual component).
 SteadyState SolveSteadyState(Study& study, double t = 0.0);
-
-/// The loading margin: the largest factor s by which every load (an electrical node with
-/// P_star < 0) can be scaled with Γ < 1, and the line that binds there. The DC flows are
-/// affine in s, so two DC solves give it in closed form. The study's parameters are left
-/// as they were.
-struct LoadingMargin {
-  double scale = 0.0;
-  long binding_line = -1;
-};
-LoadingMargin ComputeLoadingMargin(Study& study);
 
 /// Eigenvalues of the linearization at the synchronized state `s`: the algebraic
 /// variables (load angles among them) eliminated by the Schur complement (Kron
