@@ -122,8 +122,6 @@ int Dispatch(const Common& c, const DispatchOptions& o) {
     droop = EconomicDroop(*study, o.beta);
     const DispatchResult& solved = want_dc ? dc : ac;  // its units are the droop's, in order
     how = "D_i = β / α_i (Theorem 5.2), β = " + std::to_string(droop[0].second * solved.alpha[0]);
-  }
-  if (!o.write.empty() && o.setpoint.empty()) {
     // Theorem 5.2 holds when every droop unit is a dispatchable one.
     std::vector<bool> unit(net.buses.size(), false);
     for (const auto& [b, d] : droop) unit[b] = true;

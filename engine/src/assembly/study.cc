@@ -22,7 +22,6 @@
 
 namespace kron {
 
-
 struct Study::Impl {
   Scenario scenario;
   Network network;

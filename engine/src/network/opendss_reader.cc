@@ -23,8 +23,7 @@
 //    Xhl on winding 1's kVA, referred to the system base; one named by a RegControl or in a bank is
 //    a voltage regulator, taken as ideal: its two buses are merged into one (lines that then join a
 //    bus to itself, such as a regulator jumper, are dropped); lines with switch=yes are ideal
-//    closed switches, merged the same way; lines with switch=yes are ideal closed switches, merged
-//    the same way;
+//    closed switches, merged the same way;
 //  - elements with enabled=no are left out;
 //  - branches with |z| < 1e-6 pu (busbars, connectors) are ideal: their buses merged;
 //  - voltage levels: each line is per-unitized on the kV of its own level (the head's,
