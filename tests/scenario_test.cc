@@ -75,6 +75,12 @@ TEST(ScenarioErrors, StepLogFlagMustBeABoolean) {
   const std::string p = dir.File(
       "s.toml", "format = \"kron-scenario/1\"\nnetwork = \"x.json\"\n[record]\nsteps = \"yes\"\n");
   ExpectError([&] { ReadScenario(p); }, {"s.toml:4:", "'steps' must be true or false"});
+  // toml++ would convert a number to a boolean; the scenario asks for true or false.
+  const std::string q =
+      dir.File("q.toml",
+               "format = \"kron-scenario/1\"\nnetwork = \"x.json\"\n[dispatch]\nalpha = 1\n"
+               "generation_limits = 1\n");
+  ExpectError([&] { ReadScenario(q); }, {"q.toml:5:", "'generation_limits' must be true or false"});
 }
 
 TEST(ScenarioErrors, UnknownModelId) {

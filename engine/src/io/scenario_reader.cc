@@ -387,7 +387,7 @@ class Reader {
       else if (key == "buses")
         r->buses = ReadSelector(v, key);
       else if (key == "steps") {
-        auto b = v.value<bool>();
+        auto b = v.value_exact<bool>();  // no conversion from a number
         if (!b) Fail(v, "'steps' must be true or false");
         r->steps = *b;
       } else
@@ -414,7 +414,7 @@ class Reader {
           Fail(v, "'gamma' (the line angle limit, rad) must be in (0, π/2), got " +
                       std::to_string(d->gamma));
       } else if (key == "generation_limits") {
-        auto b = v.value<bool>();
+        auto b = v.value_exact<bool>();  // no conversion from a number
         if (!b) Fail(v, "'generation_limits' must be true or false");
         d->generation_limits = *b;
       } else {
