@@ -31,7 +31,7 @@ add_library(kron_engine STATIC
   src/io/scenario_reader.cc
   src/io/scenario_writer.cc
   src/io/setpoint_reader.cc
-  src/io/output.cc
+  src/io/results.cc
   src/io/progress.cc
   src/assembly/sparse_pattern.cc
   src/assembly/finite_difference.cc

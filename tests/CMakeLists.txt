@@ -24,6 +24,7 @@ add_executable(kron_tests
   simulation_test.cc
   cli_test.cc
   golden_test.cc
+  observer_test.cc
   theory_integral_test.cc
   theory_dapi_test.cc
   theory_events_test.cc

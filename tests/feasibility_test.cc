@@ -42,7 +42,7 @@ TEST(Feasibility, JustBelowOneSolves) {
   const SteadyState s = SolveSteadyState(*study);
   EXPECT_NEAR(s.feasibility.gamma, 0.999, 1e-12);
   EXPECT_NEAR(s.theta[0] - s.theta[1], std::asin(0.999), 1e-10);
-  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_NEAR(r.omega[0], 0.3 - 1.998, 1e-8);
 }
@@ -55,7 +55,7 @@ TEST(Feasibility, AtOrAboveOneRefusedNamingGammaAndLine) {
                 {"infeasible", "Γ = ", "binding line g–l", "Theorem 3.2"});
     ExpectError(
         [&] {
-          Simulate(*study, SimulationOptions{dir.Path("out"), false});
+          test::SimulateInto(*study, dir.Path("out"));
         },
         {"Γ = ", "binding line g–l"});
   }

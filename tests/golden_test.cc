@@ -32,7 +32,7 @@ TEST(Golden, Ieee37PrimaryTransient) {
   test::TempDir dir;
   const std::string folder = std::string(KRON_TEST_SOURCE_DIR) + "/tests/golden/ieee37_primary";
   auto study = test::BuildStudy(folder + "/scenario.toml");
-  const SimulationResult r = Simulate(*study, SimulationOptions{dir.Path("out"), false});
+  const SimulationResult r = test::SimulateInto(*study, dir.Path("out"));
   ASSERT_TRUE(r.ok) << r.error;
   const Table run = ReadCsv(dir.Path("out/timeseries.csv"));
   const Table ref = ReadCsv(folder + "/reference.csv");

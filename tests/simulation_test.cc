@@ -26,7 +26,7 @@ TEST(Simulation, WritesTimeseriesAndSummary) {
   auto study = test::BuildStudy(test::DroopScenario(
       dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
       "[solver]\nt_end = 2\n[record]\ninterval = 0.1\nbuses = [\"DG799\", \"701\"]\n"));
-  const SimulationResult r = Simulate(*study, SimulationOptions{dir.Path("out"), false});
+  const SimulationResult r = test::SimulateInto(*study, dir.Path("out"));
   ASSERT_TRUE(r.ok) << r.error;
   const auto rows = Lines(dir.Path("out/timeseries.csv"));
   ASSERT_EQ(rows.size(), 1u + 21u);  // header, t = 0, 0.1, ..., 2
@@ -47,7 +47,7 @@ TEST(Simulation, SteadyStartStaysPut) {
   TempDir dir;
   auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843",
                                                     "0.6 * rating", "[solver]\nt_end = 3\n"));
-  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   for (double w : r.omega) EXPECT_NEAR(w, r.omega_sync[0], 1e-9);
   // The angles rotate at ω_sync: θ(3) − θ*(0) = 3 ω_sync at the reference bus.
@@ -69,7 +69,7 @@ TEST(Simulation, AccuracyDoesNotDependOnTheRotatingFrame) {
     auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843",
                                                       "0.6 * rating", extra));
     const std::string out = dir.Path("out" + std::to_string(int(t_event)));
-    const SimulationResult r = Simulate(*study, SimulationOptions{out, false});
+    const SimulationResult r = test::SimulateInto(*study, out);
     EXPECT_TRUE(r.ok) << r.error;
     std::vector<double> omega;  // the second after the event
     for (const std::string& row : Lines(out + "/timeseries.csv")) {
@@ -94,7 +94,7 @@ TEST(Simulation, TreeOrderIsFillFree) {
       dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
       "[solver]\nt_end = 1\n[[event]]\nt = 0.5\nselect = \"loaded\"\nparam = \"P_star\"\n"
       "scale = 1.2\n"));
-  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(r.stats.unknowns, long(r.y.size()));
   EXPECT_EQ(r.stats.factor_nonzeros, r.stats.jacobian_nonzeros + r.stats.unknowns);
@@ -110,7 +110,7 @@ TEST(Simulation, OrderingChangesTheCostNotTheResult) {
         dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
         test::DapiBlocks() + "[solver]\nt_end = 3\nordering = \"" + ordering +
             "\"\n[[event]]\nt = 1\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"));
-    SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+    SimulationResult r = Simulate(*study);
     EXPECT_TRUE(r.ok) << r.error;
     return r;
   };
@@ -140,7 +140,7 @@ TEST(Simulation, TreeOrderingOnAMeshIsRefused) {
   test::ExpectError(
       [&] {
         auto study = test::BuildStudy(p);
-        Simulate(*study, SimulationOptions{"", false});
+        Simulate(*study);
       },
       {"scenario.toml", "ordering = \"tree\" needs a radial network", "has a cycle"});
 }
@@ -155,7 +155,7 @@ TEST(Simulation, StepLogAndCountersCoverEverySegment) {
           "[solver]\nt_end = 3\n[record]\ninterval = 0.1\nbuses = [\"DG799\"]\nsteps = true\n"
           "[[event]]\nt = 1\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
           "[[event]]\nt = 2\naction = \"unplug\"\nselect = [\"DG799\"]\n"));
-  const SimulationResult r = Simulate(*study, SimulationOptions{dir.Path("out"), false});
+  const SimulationResult r = test::SimulateInto(*study, dir.Path("out"));
   ASSERT_TRUE(r.ok) << r.error;
   const auto rows = Lines(dir.Path("out/steps.csv"));
   ASSERT_EQ(rows[0], "t,h,order,worst_error,worst_variable");
@@ -188,7 +188,7 @@ TEST(Simulation, SynchronizedStartTakesAFullFirstStep) {
   auto study = test::BuildStudy(test::DroopScenario(
       dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
       "[solver]\nt_end = 1\n[record]\ninterval = 0.1\nbuses = []\nsteps = true\n"));
-  const SimulationResult r = Simulate(*study, SimulationOptions{dir.Path("out"), false});
+  const SimulationResult r = test::SimulateInto(*study, dir.Path("out"));
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_LT(r.omega_sync[0], -0.1);  // the frame does turn
   const auto rows = Lines(dir.Path("out/steps.csv"));
@@ -210,7 +210,7 @@ TEST(Simulation, SolverFailureReportsAndKeepsOutput) {
           "[[node]]\nmodel = \"test.ramping_load\"\nselect = \"rest\"\nP_star = \"-p_load\"\n"
           "[solver]\nt_end = 10\n[record]\ninterval = 0.1\n");
   auto study = Study::Build(ReadScenario(p), reg);
-  const SimulationResult r = Simulate(*study, SimulationOptions{dir.Path("out"), false});
+  const SimulationResult r = test::SimulateInto(*study, dir.Path("out"));
   ASSERT_FALSE(r.ok);
   for (const char* part :
        {"solver failed at t = ", "step size h = ", "worst residual", " in the row of ", " at bus "})
@@ -231,8 +231,8 @@ TEST(Simulation, SameInputSameOutputBitForBit) {
                           "[solver]\nt_end = 2\ninit = \"flat\"\n[[event]]\nt = 1\nselect = "
                           "\"loaded\"\nparam = \"P_star\"\nscale = 1.1\n");
   auto a = test::BuildStudy(p), b = test::BuildStudy(p);
-  const SimulationResult ra = Simulate(*a, SimulationOptions{"", false});
-  const SimulationResult rb = Simulate(*b, SimulationOptions{"", false});
+  const SimulationResult ra = Simulate(*a);
+  const SimulationResult rb = Simulate(*b);
   ASSERT_TRUE(ra.ok && rb.ok);
   EXPECT_EQ(ra.y, rb.y);
   EXPECT_EQ(ra.yp, rb.yp);
@@ -246,7 +246,7 @@ TEST(Simulation, EventOnAParameterTheModelLacks) {
                           "[[event]]\nt = 1\nselect = \"all\"\nparam = \"D\"\nscale = 2\n"));
   test::ExpectError(
       [&] {
-        Simulate(*study, SimulationOptions{"", false});
+        Simulate(*study);
       },
       {"scenario.toml:", "bus 701", "kron.load.constant_power", "no parameter 'D'"});
 }

@@ -11,7 +11,9 @@
 #include <string>
 
 #include "kron/engine/plugin_registry.h"
+#include "kron/engine/results.h"
 #include "kron/engine/scenario.h"
+#include "kron/engine/simulation.h"
 #include "kron/engine/study.h"
 
 namespace kron::test {
@@ -49,6 +51,12 @@ inline PluginRegistry& Plugins() {
 
 inline std::unique_ptr<Study> BuildStudy(const std::string& scenario_path) {
   return Study::Build(ReadScenario(scenario_path), Plugins());
+}
+
+/// Simulate with the result files in `dir`, as kron simulate writes them.
+inline SimulationResult SimulateInto(Study& study, const std::string& dir) {
+  ResultFiles files(dir);
+  return Simulate(study, {&files});
 }
 
 inline std::string Ieee37() {

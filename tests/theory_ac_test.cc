@@ -58,9 +58,9 @@ TEST(AcLine, WithoutResistanceAndAtFixedVoltageItIsTheInductiveLine) {
       "[[event]]\nt = 0.5\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
       "[solver]\nt_end = 2\nrtol = 1e-10\natol = 1e-12\n";
   auto ac_run = test::BuildStudy(AcScenario(dir, net, "n_Q = 0\n", "E_fixed = 1\n", run));
-  const SimulationResult ra = Simulate(*ac_run, SimulationOptions{"", false});
+  const SimulationResult ra = Simulate(*ac_run);
   auto dc_run = test::BuildStudy(test::DroopScenario(dir, net, kD, "0.6 * rating", run));
-  const SimulationResult rd = Simulate(*dc_run, SimulationOptions{"", false});
+  const SimulationResult rd = Simulate(*dc_run);
   ASSERT_TRUE(ra.ok && rd.ok) << ra.error << rd.error;
   for (size_t b = 0; b < ra.theta.size(); ++b) {
     EXPECT_NEAR(ra.omega[b], rd.omega[b], 1e-8);
@@ -158,7 +158,7 @@ TEST(AcLine, DapiRestoresTheFrequencyOnTheRealFeeder) {
                  test::DapiBlocks() +
                      "[[event]]\nt = 0.5\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
                      "[solver]\nt_end = 15\nrtol = 1e-10\natol = 1e-12\n"));
-  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   const Network& net = study->network();
   double sum_p = 0, sum_d = 0, p = 0, d = 0;

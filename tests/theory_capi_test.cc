@@ -81,7 +81,7 @@ TEST(Capi, SimulatedThroughALoadStep) {
       Capi("\"sources\"", 0.2) +
           "[[event]]\nt = 1.0\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
           "[solver]\nt_end = 12\nrtol = 1e-10\natol = 1e-12\n"));
-  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   ExpectTheorem(*study, {}, r.omega, r.p_e, 1e-8);
 }
@@ -92,7 +92,7 @@ TEST(Capi, UnplugOfAParticipantLeavesTheSumsOfTheHub) {
       dir, test::Ieee37(), kD, "0.6 * rating",
       Capi("\"sources\"", 0.2) + "[[event]]\nt = 1.0\naction = \"unplug\"\nselect = [\"DG730\"]\n"
                                  "[solver]\nt_end = 10\nrtol = 1e-10\natol = 1e-12\n"));
-  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   const Network& net = study->network();
   const size_t out = net.BusIndex("DG730", "");
@@ -123,11 +123,11 @@ double DapiMinusCapi(const TempDir& dir, double w) {
       "[solver]\nt_end = 1.5\nrtol = 1e-10\natol = 1e-12\n";
   auto capi = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating",
                                                    Capi("\"sources\"", 0.5) + tail));
-  const SimulationResult rc = Simulate(*capi, SimulationOptions{"", false});
+  const SimulationResult rc = Simulate(*capi);
   const double c = 0.5 * 3.8 / 16;
   auto dapi = test::BuildStudy(test::DroopScenario(
       dir, test::Ieee37(), kD, "0.6 * rating", Dapi(std::to_string(c) + " / rating", w) + tail));
-  const SimulationResult rd = Simulate(*dapi, SimulationOptions{"", false});
+  const SimulationResult rd = Simulate(*dapi);
   EXPECT_TRUE(rc.ok && rd.ok);
   double diff = 0;
   for (size_t b = 0; b < rc.p_e.size(); ++b) diff = std::max(diff, std::abs(rc.p_e[b] - rd.p_e[b]));

@@ -72,7 +72,7 @@ TEST(Dapi, SimulatedFromAFlatStart) {
   auto study = test::BuildStudy(
       DapiScenario(dir, "\"sources\"", "ring", 0.2, 5.0,
                    "[solver]\nt_end = 40\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n"));
-  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   std::vector<size_t> all;
   for (size_t b = 0; b < study->network().buses.size(); ++b)

@@ -119,7 +119,7 @@ TEST(Devices, ALoadStepDecaysToTheNewEquilibrium) {
       Mixed(dir, test::Ieee37(), kMachines, kLags, kDroops, kFreqLoads,
             "[[event]]\nt = 0.5\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.1\n"
             "[solver]\nt_end = 25\nrtol = 1e-10\natol = 1e-12\n"));
-  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   const auto [w, p_e] = ClosedForm(*study);
   for (size_t b = 0; b < p_e.size(); ++b) {
@@ -177,7 +177,7 @@ TEST(Devices, MixedMicrogridUnderDapi) {
             test::DapiBlocks() +
                 "[[event]]\nt = 0.5\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
                 "[solver]\nt_end = 30\nrtol = 1e-10\natol = 1e-12\n"));
-  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   double sum_p = 0, sum_d = 0, p = 0, d = 0;
   for (size_t b = 0; b < net.buses.size(); ++b) {

@@ -115,7 +115,7 @@ TEST(Dispatch, DroopWithBetaOverAlphaReachesTheOptimum) {
     ASSERT_TRUE(econ->NodeParam(b, "D", &v, "comm"));
     EXPECT_DOUBLE_EQ(v, d);
   }
-  const SimulationResult sim = Simulate(*econ, SimulationOptions{"", false});
+  const SimulationResult sim = Simulate(*econ);
   ASSERT_TRUE(sim.ok) << sim.error;
   for (size_t k = 0; k < opt.units.size(); ++k) {
     const size_t b = opt.units[k];
@@ -404,7 +404,7 @@ TEST(Tertiary, SetsDroopFromCostsAndRedispatchesDuringARun) {
     Scenario sc = early->scenario();
     sc.solver.t_end = 6.8;
     auto part = Study::Build(sc, test::Plugins());
-    ASSERT_TRUE(Simulate(*part, SimulationOptions{"", false}).ok);
+    ASSERT_TRUE(Simulate(*part).ok);
     part->NodeParam(dg799, "alpha", &alpha, "tertiary");
     part->NodeParam(dg799, "D", &d);
     EXPECT_DOUBLE_EQ(alpha, 4.0);
@@ -413,7 +413,7 @@ TEST(Tertiary, SetsDroopFromCostsAndRedispatchesDuringARun) {
   Scenario sc = study->scenario();
   sc.solver.t_end = 30.0, sc.solver.rtol = 1e-10, sc.solver.atol = 1e-12;
   auto run = Study::Build(sc, test::Plugins());
-  const SimulationResult r = Simulate(*run, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*run);
   ASSERT_TRUE(r.ok) << r.error;
   run->NodeParam(dg799, "D", &d);
   EXPECT_DOUBLE_EQ(d, beta / 4.0);

@@ -32,7 +32,7 @@ std::string Solver(double t_end) {
 }
 
 SimulationResult RunToEnd(Study& study) {
-  SimulationResult r = Simulate(study, SimulationOptions{"", false});
+  SimulationResult r = Simulate(study);
   EXPECT_TRUE(r.ok) << r.error;
   return r;
 }
@@ -159,7 +159,7 @@ TEST(Events, AnIslandWithoutDroopStopsTheRunAndKeepsTheOutput) {
       test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating",
                           "[[event]]\nt = 0.5\naction = \"trip\"\nline = [\"744\", \"729\"]\n"
                           "[solver]\nt_end = 2.0\n[record]\ninterval = 0.1\n"));
-  const SimulationResult r = Simulate(*study, SimulationOptions{dir.Path("out"), false});
+  const SimulationResult r = test::SimulateInto(*study, dir.Path("out"));
   EXPECT_FALSE(r.ok);
   for (const char* part :
        {"after the event at t = 0.5 s", "island containing bus 729", "no unit with droop"})
@@ -214,7 +214,7 @@ TEST(Events, BadEventsAreRefusedBeforeTheRun) {
         [&] {
           auto study = test::BuildStudy(
               test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating", Dapi("ring") + event));
-          Simulate(*study, SimulationOptions{"", false});
+          Simulate(*study);
         },
         parts);
   };
@@ -249,7 +249,7 @@ TEST(Events, ShippedPlugAndPlayStudiesEndAtTheTheory) {
   const std::string dir = std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee37/";
   for (const char* file : {"dapi_pnp.toml", "capi_pnp.toml"}) {
     auto study = test::BuildStudy(dir + file);
-    const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+    const SimulationResult r = Simulate(*study);
     ASSERT_TRUE(r.ok) << r.error;
     const Network& net = study->network();
     const size_t cut = net.BusIndex("DG712", "");

@@ -83,7 +83,7 @@ TEST(IntegralControl, LeakySimulationFromAFlatStart) {
       IntegralScenario(dir, "\"sources\"", 0.05, 1.0,
                        "[solver]\nt_end = 30\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n"));
   const Expected e = ClosedForm(*study, Sources(study->network()), 1.0);
-  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   for (size_t b = 0; b < e.p_e.size(); ++b) {
     EXPECT_NEAR(r.omega[b], e.omega, 1e-8) << b;
@@ -114,7 +114,7 @@ TEST(IntegralControl, PureIntegralRestoresTheFrequency) {
   auto study = test::BuildStudy(p);
   // A family of equilibria (Lemma 4.1): no single steady state to solve for.
   test::ExpectError([&] { SteadySolver(*study).Solve(); }, {"not unique", "Lemma 4.1"});
-  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   for (double w : r.omega) EXPECT_LE(std::abs(w), 1e-8);
   // The loads are still served: the inverters together carry the whole load.
@@ -125,7 +125,7 @@ TEST(IntegralControl, PureIntegralRestoresTheFrequency) {
   auto steady = test::BuildStudy(IntegralScenario(dir, "\"sources\"", 1.0, 0.0));
   test::ExpectError(
       [&] {
-        Simulate(*steady, SimulationOptions{"", false});
+        Simulate(*steady);
       },
       {"not unique", "init = \"flat\""});
 }
@@ -140,7 +140,7 @@ TEST(IntegralControl, DifferentInitialIntegratorsGiveDifferentSteadyStates) {
   const std::string solver = "[solver]\nt_end = 30\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n";
   const double delta = 0.05, k = 1.0;
   auto a = test::BuildStudy(IntegralScenario(dir, "\"sources\"", k, 0.0, solver));
-  const SimulationResult ra = Simulate(*a, SimulationOptions{"", false});
+  const SimulationResult ra = Simulate(*a);
   auto b = test::BuildStudy(IntegralScenario(
       dir, "\"sources\"", k, 0.0,
       solver + "[[initial]]\nlayer = \"control\"\nselect = [\"DG799\"]\nvar = \"p\"\nvalue = " +
@@ -148,7 +148,7 @@ TEST(IntegralControl, DifferentInitialIntegratorsGiveDifferentSteadyStates) {
           "\n[[initial]]\nlayer = \"control\"\nselect = [\"DG701\"]\n"
           "var = \"p\"\nvalue = " +
           std::to_string(-delta) + "\n"));
-  const SimulationResult rb = Simulate(*b, SimulationOptions{"", false});
+  const SimulationResult rb = Simulate(*b);
   ASSERT_TRUE(ra.ok && rb.ok) << ra.error << rb.error;
   const Network& net = a->network();
   const size_t up = net.BusIndex("DG799", ""), down = net.BusIndex("DG701", "");
@@ -182,7 +182,7 @@ TEST(IntegralControl, InitialValuesAreCheckedAndOnlyForTheFlatStart) {
       IntegralScenario(dir, "\"sources\"", 1.0, 0.0, "[solver]\ninit = \"flat\"\n" + initial));
   test::ExpectError(
       [&] {
-        Simulate(*study, SimulationOptions{"", false});
+        Simulate(*study);
       },
       {"bus DG799", "kron.secondary.integral has no variable 'q'", "variables: p)"});
 }

@@ -74,9 +74,9 @@ TEST(UniformRx, SimulatedLoadStepMatchesTheLosslessTwin) {
       "[[event]]\nt = 0.5\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
       "[solver]\nt_end = 3\nrtol = 1e-10\natol = 1e-12\n";
   auto a = test::BuildStudy(WithLines(dir, uniform, "kron.line.uniform_rx", run));
-  const SimulationResult ra = Simulate(*a, SimulationOptions{"", false});
+  const SimulationResult ra = Simulate(*a);
   auto b = test::BuildStudy(WithLines(dir, lossless, "kron.line.inductive", run));
-  const SimulationResult rb = Simulate(*b, SimulationOptions{"", false});
+  const SimulationResult rb = Simulate(*b);
   ASSERT_TRUE(ra.ok && rb.ok);
   for (size_t i = 0; i < ra.theta.size(); ++i) {
     EXPECT_NEAR(ra.theta[i], rb.theta[i], 1e-8);

@@ -105,7 +105,7 @@ TEST(PrimaryTheory, SimulatedFlatStartConvergesToTheClosedForm) {
                           "[solver]\nt_end = 10\nrtol = 1e-10\natol = 1e-12\ninit = "
                           "\"flat\"\n[record]\ninterval = 1\n"));
   const Theory th = ClosedForm(*study);
-  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   ExpectTheory(*study, th, r.omega, r.theta, r.p_e, 1e-8);
 }
@@ -117,7 +117,7 @@ TEST(PrimaryTheory, LoadStepMovesToTheNewClosedForm) {
       "[solver]\nt_end = 6\nrtol = 1e-10\natol = 1e-12\n[record]\ninterval = 1\n"
       "[[event]]\nt = 1\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"));
   const double omega_before = ClosedForm(*study).omega;
-  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_NEAR(r.omega_sync[0], omega_before, 1e-12);
   const Theory after = ClosedForm(*study);  // the study now holds the stepped loads
@@ -140,7 +140,7 @@ TEST(PrimaryTheory, GeneratedFeeder) {
   EXPECT_NEAR(s.omega[0], th.omega, 1e-12);
   EXPECT_LT(s.feasibility.gamma, 0.3 + 1e-12);  // the generator's promise
   ExpectTheory(*study, th, std::vector<double>(s.theta.size(), s.omega[0]), s.theta, s.p_e, 1e-10);
-  const SimulationResult r = Simulate(*study, SimulationOptions{"", false});
+  const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   ExpectTheory(*study, th, r.omega, r.theta, r.p_e, 1e-8);
 }

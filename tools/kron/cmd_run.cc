@@ -6,6 +6,8 @@
 
 #include "commands.h"
 #include "kron/engine/plugin_registry.h"
+#include "kron/engine/progress.h"
+#include "kron/engine/results.h"
 #include "kron/engine/scenario.h"
 #include "kron/engine/simulation.h"
 #include "kron/engine/steady_state.h"
@@ -41,10 +43,11 @@ int Simulate(const Common& c, const std::string& scenario, const std::string& ou
     std::printf("kron simulate: %s on %s (%zu buses, %zu lines, %zu variables)\n",
                 (study->scenario().name.empty() ? scenario : study->scenario().name).c_str(),
                 net.name.c_str(), net.buses.size(), net.lines.size(), study->size());
-  SimulationOptions opt;
-  opt.out_dir = out;
-  opt.progress = !quiet;
-  const SimulationResult r = Simulate(*study, opt);
+  ResultFiles files(out);
+  TerminalProgress progress;
+  std::vector<Observer*> observers{&files};
+  if (!quiet) observers.push_back(&progress);
+  const SimulationResult r = Simulate(*study, observers);
   for (const std::string& w : r.warnings) std::fprintf(stderr, "kron: warning: %s\n", w.c_str());
   if (!r.ok) {
     std::fprintf(stderr,

@@ -1,36 +1,35 @@
-#include "progress.h"
+#include "kron/engine/progress.h"
 
 #include <unistd.h>
 
 #include <cstdio>
 
-namespace kron::io {
+#include "kron/engine/study.h"
 
-Progress::Progress(bool enabled, double t_end)
-    : enabled_(enabled && isatty(STDERR_FILENO)),
-      t_end_(t_end),
-      start_(Clock::now()),
-      last_(start_) {}
+namespace kron {
 
-Progress::~Progress() {
+TerminalProgress::TerminalProgress()
+    : enabled_(isatty(STDERR_FILENO)), start_(Clock::now()), last_(start_) {}
+
+TerminalProgress::~TerminalProgress() {
   if (shown_) std::fprintf(stderr, "\n");
 }
 
-double Progress::Elapsed() const {
-  return std::chrono::duration<double>(Clock::now() - start_).count();
+void TerminalProgress::Start(const Study& study, const RecordLayout&) {
+  t_end_ = study.scenario().solver.t_end;
 }
 
-void Progress::Update(double t, long steps) {
+void TerminalProgress::Step(const StepReport& s) {
   if (!enabled_) return;
   const auto now = Clock::now();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   if (elapsed < 1.0 || std::chrono::duration<double>(now - last_).count() < 0.2) return;
   last_ = now;
   shown_ = true;
-  const double eta = t > 0 ? elapsed * (t_end_ - t) / t : 0.0;
-  std::fprintf(stderr, "\r  t = %.3f / %.3f s   steps %ld   elapsed %.1f s   ETA %.1f s   ", t,
-               t_end_, steps, elapsed, eta);
+  const double eta = s.t > 0 ? elapsed * (t_end_ - s.t) / s.t : 0.0;
+  std::fprintf(stderr, "\r  t = %.3f / %.3f s   steps %ld   elapsed %.1f s   ETA %.1f s   ", s.t,
+               t_end_, s.steps, elapsed, eta);
   std::fflush(stderr);
 }
 
-}  // namespace kron::io
+}  // namespace kron

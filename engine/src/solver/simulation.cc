@@ -8,9 +8,11 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <map>
 #include <memory>
 
@@ -19,13 +21,11 @@
 #include "../assembly/system.h"
 #include "../io/expression.h"
 #include "../io/number.h"
-#include "../io/output.h"
-#include "../io/progress.h"
 #include "fast_vector_ops.h"
 #include "klu_linear_solver.h"
 #include "klu_solver.h"
-#include "reference_angles.h"
 #include "kron/engine/error.h"
+#include "reference_angles.h"
 #include "tree_ordering.h"
 
 namespace kron {
@@ -150,6 +150,18 @@ void Check(int flag, const char* what, const Context& c) {
                 "): " + c.last_ida_message);
 }
 
+// Calls f on every observer; what an observer throws stops the run as an Error.
+template <class F>
+void Notify(const std::vector<Observer*>& observers, double t, F&& f) {
+  for (Observer* o : observers) {
+    try {
+      f(*o);
+    } catch (const std::exception& e) {
+      throw Error("an observer stopped the run at t = " + Num(t) + " s: " + e.what());
+    }
+  }
+}
+
 long PeakRssKb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -258,12 +270,15 @@ std::vector<Event> ResolveEvents(Study& study) {
 
 }  // namespace
 
-SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
+SimulationResult Simulate(Study& study, const std::vector<Observer*>& observers) {
   const Scenario& sc = study.scenario();
   const Network& net = study.network();
   assembly::System& sys = study.system();
   const size_t n = sys.size();
-  io::Progress progress(opt.progress, sc.solver.t_end);
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   SimulationResult res;
   res.layers = study.Layers(true);
 
@@ -272,10 +287,10 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   std::vector<double> y0 = sys.nominal_state(), yp0(n, 0.0);
   auto steady_solver = std::make_unique<SteadySolver>(study);
   // Time spent in `f`, added to *acc.
-  auto timed = [&progress](double* acc, auto&& f) {
-    const double t0 = progress.Elapsed();
+  auto timed = [&elapsed](double* acc, auto&& f) {
+    const double t0 = elapsed();
     f();
-    *acc += progress.Elapsed() - t0;
+    *acc += elapsed() - t0;
   };
   if (sc.solver.init == "steady") {
     timed(&res.stats.steady_s, [&] {
@@ -309,20 +324,26 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
           [&](const std::string& name, double* v) { return FindAttribute(net.buses[b], name, v); });
     }
   }
-  const double setup_start = progress.Elapsed();
+  const double setup_start = elapsed();
 
   std::vector<Event> events = ResolveEvents(study);
   const Selector& rec_sel = sc.record.buses;
   const std::vector<size_t> rec = rec_sel.kind == Selector::Kind::kIds && rec_sel.ids.empty()
                                       ? std::vector<size_t>{}
                                       : SelectBuses(net, rec_sel, sc.path + ": [record] buses");
-  std::vector<std::string> rec_ids;
-  for (size_t b : rec) rec_ids.push_back(net.buses[b].id);
-  io::TimeseriesWriter csv(opt.out_dir, rec_ids);
+  RecordLayout layout;
+  layout.buses = rec;
+  for (size_t b : rec) layout.columns.push_back("omega:" + net.buses[b].id);
+  for (size_t b : rec) layout.columns.push_back("P_e:" + net.buses[b].id);
+  for (Observer* o : observers) o->Start(study, layout);
 
   // SUNDIALS objects.
-  Context c{&sys, assembly::BuildPattern(long(n), sys.contrib_row(), sys.contrib_col()), {},
-            sc.solver.rtol, sc.solver.atol, AngleReferences(study)};
+  Context c{&sys,
+            assembly::BuildPattern(long(n), sys.contrib_row(), sys.contrib_col()),
+            {},
+            sc.solver.rtol,
+            sc.solver.atol,
+            AngleReferences(study)};
   Ida ida;
   if (SUNContext_Create(nullptr, &ida.ctx) != 0) throw Error("SUNContext_Create failed");
   ida.y = N_VNew_Serial(long(n), ida.ctx);
@@ -357,7 +378,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   Check(IDASetLinearSolver(ida.mem, ida.ls, ida.A), "linear solver", c);
   Check(IDASetJacFn(ida.mem, &JacobianFn), "Jacobian", c);
 
-  res.stats.setup_s = progress.Elapsed() - setup_start;
+  res.stats.setup_s = elapsed() - setup_start;
   const double t_end = sc.solver.t_end;
   auto consistent_ic = [&](double t) {
     Check(IDACalcIC(ida.mem, IDA_YA_YDP_INIT, t + std::min(1e-3, 1e-4 * t_end)),
@@ -374,34 +395,42 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
     }
   }
 
-  std::vector<double> rec_w(rec.size()), rec_p(rec.size());
+  std::vector<double> row(layout.columns.size()), rec_p(rec.size());
   auto record = [&](double t, const double* y_t, const double* yp_t) {
     if (rec.empty()) return;
     sys.BusInjections(y_t, rec, rec_p.data());
-    for (size_t i = 0; i < rec.size(); ++i) rec_w[i] = yp_t[sys.bus_potential()[rec[i]]];
-    csv.Row(t, rec_w, rec_p);
+    for (size_t i = 0; i < rec.size(); ++i) {
+      row[i] = yp_t[sys.bus_potential()[rec[i]]];
+      row[rec.size() + i] = rec_p[i];
+    }
+    Notify(observers, t, [&](Observer& o) { o.Row(t, row); });
   };
   ida.row_y = N_VClone(ida.y);
   ida.row_yp = N_VClone(ida.y);
-  io::StepWriter step_log(sc.record.steps ? opt.out_dir : "");
-  if (step_log.enabled()) ida.ele = N_VClone(ida.y), ida.ewt = N_VClone(ida.y);
-  // steps.csv: the last step, and the differential variable IDA's error test weighs most.
-  auto log_step = [&](double t) {
-    if (!step_log.enabled()) return;
-    double h = 0;
-    int order = 0;
-    IDAGetLastStep(ida.mem, &h);
-    IDAGetLastOrder(ida.mem, &order);
-    IDAGetEstLocalErrors(ida.mem, ida.ele);
-    IDAGetErrWeights(ida.mem, ida.ewt);
-    const double* e = N_VGetArrayPointer(ida.ele);
-    const double* w = N_VGetArrayPointer(ida.ewt);
-    size_t at = 0;
-    double worst = -1;
-    for (size_t k = 0; k < n; ++k)
-      if (sys.differential()[k] && std::abs(e[k] * w[k]) > worst)
-        worst = std::abs(e[k] * w[k]), at = k;
-    step_log.Row(t, h, order, worst, worst < 0 ? "" : sys.VariableName(at));
+  if (sc.record.steps) ida.ele = N_VClone(ida.y), ida.ewt = N_VClone(ida.y);
+  // The last step, and with [record] steps the differential variable IDA's error test
+  // weighs most.
+  auto report_step = [&](double t) {
+    if (observers.empty()) return;
+    StepReport step;
+    step.t = t;
+    step.steps = res.stats.steps;
+    IDAGetLastStep(ida.mem, &step.h);
+    IDAGetLastOrder(ida.mem, &step.order);
+    if (sc.record.steps) {
+      IDAGetEstLocalErrors(ida.mem, ida.ele);
+      IDAGetErrWeights(ida.mem, ida.ewt);
+      const double* e = N_VGetArrayPointer(ida.ele);
+      const double* w = N_VGetArrayPointer(ida.ewt);
+      size_t at = 0;
+      double worst = -1;
+      for (size_t k = 0; k < n; ++k)
+        if (sys.differential()[k] && std::abs(e[k] * w[k]) > worst)
+          worst = std::abs(e[k] * w[k]), at = k;
+      step.worst_error = worst;
+      if (worst >= 0) step.worst_variable = sys.VariableName(at);
+    }
+    Notify(observers, t, [&](Observer& o) { o.Step(step); });
   };
   // IDAReInit zeroes IDA's counters: the segments before the last re-initialization are
   // carried here.
@@ -425,16 +454,15 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   const double dt = sc.record.interval;
   long next_row = 0;
   double t = 0.0;
-  record(0.0, y, yp), ++next_row;
   size_t next_event = 0;
   assembly::Supervisors& supervisors = study.supervisors();  // t = 0 ran in Study::Build
   double next_supervisor = supervisors.Next(0.0);
   bool restart = true;  // the next step is the first after (re)initialization
   try {
+    record(0.0, y, yp), ++next_row;
     while (t < t_end) {
-      const double t_stop =
-          std::min({next_event < events.size() ? events[next_event].t : t_end, next_supervisor,
-                    t_end});
+      const double t_stop = std::min(
+          {next_event < events.size() ? events[next_event].t : t_end, next_supervisor, t_end});
       if (t_stop > t) {
         Check(IDASetStopTime(ida.mem, t_stop), "stop time", c);
         while (t < t_stop) {
@@ -475,10 +503,9 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
             Check(IDAGetDky(ida.mem, t_at, 1, ida.row_yp), "interpolation", c);
             record(t_row, N_VGetArrayPointer(ida.row_y), N_VGetArrayPointer(ida.row_yp));
           }
-          log_step(t);
           res.t_reached = t;
           stats();
-          progress.Update(t, res.stats.steps);
+          report_step(t);
         }
       }
       // Apply every event due now, check feasibility, and re-initialize.
@@ -510,10 +537,14 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
             break;
         }
         changed = true;
+        Notify(observers, t, [&](Observer& o) { o.Event({t, e.action, e.where}); });
       }
       // Then the supervisors' discrete steps due now (tertiary after the physical events).
       if (next_supervisor <= t) {
-        changed |= supervisors.Run(t, y, yp);
+        if (supervisors.Run(t, y, yp)) {
+          changed = true;
+          Notify(observers, t, [&](Observer& o) { o.Event({t, "supervisor", ""}); });
+        }
         next_supervisor = supervisors.Next(t);
       }
       if (changed && t < t_end) {
@@ -553,7 +584,7 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   }
 
   stats();
-  res.stats.wall_s = progress.Elapsed();
+  res.stats.wall_s = elapsed();
   res.stats.peak_rss_kb = PeakRssKb();
   res.y.assign(y, y + n);
   res.yp.assign(yp, yp + n);
@@ -565,7 +596,17 @@ SimulationResult Simulate(Study& study, const SimulationOptions& opt) {
   }
   res.p_e.resize(net.buses.size());
   sys.BusInjections(y, res.p_e.data());
-  io::WriteSummary(opt.out_dir, study, res, rec);
+  res.layers_final = study.Layers();
+  // Every observer finishes; the first that throws is reported after the others.
+  std::exception_ptr failed;
+  for (Observer* o : observers) {
+    try {
+      o->Finish(study, res);
+    } catch (...) {
+      if (!failed) failed = std::current_exception();
+    }
+  }
+  if (failed) std::rethrow_exception(failed);
   return res;
 }
 

@@ -13,15 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "kron/engine/observer.h"
 #include "kron/engine/steady_state.h"
 #include "kron/engine/study.h"
 
 namespace kron {
-
-struct SimulationOptions {
-  std::string out_dir;   ///< timeseries.csv and summary.json go here ("" = none)
-  bool progress = true;  ///< show progress on stderr when it is a terminal
-};
 
 struct SolverStats {
   long steps = 0;
@@ -33,17 +29,18 @@ struct SolverStats {
   long unknowns = 0;           ///< variables of the DAE
   long jacobian_nonzeros = 0;  ///< of the Newton matrix's pattern
   long factor_nonzeros = 0;    ///< of KLU's L and U (each with its diagonal), at the end
-  double wall_s = 0.0;    ///< the whole Simulate call
-  double steady_s = 0.0;  ///< of which steady state and feasibility checks
-  double setup_s = 0.0;   ///< of which pattern, KLU analysis and IDA setup
+  double wall_s = 0.0;         ///< the whole Simulate call
+  double steady_s = 0.0;       ///< of which steady state and feasibility checks
+  double setup_s = 0.0;        ///< of which pattern, KLU analysis and IDA setup
   long peak_rss_kb = 0;
 };
 
 struct SimulationResult {
   bool ok = false;
-  std::string error;                  ///< why the run stopped early (when !ok)
-  std::vector<std::string> warnings;  ///< for example a layer split by an event
-  std::vector<LayerSummary> layers;   ///< the communication layers at t = 0, with λ2
+  std::string error;                       ///< why the run stopped early (when !ok)
+  std::vector<std::string> warnings;       ///< for example a layer split by an event
+  std::vector<LayerSummary> layers;        ///< the communication layers at t = 0, with λ2
+  std::vector<LayerSummary> layers_final;  ///< and as the run left them (without λ2)
   double t_reached = 0.0;
   SolverStats stats;
   Feasibility feasibility;         ///< at t = 0
@@ -52,11 +49,12 @@ struct SimulationResult {
   std::vector<double> theta, omega, p_e;  ///< final, per bus
 };
 
-/// Integrate. Refused inputs (Γ ≥ 1 at t = 0, ...) throw Error before anything is
-/// written. A solver failure returns ok = false with the time, step size and worst
-/// residual component in `error`; the output written so far stays, and summary.json
-/// says "status": "failed".
-SimulationResult Simulate(Study& study, const SimulationOptions& options);
+/// Integrate, reporting to `observers` (observer.h) in their order. Refused inputs
+/// (Γ ≥ 1 at t = 0, ...) throw Error before any observer starts. A solver failure, or
+/// an observer that throws, returns ok = false with the reason in `error` (for the
+/// solver: the time, step size and worst residual component); every observer's Finish
+/// runs either way.
+SimulationResult Simulate(Study& study, const std::vector<Observer*>& observers = {});
 
 }  // namespace kron
 

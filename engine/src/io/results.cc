@@ -1,4 +1,4 @@
-#include "output.h"
+#include "kron/engine/results.h"
 
 #include <cmath>
 #include <filesystem>
@@ -6,8 +6,10 @@
 #include <nlohmann/json.hpp>
 
 #include "kron/engine/error.h"
+#include "kron/engine/simulation.h"
+#include "kron/engine/study.h"
 
-namespace kron::io {
+namespace kron {
 namespace {
 
 // dir/name opened for writing, the folder created if need be.
@@ -23,48 +25,43 @@ FILE* OpenInResults(const std::string& dir, const char* name) {
 
 }  // namespace
 
-TimeseriesWriter::TimeseriesWriter(const std::string& dir, const std::vector<std::string>& ids) {
-  if (dir.empty()) return;
-  f_ = OpenInResults(dir, "timeseries.csv");
-  std::fprintf(f_, "t");
-  for (const std::string& id : ids) std::fprintf(f_, ",omega:%s", id.c_str());
-  for (const std::string& id : ids) std::fprintf(f_, ",P_e:%s", id.c_str());
-  std::fprintf(f_, "\n");
+ResultFiles::ResultFiles(std::string dir) : dir_(std::move(dir)) {}
+
+ResultFiles::~ResultFiles() {
+  for (FILE* f : {timeseries_, steps_})
+    if (f) std::fclose(f);
 }
 
-TimeseriesWriter::~TimeseriesWriter() {
-  if (f_) std::fclose(f_);
+void ResultFiles::Start(const Study& study, const RecordLayout& layout) {
+  buses_ = layout.buses;
+  timeseries_ = OpenInResults(dir_, "timeseries.csv");
+  std::fprintf(timeseries_, "t");
+  for (const std::string& c : layout.columns) std::fprintf(timeseries_, ",%s", c.c_str());
+  std::fprintf(timeseries_, "\n");
+  if (study.scenario().record.steps) {
+    steps_ = OpenInResults(dir_, "steps.csv");
+    std::fprintf(steps_, "t,h,order,worst_error,worst_variable\n");
+  }
 }
 
-void TimeseriesWriter::Row(double t, const std::vector<double>& omega,
-                           const std::vector<double>& p_e) {
-  if (!f_) return;
-  std::fprintf(f_, "%.10g", t);
-  for (double w : omega) std::fprintf(f_, ",%.12g", w);
-  for (double p : p_e) std::fprintf(f_, ",%.12g", p);
-  std::fprintf(f_, "\n");
-  std::fflush(f_);  // what was written survives a failure
+void ResultFiles::Row(double t, const std::vector<double>& values) {
+  if (!timeseries_) return;
+  std::fprintf(timeseries_, "%.10g", t);
+  for (double v : values) std::fprintf(timeseries_, ",%.12g", v);
+  std::fprintf(timeseries_, "\n");
+  std::fflush(timeseries_);  // what was written survives a failure
 }
 
-StepWriter::StepWriter(const std::string& dir) {
-  if (dir.empty()) return;
-  f_ = OpenInResults(dir, "steps.csv");
-  std::fprintf(f_, "t,h,order,worst_error,worst_variable\n");
+void ResultFiles::Step(const StepReport& s) {
+  if (!steps_) return;
+  std::fprintf(steps_, "%.12g,%.12g,%d,%.4g,\"%s\"\n", s.t, s.h, s.order, s.worst_error,
+               s.worst_variable.c_str());
+  std::fflush(steps_);
 }
 
-StepWriter::~StepWriter() {
-  if (f_) std::fclose(f_);
-}
-
-void StepWriter::Row(double t, double h, int order, double worst_error, const std::string& worst) {
-  if (!f_) return;
-  std::fprintf(f_, "%.12g,%.12g,%d,%.4g,\"%s\"\n", t, h, order, worst_error, worst.c_str());
-  std::fflush(f_);  // what was written survives a failure
-}
-
-void WriteSummary(const std::string& dir, const Study& study, const SimulationResult& r,
-                  const std::vector<size_t>& buses) {
-  if (dir.empty()) return;
+void ResultFiles::Finish(const Study& study, const SimulationResult& r) {
+  const std::string& dir = dir_;
+  const std::vector<size_t>& buses = buses_;
   const Network& net = study.network();
   nlohmann::ordered_json j;
   j["status"] = r.ok ? "completed" : "failed";
@@ -89,7 +86,7 @@ void WriteSummary(const std::string& dir, const Study& study, const SimulationRe
     return a;
   };
   j["layers"] = layers(r.layers, true);
-  j["layers_final"] = layers(study.Layers(), false);
+  j["layers_final"] = layers(r.layers_final, false);
   nlohmann::ordered_json omega, p_e, theta;
   if (!r.theta.empty()) {
     for (size_t b : buses) {
@@ -117,4 +114,4 @@ void WriteSummary(const std::string& dir, const Study& study, const SimulationRe
   if (!out) throw Error(dir + "/summary.json: cannot write");
 }
 
-}  // namespace kron::io
+}  // namespace kron
