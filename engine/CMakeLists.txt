@@ -40,6 +40,7 @@ add_library(kron_engine STATIC
   src/assembly/layer_links.cc
   src/assembly/supervisors.cc
   src/assembly/study.cc
+  src/assembly/context.cc
   src/solver/klu_solver.cc
   src/solver/klu_linear_solver.cc
   src/solver/fast_vector_ops.cc

@@ -25,6 +25,7 @@ add_executable(kron_tests
   cli_test.cc
   golden_test.cc
   observer_test.cc
+  context_test.cc
   theory_integral_test.cc
   theory_dapi_test.cc
   theory_events_test.cc

@@ -12,7 +12,7 @@ namespace {
 TEST(Assembly, PatternHasTreeSparsity) {
   test::TempDir dir;
   auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37()));
-  assembly::System& sys = study->system();
+  const assembly::System& sys = study->system();
   const auto p = assembly::BuildPattern(long(sys.size()), sys.contrib_row(), sys.contrib_col());
   // One diagonal entry per bus and two off-diagonal entries per line.
   EXPECT_EQ(p.nnz(), long(study->network().buses.size() + 2 * study->network().lines.size()));
@@ -21,7 +21,8 @@ TEST(Assembly, PatternHasTreeSparsity) {
 TEST(Assembly, JacobianMatchesFiniteDifferences) {
   test::TempDir dir;
   auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37()));
-  assembly::System& sys = study->system();
+  Context context(*study);
+  assembly::System& sys = context.system();
   const size_t n = sys.size();
   const auto p = assembly::BuildPattern(long(n), sys.contrib_row(), sys.contrib_col());
   std::mt19937_64 rng(5);
@@ -75,9 +76,10 @@ TEST(Assembly, FiniteDifferenceDefaultMatchesTheModelJacobian) {
   std::uniform_real_distribution<double> u(-0.5, 0.5);
   std::vector<double> y(n), yp(n);
   for (size_t k = 0; k < n; ++k) y[k] = u(rng), yp[k] = u(rng);
-  ASSERT_EQ(exact->system().Jacobian(0.0, y.data(), yp.data()), 0);
-  ASSERT_EQ(differenced->system().Jacobian(0.0, y.data(), yp.data()), 0);
-  const auto &a = exact->system(), &b = differenced->system();
+  Context exact_context(*exact), differenced_context(*differenced);
+  auto &a = exact_context.system(), &b = differenced_context.system();
+  ASSERT_EQ(a.Jacobian(0.0, y.data(), yp.data()), 0);
+  ASSERT_EQ(b.Jacobian(0.0, y.data(), yp.data()), 0);
   ASSERT_EQ(a.dy().size(), b.dy().size());
   for (size_t q = 0; q < a.dy().size(); ++q) {
     EXPECT_NEAR(a.dy()[q], b.dy()[q], 1e-7 * (1 + std::abs(a.dy()[q]))) << q;

@@ -121,7 +121,8 @@ namespace {
 TEST(Feasibility, LoadingMarginMatchesABisectionWithSteady) {
   test::TempDir dir;
   auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37()));
-  const LoadingMargin m = SteadySolver(*study).Margin();
+  Context context(*study);
+  const LoadingMargin m = SteadySolver(context).Margin();
   ASSERT_GT(m.scale, 1.0);
   const Network& net = study->network();
   std::vector<std::pair<size_t, double>> loads;
@@ -129,9 +130,9 @@ TEST(Feasibility, LoadingMarginMatchesABisectionWithSteady) {
   for (size_t b = 0; b < net.buses.size(); ++b)
     if (study->NodeParam(b, "P_star", &p) && p < 0) loads.emplace_back(b, p);
   auto feasible = [&](double s) {
-    for (const auto& [b, p0] : loads) study->SetNodeParam(b, "P_star", s * p0);
+    for (const auto& [b, p0] : loads) context.SetNodeParam(b, "P_star", s * p0);
     try {
-      SteadySolver(*study).Check();
+      SteadySolver(context).Check();
       return true;
     } catch (const Error&) {
       return false;
@@ -143,8 +144,8 @@ TEST(Feasibility, LoadingMarginMatchesABisectionWithSteady) {
   for (int i = 0; i < 60; ++i) (feasible(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
   EXPECT_NEAR(m.scale, 0.5 * (lo + hi), 1e-6);
   // The binding line is the one Γ names at the margin.
-  for (const auto& [b, p0] : loads) study->SetNodeParam(b, "P_star", 0.999999 * m.scale * p0);
-  EXPECT_EQ(SteadySolver(*study).Check().binding_line, m.binding_line);
+  for (const auto& [b, p0] : loads) context.SetNodeParam(b, "P_star", 0.999999 * m.scale * p0);
+  EXPECT_EQ(SteadySolver(context).Check().binding_line, m.binding_line);
 }
 
 }  // namespace
@@ -163,8 +164,9 @@ namespace {
 TEST(Feasibility, SmallSignalEigenvaluesMatchTheKronReducedLaplacian) {
   test::TempDir dir;
   auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37()));
-  const SteadyState s = SteadySolver(*study).Solve();
-  const std::vector<std::complex<double>> ev = SmallSignalEigenvalues(*study, s);
+  Context context(*study);
+  const SteadyState s = SolveSteadyState(context);
+  const std::vector<std::complex<double>> ev = SmallSignalEigenvalues(context, s);
   const Network& net = study->network();
   const size_t n = net.buses.size();
   Eigen::MatrixXd L = Eigen::MatrixXd::Zero(long(n), long(n));
@@ -210,9 +212,10 @@ TEST(Feasibility, SparseRightmostEigenvaluesMatchTheDenseOnes) {
   for (const std::string& extra : {std::string(), test::DapiBlocks()}) {
     auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843",
                                                       "0.6 * rating", extra));
-    const SteadyState s = SteadySolver(*study).Solve();
-    const std::vector<std::complex<double>> dense = SmallSignalEigenvalues(*study, s);
-    const std::vector<std::complex<double>> sparse = RightmostEigenvalues(*study, s, 6);
+    Context context(*study);
+    const SteadyState s = SolveSteadyState(context);
+    const std::vector<std::complex<double>> dense = SmallSignalEigenvalues(context, s);
+    const std::vector<std::complex<double>> sparse = RightmostEigenvalues(context, s, 6);
     ASSERT_EQ(sparse.size(), 6u);
     for (size_t i = 0; i < sparse.size(); ++i) {
       EXPECT_NEAR(sparse[i].real(), dense[i].real(), 1e-8 * (1 + std::abs(dense[i]))) << i;
@@ -223,8 +226,9 @@ TEST(Feasibility, SparseRightmostEigenvaluesMatchTheDenseOnes) {
   const std::string net = dir.Path("f.json");
   WriteNetwork(GenerateFeeder({12000, 3, 0.3, 0.3}), net);
   auto big = test::BuildStudy(test::DroopScenario(dir, net, "rating", "0.5 * rating"));
-  const SteadyState s = SteadySolver(*big).Solve();
-  const Spectrum spectrum = SmallSignalSpectrum(*big, s);
+  Context big_context(*big);
+  const SteadyState s = SolveSteadyState(big_context);
+  const Spectrum spectrum = SmallSignalSpectrum(big_context, s);
   EXPECT_FALSE(spectrum.complete);
   ASSERT_EQ(spectrum.eigenvalues.size(), 8u);
   EXPECT_NEAR(spectrum.eigenvalues[0].real(), 0.0, 1e-9);  // the rotation

@@ -32,7 +32,9 @@ TEST(Golden, Ieee37PrimaryTransient) {
   test::TempDir dir;
   const std::string folder = std::string(KRON_TEST_SOURCE_DIR) + "/tests/golden/ieee37_primary";
   auto study = test::BuildStudy(folder + "/scenario.toml");
-  const SimulationResult r = test::SimulateInto(*study, dir.Path("out"));
+  Context context(*study);
+  ResultFiles files(dir.Path("out"));
+  const SimulationResult r = Simulate(*study, context, {&files});
   ASSERT_TRUE(r.ok) << r.error;
   const Table run = ReadCsv(dir.Path("out/timeseries.csv"));
   const Table ref = ReadCsv(folder + "/reference.csv");
@@ -54,9 +56,9 @@ TEST(Golden, Ieee37PrimaryTransient) {
   double sum_p = 0, sum_d = 0, load = 0;
   for (size_t b = 0; b < net.buses.size(); ++b) {
     double p = 0, d = 0;
-    study->NodeParam(b, "P_star", &p);
+    context.NodeParam(b, "P_star", &p);  // as the load step left it
     sum_p += p;
-    if (study->NodeParam(b, "D", &d)) {
+    if (context.NodeParam(b, "D", &d)) {
       sum_d += d;
     } else {
       load -= p;

@@ -76,7 +76,7 @@ TEST(Graphml, Ieee37AsGraphmlGivesTheSameSteadyState) {
   std::ofstream(dir.Path("ieee37.graphml")) << AsGraphml(json);
   auto a = test::BuildStudy(test::DroopScenario(dir, test::Ieee37()));
   auto b = test::BuildStudy(test::DroopScenario(dir, dir.Path("ieee37.graphml")));
-  const SteadyState sa = SteadySolver(*a).Solve(), sb = SteadySolver(*b).Solve();
+  const SteadyState sa = SolveSteadyState(*a), sb = SolveSteadyState(*b);
   EXPECT_EQ(sa.omega[0], sb.omega[0]);
   for (size_t i = 0; i < sa.theta.size(); ++i) EXPECT_NEAR(sa.theta[i], sb.theta[i], 1e-14);
 }

@@ -145,7 +145,7 @@ TEST(Matpower, EveryCaseSolvesAPrimaryDroopSteadyState) {
                       "\"-p_load\"\n");
     try {
       auto study = test::BuildStudy(scenario);
-      const SteadyState s = SteadySolver(*study).Solve();
+      const SteadyState s = SolveSteadyState(*study);
       EXPECT_LT(s.feasibility.gamma, 1.0) << c.name;
       EXPECT_LT(s.residual_norm, 1e-9) << c.name;
     } catch (const std::exception& e) {

@@ -61,7 +61,7 @@ SteadyState DroopAtMostLoaded(const std::string& network, int count, const std::
                     std::to_string(count) + "}\nD = \"total_load / " + d +
                     "\"\nP_star = \"-p_load\"\n[[node]]\nmodel = \"kron.load.constant_power\"\n"
                     "select = \"rest\"\nP_star = \"-p_load\"\n"));
-  return SteadySolver(*study).Solve();
+  return SolveSteadyState(*study);
 }
 
 // Σ kW of the "New Load" lines of some files, read directly.

@@ -44,9 +44,9 @@ TEST(AcLine, WithoutResistanceAndAtFixedVoltageItIsTheInductiveLine) {
   TempDir dir;
   const std::string net = Lossless(dir);
   auto ac = test::BuildStudy(AcScenario(dir, net, "n_Q = 0\n", "E_fixed = 1\n"));
-  const SteadyState s = SteadySolver(*ac).Solve();
+  const SteadyState s = SolveSteadyState(*ac);
   auto dc = test::BuildStudy(test::DroopScenario(dir, net));
-  const SteadyState sd = SteadySolver(*dc).Solve();
+  const SteadyState sd = SolveSteadyState(*dc);
   EXPECT_NEAR(s.omega[0], sd.omega[0], 1e-12);
   for (size_t b = 0; b < s.theta.size(); ++b) {
     EXPECT_NEAR(s.theta[b], sd.theta[b], 1e-10);
@@ -90,7 +90,7 @@ TEST(AcLine, VoltageDroopSteadyStateSatisfiesThePowerFlowEquations) {
   const double n_q = 0.05;
   auto study = test::BuildStudy(AcScenario(
       dir, test::Ieee37(), "n_Q = " + std::to_string(n_q) + "\n", "Q_star = \"-q_load\"\n"));
-  const SteadyState s = SteadySolver(*study).Solve();
+  const SteadyState s = SolveSteadyState(*study);
   const Network& net = study->network();
   std::vector<double> E(net.buses.size());
   for (size_t b = 0; b < E.size(); ++b)
@@ -131,9 +131,9 @@ TEST(AcLine, QuadraticVoltageDroop) {
   const std::string inv = "n_Q = 0.05\nE_star = 1.02\n";
   auto quad = test::BuildStudy(
       AcScenario(dir, test::Ieee37(), inv + "quadratic = 1\n", "Q_star = \"-q_load\"\n"));
-  const SteadyState s = SteadySolver(*quad).Solve();
+  const SteadyState s = SolveSteadyState(*quad);
   auto conv = test::BuildStudy(AcScenario(dir, test::Ieee37(), inv, "Q_star = \"-q_load\"\n"));
-  const SteadyState sc = SteadySolver(*conv).Solve();
+  const SteadyState sc = SolveSteadyState(*conv);
   const Network& net = quad->network();
   std::vector<double> E(net.buses.size()), Ec(net.buses.size());
   for (size_t b = 0; b < E.size(); ++b) {
@@ -158,27 +158,28 @@ TEST(AcLine, DapiRestoresTheFrequencyOnTheRealFeeder) {
                  test::DapiBlocks() +
                      "[[event]]\nt = 0.5\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
                      "[solver]\nt_end = 15\nrtol = 1e-10\natol = 1e-12\n"));
-  const SimulationResult r = Simulate(*study);
+  Context run(*study);
+  const SimulationResult r = Simulate(*study, run);
   ASSERT_TRUE(r.ok) << r.error;
   const Network& net = study->network();
   double sum_p = 0, sum_d = 0, p = 0, d = 0;
   for (size_t b = 0; b < net.buses.size(); ++b) {
-    study->NodeParam(b, "P_star", &p), sum_p += p;
-    if (net.buses[b].rating > 0 && study->NodeParam(b, "D", &d)) sum_d += d;
+    run.NodeParam(b, "P_star", &p), sum_p += p;
+    if (net.buses[b].rating > 0 && run.NodeParam(b, "D", &d)) sum_d += d;
   }
   const double omega_p = sum_p / sum_d;  // lossless prediction
   double worst = 0;
   for (size_t b = 0; b < net.buses.size(); ++b) {
     EXPECT_NEAR(r.omega[b], 0.0, 1e-8) << net.buses[b].id;
     if (net.buses[b].rating <= 0) continue;
-    study->NodeParam(b, "P_star", &p);
-    study->NodeParam(b, "D", &d);
+    run.NodeParam(b, "P_star", &p);
+    run.NodeParam(b, "D", &d);
     worst = std::max(worst, std::abs(r.p_e[b] - (p - d * omega_p)));
     // Theorem 4.3 with losses: p_i/D_i equal, so (P*_i − P_e,i)/D_i is one number.
     const size_t first = net.BusIndex("DG799", "");
     double p0 = 0, d0 = 0;
-    study->NodeParam(first, "P_star", &p0);
-    study->NodeParam(first, "D", &d0);
+    run.NodeParam(first, "P_star", &p0);
+    run.NodeParam(first, "D", &d0);
     EXPECT_NEAR((p - r.p_e[b]) / d, (p0 - r.p_e[first]) / d0, 1e-8) << net.buses[b].id;
   }
   EXPECT_LT(worst, 0.01);  // within 1 % of the base of the lossless prediction

@@ -34,7 +34,7 @@ std::string Dapi(const std::string& k, double w) {
 }
 
 // Theorem 4.2 / Corollary 4.5 for the participants `part` (empty: every inverter).
-void ExpectTheorem(const Study& study, std::vector<std::string> part,
+void ExpectTheorem(const Context& study, std::vector<std::string> part,
                    const std::vector<double>& omega, const std::vector<double>& p_e, double tol) {
   const Network& net = study.network();
   std::vector<bool> in(net.buses.size(), part.empty());
@@ -57,9 +57,9 @@ TEST(Capi, SteadyStateRestoresFrequencyAndKeepsPrimarySharing) {
   TempDir dir;
   auto study = test::BuildStudy(
       test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating", Capi("\"sources\"", 0.5)));
-  const SteadyState s = SteadySolver(*study).Solve();
+  const SteadyState s = SolveSteadyState(*study);
   ASSERT_EQ(s.omega.size(), 1u);
-  ExpectTheorem(*study, {}, std::vector<double>(s.p_e.size(), s.omega[0]), s.p_e, 1e-10);
+  ExpectTheorem(study->initial(), {}, std::vector<double>(s.p_e.size(), s.omega[0]), s.p_e, 1e-10);
 }
 
 TEST(Capi, PartialParticipation) {
@@ -67,9 +67,9 @@ TEST(Capi, PartialParticipation) {
   const std::string ids = "[\"DG701\", \"DG730\", \"DG740\"]";
   auto study = test::BuildStudy(
       test::DroopScenario(dir, test::Ieee37(), kD, "0.6 * rating", Capi(ids, 0.5)));
-  const SteadyState s = SteadySolver(*study).Solve();
-  ExpectTheorem(*study, {"DG701", "DG730", "DG740"}, std::vector<double>(s.p_e.size(), s.omega[0]),
-                s.p_e, 1e-10);
+  const SteadyState s = SolveSteadyState(*study);
+  ExpectTheorem(study->initial(), {"DG701", "DG730", "DG740"},
+                std::vector<double>(s.p_e.size(), s.omega[0]), s.p_e, 1e-10);
 }
 
 // From the synchronized state (a flat start leaves the hub's Σ D at 0, where its q row
@@ -81,9 +81,10 @@ TEST(Capi, SimulatedThroughALoadStep) {
       Capi("\"sources\"", 0.2) +
           "[[event]]\nt = 1.0\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
           "[solver]\nt_end = 12\nrtol = 1e-10\natol = 1e-12\n"));
-  const SimulationResult r = Simulate(*study);
+  Context run(*study);
+  const SimulationResult r = Simulate(*study, run);
   ASSERT_TRUE(r.ok) << r.error;
-  ExpectTheorem(*study, {}, r.omega, r.p_e, 1e-8);
+  ExpectTheorem(run, {}, r.omega, r.p_e, 1e-8);
 }
 
 TEST(Capi, UnplugOfAParticipantLeavesTheSumsOfTheHub) {

@@ -56,7 +56,7 @@ void ExpectTheorem(const Study& study, const std::vector<size_t>& part,
 TEST(Dapi, SteadyStateRestoresFrequencyAndKeepsPrimarySharing) {
   TempDir dir;
   auto study = test::BuildStudy(DapiScenario(dir, "\"sources\"", "ring", 1.0, 5.0));
-  const SteadyState s = SteadySolver(*study).Solve();
+  const SteadyState s = SolveSteadyState(*study);
   std::vector<size_t> all;
   for (size_t b = 0; b < study->network().buses.size(); ++b)
     if (study->network().buses[b].rating > 0) all.push_back(b);
@@ -85,7 +85,7 @@ TEST(Dapi, PartialParticipation) {
   const std::string ids = "[\"DG799\", \"DG701\", \"DG730\", \"DG740\"]";
   for (const char* graph : {"ring", "path", "complete"}) {
     auto study = test::BuildStudy(DapiScenario(dir, ids, graph, 1.0, 2.0));
-    const SteadyState s = SteadySolver(*study).Solve();
+    const SteadyState s = SolveSteadyState(*study);
     ExpectTheorem(*study, Buses(study->network(), {"DG799", "DG701", "DG730", "DG740"}),
                   std::vector<double>(s.p_e.size(), s.omega[0]), s.p_e, 1e-10);
   }
@@ -160,7 +160,7 @@ TEST(Dapi, LayerFromAnEdgeListWithWeights) {
   ASSERT_EQ(layers.size(), 1u);
   EXPECT_EQ(layers[0].links, 2u);
   EXPECT_NEAR(layers[0].algebraic_connectivity, 4 - std::sqrt(7.0), 1e-12);
-  const SteadyState s = SteadySolver(*study).Solve();
+  const SteadyState s = SolveSteadyState(*study);
   ExpectTheorem(*study, Buses(study->network(), {"DG799", "DG701", "DG730"}),
                 std::vector<double>(s.p_e.size(), s.omega[0]), s.p_e, 1e-10);
 }
@@ -228,7 +228,7 @@ TEST(Dapi, SpanningTreeAlongTheFeeder) {
   EXPECT_EQ(l.nodes, 16u);
   EXPECT_EQ(l.links, 15u);
   EXPECT_EQ(l.components, 1u);
-  const SteadyState s = SteadySolver(*study).Solve();
+  const SteadyState s = SolveSteadyState(*study);
   std::vector<size_t> all;
   for (size_t b = 0; b < study->network().buses.size(); ++b)
     if (study->network().buses[b].rating > 0) all.push_back(b);

@@ -56,7 +56,7 @@ const std::vector<std::string> kDroops = {"DG712", "DG718", "DG724", "DG722", "D
 const std::vector<std::string> kFreqLoads = {"701", "712", "738"};
 
 // ω_sync and the injections of eq. (6) for the parameters the study holds now.
-std::pair<double, std::vector<double>> ClosedForm(const Study& study) {
+std::pair<double, std::vector<double>> ClosedForm(const Context& study) {
   const Network& net = study.network();
   double sum_p = 0, sum_d = 0, p = 0, d = 0;
   for (size_t b = 0; b < net.buses.size(); ++b) {
@@ -77,8 +77,8 @@ TEST(Devices, MixedUnitsHaveTheEquilibriaOfFirstOrderDroop) {
   TempDir dir;
   auto mixed =
       test::BuildStudy(Mixed(dir, test::Ieee37(), kMachines, kLags, kDroops, kFreqLoads, ""));
-  const SteadyState s = SteadySolver(*mixed).Solve();
-  const auto [w, p_e] = ClosedForm(*mixed);
+  const SteadyState s = SolveSteadyState(*mixed);
+  const auto [w, p_e] = ClosedForm(mixed->initial());
   ASSERT_EQ(s.omega.size(), 1u);
   EXPECT_NEAR(s.omega[0], w, 1e-12);
   for (size_t b = 0; b < p_e.size(); ++b)
@@ -88,7 +88,7 @@ TEST(Devices, MixedUnitsHaveTheEquilibriaOfFirstOrderDroop) {
   all.insert(all.end(), kMachines.begin(), kMachines.end());
   all.insert(all.end(), kLags.begin(), kLags.end());
   auto droop = test::BuildStudy(Mixed(dir, test::Ieee37(), {}, {}, all, kFreqLoads, ""));
-  const SteadyState sd = SteadySolver(*droop).Solve();
+  const SteadyState sd = SolveSteadyState(*droop);
   for (size_t b = 0; b < s.theta.size(); ++b) EXPECT_NEAR(s.theta[b], sd.theta[b], 1e-10);
   // The machine's ω and the lag inverter's filtered s sit at ω_sync and P_e.
   const Network& net = mixed->network();
@@ -101,10 +101,10 @@ TEST(Devices, FrequencyDependentLoadsCountInOmegaSync) {
   TempDir dir;
   auto with = test::BuildStudy(Mixed(dir, test::Ieee37(), {}, {}, kDroops, kFreqLoads, ""));
   auto without = test::BuildStudy(Mixed(dir, test::Ieee37(), {}, {}, kDroops, {}, ""));
-  const double w_with = SteadySolver(*with).Solve().omega[0];
-  const double w_without = SteadySolver(*without).Solve().omega[0];
-  EXPECT_NEAR(w_with, ClosedForm(*with).first, 1e-12);
-  EXPECT_NEAR(w_without, ClosedForm(*without).first, 1e-12);
+  const double w_with = SolveSteadyState(*with).omega[0];
+  const double w_without = SolveSteadyState(*without).omega[0];
+  EXPECT_NEAR(w_with, ClosedForm(with->initial()).first, 1e-12);
+  EXPECT_NEAR(w_without, ClosedForm(without->initial()).first, 1e-12);
   // Σ D grows by 3 × 0.02 pu·s/rad, so the frequency sags less.
   EXPECT_GT(w_with, w_without);
   double sum_d = 0, d = 0;
@@ -119,9 +119,10 @@ TEST(Devices, ALoadStepDecaysToTheNewEquilibrium) {
       Mixed(dir, test::Ieee37(), kMachines, kLags, kDroops, kFreqLoads,
             "[[event]]\nt = 0.5\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.1\n"
             "[solver]\nt_end = 25\nrtol = 1e-10\natol = 1e-12\n"));
-  const SimulationResult r = Simulate(*study);
+  Context run(*study);
+  const SimulationResult r = Simulate(*study, run);
   ASSERT_TRUE(r.ok) << r.error;
-  const auto [w, p_e] = ClosedForm(*study);
+  const auto [w, p_e] = ClosedForm(run);
   for (size_t b = 0; b < p_e.size(); ++b) {
     EXPECT_NEAR(r.omega[b], w, 1e-8) << study->network().buses[b].id;
     EXPECT_NEAR(r.p_e[b], p_e[b], 1e-8) << study->network().buses[b].id;
@@ -177,18 +178,19 @@ TEST(Devices, MixedMicrogridUnderDapi) {
             test::DapiBlocks() +
                 "[[event]]\nt = 0.5\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"
                 "[solver]\nt_end = 30\nrtol = 1e-10\natol = 1e-12\n"));
-  const SimulationResult r = Simulate(*study);
+  Context run(*study);
+  const SimulationResult r = Simulate(*study, run);
   ASSERT_TRUE(r.ok) << r.error;
   double sum_p = 0, sum_d = 0, p = 0, d = 0;
   for (size_t b = 0; b < net.buses.size(); ++b) {
-    study->NodeParam(b, "P_star", &p), sum_p += p;
-    if (net.buses[b].rating > 0 && study->NodeParam(b, "D", &d)) sum_d += d;
+    run.NodeParam(b, "P_star", &p), sum_p += p;
+    if (net.buses[b].rating > 0 && run.NodeParam(b, "D", &d)) sum_d += d;
   }
   const double omega_p = sum_p / sum_d;
   for (size_t b = 0; b < net.buses.size(); ++b) {
-    study->NodeParam(b, "P_star", &p);
+    run.NodeParam(b, "P_star", &p);
     d = 0;
-    if (net.buses[b].rating > 0) study->NodeParam(b, "D", &d);
+    if (net.buses[b].rating > 0) run.NodeParam(b, "D", &d);
     EXPECT_NEAR(r.omega[b], 0.0, 1e-8) << net.buses[b].id;
     EXPECT_NEAR(r.p_e[b], p - d * omega_p, 1e-8) << net.buses[b].id;
   }

@@ -39,7 +39,7 @@ TEST(Dispatch, UnconstrainedEqualsTheClosedForm) {
   test::TempDir dir;
   auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843",
                                                     "0.6 * rating", DispatchBlock()));
-  const auto costs = DispatchCosts(*study);
+  const auto costs = DispatchCosts(study->initial());
   ASSERT_EQ(costs.size(), 16u);
   // λ = Σ_V P*_i / Σ 1/α_i, computed here from the network file.
   double inv = 0;
@@ -47,7 +47,7 @@ TEST(Dispatch, UnconstrainedEqualsTheClosedForm) {
   const double lambda = TotalPStar(study->network()) / inv;
   ASSERT_LT(lambda, 0);  // the inverters' setpoints fall short of the load
   for (bool ac : {false, true}) {
-    const DispatchResult r = SolveDispatch(*study, ac);
+    const DispatchResult r = SolveDispatch(study->initial(), ac);
     ASSERT_EQ(r.units.size(), 16u);
     EXPECT_TRUE(r.units_at_limit.empty());
     EXPECT_TRUE(r.lines_at_limit.empty());
@@ -65,7 +65,7 @@ TEST(Dispatch, UnconstrainedEqualsTheClosedForm) {
     EXPECT_NEAR(r.p_e[r.units[0]], 0.6 * study->network().buses[r.units[0]].rating + r.u[0],
                 1e-9);
   }
-  const UnconstrainedDispatch closed = SolveUnconstrainedDispatch(*study);
+  const UnconstrainedDispatch closed = SolveUnconstrainedDispatch(study->initial());
   EXPECT_NEAR(closed.lambda, lambda, 1e-14);
 }
 
@@ -98,9 +98,9 @@ TEST(Dispatch, DroopWithBetaOverAlphaReachesTheOptimum) {
   test::TempDir dir;
   auto study = test::BuildStudy(EconomicScenario(
       dir, true, "[solver]\nt_end = 20.0\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n"));
-  const DispatchResult opt = SolveDispatch(*study, true);
+  const DispatchResult opt = SolveDispatch(study->initial(), true);
   const double beta = 0.25;
-  const auto droop = EconomicDroop(*study, beta);
+  const auto droop = EconomicDroop(study->initial(), beta);
   ASSERT_EQ(droop.size(), 16u);
   for (size_t k = 0; k < droop.size(); ++k)
     EXPECT_DOUBLE_EQ(droop[k].second, beta / opt.alpha[k]);
@@ -124,7 +124,7 @@ TEST(Dispatch, DroopWithBetaOverAlphaReachesTheOptimum) {
   }
 
   auto primary = test::BuildStudy(EconomicScenario(dir, false));
-  WriteScenarioWithDroop(*primary, EconomicDroop(*primary, beta), designed, "test");
+  WriteScenarioWithDroop(*primary, EconomicDroop(primary->initial(), beta), designed, "test");
   auto droop_only = test::BuildStudy(designed);
   const SteadyState s = SolveSteadyState(*droop_only);
   double sum_d = 0;
@@ -133,7 +133,7 @@ TEST(Dispatch, DroopWithBetaOverAlphaReachesTheOptimum) {
   for (size_t k = 0; k < opt.units.size(); ++k)
     EXPECT_NEAR(s.p_e[opt.units[k]], opt.p_e[opt.units[k]], 1e-9);
   // β ≤ 0 keeps Σ D_i: ω_sync of the original droop is kept.
-  ExpectSumOfDroopKept(*primary, EconomicDroop(*primary, 0.0));
+  ExpectSumOfDroopKept(*primary, EconomicDroop(primary->initial(), 0.0));
 }
 
 // Theorem 5.1: on a tree the DC and AC problems have the same minimizer, also when a line
@@ -142,7 +142,7 @@ TEST(Dispatch, DcAndAcAgreeOnATreeWithABindingLine) {
   test::TempDir dir;
   auto free_study = test::BuildStudy(EconomicScenario(dir, false));
   ASSERT_TRUE(free_study->topology().radial);
-  const DispatchResult free_dc = SolveDispatch(*free_study, false);
+  const DispatchResult free_dc = SolveDispatch(free_study->initial(), false);
   // The most loaded line relative to its capacity, and a limit at 80 % of its flow.
   // The limit sin γ goes halfway between the two largest |ξ_l| / a_l, so one line binds.
   const std::vector<double> a = free_study->system().LineSlopes();
@@ -156,7 +156,7 @@ TEST(Dispatch, DcAndAcAgreeOnATreeWithABindingLine) {
   char gamma[64];
   std::snprintf(gamma, sizeof gamma, "gamma = %.17g\n", std::asin(limit));
   auto study = test::BuildStudy(EconomicScenario(dir, false, gamma));
-  const DispatchResult dc = SolveDispatch(*study, false), ac = SolveDispatch(*study, true);
+  const DispatchResult dc = SolveDispatch(study->initial(), false), ac = SolveDispatch(study->initial(), true);
   ASSERT_EQ(dc.lines_at_limit, std::vector<size_t>{worst});
   ASSERT_EQ(ac.lines_at_limit, std::vector<size_t>{worst});
   for (size_t k = 0; k < dc.u.size(); ++k) EXPECT_NEAR(dc.u[k], ac.u[k], 1e-7);
@@ -204,7 +204,7 @@ TEST(Dispatch, LineOwnAngleLimitBinds) {
   test::TempDir dir;
   auto free_study = test::BuildStudy(EconomicScenario(dir, false));
   const Network& net = free_study->network();
-  const DispatchResult free_dc = SolveDispatch(*free_study, false);
+  const DispatchResult free_dc = SolveDispatch(free_study->initial(), false);
   const size_t dg799 = net.BusIndex("DG799", "");
   size_t line = 0;
   while (net.lines[line].from != dg799 && net.lines[line].to != dg799) ++line;
@@ -223,7 +223,7 @@ TEST(Dispatch, LineOwnAngleLimitBinds) {
   text.replace(at, test::Ieee37().size(), path);
   auto study = test::BuildStudy(dir.File("limited.toml", text));
   for (bool ac : {false, true}) {
-    const DispatchResult r = SolveDispatch(*study, ac);
+    const DispatchResult r = SolveDispatch(study->initial(), ac);
     ASSERT_EQ(r.lines_at_limit, std::vector<size_t>{line}) << (ac ? "AC" : "DC");
     EXPECT_NEAR(std::abs(r.flow[line]), sin_gamma * a, 1e-8);
   }
@@ -231,7 +231,7 @@ TEST(Dispatch, LineOwnAngleLimitBinds) {
   bad.lines[line].extra.emplace_back("gamma", 2.0);
   WriteNetwork(bad, path);
   auto refused = test::BuildStudy(dir.File("limited.toml", text));
-  test::ExpectError([&] { SolveDispatch(*refused, false); },
+  test::ExpectError([&] { SolveDispatch(refused->initial(), false); },
                     {"limited.json", "angle limit gamma = 2", "(0, π/2)"});
 }
 
@@ -249,7 +249,7 @@ TEST(Dispatch, GenerationLimitSatisfiesKkt) {
                                                     "0.5 * rating", DispatchBlock(cheap)));
   const Network& net = study->network();
   for (bool ac : {false, true}) {
-    const DispatchResult r = SolveDispatch(*study, ac);
+    const DispatchResult r = SolveDispatch(study->initial(), ac);
     ASSERT_EQ(r.units_at_limit.size(), 1u);
     const size_t sat = r.units_at_limit[0];
     EXPECT_EQ(net.buses[r.units[sat]].id, "DG799");
@@ -284,7 +284,8 @@ TEST(Dispatch, SetpointDesignReachesTheSetpoint) {
   ASSERT_EQ(read.size(), setpoint.size());
   // Tilt two units against each other, keeping the balance.
   setpoint[0].second += 0.01, setpoint[1].second -= 0.01;
-  const auto droop = SetpointDroop(*study, setpoint);
+  Context context(*study);
+  const auto droop = SetpointDroop(context, setpoint);
   const std::string designed = dir.Path("designed.toml");
   WriteScenarioWithDroop(*study, droop, designed, "test");
   auto shaped = test::BuildStudy(designed);
@@ -304,44 +305,45 @@ TEST(Dispatch, BadRequestsAreRefusedWithTheReason) {
                       "P_star = \"0.6 * rating\"\n[[node]]\nmodel = \"kron.load.constant_power\"\n"
                       "select = \"rest\"\nP_star = \"" + p_star_load + "\"\n" + extra));
   };
-  test::ExpectError([&] { SolveDispatch(*study(""), false); }, {"no [dispatch] block"});
+  test::ExpectError([&] { SolveDispatch(study("")->initial(), false); }, {"no [dispatch] block"});
   test::ExpectError(
-      [&] { SolveDispatch(*study(DispatchBlock("\"rating - 0.2\"")), false); },
+      [&] { SolveDispatch(study(DispatchBlock("\"rating - 0.2\""))->initial(), false); },
       {"s.toml:", "bus DG712", "alpha = 0 ", "must be finite and > 0"});
-  test::ExpectError([&] { SolveDispatch(*study(DispatchBlock("{ DG799 = 1.0 }")), false); },
+  test::ExpectError([&] { SolveDispatch(study(DispatchBlock("{ DG799 = 1.0 }"))->initial(), false); },
                     {"has no value for bus 'DG701'"});
-  test::ExpectError([&] { SolveDispatch(*study(DispatchBlock("{ DG799 = 1.0, X1 = 2 }")), false); },
+  test::ExpectError([&] { SolveDispatch(study(DispatchBlock("{ DG799 = 1.0, X1 = 2 }"))->initial(), false); },
                     {"names bus 'X1'"});
   test::ExpectError(
-      [&] { SolveDispatch(*study("[dispatch]\nselect = [\"701\"]\nalpha = 1.0\n"), false); },
+      [&] { SolveDispatch(study("[dispatch]\nselect = [\"701\"]\nalpha = 1.0\n")->initial(), false); },
       {"bus 701 has no droop unit", "kron.load.constant_power"});
   test::ExpectError(
       [&] {
-        SolveDispatch(*study("[[node]]\nmodel = \"kron.inverter.droop\"\nselect = [\"702\"]\n"
-                             "D = 0.05\nP_star = 0.0\n[dispatch]\nselect = [\"702\", \"DG799\"]\nalpha = 1.0\n"),
+        SolveDispatch(study("[[node]]\nmodel = \"kron.inverter.droop\"\nselect = [\"702\"]\n"
+                             "D = 0.05\nP_star = 0.0\n[dispatch]\nselect = [\"702\", \"DG799\"]\nalpha = 1.0\n")->initial(),
                       false);
       },
       {"bus 702 has rating 0", "generation_limits = false"});
-  test::ExpectError([&] { SolveDispatch(*study(DispatchBlock(), "-2 * p_load"), false); },
+  test::ExpectError([&] { SolveDispatch(study(DispatchBlock(), "-2 * p_load")->initial(), false); },
                     {"dispatch is infeasible", "must supply 4.914", "outside [0, 3.8]"});
-  test::ExpectError([&] { SolveDispatch(*study(DispatchBlock(kAlpha, "gamma = 0.001\n")), true); },
+  test::ExpectError([&] { SolveDispatch(study(DispatchBlock(kAlpha, "gamma = 0.001\n"))->initial(), true); },
                     {"AC dispatch (9) is infeasible", "γ = 0.001"});
   test::ExpectError([&] { study(DispatchBlock(kAlpha, "gamma = 1.6\n")); },
                     {"s.toml:", "'gamma'", "(0, π/2)"});
   test::ExpectError([&] { study(DispatchBlock(kAlpha, "beta = 1\n")); },
                     {"unknown key 'beta' in [dispatch]"});
   auto ok = study(DispatchBlock());
+  Context ok_context(*ok);
   const Network& net = ok->network();
     std::vector<std::pair<size_t, double>> set;
   for (size_t b = 0; b < net.buses.size(); ++b)
     if (net.buses[b].rating > 0) set.emplace_back(b, net.buses[b].rating * 0.6466);
-  test::ExpectError([&] { SetpointDroop(*ok, set); }, {"breaks the power balance", "mismatch"});
+  test::ExpectError([&] { SetpointDroop(ok_context, set); }, {"breaks the power balance", "mismatch"});
   for (auto& [b, p] : set) p = net.buses[b].rating * net.TotalLoad() / net.TotalRating();
   auto indefinite = set;
   indefinite[0].second -= 0.4, indefinite[1].second += 0.4;  // DG799 now above its P*
   // A negative D_i is reported unstable, with the positive eigenvalue of −D⁻¹ L_red.
   try {
-    SetpointDroop(*ok, indefinite);
+    SetpointDroop(ok_context, indefinite);
     ADD_FAILURE() << "a sign-indefinite setpoint was accepted";
   } catch (const Error& e) {
     const std::string msg = e.what();
@@ -355,7 +357,8 @@ TEST(Dispatch, BadRequestsAreRefusedWithTheReason) {
   // load from DG730, whose line then carries 1.8× its droop flow: one sign, but not
   // γ-feasible.
   auto weak = study(DispatchBlock() + "[lines]\nx = \"10 * x\"\n");
-  EXPECT_LT(SteadySolver(*weak).Check().gamma, 0.7);
+  Context weak_context(*weak);
+  EXPECT_LT(SteadySolver(weak_context).Check().gamma, 0.7);
   auto far = set;
   double v = 0;
   const size_t dg730 = net.BusIndex("DG730", "");
@@ -364,10 +367,10 @@ TEST(Dispatch, BadRequestsAreRefusedWithTheReason) {
     p = v + 1e-4;
     if (b == dg730) p += net.TotalLoad() - net.TotalRating() * 0.6 - 1e-4 * far.size();
   }
-  test::ExpectError([&] { SetpointDroop(*weak, far); }, {"not feasible", "Γ = ", "730–DG730"});
+  test::ExpectError([&] { SetpointDroop(weak_context, far); }, {"not feasible", "Γ = ", "730–DG730"});
   auto missing = set;
   missing.pop_back();
-  test::ExpectError([&] { SetpointDroop(*ok, missing); }, {"has droop", "but no setpoint"});
+  test::ExpectError([&] { SetpointDroop(ok_context, missing); }, {"has droop", "but no setpoint"});
   test::ExpectError([&] { ReadSetpoint(dir.File("bad.csv", "bus,P_set\nDG799,abc\n"), net); },
                     {"bad.csv:2", "not a finite number"});
   test::ExpectError([&] { ReadSetpoint(dir.File("bad.csv", "bus,P_set\nNOPE,0.1\n"), net); },
@@ -383,7 +386,7 @@ TEST(Tertiary, SetsDroopFromCostsAndRedispatchesDuringARun) {
   const Network& net = study->network();
   const size_t dg799 = net.BusIndex("DG799", "");
   double alpha = 0, beta = 0, d = 0;
-  for (const auto& [b, a] : DispatchCosts(*study)) {
+  for (const auto& [b, a] : DispatchCosts(study->initial())) {
     ASSERT_TRUE(study->NodeParam(b, "alpha", &alpha, "tertiary"));
     ASSERT_TRUE(study->NodeParam(b, "beta", &beta, "tertiary"));
     EXPECT_EQ(alpha, a);  // the [dispatch] costs are the supervisors' costs
@@ -394,7 +397,7 @@ TEST(Tertiary, SetsDroopFromCostsAndRedispatchesDuringARun) {
   }
   // At t = 0 the DAPI steady state is the dispatch optimum (ω = 0).
   const SteadyState s0 = SolveSteadyState(*study);
-  const DispatchResult opt0 = SolveDispatch(*study, true);
+  const DispatchResult opt0 = SolveDispatch(study->initial(), true);
   for (size_t b : opt0.units) EXPECT_NEAR(s0.p_e[b], opt0.p_e[b], 1e-9);
 
   // Stopped at 6.8 s, after the cost change at 6.5 s but before the step at 7 s: D of
@@ -404,32 +407,34 @@ TEST(Tertiary, SetsDroopFromCostsAndRedispatchesDuringARun) {
     Scenario sc = early->scenario();
     sc.solver.t_end = 6.8;
     auto part = Study::Build(sc, test::Plugins());
-    ASSERT_TRUE(Simulate(*part).ok);
-    part->NodeParam(dg799, "alpha", &alpha, "tertiary");
-    part->NodeParam(dg799, "D", &d);
+    Context part_run(*part);
+    ASSERT_TRUE(Simulate(*part, part_run).ok);
+    part_run.NodeParam(dg799, "alpha", &alpha, "tertiary");
+    part_run.NodeParam(dg799, "D", &d);
     EXPECT_DOUBLE_EQ(alpha, 4.0);
     EXPECT_DOUBLE_EQ(d, beta / 1.0);
   }
   Scenario sc = study->scenario();
   sc.solver.t_end = 30.0, sc.solver.rtol = 1e-10, sc.solver.atol = 1e-12;
-  auto run = Study::Build(sc, test::Plugins());
-  const SimulationResult r = Simulate(*run);
+  auto run_study = Study::Build(sc, test::Plugins());
+  Context run(*run_study);
+  const SimulationResult r = Simulate(*run_study, run);
   ASSERT_TRUE(r.ok) << r.error;
-  run->NodeParam(dg799, "D", &d);
+  run.NodeParam(dg799, "D", &d);
   EXPECT_DOUBLE_EQ(d, beta / 4.0);
   // The closed form with the new cost and the stepped loads: λ = Σ P* / Σ 1/α.
   double total = 0, inv = 0, v = 0;
   for (size_t b = 0; b < net.buses.size(); ++b)
-    if (run->NodeParam(b, "P_star", &v)) total += v;
-  const auto costs = DispatchCosts(*run);  // [dispatch] still has the old cost of DG799
+    if (run.NodeParam(b, "P_star", &v)) total += v;
+  const auto costs = DispatchCosts(run);  // [dispatch] still has the old cost of DG799
   for (const auto& [b, a] : costs) inv += 1 / (b == dg799 ? 4 * a : a);
   const double lambda = total / inv;
   for (const auto& [b, a0] : costs) {
     const double a = b == dg799 ? 4 * a0 : a0;
-    run->NodeParam(b, "P_star", &v);
+    run.NodeParam(b, "P_star", &v);
     EXPECT_NEAR(r.p_e[b], v - lambda / a, 1e-8) << net.buses[b].id;
     // The supervisors' marginal costs α_i u_i − β ω_i: equal, at −λ.
-    EXPECT_NEAR(r.y[run->VariableIndex(b, "lambda", "tertiary", "test")], -lambda, 1e-8);
+    EXPECT_NEAR(r.y[run.VariableIndex(b, "lambda", "tertiary", "test")], -lambda, 1e-8);
   }
   // A supervisor where nothing has a droop coefficient is refused.
   test::TempDir dir;

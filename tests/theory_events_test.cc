@@ -31,8 +31,8 @@ std::string Solver(double t_end) {
   return "[solver]\nt_end = " + std::to_string(t_end) + "\nrtol = 1e-10\natol = 1e-12\n";
 }
 
-SimulationResult RunToEnd(Study& study) {
-  SimulationResult r = Simulate(study);
+SimulationResult RunToEnd(Context& run) {
+  SimulationResult r = Simulate(run.study(), run);
   EXPECT_TRUE(r.ok) << r.error;
   return r;
 }
@@ -45,7 +45,7 @@ struct Expectation {
   std::vector<double> omega, p_e;
 };
 
-void Share(const Study& study, const std::set<size_t>& group, const std::set<size_t>& out,
+void Share(const Context& study, const std::set<size_t>& group, const std::set<size_t>& out,
            bool restored, Expectation* e) {
   const Network& net = study.network();
   e->omega.resize(net.buses.size());
@@ -66,7 +66,8 @@ void Share(const Study& study, const std::set<size_t>& group, const std::set<siz
   }
 }
 
-void ExpectState(const Study& study, const SimulationResult& r, const Expectation& e, double tol) {
+void ExpectState(const Context& study, const SimulationResult& r, const Expectation& e,
+                 double tol) {
   const Network& net = study.network();
   for (size_t b = 0; b < net.buses.size(); ++b) {
     EXPECT_NEAR(r.omega[b], e.omega[b], tol) << "omega at bus " << net.buses[b].id;
@@ -86,11 +87,12 @@ TEST(Events, UnplugUnderDapiGivesTheTheoryForTheRemainingInverters) {
       dir, test::Ieee37(), kD, "0.6 * rating",
       Dapi("ring") + "[[event]]\nt = 1.0\naction = \"unplug\"\nselect = [\"DG712\"]\n" +
           Solver(15.0)));
-  const SimulationResult r = RunToEnd(*study);
+  Context run(*study);
+  const SimulationResult r = RunToEnd(run);
   const Network& net = study->network();
   Expectation e;
-  Share(*study, AllBuses(net), {net.BusIndex("DG712", "")}, true, &e);
-  ExpectState(*study, r, e, 1e-8);
+  Share(run, AllBuses(net), {net.BusIndex("DG712", "")}, true, &e);
+  ExpectState(run, r, e, 1e-8);
   EXPECT_NEAR(r.p_e[net.BusIndex("DG712", "")], 0.0, 1e-12);
 }
 
@@ -100,12 +102,13 @@ TEST(Events, UnplugThatSplitsTheLayerIsReported) {
       dir, test::Ieee37(), kD, "0.6 * rating",
       Dapi("ring") + "[[event]]\nt = 1.0\naction = \"unplug\"\nselect = [\"DG712\", \"DG730\"]\n" +
           Solver(3.0)));
-  const SimulationResult r = RunToEnd(*study);
+  Context run(*study);
+  const SimulationResult r = RunToEnd(run);
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_NE(r.warnings[0].find("layer 'comm' is split into 2 groups"), std::string::npos)
       << r.warnings[0];
-  EXPECT_EQ(study->Layers()[0].nodes, 14u);
-  EXPECT_EQ(study->Layers()[0].links, 12u);
+  EXPECT_EQ(run.Layers()[0].nodes, 14u);
+  EXPECT_EQ(run.Layers()[0].links, 12u);
 }
 
 TEST(Events, ReplugRestoresTheOriginalSteadyState) {
@@ -114,10 +117,11 @@ TEST(Events, ReplugRestoresTheOriginalSteadyState) {
       dir, test::Ieee37(), kD, "0.6 * rating",
       Dapi("ring") + "[[event]]\nt = 1.0\naction = \"unplug\"\nselect = [\"DG712\"]\n" +
           "[[event]]\nt = 5.0\naction = \"replug\"\nselect = [\"DG712\"]\n" + Solver(20.0)));
-  const SimulationResult r = RunToEnd(*study);
+  Context run(*study);
+  const SimulationResult r = RunToEnd(run);
   Expectation e;
-  Share(*study, AllBuses(study->network()), {}, true, &e);
-  ExpectState(*study, r, e, 1e-8);
+  Share(run, AllBuses(study->network()), {}, true, &e);
+  ExpectState(run, r, e, 1e-8);
 }
 
 TEST(Events, LineTripSplitsTheFeederIntoTwoIslandsAtTheirOwnFrequencies) {
@@ -125,15 +129,16 @@ TEST(Events, LineTripSplitsTheFeederIntoTwoIslandsAtTheirOwnFrequencies) {
   auto study = test::BuildStudy(test::DroopScenario(
       dir, test::Ieee37(), kD, "0.6 * rating",
       "[[event]]\nt = 1.0\naction = \"trip\"\nline = [\"702\", \"713\"]\n" + Solver(10.0)));
-  const SimulationResult r = RunToEnd(*study);
-  const Topology& topo = study->topology();
+  Context run(*study);
+  const SimulationResult r = RunToEnd(run);
+  const Topology& topo = run.topology();
   ASSERT_EQ(topo.n_islands, 2u);
   std::set<size_t> island[2];
   for (size_t b = 0; b < topo.island.size(); ++b) island[topo.island[b]].insert(b);
   Expectation e;
-  Share(*study, island[0], {}, false, &e);
-  Share(*study, island[1], {}, false, &e);
-  ExpectState(*study, r, e, 1e-8);
+  Share(run, island[0], {}, false, &e);
+  Share(run, island[1], {}, false, &e);
+  ExpectState(run, r, e, 1e-8);
   // Two different frequencies: the split is real.
   const size_t a = study->network().BusIndex("713", ""), b = study->network().BusIndex("799", "");
   EXPECT_GT(std::abs(r.omega[a] - r.omega[b]), 1e-3);
@@ -146,11 +151,12 @@ TEST(Events, RecloseJoinsTheIslandsAgain) {
                           "[[event]]\nt = 1.0\naction = \"trip\"\nline = [\"702\", \"713\"]\n"
                           "[[event]]\nt = 4.0\naction = \"reclose\"\nline = [\"702\", \"713\"]\n" +
                               Solver(12.0)));
-  const SimulationResult r = RunToEnd(*study);
-  EXPECT_EQ(study->topology().n_islands, 1u);
+  Context run(*study);
+  const SimulationResult r = RunToEnd(run);
+  EXPECT_EQ(run.topology().n_islands, 1u);
   Expectation e;
-  Share(*study, AllBuses(study->network()), {}, false, &e);
-  ExpectState(*study, r, e, 1e-8);
+  Share(run, AllBuses(study->network()), {}, false, &e);
+  ExpectState(run, r, e, 1e-8);
 }
 
 TEST(Events, AnIslandWithoutDroopStopsTheRunAndKeepsTheOutput) {
@@ -173,7 +179,8 @@ TEST(Events, AnIslandWithoutDroopStopsTheRunAndKeepsTheOutput) {
 // A DAPI layer over `graph`, the link DG712–DG742 failed at 1 s, DG712's gain changed at
 // 1.5 s, every load +20 % at 2 s: the final state.
 SimulationResult LinkFailureThenLoadStep(const TempDir& dir, const std::string& graph,
-                                         std::unique_ptr<Study>* study) {
+                                         std::unique_ptr<Study>* study,
+                                         std::unique_ptr<Context>* run) {
   *study = test::BuildStudy(test::DroopScenario(
       dir, test::Ieee37(), kD, "0.6 * rating",
       Dapi(graph) +
@@ -182,22 +189,25 @@ SimulationResult LinkFailureThenLoadStep(const TempDir& dir, const std::string& 
           "[[event]]\nt = 1.5\nlayer = \"comm\"\nselect = [\"DG712\"]\nparam = \"k\"\nset = 2.0\n"
           "[[event]]\nt = 2.0\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n" +
           Solver(15.0)));
-  return RunToEnd(**study);
+  *run = std::make_unique<Context>(**study);
+  return RunToEnd(**run);
 }
 
 TEST(Events, OneFailedLinkOfARingKeepsTheSharing) {
   TempDir dir;
   std::unique_ptr<Study> study;
-  const SimulationResult r = LinkFailureThenLoadStep(dir, "ring", &study);
+  std::unique_ptr<Context> run;
+  const SimulationResult r = LinkFailureThenLoadStep(dir, "ring", &study, &run);
   Expectation e;
-  Share(*study, AllBuses(study->network()), {}, true, &e);
-  ExpectState(*study, r, e, 1e-8);
+  Share(*run, AllBuses(study->network()), {}, true, &e);
+  ExpectState(*run, r, e, 1e-8);
 }
 
 TEST(Events, AFailedLinkOfAPathSplitsTheConsensus) {
   TempDir dir;
   std::unique_ptr<Study> study;
-  const SimulationResult r = LinkFailureThenLoadStep(dir, "path", &study);
+  std::unique_ptr<Context> run;
+  const SimulationResult r = LinkFailureThenLoadStep(dir, "path", &study, &run);
   const Network& net = study->network();
   // Frequency restored everywhere ...
   for (size_t b = 0; b < net.buses.size(); ++b)

@@ -64,7 +64,7 @@ TEST(IntegralControl, LeakySteadyStateMatchesTheClosedForm) {
   for (double eps : {1.0, 0.1, 0.01}) {
     auto study = test::BuildStudy(IntegralScenario(dir, "\"sources\"", 1.0, eps));
     const Expected e = ClosedForm(*study, Sources(study->network()), eps);
-    const SteadyState s = SteadySolver(*study).Solve();
+    const SteadyState s = SolveSteadyState(*study);
     EXPECT_NEAR(s.omega[0], e.omega, 1e-12) << "eps " << eps;
     for (size_t b = 0; b < e.p_e.size(); ++b) EXPECT_NEAR(s.p_e[b], e.p_e[b], 1e-10) << b;
     // The frequency error shrinks with the leak (and is far below primary droop's).
@@ -100,7 +100,7 @@ TEST(IntegralControl, PartialParticipation) {
   for (const char* id : {"DG799", "DG701", "DG730", "DG740"})
     part.push_back(net.BusIndex(id, "test"));
   const Expected e = ClosedForm(*study, part, 0.05);
-  const SteadyState s = SteadySolver(*study).Solve();
+  const SteadyState s = SolveSteadyState(*study);
   EXPECT_NEAR(s.omega[0], e.omega, 1e-12);
   for (size_t b = 0; b < e.p_e.size(); ++b)
     EXPECT_NEAR(s.p_e[b], e.p_e[b], 1e-10) << net.buses[b].id;
@@ -113,7 +113,7 @@ TEST(IntegralControl, PureIntegralRestoresTheFrequency) {
                        "[solver]\nt_end = 10\nrtol = 1e-10\natol = 1e-12\ninit = \"flat\"\n");
   auto study = test::BuildStudy(p);
   // A family of equilibria (Lemma 4.1): no single steady state to solve for.
-  test::ExpectError([&] { SteadySolver(*study).Solve(); }, {"not unique", "Lemma 4.1"});
+  test::ExpectError([&] { SolveSteadyState(*study); }, {"not unique", "Lemma 4.1"});
   const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
   for (double w : r.omega) EXPECT_LE(std::abs(w), 1e-8);

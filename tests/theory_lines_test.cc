@@ -39,9 +39,9 @@ TEST(UniformRx, EqualsTheLosslessModelInRotatedCoordinates) {
   TempDir dir;
   const auto [uniform, lossless] = Networks(dir);
   auto a = test::BuildStudy(WithLines(dir, uniform, "kron.line.uniform_rx"));
-  const SteadyState sa = SteadySolver(*a).Solve();
+  const SteadyState sa = SolveSteadyState(*a);
   auto b = test::BuildStudy(WithLines(dir, lossless, "kron.line.inductive"));
-  const SteadyState sb = SteadySolver(*b).Solve();
+  const SteadyState sb = SolveSteadyState(*b);
   EXPECT_NEAR(sa.omega[0], sb.omega[0], 1e-12);
   for (size_t i = 0; i < sa.theta.size(); ++i) EXPECT_NEAR(sa.theta[i], sb.theta[i], 1e-10);
 

@@ -23,7 +23,7 @@ struct Theory {
 };
 
 // The closed forms, computed independently of the engine's solver.
-Theory ClosedForm(const Study& study) {
+Theory ClosedForm(const Context& study) {
   const Network& net = study.network();
   const size_t n = net.buses.size(), m = net.lines.size();
   double sum_p = 0, sum_d = 0;
@@ -60,7 +60,7 @@ Theory ClosedForm(const Study& study) {
   return th;
 }
 
-void ExpectTheory(const Study& study, const Theory& th, const std::vector<double>& omega_per_bus,
+void ExpectTheory(const Context& study, const Theory& th, const std::vector<double>& omega_per_bus,
                   const std::vector<double>& theta, const std::vector<double>& p_e, double tol) {
   const Network& net = study.network();
   for (size_t b = 0; b < net.buses.size(); ++b) {
@@ -71,7 +71,7 @@ void ExpectTheory(const Study& study, const Theory& th, const std::vector<double
     EXPECT_NEAR(std::sin(theta[net.lines[e].from] - theta[net.lines[e].to]), th.sin_diff[e], tol)
         << "line " << net.LineName(e);
   // Theorem 3.3: equal loading P_e,i / P̄_i = Σ load / Σ rating at every inverter, with
-  // the load as the study now holds it (events may have changed it).
+  // the load as the run now holds it (events may have changed it).
   double load = 0;
   for (size_t b = 0; b < net.buses.size(); ++b) {
     double p = 0;
@@ -87,13 +87,14 @@ void ExpectTheory(const Study& study, const Theory& th, const std::vector<double
 TEST(PrimaryTheory, SteadyStateOnIeee37) {
   test::TempDir dir;
   auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37()));
-  const Theory th = ClosedForm(*study);
+  const Theory th = ClosedForm(study->initial());
   // Dispatch 0.6 · 3.8 = 2.28 pu against 2.457 pu of load: the frequency must sag.
   EXPECT_LT(th.omega, -0.1);
   const SteadyState s = SolveSteadyState(*study);
   ASSERT_EQ(s.omega.size(), 1u);
   EXPECT_NEAR(s.omega[0], th.omega, 1e-12);
-  ExpectTheory(*study, th, std::vector<double>(s.theta.size(), s.omega[0]), s.theta, s.p_e, 1e-10);
+  ExpectTheory(study->initial(), th, std::vector<double>(s.theta.size(), s.omega[0]), s.theta,
+               s.p_e, 1e-10);
   EXPECT_TRUE(s.feasibility.exact);
   EXPECT_LT(s.residual_norm, 1e-11);
 }
@@ -104,10 +105,10 @@ TEST(PrimaryTheory, SimulatedFlatStartConvergesToTheClosedForm) {
       test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
                           "[solver]\nt_end = 10\nrtol = 1e-10\natol = 1e-12\ninit = "
                           "\"flat\"\n[record]\ninterval = 1\n"));
-  const Theory th = ClosedForm(*study);
+  const Theory th = ClosedForm(study->initial());
   const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
-  ExpectTheory(*study, th, r.omega, r.theta, r.p_e, 1e-8);
+  ExpectTheory(study->initial(), th, r.omega, r.theta, r.p_e, 1e-8);
 }
 
 TEST(PrimaryTheory, LoadStepMovesToTheNewClosedForm) {
@@ -116,13 +117,14 @@ TEST(PrimaryTheory, LoadStepMovesToTheNewClosedForm) {
       dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
       "[solver]\nt_end = 6\nrtol = 1e-10\natol = 1e-12\n[record]\ninterval = 1\n"
       "[[event]]\nt = 1\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"));
-  const double omega_before = ClosedForm(*study).omega;
-  const SimulationResult r = Simulate(*study);
+  const double omega_before = ClosedForm(study->initial()).omega;
+  Context run(*study);
+  const SimulationResult r = Simulate(*study, run);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_NEAR(r.omega_sync[0], omega_before, 1e-12);
-  const Theory after = ClosedForm(*study);  // the study now holds the stepped loads
+  const Theory after = ClosedForm(run);  // the run now holds the stepped loads
   EXPECT_LT(after.omega, omega_before);
-  ExpectTheory(*study, after, r.omega, r.theta, r.p_e, 1e-8);
+  ExpectTheory(run, after, r.omega, r.theta, r.p_e, 1e-8);
 }
 
 TEST(PrimaryTheory, GeneratedFeeder) {
@@ -135,14 +137,15 @@ TEST(PrimaryTheory, GeneratedFeeder) {
       test::DroopScenario(dir, dir.Path("feeder.json"), "rating", "0.5 * rating",
                           "[solver]\nt_end = 20\nrtol = 1e-10\natol = 1e-12\ninit = "
                           "\"flat\"\n[record]\ninterval = 1\nbuses = [\"1\"]\n"));
-  const Theory th = ClosedForm(*study);
+  const Theory th = ClosedForm(study->initial());
   const SteadyState s = SolveSteadyState(*study);
   EXPECT_NEAR(s.omega[0], th.omega, 1e-12);
   EXPECT_LT(s.feasibility.gamma, 0.3 + 1e-12);  // the generator's promise
-  ExpectTheory(*study, th, std::vector<double>(s.theta.size(), s.omega[0]), s.theta, s.p_e, 1e-10);
+  ExpectTheory(study->initial(), th, std::vector<double>(s.theta.size(), s.omega[0]), s.theta,
+               s.p_e, 1e-10);
   const SimulationResult r = Simulate(*study);
   ASSERT_TRUE(r.ok) << r.error;
-  ExpectTheory(*study, th, r.omega, r.theta, r.p_e, 1e-8);
+  ExpectTheory(study->initial(), th, r.omega, r.theta, r.p_e, 1e-8);
 }
 
 }  // namespace

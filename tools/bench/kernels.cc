@@ -56,7 +56,8 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     auto study = kron::Study::Build(kron::ReadScenario((dir / "s.toml").string()), registry);
     const double build = std::chrono::duration<double>(Clock::now() - t0).count();
-    auto& sys = study->system();
+    kron::Context context(*study);
+    auto& sys = context.system();
     const size_t m = sys.size();
     std::vector<double> y(m), yp(m), r(m);
     std::mt19937_64 rng(1);

@@ -18,7 +18,8 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
   registry.LoadDefault(c.plugins);
   auto study = Study::Build(ReadScenario(scenario), registry);
   const Network& net = study->network();
-  SteadySolver solver(*study);
+  Context context(*study);
+  SteadySolver solver(context);
   const LoadingMargin margin = solver.Margin();
   const SteadyState s = solver.Solve();
   const SteadySolver::DcNetwork dc = solver.Dc();  // P̃ and ξ of Theorem 3.2
@@ -45,7 +46,7 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
   std::string ev_note;
   bool complete = true;
   try {
-    Spectrum spectrum = SmallSignalSpectrum(*study, s);
+    Spectrum spectrum = SmallSignalSpectrum(context, s);
     ev = std::move(spectrum.eigenvalues);
     complete = spectrum.complete;
   } catch (const Error& e) {

@@ -101,9 +101,10 @@ int Dispatch(const Common& c, const DispatchOptions& o) {
   if (o.problem == "ac" && !lossless)
     throw Error("dispatch --problem ac: the AC problem (9) needs kron.line.inductive lines, the "
                 "scenario has " + study->scenario().lines.model);
+  Context context(*study);
   DispatchResult dc, ac;
-  if (want_dc) dc = SolveDispatch(*study, false);
-  if (want_ac && lossless) ac = SolveDispatch(*study, true);
+  if (want_dc) dc = SolveDispatch(context, false);
+  if (want_ac && lossless) ac = SolveDispatch(context, true);
   const bool both = want_dc && want_ac && lossless;
   // Theorem 5.1: on a tree the two minimizers coincide and a sin(Δθ) = a Δδ.
   double du = 0, dflow = 0;
@@ -112,14 +113,14 @@ int Dispatch(const Common& c, const DispatchOptions& o) {
     for (size_t l = 0; l < net.lines.size(); ++l)
       dflow = std::max(dflow, std::abs(dc.flow[l] - ac.flow[l]));
   }
-  const UnconstrainedDispatch closed = SolveUnconstrainedDispatch(*study);
+  const UnconstrainedDispatch closed = SolveUnconstrainedDispatch(context);
   std::vector<std::pair<size_t, double>> droop;
   std::string how;
   if (!o.setpoint.empty()) {
-    droop = SetpointDroop(*study, ReadSetpoint(o.setpoint, net));
+    droop = SetpointDroop(context, ReadSetpoint(o.setpoint, net));
     how = "D_i = β (P*_i − P_set,i) for the setpoint in " + o.setpoint + " (Theorem 3.4)";
   } else if (!o.write.empty()) {
-    droop = EconomicDroop(*study, o.beta);
+    droop = EconomicDroop(context, o.beta);
     const DispatchResult& solved = want_dc ? dc : ac;  // its units are the droop's, in order
     how = "D_i = β / α_i (Theorem 5.2), β = " + std::to_string(droop[0].second * solved.alpha[0]);
     // Theorem 5.2 holds when every droop unit is a dispatchable one.

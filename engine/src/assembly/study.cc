@@ -9,68 +9,24 @@
 #include <functional>
 #include <list>
 #include <map>
+#include <mutex>
 #include <set>
 
 #include "../io/expression.h"
 #include "../io/number.h"
 #include "../io/param_rule.h"
 #include "kron/engine/error.h"
-#include "layer_graph.h"
 #include "layer_links.h"
-#include "supervisors.h"
-#include "system.h"
+#include "param_check.h"
+#include "study_impl.h"
 
 namespace kron {
 
-struct Study::Impl {
-  Scenario scenario;
-  Network network;
-  ImportReport import_report;  // when the network came from a foreign format
-  Topology topology;
-  assembly::System system;
-  // Per layer: the node block and instance on each bus (−1: none).
-  struct Placement {
-    std::vector<long> block, instance;
-  };
-  std::map<std::string, Placement> placement;
-  // The bound model types, which own the arrays their layouts point into.
-  std::list<BoundModel> layouts;
-  std::unique_ptr<assembly::Supervisors> supervisors;
-  const assembly::NodeBlock* Find(size_t bus, const std::string& layer, long* k) const {
-    auto it = placement.find(layer);
-    if (it == placement.end() || it->second.block[bus] < 0) return nullptr;
-    *k = it->second.instance[bus];
-    return &system.nodes()[it->second.block[bus]];
-  }
-};
-
 namespace {
 
+using assembly::CheckParam;
+using assembly::KnownParams;
 using io::Num;
-
-// Refuses NaN and values outside the declared bounds, naming the element; `context`
-// is called only to build the message.
-template <class Context>
-void CheckParam(const kron_param_spec& s, double v, const Context& context) {
-  const bool lo_x = s.flags & KRON_PARAM_MIN_EXCLUSIVE, hi_x = s.flags & KRON_PARAM_MAX_EXCLUSIVE;
-  const bool finite = std::isfinite(v);
-  const bool low = lo_x ? !(v > s.min_value) : !(v >= s.min_value);
-  const bool high = hi_x ? !(v < s.max_value) : !(v <= s.max_value);
-  if (finite && !low && !high) return;
-  const std::string head = std::string(context()) + ": parameter " + s.name + " = " + Num(v);
-  if (!finite) throw Error(head + " is not a finite number");
-  if (low)
-    throw Error(head + " is out of bounds: must be " + (lo_x ? "> " : ">= ") + Num(s.min_value) +
-                " " + s.unit);
-  throw Error(head + " is out of bounds: must be " + (hi_x ? "< " : "<= ") + Num(s.max_value) +
-              " " + s.unit);
-}
-
-std::string KnownParams(const kron_model& m) {
-  std::string s;
-  for (uint32_t k = 0; k < m.n_params; ++k) s += (k ? ", " : "") + std::string(m.params[k].name);
-  return s.empty() ? "none" : s;
-}
 
 // Every rule must name a parameter of the model.
 void CheckRuleNames(const kron_model& m, const std::vector<ParamRule>& rules) {
@@ -283,7 +239,9 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
   Impl& s = *study->impl_;
   s.scenario = sc;
   s.network = ReadAnyNetwork(sc.network_path, &s.import_report);
-  s.topology = AnalyzeTopology(s.network);
+  auto state = std::make_unique<Context::State>();
+  assembly::System& system = state->system;
+  state->topology = AnalyzeTopology(s.network);
   const Network& net = s.network;
   const size_t n_buses = net.buses.size();
   const io::BusNames names(net);  // what node parameter rules may name
@@ -321,10 +279,10 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
       throw Error(sc.path + ": bus '" + net.buses[b].id +
                   "' has no node model; add a [[node]] "
                   "block that selects it (select = \"rest\" takes every remaining bus)");
-  const std::vector<size_t>& dfs = s.topology.dfs_position;
+  const std::vector<size_t>& dfs = state->topology.dfs_position;
 
   // Node blocks: one per [[node]] entry, in scenario order.
-  auto& blocks = s.system.nodes();
+  auto& blocks = system.nodes();
   for (size_t i = 0; i < sc.nodes.size(); ++i) {
     const NodeBlock& nb = sc.nodes[i];
     const kron_model& m = registry.Require(nb.model, nb.where);
@@ -391,22 +349,21 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
   if (!net.lines.empty()) {
     const LineBlock& lb = sc.lines;
     const std::string where = lb.where.empty() ? sc.path + ": [lines]" : lb.where;
-    s.system.edges().push_back(BuildEdges(registry, lb.model, lb.params, where, "electrical",
-                                          net.lines, net, net.source + ": line ", dfs,
-                                          &s.layouts));
+    system.edges().push_back(BuildEdges(registry, lb.model, lb.params, where, "electrical",
+                                        net.lines, net, net.source + ": line ", dfs, &s.layouts));
   }
   // Communication layers: generated over their participants, or read from a file.
   for (const LayerBlock& lb : sc.layers) {
-    const std::vector<Line> links = assembly::LayerLinks(lb, net, s.topology);
+    const std::vector<Line> links = assembly::LayerLinks(lb, net, state->topology);
     const std::string element = (lb.graph == "file" ? lb.file : lb.where) + ": link ";
-    s.system.edges().push_back(
-        BuildEdges(registry, lb.model, lb.params, lb.where, lb.name, links, net, element, dfs,
-                   &s.layouts));
+    system.edges().push_back(BuildEdges(registry, lb.model, lb.params, lb.where, lb.name, links,
+                                        net, element, dfs, &s.layouts));
   }
 
   std::vector<std::string> ids(n_buses);
   for (size_t b = 0; b < n_buses; ++b) ids[b] = net.buses[b].id;
-  s.system.Finalize(ids, net.lines.size());
+  system.Finalize(ids, net.lines.size());
+  s.initial.reset(new Context(study.get(), std::move(state)));
   // DAPI's steady state is unique and shares power only over a connected layer.
   for (const LayerSummary& l : study->Layers()) {
     if (l.components <= 1) continue;
@@ -420,10 +377,10 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
   }
   // Supervisors take their first step now (t = 0, on the nominal state), so that every
   // command (steady, analyze, dispatch, simulate) sees what they set.
-  s.supervisors = std::make_unique<assembly::Supervisors>(*study);
+  s.supervisors = std::make_unique<assembly::Supervisors>(*s.initial);
   if (!s.supervisors->empty()) {
     const std::vector<double> zeros(study->size(), 0.0);
-    s.supervisors->Run(0.0, s.system.nominal_state().data(), zeros.data());
+    s.supervisors->Run(*s.initial, 0.0, study->system().nominal_state().data(), zeros.data());
   }
   return study;
 }
@@ -431,110 +388,27 @@ std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& re
 const Scenario& Study::scenario() const { return impl_->scenario; }
 const Network& Study::network() const { return impl_->network; }
 const ImportReport& Study::import_report() const { return impl_->import_report; }
-const Topology& Study::topology() const { return impl_->topology; }
-size_t Study::size() const { return impl_->system.size(); }
-
-std::vector<LayerSummary> Study::Layers(bool algebraic_connectivity) const {
-  std::vector<LayerSummary> out;
-  for (const assembly::LayerFacts& f :
-       assembly::DescribeLayers(impl_->system, algebraic_connectivity)) {
-    LayerSummary l;
-    l.name = f.layer;
-    l.nodes = f.nodes;
-    l.links = f.links;
-    l.components = f.components.size();
-    for (const auto& c : f.components)
-      l.component_buses.push_back(impl_->network.buses[c.front()].id);
-    l.algebraic_connectivity = f.algebraic_connectivity;
-    l.note = f.note;
-    out.push_back(std::move(l));
-  }
-  return out;
-}
-assembly::System& Study::system() { return impl_->system; }
-const assembly::System& Study::system() const { return impl_->system; }
-assembly::Supervisors& Study::supervisors() { return *impl_->supervisors; }
-
+const Context& Study::initial() const { return *impl_->initial; }
+const Topology& Study::topology() const { return initial().topology(); }
 bool Study::HasNode(size_t bus, const std::string& layer) const {
-  long k = 0;
-  return impl_->Find(bus, layer, &k) != nullptr;
+  return initial().HasNode(bus, layer);
 }
-
 std::string Study::NodeModel(size_t bus, const std::string& layer) const {
-  long k = 0;
-  const assembly::NodeBlock* b = impl_->Find(bus, layer, &k);
-  return b ? b->model->id : "";
+  return initial().NodeModel(bus, layer);
 }
-
 bool Study::NodeParam(size_t bus, const std::string& name, double* value,
                       const std::string& layer) const {
-  long k = 0;
-  const assembly::NodeBlock* b = impl_->Find(bus, layer, &k);
-  for (uint32_t p = 0; b && p < b->np; ++p)
-    if (name == b->model->params[p].name) return *value = b->params[k * b->np + p], true;
-  return false;
+  return initial().NodeParam(bus, name, value, layer);
 }
-
-void Study::SetNodeParam(size_t bus, const std::string& name, double value,
-                         const std::string& layer) {
-  long k = 0;
-  auto* b = const_cast<assembly::NodeBlock*>(impl_->Find(bus, layer, &k));
-  const std::string where = "bus " + impl_->network.buses[bus].id;
-  if (!b) throw Error(where + " has no node on layer '" + layer + "'");
-  for (uint32_t p = 0; p < b->np; ++p) {
-    if (name != b->model->params[p].name) continue;
-    CheckParam(b->model->params[p], value, [&] { return where; });
-    b->params[k * b->np + p] = value;
-    return;
-  }
-  throw Error(where + ": " + b->model->id + " has no parameter '" + name +
-              "' (parameters: " + KnownParams(*b->model) + ")");
-}
-
-bool Study::BusParam(size_t bus, const std::string& name, double* value,
-                     const std::string& except_layer) const {
-  for (const auto& [layer, place] : impl_->placement)
-    if (layer != except_layer && NodeParam(bus, name, value, layer)) return true;
-  return false;
-}
-
-size_t Study::SetBusParam(size_t bus, const std::string& name, double value,
-                          const std::string& except_layer) {
-  size_t set = 0;
-  double old = 0;
-  for (const auto& [layer, place] : impl_->placement) {
-    if (layer == except_layer || !NodeParam(bus, name, &old, layer)) continue;
-    try {
-      SetNodeParam(bus, name, value, layer);
-    } catch (const Error& e) {
-      throw Error(std::string(e.what()) + " (layer '" + layer + "')");
-    }
-    ++set;
-  }
-  return set;
-}
-
 size_t Study::VariableIndex(size_t bus, const std::string& var, const std::string& layer,
                             const std::string& context) const {
-  long k = 0;
-  const assembly::NodeBlock* b = impl_->Find(bus, layer, &k);
-  const std::string where = context + ": bus " + impl_->network.buses[bus].id;
-  if (!b) throw Error(where + " has no node on layer '" + layer + "'");
-  std::string names;
-  for (size_t v = 0; v < b->nv; ++v) {
-    if (var == b->layout.vars[v].name) return b->var0 + size_t(k) * b->nv + v;
-    names += (v ? ", " : "") + std::string(b->layout.vars[v].name);
-  }
-  throw Error(where + ": " + b->model->id + " has no variable '" + var + "' (variables: " + names +
-              ")");
+  return initial().VariableIndex(bus, var, layer, context);
 }
-
-void Study::SetLineInService(size_t line, bool on) {
-  assembly::System& sys = impl_->system;
-  sys.SetLineInService(line, on);
-  std::vector<uint8_t> in_service(impl_->network.lines.size());
-  for (size_t i = 0; i < in_service.size(); ++i) in_service[i] = sys.LineInService(i);
-  impl_->topology = AnalyzeTopology(impl_->network, in_service);
+std::vector<LayerSummary> Study::Layers(bool algebraic_connectivity) const {
+  return initial().Layers(algebraic_connectivity);
 }
+size_t Study::size() const { return initial().size(); }
+const assembly::System& Study::system() const { return initial().system(); }
+const assembly::Supervisors& Study::supervisors() const { return *impl_->supervisors; }
 
 }  // namespace kron

@@ -18,9 +18,9 @@ bool Due(double t, double period) {
 
 }  // namespace
 
-Supervisors::Supervisors(Study& study) : study_(study) {
-  const auto& nodes = study.system().nodes();
-  const Network& net = study.network();
+Supervisors::Supervisors(const Context& initial) {
+  const auto& nodes = initial.system().nodes();
+  const Network& net = initial.network();
   for (size_t i = 0; i < nodes.size(); ++i) {
     const NodeBlock& b = nodes[i];
     if (!b.layout.event) continue;
@@ -36,7 +36,7 @@ Supervisors::Supervisors(Study& study) : study_(study) {
       for (uint32_t j = 0; j < b.layout.n_targets; ++j) {
         const std::string param = b.layout.targets[j].param;
         double v = 0;
-        if (!study.BusParam(b.bus[k], param, &v, b.layer))
+        if (!initial.BusParam(b.bus[k], param, &v, b.layer))
           throw Error(at + " (layer '" + b.layer + "') sets parameter '" + param +
                       "', which no other node at this bus has");
       }
@@ -52,8 +52,8 @@ double Supervisors::Next(double t) const {
   return next;
 }
 
-bool Supervisors::Run(double t, const double* y, const double* yp) {
-  System& sys = study_.system();
+bool Supervisors::Run(Context& context, double t, const double* y, const double* yp) const {
+  System& sys = context.system();
   bool changed = false;
   for (const Block& s : blocks_) {
     if (!Due(t, s.period)) continue;
@@ -64,10 +64,10 @@ bool Supervisors::Run(double t, const double* y, const double* yp) {
     std::vector<double> targets(b.count * nt, std::nan(""));
     for (size_t k = 0; k < b.count; ++k)
       for (size_t j = 0; j < nt; ++j)
-        study_.BusParam(b.bus[k], b.layout.targets[j].param, &targets[k * nt + j], b.layer);
+        context.BusParam(b.bus[k], b.layout.targets[j].param, &targets[k * nt + j], b.layer);
     const std::vector<double> before = targets;
-    kron_batch batch{sizeof(kron_batch), b.count, b.params.data(), y + b.var0, yp + b.var0,
-                     b.inputs.data()};
+    kron_batch batch{sizeof(kron_batch), b.count,     b.params.data(),
+                     y + b.var0,         yp + b.var0, b.inputs.data()};
     char err[512] = {0};
     if (b.layout.event(b.model->model_data, &batch, t, targets.data(), err, sizeof err) != 0)
       throw Error(std::string(b.model->id) + " (layer '" + b.layer + "') at t = " + io::Num(t) +
@@ -78,7 +78,7 @@ bool Supervisors::Run(double t, const double* y, const double* yp) {
         if (v == before[k * nt + j] || (std::isnan(v) && std::isnan(before[k * nt + j]))) continue;
         const std::string param = b.layout.targets[j].param;
         try {
-          changed |= study_.SetBusParam(b.bus[k], param, v, b.layer) > 0;
+          changed |= context.SetBusParam(b.bus[k], param, v, b.layer) > 0;
         } catch (const Error& e) {
           throw Error(std::string(b.model->id) + " at t = " + io::Num(t) + " s set " + param +
                       " = " + io::Num(v) + ": " + e.what());

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "kron/engine/study.h"
+#include "kron/engine/context.h"
 
 namespace kron::assembly {
 
@@ -16,20 +16,20 @@ class Supervisors {
  public:
   /// Finds the supervisor blocks; throws Error when a target names a parameter no other
   /// node at the bus has, or the instances of one block disagree on the period.
-  explicit Supervisors(Study& study);
+  explicit Supervisors(const Context& initial);
   bool empty() const { return blocks_.empty(); }
   /// The first time after t at which a supervisor runs (HUGE_VAL: none).
   double Next(double t) const;
-  /// Run the supervisors due at t (every one at t = 0) on the state y, y'; true when a
-  /// parameter changed. Throws Error naming the model, bus and value on a refusal.
-  bool Run(double t, const double* y, const double* yp);
+  /// Run the supervisors due at t (every one at t = 0) on the state y, y' of `context`,
+  /// whose parameters they set; true when a parameter changed. Throws Error naming the
+  /// model, bus and value on a refusal.
+  bool Run(Context& context, double t, const double* y, const double* yp) const;
 
  private:
   struct Block {
     size_t index;   // into System::nodes()
     double period;  // s; <= 0: at t = 0 only
   };
-  Study& study_;
   std::vector<Block> blocks_;
 };
 

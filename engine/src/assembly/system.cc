@@ -207,7 +207,7 @@ void System::WireInputs(size_t n_buses) {
     b.input_src.assign(b.count * b.ni, -1);
     b.input_dot.assign(b.count * b.ni, 0);
     b.input_gain.assign(b.count * b.ni, 1.0);
-    b.input_gain_param.assign(b.count * b.ni, nullptr);
+    b.input_gain_param.assign(b.count * b.ni, {-1, 0});
     for (size_t k = 0; k < b.count; ++k) {
       for (size_t j = 0; j < b.ni; ++j) {
         const std::string name = b.layout.inputs[j].name;
@@ -229,8 +229,7 @@ void System::WireInputs(size_t n_buses) {
             if (out.struct_size >= offsetof(kron_output_spec, gain_param) + sizeof(int32_t)) {
               b.input_gain[k * b.ni + j] = out.gain;
               if (out.gain_param >= 0)
-                b.input_gain_param[k * b.ni + j] =
-                    o.params.data() + ok * o.np + size_t(out.gain_param);
+                b.input_gain_param[k * b.ni + j] = {long(oi), ok * o.np + size_t(out.gain_param)};
             }
             consumed[oi][ok * o.layout.n_outputs + q] = 1;
           }

@@ -31,6 +31,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "finite_difference.h"
@@ -50,9 +51,11 @@ struct NodeBlock {
   std::vector<long> input_src;     // count × ni: global variable, or -1 if unconnected
   std::vector<uint8_t> input_dot;  // count × ni: 1 when the input is that variable's y'
   std::vector<double> input_gain;  // count × ni: the output's constant gain
-  std::vector<const double*> input_gain_param;  // count × ni: its parameter factor, or null
-  std::vector<double> inputs;                   // count × ni, gathered before each call
-  std::vector<double> d_in;                     // count × nv × ni, Jacobian scratch
+  // count × ni: the output's parameter factor, as (node block, index into its params);
+  // block −1: none. Indices, not pointers, so that a copy of the System is self-contained.
+  std::vector<std::pair<long, size_t>> input_gain_param;
+  std::vector<double> inputs;       // count × ni, gathered before each call
+  std::vector<double> d_in;         // count × nv × ni, Jacobian scratch
   size_t contrib0 = 0;              // first contribution: count × nv × nv local, then inputs
   std::vector<uint8_t> in_service;  // per instance
   std::vector<double> hold;         // count × nv: the values held while out of service
@@ -158,8 +161,9 @@ class System {
   void HeldResidual(const NodeBlock& b, const double* y, double* res) const;
   void HeldJacobian(const NodeBlock& b);
   // The factor an input sees its source with (the output's gain).
-  static double InputGain(const NodeBlock& b, size_t i) {
-    return b.input_gain[i] * (b.input_gain_param[i] ? *b.input_gain_param[i] : 1.0);
+  double InputGain(const NodeBlock& b, size_t i) const {
+    const auto [block, p] = b.input_gain_param[i];
+    return b.input_gain[i] * (block >= 0 ? nodes_[size_t(block)].params[p] : 1.0);
   }
   // The model's Jacobian callback, or finite differences when it has none.
   int NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, double* d_y, double* d_yp,

@@ -21,7 +21,7 @@ using io::Num;
 
 constexpr double kInf = 1e20;  // Ipopt's "no bound" beyond ±1e19
 
-// The data of one dispatch problem, gathered from the study as it is now.
+// The data of one dispatch problem, gathered from the context as it is now.
 struct Problem {
   size_t n = 0;                 // buses
   std::vector<size_t> units;    // bus of each unit
@@ -37,16 +37,16 @@ struct Problem {
   bool ac = false;
 };
 
-Problem Gather(Study& study, bool ac) {
-  const Network& net = study.network();
-  const assembly::System& sys = study.system();
-  const Topology& topo = study.topology();
-  const DispatchSpec& spec = study.scenario().dispatch;
+Problem Gather(const Context& context, bool ac) {
+  const Network& net = context.network();
+  const assembly::System& sys = context.system();
+  const Topology& topo = context.topology();
+  const DispatchSpec& spec = context.scenario().dispatch;
   Problem p;
   p.ac = ac;
   p.n = net.buses.size();
   p.unit_of.assign(p.n, -1);
-  for (const auto& [b, alpha] : DispatchCosts(study)) {
+  for (const auto& [b, alpha] : DispatchCosts(context)) {
     p.unit_of[b] = long(p.units.size());
     p.units.push_back(b);
     p.alpha.push_back(alpha);
@@ -54,7 +54,7 @@ Problem Gather(Study& study, bool ac) {
   p.p_star.assign(p.n, 0.0);
   for (size_t b = 0; b < p.n; ++b) {
     double v = 0;
-    if (sys.BusInService(b) && study.NodeParam(b, "P_star", &v)) p.p_star[b] = v;
+    if (sys.BusInService(b) && context.NodeParam(b, "P_star", &v)) p.p_star[b] = v;
   }
   // Each island must be able to balance: 0 ≤ Σ P_e over its units ≤ Σ P̄ (limits), and
   // it needs a unit at all.
@@ -89,10 +89,10 @@ Problem Gather(Study& study, bool ac) {
     p.u_lo.push_back(spec.generation_limits ? -p.p_star[b] : -kInf);
     p.u_hi.push_back(spec.generation_limits ? net.buses[b].rating - p.p_star[b] : kInf);
   }
-  if (ac && study.scenario().lines.model != "kron.line.inductive")
+  if (ac && context.scenario().lines.model != "kron.line.inductive")
     throw Error("dispatch: the AC problem (9) is that of lossless lines with fixed voltages "
                 "(kron.line.inductive); the scenario's lines are " +
-                study.scenario().lines.model + " (the DC problem (31) takes any line model)");
+                context.scenario().lines.model + " (the DC problem (31) takes any line model)");
   // A line's own angle limit (its attribute gamma, rad) overrides the [dispatch] one.
   const std::vector<double> slope = sys.LineSlopes();
   for (size_t l = 0; l < net.lines.size(); ++l) {
@@ -251,11 +251,11 @@ class DispatchNlp : public Ipopt::TNLP {
 
 }  // namespace
 
-std::vector<std::pair<size_t, double>> DispatchCosts(const Study& study) {
-  const DispatchSpec& spec = study.scenario().dispatch;
-  const Network& net = study.network();
+std::vector<std::pair<size_t, double>> DispatchCosts(const Context& context) {
+  const DispatchSpec& spec = context.scenario().dispatch;
+  const Network& net = context.network();
   if (!spec.given)
-    throw Error(study.scenario().path +
+    throw Error(context.scenario().path +
                 ": no [dispatch] block (the units and their costs: select, alpha)");
   const std::vector<size_t> buses = SelectBuses(net, spec.select, spec.where);
   std::vector<std::string> ids;
@@ -268,10 +268,10 @@ std::vector<std::pair<size_t, double>> DispatchCosts(const Study& study) {
     const Bus& bus = net.buses[b];
     const std::string at = spec.where + ": [dispatch] bus " + bus.id;
     double d = 0;
-    if (!study.NodeParam(b, "D", &d))
-      throw Error(at + " has no droop unit (its model " + study.NodeModel(b) +
+    if (!context.NodeParam(b, "D", &d))
+      throw Error(at + " has no droop unit (its model " + context.NodeModel(b) +
                   " has no parameter D)");
-    if (!study.system().BusInService(b)) continue;  // unplugged: not dispatchable now
+    if (!context.system().BusInService(b)) continue;  // unplugged: not dispatchable now
     const double v =
         alpha.At(bus.id, [&](const std::string& name, double* x) { return names.Find(bus, name, x); });
     if (!(v > 0) || !std::isfinite(v))
@@ -282,8 +282,8 @@ std::vector<std::pair<size_t, double>> DispatchCosts(const Study& study) {
   return out;
 }
 
-DispatchResult SolveDispatch(Study& study, bool ac) {
-  const Problem p = Gather(study, ac);
+DispatchResult SolveDispatch(const Context& context, bool ac) {
+  const Problem p = Gather(context, ac);
   DispatchResult r;
   Ipopt::SmartPtr<Ipopt::TNLP> nlp = new DispatchNlp(p, &r);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -307,14 +307,14 @@ DispatchResult SolveDispatch(Study& study, bool ac) {
   const char* problem = ac ? "AC dispatch (9)" : "DC dispatch (31)";
   if (status == Ipopt::Infeasible_Problem_Detected)
     throw Error(std::string(problem) + " is infeasible: the line angle limits (γ = " +
-                Num(study.scenario().dispatch.gamma) +
+                Num(context.scenario().dispatch.gamma) +
                 " rad, or a line's own gamma) cannot carry the load within the generation limits");
   if (status != Ipopt::Solve_Succeeded && status != Ipopt::Solved_To_Acceptable_Level)
     throw Error(std::string(problem) + ": Ipopt failed (status " + std::to_string(int(status)) +
                 ")");
   if (Ipopt::IsValid(app->Statistics())) r.iterations = app->Statistics()->IterationCount();
   // Derived quantities.
-  const Network& net = study.network();
+  const Network& net = context.network();
   r.flow.assign(net.lines.size(), 0.0);
   r.p_e.assign(p.n, 0.0);
   const double tol = 1e-7;
@@ -327,18 +327,18 @@ DispatchResult SolveDispatch(Study& study, bool ac) {
     if (std::abs(d) > p.limit[l] * (1 - tol)) r.lines_at_limit.push_back(p.lines[l]);
   }
   for (size_t k = 0; k < p.units.size(); ++k)
-    if (study.scenario().dispatch.generation_limits &&
+    if (context.scenario().dispatch.generation_limits &&
         (r.u[k] < p.u_lo[k] + tol || r.u[k] > p.u_hi[k] - tol))
       r.units_at_limit.push_back(k);
   return r;
 }
 
-UnconstrainedDispatch SolveUnconstrainedDispatch(const Study& study) {
-  const auto costs = DispatchCosts(study);
-  const assembly::System& sys = study.system();
+UnconstrainedDispatch SolveUnconstrainedDispatch(const Context& context) {
+  const auto costs = DispatchCosts(context);
+  const assembly::System& sys = context.system();
   double total = 0, inv = 0, v = 0;
-  for (size_t b = 0; b < study.network().buses.size(); ++b)
-    if (sys.BusInService(b) && study.NodeParam(b, "P_star", &v)) total += v;
+  for (size_t b = 0; b < context.network().buses.size(); ++b)
+    if (sys.BusInService(b) && context.NodeParam(b, "P_star", &v)) total += v;
   for (const auto& [b, alpha] : costs) inv += 1 / alpha;
   UnconstrainedDispatch out;
   out.lambda = total / inv;

@@ -14,15 +14,15 @@ namespace {
 using io::Num;
 
 // Set parameter D of every node at each given bus (the unit and its controllers).
-void ApplyDroop(Study& study, const std::vector<std::pair<size_t, double>>& d) {
-  for (const auto& [b, v] : d) study.SetBusParam(b, "D", v);
+void ApplyDroop(Context& context, const std::vector<std::pair<size_t, double>>& d) {
+  for (const auto& [b, v] : d) context.SetBusParam(b, "D", v);
 }
 
-std::vector<std::pair<size_t, double>> CurrentDroop(const Study& study,
+std::vector<std::pair<size_t, double>> CurrentDroop(const Context& context,
                                                     const std::vector<size_t>& buses) {
   std::vector<std::pair<size_t, double>> d;
   double v = 0;
-  for (size_t b : buses) d.emplace_back(b, study.NodeParam(b, "D", &v) ? v : 0.0);
+  for (size_t b : buses) d.emplace_back(b, context.NodeParam(b, "D", &v) ? v : 0.0);
   return d;
 }
 
@@ -30,13 +30,13 @@ std::vector<std::pair<size_t, double>> CurrentDroop(const Study& study,
 // (Theorem 3.4), for a design with D_i of both signs: on a tree the setpoint's flows are
 // subtree sums and a_ij cos(θ_i − θ_j) = √(a_ij² − ξ_ij²); L is Kron-reduced onto the
 // units. NaN when it does not apply (meshed, not γ-feasible, or too large).
-double RightmostDesignEigenvalue(const Study& study, const std::vector<double>& injection,
+double RightmostDesignEigenvalue(const Context& context, const std::vector<double>& injection,
                                  const std::vector<std::pair<size_t, double>>& d) {
-  const Network& net = study.network();
-  const Topology& topo = study.topology();
+  const Network& net = context.network();
+  const Topology& topo = context.topology();
   const size_t n = net.buses.size();
   if (!topo.radial || topo.n_islands != 1 || d.size() > 3000) return std::nan("");
-  const std::vector<double> a = study.system().LineSlopes();
+  const std::vector<double> a = context.system().LineSlopes();
   std::vector<double> subtree = injection;
   Eigen::MatrixXd L = Eigen::MatrixXd::Zero(long(n), long(n));
   for (auto it = topo.bfs_order.rbegin(); it != topo.bfs_order.rend(); ++it) {
@@ -72,12 +72,12 @@ double RightmostDesignEigenvalue(const Study& study, const std::vector<double>& 
 
 }  // namespace
 
-std::vector<std::pair<size_t, double>> EconomicDroop(const Study& study, double beta) {
-  const auto costs = DispatchCosts(study);
+std::vector<std::pair<size_t, double>> EconomicDroop(const Context& context, double beta) {
+  const auto costs = DispatchCosts(context);
   if (!(beta > 0)) {
     double sum_d = 0, sum_inv = 0, d = 0;
     for (const auto& [b, alpha] : costs) {
-      study.NodeParam(b, "D", &d);
+      context.NodeParam(b, "D", &d);
       sum_d += d, sum_inv += 1 / alpha;
     }
     beta = sum_d / sum_inv;
@@ -88,9 +88,9 @@ std::vector<std::pair<size_t, double>> EconomicDroop(const Study& study, double 
 }
 
 std::vector<std::pair<size_t, double>> SetpointDroop(
-    Study& study, const std::vector<std::pair<size_t, double>>& setpoint) {
-  const Network& net = study.network();
-  const assembly::System& sys = study.system();
+    Context& context, const std::vector<std::pair<size_t, double>>& setpoint) {
+  const Network& net = context.network();
+  const assembly::System& sys = context.system();
   std::vector<bool> has_setpoint(net.buses.size(), false);
   double sum_d = 0, sum_gap = 0, load = 0, sum_set = 0, v = 0;
   for (const auto& [b, p_set] : setpoint) {
@@ -98,20 +98,20 @@ std::vector<std::pair<size_t, double>> SetpointDroop(
     if (has_setpoint[b]) throw Error(at + ": given twice");
     has_setpoint[b] = true;
     double d = 0;
-    if (!study.NodeParam(b, "D", &d))
-      throw Error(at + ": its model " + study.NodeModel(b) + " has no droop coefficient D");
+    if (!context.NodeParam(b, "D", &d))
+      throw Error(at + ": its model " + context.NodeModel(b) + " has no droop coefficient D");
     if (!sys.BusInService(b)) throw Error(at + ": the unit is unplugged");
     if (!std::isfinite(p_set)) throw Error(at + ": P_set must be finite");
-    study.NodeParam(b, "P_star", &v);
+    context.NodeParam(b, "P_star", &v);
     sum_d += d, sum_gap += v - p_set, sum_set += p_set;
   }
   // Every other droop unit would share the load too and move the steady state.
   for (size_t b = 0; b < net.buses.size(); ++b) {
     if (has_setpoint[b] || !sys.BusInService(b)) continue;
-    if (study.NodeParam(b, "D", &v) && v != 0)
+    if (context.NodeParam(b, "D", &v) && v != 0)
       throw Error("bus " + net.buses[b].id + " has droop (D = " + Num(v) +
                   ") but no setpoint: give P_set for every droop unit");
-    if (study.NodeParam(b, "P_star", &v)) load += v;
+    if (context.NodeParam(b, "P_star", &v)) load += v;
   }
   // Power balance: the setpoints must carry the rest of the network (Σ P_set = −Σ P*_rest).
   const double imbalance = sum_set + load;
@@ -126,7 +126,7 @@ std::vector<std::pair<size_t, double>> SetpointDroop(
   std::vector<double> injection(net.buses.size(), 0.0);
   long bad = -1;
   for (const auto& [b, p_set] : setpoint) {
-    study.NodeParam(b, "P_star", &v);
+    context.NodeParam(b, "P_star", &v);
     const double d = beta * (v - p_set);
     if (!(d > 0) && bad < 0) bad = long(out.size());
     out.emplace_back(b, d);
@@ -134,11 +134,11 @@ std::vector<std::pair<size_t, double>> SetpointDroop(
   }
   if (bad >= 0) {
     const size_t b = out[size_t(bad)].first;
-    study.NodeParam(b, "P_star", &v);
+    context.NodeParam(b, "P_star", &v);
     for (size_t k = 0; k < net.buses.size(); ++k)
-      if (!has_setpoint[k] && sys.BusInService(k) && study.NodeParam(k, "P_star", &v)) injection[k] = v;
-    const double right = RightmostDesignEigenvalue(study, injection, out);
-    study.NodeParam(b, "P_star", &v);
+      if (!has_setpoint[k] && sys.BusInService(k) && context.NodeParam(k, "P_star", &v)) injection[k] = v;
+    const double right = RightmostDesignEigenvalue(context, injection, out);
+    context.NodeParam(b, "P_star", &v);
     throw Error("the setpoint is sign-indefinite: at bus " + net.buses[b].id + " P* − P_set = " +
                 Num(v - setpoint[size_t(bad)].second) + " pu has the opposite sign (or is 0) to the sum " +
                 Num(sum_gap) + " pu, so D_i = β (P*_i − P_set,i) = " + Num(out[size_t(bad)].second) +
@@ -152,15 +152,15 @@ std::vector<std::pair<size_t, double>> SetpointDroop(
   // γ-feasibility: with these D the droop steady state injects P_set; its Γ must be < 1.
   std::vector<size_t> buses;
   for (const auto& [b, d] : out) buses.push_back(b);
-  const auto before = CurrentDroop(study, buses);
-  ApplyDroop(study, out);
+  const auto before = CurrentDroop(context, buses);
+  ApplyDroop(context, out);
   try {
-    SteadySolver(study).Check();
+    SteadySolver(context).Check();
   } catch (const Error& e) {
-    ApplyDroop(study, before);
+    ApplyDroop(context, before);
     throw Error(std::string("the setpoint is not feasible: ") + e.what());
   }
-  ApplyDroop(study, before);
+  ApplyDroop(context, before);
   return out;
 }
 

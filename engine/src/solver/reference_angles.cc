@@ -13,10 +13,10 @@ std::vector<size_t> IslandReferenceBuses(const Topology& topo) {
   return ref;
 }
 
-std::vector<long> IslandReferenceAngles(const Study& study) {
-  const std::vector<long>& potential = study.system().bus_potential();
+std::vector<long> IslandReferenceAngles(const Context& context) {
+  const std::vector<long>& potential = context.system().bus_potential();
   std::vector<long> ref;
-  for (size_t b : IslandReferenceBuses(study.topology())) ref.push_back(potential[b]);
+  for (size_t b : IslandReferenceBuses(context.topology())) ref.push_back(potential[b]);
   return ref;
 }
 

@@ -7,15 +7,15 @@
 
 #include <vector>
 
-#include "kron/engine/study.h"
+#include "kron/engine/context.h"
 
 namespace kron::solver {
 
 /// Per island of `topo`: its reference bus.
 std::vector<size_t> IslandReferenceBuses(const Topology& topo);
 
-/// Per island (as the study's topology is now): the index of its reference bus's potential.
-std::vector<long> IslandReferenceAngles(const Study& study);
+/// Per island (as the context's topology is now): the index of its reference bus's potential.
+std::vector<long> IslandReferenceAngles(const Context& context);
 
 }  // namespace kron::solver
 

@@ -54,9 +54,9 @@ class ShiftInvert {
 
 }  // namespace
 
-std::vector<std::complex<double>> RightmostEigenvalues(Study& study, const SteadyState& s,
+std::vector<std::complex<double>> RightmostEigenvalues(Context& context, const SteadyState& s,
                                                        size_t count, double sigma) {
-  assembly::System& sys = study.system();
+  assembly::System& sys = context.system();
   const size_t n = sys.size();
   if (sys.Jacobian(0.0, s.y.data(), s.yp.data()) != 0)
     throw Error("a plugin Jacobian failed at the steady state");

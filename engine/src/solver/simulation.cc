@@ -33,7 +33,7 @@ namespace {
 
 using io::Num;
 
-struct Context {
+struct Integration {
   assembly::System* sys;
   assembly::SparsePattern pattern;
   std::string last_ida_message;
@@ -43,10 +43,10 @@ struct Context {
 
 // The reference angle of each angle variable: its island's (as in the steady state).
 // Recomputed when a line event changes the islands.
-std::vector<long> AngleReferences(const Study& study) {
-  const assembly::System& sys = study.system();
-  const Topology& topo = study.topology();
-  const std::vector<long> ref_of_island = solver::IslandReferenceAngles(study);
+std::vector<long> AngleReferences(const Context& context) {
+  const assembly::System& sys = context.system();
+  const Topology& topo = context.topology();
+  const std::vector<long> ref_of_island = solver::IslandReferenceAngles(context);
   std::vector<long> out(sys.size(), -1);
   for (size_t v = 0; v < sys.size(); ++v)
     if (sys.angle()[v]) out[v] = ref_of_island[topo.island[sys.bus_of_variable()[v]]];
@@ -61,17 +61,17 @@ std::vector<long> AngleReferences(const Study& study) {
 // same step at t = 1 s, for rtol = 1e-6). With the reference out, the weights do not
 // depend on the frame.
 // Component i of v, an angle taken relative to its island's reference.
-double Relative(const Context& c, const double* v, size_t i) {
+double Relative(const Integration& c, const double* v, size_t i) {
   const long r = c.angle_ref[i];
   return r < 0 ? v[i] : v[i] - v[r];
 }
 
-double Weight(const Context& c, const double* y, size_t i) {
+double Weight(const Integration& c, const double* y, size_t i) {
   return 1.0 / (c.rtol * std::abs(Relative(c, y, i)) + c.atol);
 }
 
 int ErrorWeights(N_Vector y, N_Vector ewt, void* data) {
-  const auto* c = static_cast<const Context*>(data);
+  const auto* c = static_cast<const Integration*>(data);
   const double* v = N_VGetArrayPointer(y);
   double* w = N_VGetArrayPointer(ewt);
   for (size_t i = 0; i < c->angle_ref.size(); ++i) w[i] = Weight(*c, v, i);
@@ -84,7 +84,7 @@ int ErrorWeights(N_Vector y, N_Vector ewt, void* data) {
 // island (ω_sync under droop) moves no weighted angle, so it must not shrink the first
 // step: with |θ̇_i| IDA started the synchronized IEEE 37 droop study with h = 3.9e-7 s,
 // and the 10⁵-bus benchmark took 10 more steps (190 against 180) to grow out of it.
-double FirstStep(const Context& c, const std::vector<uint8_t>& differential, const double* y,
+double FirstStep(const Integration& c, const std::vector<uint8_t>& differential, const double* y,
                  const double* yp, double tdist) {
   const size_t n = c.angle_ref.size();
   double sum = 0;
@@ -99,14 +99,14 @@ double FirstStep(const Context& c, const std::vector<uint8_t>& differential, con
 }
 
 int ResidualFn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
-  auto* c = static_cast<Context*>(data);
+  auto* c = static_cast<Integration*>(data);
   return c->sys->Residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), N_VGetArrayPointer(r));
 }
 
 // J = dF/dy + cj dF/dy', from the contributions through the fixed slot map.
 int JacobianFn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector, SUNMatrix J,
                void* data, N_Vector, N_Vector, N_Vector) {
-  auto* c = static_cast<Context*>(data);
+  auto* c = static_cast<Integration*>(data);
   if (int rc = c->sys->Jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp))) return rc;
   const auto& p = c->pattern;
   // IDA zeroes the whole matrix, pattern included, before each call.
@@ -122,7 +122,7 @@ int JacobianFn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector,
 }
 
 void ErrorHandler(int, const char*, const char*, char* msg, void* data) {
-  static_cast<Context*>(data)->last_ida_message = msg;
+  static_cast<Integration*>(data)->last_ida_message = msg;
 }
 
 // Owns the SUNDIALS objects.
@@ -144,7 +144,7 @@ struct Ida {
   }
 };
 
-void Check(int flag, const char* what, const Context& c) {
+void Check(int flag, const char* what, const Integration& c) {
   if (flag < 0)
     throw Error(std::string("IDA ") + what + " failed (flag " + std::to_string(flag) +
                 "): " + c.last_ida_message);
@@ -180,11 +180,11 @@ struct Event {
 // Resolves every event in time order, and walks through them once so that an event that
 // changes nothing (unplugging a unit twice, tripping an open line) is refused before the
 // run, with the line of the event in the scenario.
-std::vector<Event> ResolveEvents(Study& study) {
+std::vector<Event> ResolveEvents(const Context& context) {
   using Kind = EventSpec::Kind;
-  const Scenario& sc = study.scenario();
-  const Network& net = study.network();
-  const assembly::System& sys = study.system();
+  const Scenario& sc = context.scenario();
+  const Network& net = context.network();
+  const assembly::System& sys = context.system();
   std::vector<Event> events;
   for (const EventSpec& e : sc.events) {
     Event ev{e.t, &e, {}, 0, 0};
@@ -193,12 +193,12 @@ std::vector<Event> ResolveEvents(Study& study) {
     if (e.kind == Kind::kParam) {
       for (size_t b : ev.buses) {
         double v;
-        if (!study.HasNode(b, e.layer))
+        if (!context.HasNode(b, e.layer))
           throw Error(e.where + ": bus " + net.buses[b].id + " has no node on layer '" + e.layer +
                       "'");
-        if (!study.NodeParam(b, e.param, &v, e.layer))
+        if (!context.NodeParam(b, e.param, &v, e.layer))
           throw Error(e.where + ": the node at bus " + net.buses[b].id + " (" +
-                      study.NodeModel(b, e.layer) + ") has no parameter '" + e.param + "'");
+                      context.NodeModel(b, e.layer) + ") has no parameter '" + e.param + "'");
       }
     } else if (e.kind == Kind::kTrip || e.kind == Kind::kReclose) {
       const size_t a = net.BusIndex(e.ends[0], e.where), b = net.BusIndex(e.ends[1], e.where);
@@ -270,22 +270,26 @@ std::vector<Event> ResolveEvents(Study& study) {
 
 }  // namespace
 
-SimulationResult Simulate(Study& study, const std::vector<Observer*>& observers) {
+SimulationResult Simulate(const Study& study, Context& context,
+                          const std::vector<Observer*>& observers) {
+  if (&context.study() != &study)
+    throw Error("Simulate: the context was made for another study (" + context.scenario().path +
+                ", not " + study.scenario().path + ")");
   const Scenario& sc = study.scenario();
   const Network& net = study.network();
-  assembly::System& sys = study.system();
+  assembly::System& sys = context.system();
   const size_t n = sys.size();
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&start] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   SimulationResult res;
-  res.layers = study.Layers(true);
+  res.layers = context.Layers(true);
 
   // Refuse an infeasible start (Theorem 3.2) before writing anything; start from the
   // synchronized state, or from θ = 0 (made consistent below).
   std::vector<double> y0 = sys.nominal_state(), yp0(n, 0.0);
-  auto steady_solver = std::make_unique<SteadySolver>(study);
+  auto steady_solver = std::make_unique<SteadySolver>(context);
   // Time spent in `f`, added to *acc.
   auto timed = [&elapsed](double* acc, auto&& f) {
     const double t0 = elapsed();
@@ -319,14 +323,14 @@ SimulationResult Simulate(Study& study, const std::vector<Observer*>& observers)
   for (const InitialSpec& in : sc.initial) {
     const io::Expression value(in.value.expression, in.value.where);
     for (size_t b : SelectBuses(net, in.select, in.where)) {
-      const size_t g = study.VariableIndex(b, in.var, in.layer, in.where);
+      const size_t g = context.VariableIndex(b, in.var, in.layer, in.where);
       y0[g] = value.Evaluate(
           [&](const std::string& name, double* v) { return FindAttribute(net.buses[b], name, v); });
     }
   }
   const double setup_start = elapsed();
 
-  std::vector<Event> events = ResolveEvents(study);
+  std::vector<Event> events = ResolveEvents(context);
   const Selector& rec_sel = sc.record.buses;
   const std::vector<size_t> rec = rec_sel.kind == Selector::Kind::kIds && rec_sel.ids.empty()
                                       ? std::vector<size_t>{}
@@ -338,12 +342,12 @@ SimulationResult Simulate(Study& study, const std::vector<Observer*>& observers)
   for (Observer* o : observers) o->Start(study, layout);
 
   // SUNDIALS objects.
-  Context c{&sys,
-            assembly::BuildPattern(long(n), sys.contrib_row(), sys.contrib_col()),
-            {},
-            sc.solver.rtol,
-            sc.solver.atol,
-            AngleReferences(study)};
+  Integration c{&sys,
+                assembly::BuildPattern(long(n), sys.contrib_row(), sys.contrib_col()),
+                {},
+                sc.solver.rtol,
+                sc.solver.atol,
+                AngleReferences(context)};
   Ida ida;
   if (SUNContext_Create(nullptr, &ida.ctx) != 0) throw Error("SUNContext_Create failed");
   ida.y = N_VNew_Serial(long(n), ida.ctx);
@@ -455,7 +459,7 @@ SimulationResult Simulate(Study& study, const std::vector<Observer*>& observers)
   long next_row = 0;
   double t = 0.0;
   size_t next_event = 0;
-  assembly::Supervisors& supervisors = study.supervisors();  // t = 0 ran in Study::Build
+  const assembly::Supervisors& supervisors = study.supervisors();  // t = 0 ran in Study::Build
   double next_supervisor = supervisors.Next(0.0);
   bool restart = true;  // the next step is the first after (re)initialization
   try {
@@ -518,8 +522,8 @@ SimulationResult Simulate(Study& study, const std::vector<Observer*>& observers)
           case Kind::kParam:
             for (size_t b : ev.buses) {
               double v = 0;
-              study.NodeParam(b, e.param, &v, e.layer);
-              study.SetNodeParam(b, e.param, e.scale ? v * e.value : e.value, e.layer);
+              context.NodeParam(b, e.param, &v, e.layer);
+              context.SetNodeParam(b, e.param, e.scale ? v * e.value : e.value, e.layer);
             }
             break;
           case Kind::kUnplug:
@@ -528,7 +532,7 @@ SimulationResult Simulate(Study& study, const std::vector<Observer*>& observers)
             break;
           case Kind::kTrip:
           case Kind::kReclose:
-            study.SetLineInService(ev.target, e.kind == Kind::kReclose);
+            context.SetLineInService(ev.target, e.kind == Kind::kReclose);
             topology_changed = true;
             break;
           case Kind::kLinkDown:
@@ -541,7 +545,7 @@ SimulationResult Simulate(Study& study, const std::vector<Observer*>& observers)
       }
       // Then the supervisors' discrete steps due now (tertiary after the physical events).
       if (next_supervisor <= t) {
-        if (supervisors.Run(t, y, yp)) {
+        if (supervisors.Run(context, t, y, yp)) {
           changed = true;
           Notify(observers, t, [&](Observer& o) { o.Event({t, "supervisor", ""}); });
         }
@@ -552,8 +556,8 @@ SimulationResult Simulate(Study& study, const std::vector<Observer*>& observers)
           timed(&res.stats.steady_s, [&] {
             // New islands need a new shifted system; the integrator keeps its pattern.
             if (topology_changed) {
-              steady_solver = std::make_unique<SteadySolver>(study);
-              c.angle_ref = AngleReferences(study);
+              steady_solver = std::make_unique<SteadySolver>(context);
+              c.angle_ref = AngleReferences(context);
             }
             steady_solver->Check(t);
           });
@@ -562,7 +566,7 @@ SimulationResult Simulate(Study& study, const std::vector<Observer*>& observers)
         } catch (const Error& e) {
           throw Error("after the event at t = " + Num(t) + " s: " + e.what());
         }
-        for (const LayerSummary& l : study.Layers())
+        for (const LayerSummary& l : context.Layers())
           if (l.components > 1)
             res.warnings.push_back(
                 "after the event at t = " + Num(t) + " s: layer '" + l.name + "' is split into " +
@@ -596,7 +600,7 @@ SimulationResult Simulate(Study& study, const std::vector<Observer*>& observers)
   }
   res.p_e.resize(net.buses.size());
   sys.BusInjections(y, res.p_e.data());
-  res.layers_final = study.Layers();
+  res.layers_final = context.Layers();
   // Every observer finishes; the first that throws is reported after the others.
   std::exception_ptr failed;
   for (Observer* o : observers) {
@@ -608,6 +612,11 @@ SimulationResult Simulate(Study& study, const std::vector<Observer*>& observers)
   }
   if (failed) std::rethrow_exception(failed);
   return res;
+}
+
+SimulationResult Simulate(const Study& study, const std::vector<Observer*>& observers) {
+  Context context(study);
+  return Simulate(study, context, observers);
 }
 
 }  // namespace kron

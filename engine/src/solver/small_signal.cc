@@ -9,9 +9,9 @@
 #include "kron/engine/steady_state.h"
 
 namespace kron {
-std::vector<std::complex<double>> SmallSignalEigenvalues(Study& study, const SteadyState& s,
+std::vector<std::complex<double>> SmallSignalEigenvalues(Context& context, const SteadyState& s,
                                                          size_t max_size) {
-  assembly::System& sys = study.system();
+  assembly::System& sys = context.system();
   const size_t n = sys.size();
   if (sys.Jacobian(0.0, s.y.data(), s.yp.data()) != 0)
     throw Error("a plugin Jacobian failed at the steady state");
@@ -59,10 +59,10 @@ std::vector<std::complex<double>> SmallSignalEigenvalues(Study& study, const Ste
   return out;
 }
 
-Spectrum SmallSignalSpectrum(Study& study, const SteadyState& s, size_t max_dense,
+Spectrum SmallSignalSpectrum(Context& context, const SteadyState& s, size_t max_dense,
                              size_t count) {
-  if (study.size() <= max_dense) return {SmallSignalEigenvalues(study, s, max_dense), true};
-  return {RightmostEigenvalues(study, s, count), false};
+  if (context.size() <= max_dense) return {SmallSignalEigenvalues(context, s, max_dense), true};
+  return {RightmostEigenvalues(context, s, count), false};
 }
 
 }  // namespace kron

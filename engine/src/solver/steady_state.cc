@@ -8,8 +8,8 @@
 #include "../assembly/system.h"
 #include "../io/number.h"
 #include "klu_solver.h"
-#include "reference_angles.h"
 #include "kron/engine/error.h"
+#include "reference_angles.h"
 #include "tree_ordering.h"
 
 namespace kron {
@@ -21,15 +21,15 @@ using io::Num;
 // with y' = ω for angle variables and 0 otherwise, then one reference row per island.
 class ShiftedSystem {
  public:
-  explicit ShiftedSystem(Study& study) : study_(study), sys_(study.system()) {
-    const Topology& topo = study.topology();
+  explicit ShiftedSystem(Context& context) : context_(context), sys_(context.system()) {
+    const Topology& topo = context.topology();
     n_ = sys_.size();
     k_ = topo.n_islands;
     const auto& bus = sys_.bus_of_variable();
     island_of_var_.resize(n_);
     for (size_t v = 0; v < n_; ++v) island_of_var_[v] = topo.island[bus[v]];
 
-    ref_var_ = solver::IslandReferenceAngles(study);
+    ref_var_ = solver::IslandReferenceAngles(context);
     RequireDroop();
 
     // Pattern: dF/dy at (row, col); dF/dy' of angle columns at (row, n + island); refs.
@@ -61,7 +61,7 @@ class ShiftedSystem {
     for (size_t i = 0; i < k_; ++i) {
       if (has_droop[i]) continue;
       const long b = sys_.bus_of_variable()[ref_var_[i]];
-      throw Error("the island containing bus " + study_.network().buses[b].id +
+      throw Error("the island containing bus " + context_.network().buses[b].id +
                   " has no unit with droop in service (no differential angle): its frequency is "
                   "undetermined");
     }
@@ -103,7 +103,7 @@ class ShiftedSystem {
   }
 
  private:
-  Study& study_;
+  Context& context_;
   assembly::System& sys_;
   double t_ = 0.0;
   size_t n_ = 0, k_ = 0;
@@ -172,10 +172,10 @@ namespace {
 
 // Step 1: solve the DC network from the nominal state; leaves the DC solution in x and
 // the DC line flows in *flow.
-void DcSolve(Study& study, ShiftedSystem& shifted, solver::KluSolver& klu, std::vector<double>& x,
-             std::vector<double>* flow, int* iterations) {
-  assembly::System& sys = study.system();
-  const Network& net = study.network();
+void DcSolve(Context& context, ShiftedSystem& shifted, solver::KluSolver& klu,
+             std::vector<double>& x, std::vector<double>* flow, int* iterations) {
+  assembly::System& sys = context.system();
+  const Network& net = context.network();
   shifted.RequireDroop();
   std::fill(x.begin(), x.end(), 0.0);
   std::copy(sys.nominal_state().begin(), sys.nominal_state().end(), x.begin());
@@ -192,15 +192,15 @@ void DcSolve(Study& study, ShiftedSystem& shifted, solver::KluSolver& klu, std::
 }
 
 // Steps 1 and 2: the DC solve, then the test Γ < 1.
-Feasibility DcFeasibility(Study& study, ShiftedSystem& shifted, solver::KluSolver& klu,
+Feasibility DcFeasibility(Context& context, ShiftedSystem& shifted, solver::KluSolver& klu,
                           std::vector<double>& x, std::vector<double>* flow, int* iterations) {
-  DcSolve(study, shifted, klu, x, flow, iterations);
-  const assembly::System& sys = study.system();
+  DcSolve(context, shifted, klu, x, flow, iterations);
+  const assembly::System& sys = context.system();
 
   // Γ = max |ξ_ij| / a_ij (Theorem 3.2).
   const std::vector<double> a = sys.LineSlopes();
   Feasibility fz;
-  fz.exact = study.topology().radial;
+  fz.exact = context.topology().radial;
   for (size_t l = 0; l < flow->size(); ++l) {
     const double g = std::abs((*flow)[l]) / a[l];
     if (g > fz.gamma || fz.binding_line < 0) {
@@ -211,7 +211,7 @@ Feasibility DcFeasibility(Study& study, ShiftedSystem& shifted, solver::KluSolve
     }
   }
   if (!(fz.gamma < 1.0))
-    throw Error("infeasible operating point: " + DescribeFeasibility(study, fz) +
+    throw Error("infeasible operating point: " + DescribeFeasibility(context.study(), fz) +
                 " ≥ 1, so no synchronized state exists (Theorem 3.2); reduce the loading by a "
                 "factor of at least " +
                 Num(1.0 / fz.gamma));
@@ -221,36 +221,36 @@ Feasibility DcFeasibility(Study& study, ShiftedSystem& shifted, solver::KluSolve
 }  // namespace
 
 struct SteadySolver::Impl {
-  Study& study;
+  Context& context;
   ShiftedSystem shifted;
   solver::KluSolver klu;  // one symbolic analysis for every solve
   std::vector<double> x, flow;
-  explicit Impl(Study& s)
-      : study(s),
+  explicit Impl(Context& s)
+      : context(s),
         shifted(s),
-        klu(shifted.pattern(), solver::EliminationOrder(s, shifted.size() - s.size())),
+        klu(shifted.pattern(), solver::EliminationOrder(s.study(), shifted.size() - s.size())),
         x(shifted.size()) {}
 };
 
-SteadySolver::SteadySolver(Study& study) : impl_(std::make_unique<Impl>(study)) {}
+SteadySolver::SteadySolver(Context& context) : impl_(std::make_unique<Impl>(context)) {}
 SteadySolver::~SteadySolver() = default;
 
 Feasibility SteadySolver::Check(double t) {
   Impl& m = *impl_;
   m.shifted.set_time(t);
   int iterations = 0;
-  return DcFeasibility(m.study, m.shifted, m.klu, m.x, &m.flow, &iterations);
+  return DcFeasibility(m.context, m.shifted, m.klu, m.x, &m.flow, &iterations);
 }
 
 SteadySolver::DcNetwork SteadySolver::Dc(double t) {
   Impl& m = *impl_;
   m.shifted.set_time(t);
   int iterations = 0;
-  DcSolve(m.study, m.shifted, m.klu, m.x, &m.flow, &iterations);
-  const Network& net = m.study.network();
+  DcSolve(m.context, m.shifted, m.klu, m.x, &m.flow, &iterations);
+  const Network& net = m.context.network();
   DcNetwork dc;
   dc.flows = m.flow;
-  dc.capacities = m.study.system().LineSlopes();
+  dc.capacities = m.context.system().LineSlopes();
   dc.injections.assign(net.buses.size(), 0.0);
   for (size_t l = 0; l < net.lines.size(); ++l) {
     dc.injections[net.lines[l].from] += dc.flows[l];
@@ -260,17 +260,17 @@ SteadySolver::DcNetwork SteadySolver::Dc(double t) {
 }
 
 LoadingMargin SteadySolver::Margin() {
-  Study& study = impl_->study;
-  const Network& net = study.network();
+  Context& context = impl_->context;
+  const Network& net = context.network();
   // The loads: electrical nodes with P_star < 0.
   std::vector<std::pair<size_t, double>> loads;
   double p = 0;
   for (size_t b = 0; b < net.buses.size(); ++b)
-    if (study.NodeParam(b, "P_star", &p) && p < 0) loads.emplace_back(b, p);
+    if (context.NodeParam(b, "P_star", &p) && p < 0) loads.emplace_back(b, p);
   if (loads.empty())
-    throw Error(study.scenario().path + ": no load (no node with P_star < 0) to scale");
+    throw Error(context.scenario().path + ": no load (no node with P_star < 0) to scale");
   auto scale = [&](double s) {
-    for (const auto& [b, p0] : loads) study.SetNodeParam(b, "P_star", s * p0);
+    for (const auto& [b, p0] : loads) context.SetNodeParam(b, "P_star", s * p0);
   };
   std::vector<double> at0, at1;
   try {
@@ -284,7 +284,7 @@ LoadingMargin SteadySolver::Margin() {
   }
   // The DC flows are affine in the scale s (ω_sync is): ξ(s) = ξ0 + s (ξ1 − ξ0); the
   // margin is the smallest s > 0 with |ξ_l(s)| = a_l on some line.
-  const std::vector<double> a = study.system().LineSlopes();
+  const std::vector<double> a = context.system().LineSlopes();
   LoadingMargin out;
   out.scale = HUGE_VAL;
   for (size_t l = 0; l < a.size(); ++l) {
@@ -300,10 +300,10 @@ LoadingMargin SteadySolver::Margin() {
 
 SteadyState SteadySolver::Solve(double t) {
   Impl& m = *impl_;
-  Study& study = m.study;
-  assembly::System& sys = study.system();
-  const Network& net = study.network();
-  const Topology& topo = study.topology();
+  Context& context = m.context;
+  assembly::System& sys = context.system();
+  const Network& net = context.network();
+  const Topology& topo = context.topology();
   ShiftedSystem& shifted = m.shifted;
   shifted.set_time(t);
   const size_t n = sys.size();
@@ -311,7 +311,7 @@ SteadyState SteadySolver::Solve(double t) {
   const std::vector<double>& flow = m.flow;
   solver::KluSolver& klu = m.klu;
   SteadyState out;
-  out.feasibility = DcFeasibility(study, shifted, klu, x, &m.flow, &out.newton_iterations);
+  out.feasibility = DcFeasibility(context, shifted, klu, x, &m.flow, &out.newton_iterations);
   const std::vector<double> a = sys.LineSlopes();
 
   // 3. On a tree, the angles in closed form: θ_i − θ_j = arcsin(ξ_ij / a_ij).
@@ -341,6 +341,11 @@ SteadyState SteadySolver::Solve(double t) {
   return out;
 }
 
-SteadyState SolveSteadyState(Study& study, double t) { return SteadySolver(study).Solve(t); }
+SteadyState SolveSteadyState(Context& context, double t) { return SteadySolver(context).Solve(t); }
+
+SteadyState SolveSteadyState(const Study& study, double t) {
+  Context context(study);
+  return SolveSteadyState(context, t);
+}
 
 }  // namespace kron

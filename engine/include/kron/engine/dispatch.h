@@ -50,30 +50,30 @@ struct DispatchResult {
 /// The costs α_i of the [dispatch] block, per dispatchable unit (buses in bus order).
 /// Throws Error when the scenario has no [dispatch] block, a selected bus is not in
 /// service or has no droop unit (no parameter D), or an α_i is not finite and > 0.
-std::vector<std::pair<size_t, double>> DispatchCosts(const Study& study);
+std::vector<std::pair<size_t, double>> DispatchCosts(const Context& context);
 
 /// Solve (9) (`ac`) or (31). Throws Error when the problem is infeasible (the limits
 /// cannot meet the load), the AC problem is asked for lines other than
 /// kron.line.inductive, or Ipopt fails.
-DispatchResult SolveDispatch(Study& study, bool ac);
+DispatchResult SolveDispatch(const Context& context, bool ac);
 
 /// The closed form without binding limits (Theorem 5.2): λ and u*_i = −λ/α_i.
 struct UnconstrainedDispatch {
   double lambda = 0.0;
   std::vector<double> u;  ///< per unit of DispatchCosts
 };
-UnconstrainedDispatch SolveUnconstrainedDispatch(const Study& study);
+UnconstrainedDispatch SolveUnconstrainedDispatch(const Context& context);
 
 /// D_i = β / α_i for every unit (Theorem 5.2). β ≤ 0 picks the β that keeps Σ D_i (and
 /// so ω_sync under primary droop) as it is.
-std::vector<std::pair<size_t, double>> EconomicDroop(const Study& study, double beta);
+std::vector<std::pair<size_t, double>> EconomicDroop(const Context& context, double beta);
 
 /// D_i = β (P*_i − P_set,i) for every unit (Theorem 3.4) with β chosen so that Σ D_i is
 /// kept. `setpoint` gives P_set for every unit (bus index, pu). Refused with the reason
 /// when the setpoint breaks the power balance (Σ_units P_set ≠ Σ_units P*), is not
 /// γ-feasible (its DC flows give Γ ≥ 1), or the D_i do not all have one sign.
 std::vector<std::pair<size_t, double>> SetpointDroop(
-    Study& study, const std::vector<std::pair<size_t, double>>& setpoint);
+    Context& context, const std::vector<std::pair<size_t, double>>& setpoint);
 
 /// Read a setpoint file: CSV with the header "bus,P_set" and one unit per line (P_set in
 /// pu). Throws Error naming the file and line on malformed lines and unknown buses.

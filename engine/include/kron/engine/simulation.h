@@ -49,12 +49,16 @@ struct SimulationResult {
   std::vector<double> theta, omega, p_e;  ///< final, per bus
 };
 
-/// Integrate, reporting to `observers` (observer.h) in their order. Refused inputs
-/// (Γ ≥ 1 at t = 0, ...) throw Error before any observer starts. A solver failure, or
-/// an observer that throws, returns ok = false with the reason in `error` (for the
-/// solver: the time, step size and worst residual component); every observer's Finish
-/// runs either way.
-SimulationResult Simulate(Study& study, const std::vector<Observer*>& observers = {});
+/// Integrate `study` from the state of `context`, which the run's events and supervisors
+/// change (the study never changes), reporting to `observers` (observer.h) in their
+/// order. Refused inputs (Γ ≥ 1 at t = 0, a context of another study, ...) throw Error
+/// before any observer starts. A solver failure, or an observer that throws, returns
+/// ok = false with the reason in `error` (for the solver: the time, step size and worst
+/// residual component); every observer's Finish runs either way.
+SimulationResult Simulate(const Study& study, Context& context,
+                          const std::vector<Observer*>& observers = {});
+/// The same from the study's initial state, in a context of its own.
+SimulationResult Simulate(const Study& study, const std::vector<Observer*>& observers = {});
 
 }  // namespace kron
 

@@ -59,12 +59,13 @@ struct LoadingMargin {
   long binding_line = -1;
 };
 
-/// The steady-state solver of one study, reusable: the shifted system's sparse pattern
+/// The steady-state solver of one context, reusable: the shifted system's sparse pattern
 /// and KLU's symbolic analysis are built once, so a check after each event costs one
-/// numeric factorization.
+/// numeric factorization. It evaluates the context's parameters as they are at each
+/// call (the context must outlive it).
 class SteadySolver {
  public:
-  explicit SteadySolver(Study& study);
+  explicit SteadySolver(Context& context);
   ~SteadySolver();
   /// Steps 1 and 2 (the DC network): Γ and its binding line. Throws Error when Γ ≥ 1.
   Feasibility Check(double t = 0.0);
@@ -79,7 +80,7 @@ class SteadySolver {
   };
   DcNetwork Dc(double t = 0.0);
   /// The loading margin at t = 0. The DC flows are affine in the load scale, so two DC
-  /// solves give it in closed form; the study's parameters are left as they were. Throws
+  /// solves give it in closed form; the context's parameters are left as they were. Throws
   /// Error when there is no load to scale.
   LoadingMargin Margin();
 
@@ -88,23 +89,25 @@ class SteadySolver {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Solve for the synchronized state. Throws Error when Γ ≥ 1, an island has no unit
-/// with droop, or Newton does not converge (naming the worst residual component).
-SteadyState SolveSteadyState(Study& study, double t = 0.0);
+/// Solve for the synchronized state of `context`, or of the study's initial state.
+/// Throws Error when Γ ≥ 1, an island has no unit with droop, or Newton does not
+/// converge (naming the worst residual component).
+SteadyState SolveSteadyState(Context& context, double t = 0.0);
+SteadyState SolveSteadyState(const Study& study, double t = 0.0);
 
 /// Eigenvalues of the linearization at the synchronized state `s`: the algebraic
 /// variables (load angles among them) eliminated by the Schur complement (Kron
 /// reduction), then the eigenvalues of −E_dd⁻¹ J_red, rightmost first. The rotation of all
 /// angles gives one zero per island. Dense (cubic in the algebraic variables too):
 /// refused above `max_size` variables in all.
-std::vector<std::complex<double>> SmallSignalEigenvalues(Study& study, const SteadyState& s,
+std::vector<std::complex<double>> SmallSignalEigenvalues(Context& context, const SteadyState& s,
                                                          size_t max_size = 3000);
 
 /// The `count` eigenvalues of the same linearization nearest the shift σ > 0, rightmost
 /// first, for networks too large for the dense solver: shift-invert Arnoldi (Spectra) on
 /// the sparse DAE pencil F_y + λ F_y', with F_y + σ F_y' factored once by KLU. Near σ
 /// (just right of the imaginary axis) are the rotation zeros and the slowest modes.
-std::vector<std::complex<double>> RightmostEigenvalues(Study& study, const SteadyState& s,
+std::vector<std::complex<double>> RightmostEigenvalues(Context& context, const SteadyState& s,
                                                        size_t count = 6, double sigma = 0.1);
 
 /// What `kron analyze` reports: every eigenvalue (dense) up to `max_dense` variables in
@@ -113,7 +116,7 @@ struct Spectrum {
   std::vector<std::complex<double>> eigenvalues;  ///< rightmost first
   bool complete = true;                           ///< false: the rightmost few only
 };
-Spectrum SmallSignalSpectrum(Study& study, const SteadyState& s, size_t max_dense = 3000,
+Spectrum SmallSignalSpectrum(Context& context, const SteadyState& s, size_t max_dense = 3000,
                              size_t count = 8);
 
 /// Human-readable feasibility line: "Γ = 0.123 (binding line 701–702, ξ = ..., a = ...)".

@@ -1,0 +1,103 @@
+/// @file
+/// A context: everything one run of a study changes. Its parameters, which units,
+/// lines and links are in service, the islands that follow, and the scratch of every
+/// evaluation. The study itself (bound models, layout, Jacobian pattern) never
+/// changes, so any number of contexts of one study can run at once, one per thread, each
+/// with results identical bit for bit to a run on its own.
+///
+/// A new context starts from the study's initial state: the parameters as the scenario's
+/// rules gave them (and the supervisors' first step set them), everything in service.
+/// Copying a context copies its state, for example to run variants of a changed one.
+#ifndef KRON_ENGINE_CONTEXT_H_
+#define KRON_ENGINE_CONTEXT_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "kron/engine/network.h"
+#include "kron/engine/scenario.h"
+
+namespace kron {
+
+namespace assembly {
+class System;
+}
+class Study;
+
+/// A communication layer as it is now (nodes and links in service).
+struct LayerSummary {
+  std::string name;
+  size_t nodes = 0, links = 0;
+  /// Connected components; DAPI equalizes p_i/D_i only within each (Theorem 4.3).
+  size_t components = 0;
+  /// A bus of each component, for messages.
+  std::vector<std::string> component_buses;
+  /// λ2 of the layer's weighted Laplacian L^c (0 when disconnected); NaN when not
+  /// computed, with the reason in `note` (above 2000 nodes; not a consensus layer).
+  double algebraic_connectivity = 0.0;
+  std::string note;
+};
+
+class Context {
+ public:
+  /// A context in the study's initial state. The study must outlive it.
+  explicit Context(const Study& study);
+  Context(const Context& other);
+  Context& operator=(const Context& other);
+  ~Context();
+
+  const Study& study() const { return *study_; }
+  const Scenario& scenario() const;
+  const Network& network() const;
+  /// Islands and radiality as the lines in service make them.
+  const Topology& topology() const;
+
+  /// Whether a bus has a node on `layer`.
+  bool HasNode(size_t bus, const std::string& layer = "electrical") const;
+  /// Model id of the node on a bus and layer ("" when there is none).
+  std::string NodeModel(size_t bus, const std::string& layer = "electrical") const;
+  /// A parameter of the node on a bus and layer; false when there is no such node or
+  /// its model has no such parameter.
+  bool NodeParam(size_t bus, const std::string& name, double* value,
+                 const std::string& layer = "electrical") const;
+  /// Set a parameter of the node on a bus and layer (checked against the model's bounds).
+  void SetNodeParam(size_t bus, const std::string& name, double value,
+                    const std::string& layer = "electrical");
+  /// The first node at `bus` with parameter `name`, over the layers in name order and
+  /// leaving out `except_layer`: its value; false when no node there has it.
+  bool BusParam(size_t bus, const std::string& name, double* value,
+                const std::string& except_layer = "") const;
+  /// Set parameter `name` of every node at `bus` that has one, on every layer but
+  /// `except_layer` (each checked against its model's bounds); returns how many were set.
+  size_t SetBusParam(size_t bus, const std::string& name, double value,
+                     const std::string& except_layer = "");
+  /// Index in the DAE state of variable `var` of the node on a bus and layer; throws
+  /// Error naming `context`, the bus and the model's variables when there is none.
+  size_t VariableIndex(size_t bus, const std::string& var, const std::string& layer,
+                       const std::string& context) const;
+  /// Whether the nodes at a bus are in service (false after an unplug).
+  bool BusInService(size_t bus) const;
+  /// Open (false) or close a line of the network; the topology (islands) follows.
+  void SetLineInService(size_t line, bool on);
+  /// The communication layers, as their nodes and links are now; λ2 only on request
+  /// (NaN otherwise: it costs an eigenvalue iteration on large layers).
+  std::vector<LayerSummary> Layers(bool algebraic_connectivity = false) const;
+  /// Number of DAE variables.
+  size_t size() const;
+
+  /// The assembled DAE with this context's parameters and service flags (engine use).
+  assembly::System& system();
+  const assembly::System& system() const;
+
+ private:
+  friend class Study;
+  struct State;
+  Context(const Study* study, std::unique_ptr<State> state);
+  const Study* study_;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace kron
+
+#endif  // KRON_ENGINE_CONTEXT_H_
