@@ -16,6 +16,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 add_library(kron_engine STATIC
   src/network/network.cc
   src/network/network_reader.cc
+  src/network/network_check.cc
   src/network/matlab_subset.cc
   src/network/matpower_reader.cc
   src/network/graphml_reader.cc

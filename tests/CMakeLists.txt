@@ -26,6 +26,7 @@ add_executable(kron_tests
   golden_test.cc
   observer_test.cc
   context_test.cc
+  library_test.cc
   theory_integral_test.cc
   theory_dapi_test.cc
   theory_events_test.cc

@@ -235,10 +235,27 @@ Study::Study() : impl_(std::make_unique<Impl>()) {}
 Study::~Study() = default;
 
 std::unique_ptr<Study> Study::Build(const Scenario& sc, const PluginRegistry& registry) {
+  if (sc.network_path.empty())
+    throw Error(sc.path + ": missing 'network' (path of the network file)");
+  ImportReport report;
+  Network net = ReadAnyNetwork(sc.network_path, &report);  // checked
+  std::unique_ptr<Study> study = BindNetwork(std::move(net), sc, registry);
+  study->impl_->import_report = std::move(report);
+  return study;
+}
+
+std::unique_ptr<Study> Study::Build(Network network, const Scenario& sc,
+                                    const PluginRegistry& registry) {
+  CheckNetwork(network);
+  return BindNetwork(std::move(network), sc, registry);
+}
+
+std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
+                                   const PluginRegistry& registry) {
   std::unique_ptr<Study> study(new Study());
   Impl& s = *study->impl_;
   s.scenario = sc;
-  s.network = ReadAnyNetwork(sc.network_path, &s.import_report);
+  s.network = std::move(network);
   auto state = std::make_unique<Context::State>();
   assembly::System& system = state->system;
   state->topology = AnalyzeTopology(s.network);

@@ -15,7 +15,9 @@ namespace {
 
 class Reader {
  public:
-  explicit Reader(std::string path) : path_(std::move(path)) {}
+  // `path` names the scenario in messages; relative paths in it resolve against `base`.
+  Reader(std::string path, std::filesystem::path base)
+      : path_(std::move(path)), base_(std::move(base)) {}
 
   std::string Where(const toml::node& n) const {
     return path_ + ":" + std::to_string(n.source().begin.line);
@@ -42,7 +44,7 @@ class Reader {
   // A path relative to the scenario's folder.
   std::string Resolve(const std::string& file) const {
     const std::filesystem::path p = file;
-    return p.is_absolute() ? p.string() : (std::filesystem::path(path_).parent_path() / p).string();
+    return p.is_absolute() ? p.string() : (base_ / p).string();
   }
 
   std::string Text(const toml::node& n, const std::string& key) const {
@@ -114,10 +116,11 @@ class Reader {
     Fail(n, "'" + key + "' must be a table");
   }
 
-  Scenario Read() {
+  // `text`: the TOML itself, or null to read the file at path_.
+  Scenario Read(const std::string* text) {
     toml::table root;
     try {
-      root = toml::parse_file(path_);
+      root = text ? toml::parse(*text, path_) : toml::parse_file(path_);
     } catch (const toml::parse_error& e) {
       throw Error(path_ + ":" + std::to_string(e.source().begin.line) +
                   ": TOML syntax error: " + std::string(e.description()));
@@ -165,8 +168,6 @@ class Reader {
       }
     }
     if (!has_format) throw Error(path_ + ": missing format = \"kron-scenario/1\"");
-    if (sc.network_path.empty())
-      throw Error(path_ + ": missing 'network' (path of the network file)");
     if (sc.nodes.empty()) throw Error(path_ + ": no [[node]] block: every bus needs a node model");
     if (!sc.initial.empty() && sc.solver.init != "flat")
       throw Error(sc.initial[0].where +
@@ -425,13 +426,19 @@ class Reader {
   }
 
   std::string path_;
+  std::filesystem::path base_;
 };
 
 }  // namespace
 
 Scenario ReadScenario(const std::string& path) {
   if (!std::filesystem::exists(path)) throw Error(path + ": no such scenario file");
-  return Reader(path).Read();
+  return Reader(path, std::filesystem::path(path).parent_path()).Read(nullptr);
+}
+
+Scenario ParseScenario(const std::string& text, const std::string& base_dir,
+                       const std::string& name) {
+  return Reader(name, base_dir).Read(&text);
 }
 
 }  // namespace kron

@@ -238,10 +238,12 @@ Network ReadNetwork(const std::string& path) {
 Network ReadAnyNetwork(const std::string& path, ImportReport* report) {
   const std::string ext = Lower(path.substr(
       path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.')));
-  if (ext == ".m") return ReadMatpower(path, report);
-  if (ext == ".graphml") return ReadGraphml(path, report);
-  if (ext == ".dss") return ReadOpenDss(path, report);
-  return ReadNetwork(path);
+  Network net = ext == ".m"         ? ReadMatpower(path, report)
+                : ext == ".graphml" ? ReadGraphml(path, report)
+                : ext == ".dss"     ? ReadOpenDss(path, report)
+                                    : ReadNetwork(path);
+  CheckNetwork(net);
+  return net;
 }
 
 }  // namespace kron

@@ -86,6 +86,13 @@ Network ReadOpenDss(const std::string& path, ImportReport* report = nullptr);
 /// (OpenDSS), else kron-network/1 JSON.
 Network ReadAnyNetwork(const std::string& path, ImportReport* report = nullptr);
 
+/// The rules every network obeys, whatever it came from: at least one bus, positive
+/// finite bases, unique non-empty bus ids (bus_index is rebuilt from them), finite
+/// numbers, rating >= 0, lines between two different existing buses with x > 0 and
+/// r >= 0. Throws Error naming net.source and the element. Every reader applies it,
+/// and so does Study::Build to a network made in code.
+void CheckNetwork(Network& net);
+
 /// Write a kron-network/1 file (one bus or line per text line, 12 significant digits).
 void WriteNetwork(const Network& net, const std::string& path);
 

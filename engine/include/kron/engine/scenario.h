@@ -127,9 +127,9 @@ struct DispatchSpec {
 };
 
 struct Scenario {
-  std::string path;
+  std::string path;  ///< the file, or the name given to ParseScenario
   std::string name;
-  std::string network_path;  ///< resolved against the scenario's folder
+  std::string network_path;  ///< resolved against the scenario's folder; "" when not given
   std::vector<NodeBlock> nodes;
   LineBlock lines;
   std::vector<LayerBlock> layers;
@@ -143,6 +143,11 @@ struct Scenario {
 /// Read a scenario. Throws Error with file:line for syntax errors and unknown or
 /// ill-typed keys.
 Scenario ReadScenario(const std::string& path);
+/// The same from TOML text: relative paths in it (network, layer files) resolve against
+/// `base_dir`, and messages name it `name` ("name:line: ..."). The network key may be
+/// left out when the study is built with a network of its own (Study::Build).
+Scenario ParseScenario(const std::string& text, const std::string& base_dir = ".",
+                       const std::string& name = "<scenario>");
 
 }  // namespace kron
 

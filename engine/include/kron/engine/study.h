@@ -26,6 +26,10 @@ class Study {
   /// Read the network, place the models, evaluate parameter rules, check bounds and
   /// bind everything. Throws Error naming the file and element on any problem.
   static std::unique_ptr<Study> Build(const Scenario& scenario, const PluginRegistry& registry);
+  /// The same on a network read before or made in code (checked by CheckNetwork); the
+  /// scenario's network key, if any, is not read.
+  static std::unique_ptr<Study> Build(Network network, const Scenario& scenario,
+                                      const PluginRegistry& registry);
   ~Study();
 
   const Scenario& scenario() const;
@@ -51,6 +55,9 @@ class Study {
  private:
   friend class Context;
   Study();
+  // Build on a checked network.
+  static std::unique_ptr<Study> BindNetwork(Network network, const Scenario& scenario,
+                                     const PluginRegistry& registry);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
