@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "kron/engine/dispatch.h"
 #include "kron/engine/error.h"
 #include "kron/engine/plugin_registry.h"
+#include "kron/engine/reports.h"
 #include "kron/engine/scenario.h"
 #include "kron/engine/study.h"
 
@@ -20,49 +20,6 @@ std::vector<bool> AtLimit(const DispatchResult& r) {
   std::vector<bool> at(r.units.size(), false);
   for (size_t k : r.units_at_limit) at[k] = true;
   return at;
-}
-
-// Marginal costs α_i u_i of the units off their limits: equal at the optimum.
-std::pair<double, double> MarginalCostRange(const DispatchResult& r) {
-  double lo = HUGE_VAL, hi = -HUGE_VAL;
-  const std::vector<bool> at = AtLimit(r);
-  for (size_t k = 0; k < r.units.size(); ++k)
-    if (!at[k]) lo = std::min(lo, r.alpha[k] * r.u[k]), hi = std::max(hi, r.alpha[k] * r.u[k]);
-  return {lo, hi};
-}
-
-nlohmann::ordered_json ToJson(const Network& net, const DispatchResult& r) {
-  nlohmann::ordered_json j;
-  j["cost"] = r.cost;
-  j["iterations"] = r.iterations;
-  const auto [lo, hi] = MarginalCostRange(r);
-  j["marginal_cost_min"] = lo;
-  j["marginal_cost_max"] = hi;
-  nlohmann::ordered_json units = nlohmann::ordered_json::array();
-  for (size_t k = 0; k < r.units.size(); ++k)
-    units.push_back({{"bus", net.buses[r.units[k]].id},
-                     {"alpha", r.alpha[k]},
-                     {"u", r.u[k]},
-                     {"p_e", r.p_e[r.units[k]]},
-                     {"marginal_cost", r.alpha[k] * r.u[k]}});
-  j["units"] = units;
-  std::vector<std::string> at_limit, lines;
-  for (size_t k : r.units_at_limit) at_limit.push_back(net.buses[r.units[k]].id);
-  for (size_t l : r.lines_at_limit) lines.push_back(net.LineName(l));
-  j["units_at_limit"] = at_limit;
-  j["lines_at_limit"] = lines;
-  nlohmann::ordered_json buses = nlohmann::ordered_json::array(),
-                         flows = nlohmann::ordered_json::array();
-  for (size_t b = 0; b < net.buses.size(); ++b)
-    buses.push_back({{"bus", net.buses[b].id},
-                     {r.ac ? "theta" : "delta", r.angle[b]},
-                     {"p_e", r.p_e[b]},
-                     {"price", r.price[b]}});
-  for (size_t l = 0; l < net.lines.size(); ++l)
-    flows.push_back({{"line", net.LineName(l)}, {"flow", r.flow[l]}});
-  j["buses"] = buses;
-  j["flows"] = flows;
-  return j;
 }
 
 void Print(const Network& net, const char* name, const DispatchResult& r) {
@@ -96,24 +53,8 @@ int Dispatch(const Common& c, const DispatchOptions& o) {
   registry.LoadDefault(c.plugins);
   auto study = Study::Build(ReadScenario(o.scenario), registry);
   const Network& net = study->network();
-  const bool lossless = study->scenario().lines.model == "kron.line.inductive";
-  const bool want_dc = o.problem != "ac", want_ac = o.problem != "dc";
-  if (o.problem == "ac" && !lossless)
-    throw Error("dispatch --problem ac: the AC problem (9) needs kron.line.inductive lines, the "
-                "scenario has " + study->scenario().lines.model);
   Context context(*study);
-  DispatchResult dc, ac;
-  if (want_dc) dc = SolveDispatch(context, false);
-  if (want_ac && lossless) ac = SolveDispatch(context, true);
-  const bool both = want_dc && want_ac && lossless;
-  // Theorem 5.1: on a tree the two minimizers coincide and a sin(Δθ) = a Δδ.
-  double du = 0, dflow = 0;
-  if (both) {
-    for (size_t k = 0; k < dc.u.size(); ++k) du = std::max(du, std::abs(dc.u[k] - ac.u[k]));
-    for (size_t l = 0; l < net.lines.size(); ++l)
-      dflow = std::max(dflow, std::abs(dc.flow[l] - ac.flow[l]));
-  }
-  const UnconstrainedDispatch closed = SolveUnconstrainedDispatch(context);
+  const DispatchReport report = SolveDispatchProblems(context, o.problem);
   std::vector<std::pair<size_t, double>> droop;
   std::string how;
   if (!o.setpoint.empty()) {
@@ -121,7 +62,7 @@ int Dispatch(const Common& c, const DispatchOptions& o) {
     how = "D_i = β (P*_i − P_set,i) for the setpoint in " + o.setpoint + " (Theorem 3.4)";
   } else if (!o.write.empty()) {
     droop = EconomicDroop(context, o.beta);
-    const DispatchResult& solved = want_dc ? dc : ac;  // its units are the droop's, in order
+    const DispatchResult& solved = report.has_dc ? report.dc : report.ac;  // its units, in order
     how = "D_i = β / α_i (Theorem 5.2), β = " + std::to_string(droop[0].second * solved.alpha[0]);
     // Theorem 5.2 holds when every droop unit is a dispatchable one.
     std::vector<bool> unit(net.buses.size(), false);
@@ -141,31 +82,21 @@ int Dispatch(const Common& c, const DispatchOptions& o) {
   }
 
   if (o.json) {
-    nlohmann::ordered_json j;
-    j["unconstrained_lambda"] = closed.lambda;
-    if (want_dc) j["dc"] = ToJson(net, dc);
-    if (want_ac && lossless) j["ac"] = ToJson(net, ac);
-    if (both) {
-      j["radial"] = study->topology().radial;
-      j["max_u_difference"] = du;
-      j["max_flow_difference"] = dflow;
-    }
-    if (!o.write.empty()) j["written"] = o.write;
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", DispatchJson(net, report, o.write).c_str());
     return 0;
   }
   std::printf("closed form without binding limits (Theorem 5.2): λ = %.10g, u*_i = −λ/α_i\n",
-              closed.lambda);
-  if (want_dc) Print(net, "DC dispatch (31)", dc);
-  if (want_ac && lossless) Print(net, "AC dispatch (9)", ac);
-  if (want_ac && !lossless)
+              report.unconstrained_lambda);
+  if (report.has_dc) Print(net, "DC dispatch (31)", report.dc);
+  if (report.has_ac) Print(net, "AC dispatch (9)", report.ac);
+  if (o.problem != "dc" && !report.has_ac)
     std::printf("AC dispatch (9): not solved (it is the lossless problem; the lines are %s)\n",
                 study->scenario().lines.model.c_str());
-  if (both)
+  if (report.has_dc && report.has_ac)
     std::printf("%s: max |u_DC − u_AC| = %.3g pu, max |a Δδ − a sin Δθ| = %.3g pu\n",
-                study->topology().radial ? "Theorem 5.1 (tree: the two agree)"
-                                         : "meshed network (Theorem 5.1 does not apply)",
-                du, dflow);
+                report.radial ? "Theorem 5.1 (tree: the two agree)"
+                              : "meshed network (Theorem 5.1 does not apply)",
+                report.max_u_difference, report.max_flow_difference);
   if (!o.write.empty()) std::printf("wrote %s: %s\n", o.write.c_str(), how.c_str());
   return 0;
 }

@@ -2,11 +2,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "kron/engine/plugin_registry.h"
 #include "kron/engine/progress.h"
+#include "kron/engine/reports.h"
 #include "kron/engine/results.h"
 #include "kron/engine/scenario.h"
 #include "kron/engine/simulation.h"
@@ -102,21 +102,7 @@ int Steady(const Common& c, const std::string& scenario, bool json) {
   const Network& net = study->network();
   const SteadyState s = SolveSteadyState(*study);
   if (json) {
-    nlohmann::ordered_json j, theta, p_e;
-    j["omega_sync"] = s.omega;
-    j["gamma"] = s.feasibility.gamma;
-    j["binding_line"] =
-        s.feasibility.binding_line >= 0 ? net.LineName(s.feasibility.binding_line) : "";
-    j["gamma_exact"] = s.feasibility.exact;
-    for (size_t b = 0; b < net.buses.size(); ++b) {
-      theta[net.buses[b].id] = s.theta[b];
-      p_e[net.buses[b].id] = s.p_e[b];
-    }
-    j["theta"] = theta;
-    j["P_e"] = p_e;
-    j["newton_iterations"] = s.newton_iterations;
-    j["residual_norm"] = s.residual_norm;
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", SteadyStateJson(net, s).c_str());
     return 0;
   }
   PrintFrequencies(net, s.omega);

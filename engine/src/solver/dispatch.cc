@@ -4,6 +4,7 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "../assembly/system.h"
@@ -344,6 +345,41 @@ UnconstrainedDispatch SolveUnconstrainedDispatch(const Context& context) {
   out.lambda = total / inv;
   for (const auto& [b, alpha] : costs) out.u.push_back(-out.lambda / alpha);
   return out;
+}
+
+std::pair<double, double> MarginalCostRange(const DispatchResult& r) {
+  std::vector<bool> at(r.units.size(), false);
+  for (size_t k : r.units_at_limit) at[k] = true;
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (size_t k = 0; k < r.units.size(); ++k)
+    if (!at[k]) lo = std::min(lo, r.alpha[k] * r.u[k]), hi = std::max(hi, r.alpha[k] * r.u[k]);
+  return {lo, hi};
+}
+
+DispatchReport SolveDispatchProblems(const Context& context, const std::string& problem) {
+  if (problem != "dc" && problem != "ac" && problem != "both")
+    throw Error("dispatch: the problem must be dc, ac or both, not '" + problem + "'");
+  const std::string& lines = context.scenario().lines.model;
+  const bool lossless = lines == "kron.line.inductive";
+  if (problem == "ac" && !lossless)
+    throw Error("dispatch --problem ac: the AC problem (9) needs kron.line.inductive lines, the "
+                "scenario has " + lines);
+  DispatchReport r;
+  r.has_dc = problem != "ac";
+  r.has_ac = problem != "dc" && lossless;
+  if (r.has_dc) r.dc = SolveDispatch(context, false);
+  if (r.has_ac) r.ac = SolveDispatch(context, true);
+  // Theorem 5.1: on a tree the two minimizers coincide and a sin(Δθ) = a Δδ.
+  if (r.has_dc && r.has_ac) {
+    r.radial = context.topology().radial;
+    for (size_t k = 0; k < r.dc.u.size(); ++k)
+      r.max_u_difference = std::max(r.max_u_difference, std::abs(r.dc.u[k] - r.ac.u[k]));
+    for (size_t l = 0; l < r.dc.flow.size(); ++l)
+      r.max_flow_difference =
+          std::max(r.max_flow_difference, std::abs(r.dc.flow[l] - r.ac.flow[l]));
+  }
+  r.unconstrained_lambda = SolveUnconstrainedDispatch(context).lambda;
+  return r;
 }
 
 }  // namespace kron

@@ -47,6 +47,10 @@ struct DispatchResult {
   int iterations = 0;
 };
 
+/// The marginal costs α_i u_i of the units off their limits, least and greatest: equal
+/// at the optimum.
+std::pair<double, double> MarginalCostRange(const DispatchResult& r);
+
 /// The costs α_i of the [dispatch] block, per dispatchable unit (buses in bus order).
 /// Throws Error when the scenario has no [dispatch] block, a selected bus is not in
 /// service or has no droop unit (no parameter D), or an α_i is not finite and > 0.
@@ -63,6 +67,20 @@ struct UnconstrainedDispatch {
   std::vector<double> u;  ///< per unit of DispatchCosts
 };
 UnconstrainedDispatch SolveUnconstrainedDispatch(const Context& context);
+
+/// What `kron dispatch` solves: the closed form, the DC problem (31), the AC problem (9),
+/// and with both Theorem 5.1's comparison (on a tree the minimizers coincide).
+struct DispatchReport {
+  double unconstrained_lambda = 0;  ///< λ of the closed form without binding limits
+  bool has_dc = false, has_ac = false;
+  DispatchResult dc, ac;
+  bool radial = false;               ///< with both: the network is a tree
+  double max_u_difference = 0;       ///< with both: max |u_DC − u_AC|, pu
+  double max_flow_difference = 0;    ///< with both: max |a Δδ − a sin Δθ|, pu
+};
+/// `problem` is "dc", "ac" or "both". The AC problem is the lossless one: "ac" is refused
+/// on other line models, and "both" leaves it out there.
+DispatchReport SolveDispatchProblems(const Context& context, const std::string& problem);
 
 /// D_i = β / α_i for every unit (Theorem 5.2). β ≤ 0 picks the β that keeps Σ D_i (and
 /// so ω_sync under primary droop) as it is.

@@ -1,0 +1,120 @@
+#include "kron/engine/reports.h"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace kron {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json DispatchProblemJson(const Network& net, const DispatchResult& r) {
+  Json j;
+  j["cost"] = r.cost;
+  j["iterations"] = r.iterations;
+  const auto [lo, hi] = MarginalCostRange(r);
+  j["marginal_cost_min"] = lo;
+  j["marginal_cost_max"] = hi;
+  Json units = Json::array();
+  for (size_t k = 0; k < r.units.size(); ++k)
+    units.push_back({{"bus", net.buses[r.units[k]].id},
+                     {"alpha", r.alpha[k]},
+                     {"u", r.u[k]},
+                     {"p_e", r.p_e[r.units[k]]},
+                     {"marginal_cost", r.alpha[k] * r.u[k]}});
+  j["units"] = units;
+  std::vector<std::string> at_limit, lines;
+  for (size_t k : r.units_at_limit) at_limit.push_back(net.buses[r.units[k]].id);
+  for (size_t l : r.lines_at_limit) lines.push_back(net.LineName(l));
+  j["units_at_limit"] = at_limit;
+  j["lines_at_limit"] = lines;
+  Json buses = Json::array(), flows = Json::array();
+  for (size_t b = 0; b < net.buses.size(); ++b)
+    buses.push_back({{"bus", net.buses[b].id},
+                     {r.ac ? "theta" : "delta", r.angle[b]},
+                     {"p_e", r.p_e[b]},
+                     {"price", r.price[b]}});
+  for (size_t l = 0; l < net.lines.size(); ++l)
+    flows.push_back({{"line", net.LineName(l)}, {"flow", r.flow[l]}});
+  j["buses"] = buses;
+  j["flows"] = flows;
+  return j;
+}
+
+}  // namespace
+
+std::string SteadyStateJson(const Network& net, const SteadyState& s) {
+  Json j, theta, p_e;
+  j["omega_sync"] = s.omega;
+  j["gamma"] = s.feasibility.gamma;
+  j["binding_line"] =
+      s.feasibility.binding_line >= 0 ? net.LineName(s.feasibility.binding_line) : "";
+  j["gamma_exact"] = s.feasibility.exact;
+  for (size_t b = 0; b < net.buses.size(); ++b) {
+    theta[net.buses[b].id] = s.theta[b];
+    p_e[net.buses[b].id] = s.p_e[b];
+  }
+  j["theta"] = theta;
+  j["P_e"] = p_e;
+  j["newton_iterations"] = s.newton_iterations;
+  j["residual_norm"] = s.residual_norm;
+  return j.dump(2);
+}
+
+std::string AnalysisJson(const Network& net, const Analysis& a) {
+  const SteadyState& s = a.steady;
+  Json j;
+  j["omega_sync"] = s.omega;
+  j["gamma"] = s.feasibility.gamma;
+  j["gamma_exact"] = s.feasibility.exact;
+  j["binding_line"] =
+      s.feasibility.binding_line >= 0 ? net.LineName(s.feasibility.binding_line) : "";
+  j["loading_margin"] = a.margin.scale;
+  j["loading_margin_line"] = a.margin.binding_line >= 0 ? net.LineName(a.margin.binding_line) : "";
+  j["share_min"] = a.share_min;
+  j["share_max"] = a.share_max;
+  j["outside_limits"] = a.outside_limits;
+  Json ls = Json::array();
+  for (const LayerSummary& l : a.layers)
+    ls.push_back(
+        {{"name", l.name},
+         {"algebraic_connectivity",
+          std::isnan(l.algebraic_connectivity) ? Json() : Json(l.algebraic_connectivity)}});
+  j["layers"] = ls;
+  // Arrays, not objects: an ordered object's insertion is linear in its size.
+  Json injections = Json::array(), flows = Json::array();
+  for (size_t b = 0; b < net.buses.size(); ++b)
+    injections.push_back({{"bus", net.buses[b].id}, {"p", a.dc.injections[b]}});
+  for (size_t l = 0; l < net.lines.size(); ++l)
+    flows.push_back({{"line", net.LineName(l)},
+                     {"xi", a.dc.flows[l]},
+                     {"a", a.dc.capacities[l]},
+                     {"theta_difference", s.theta[net.lines[l].from] - s.theta[net.lines[l].to]}});
+  j["shifted_injections"] = injections;
+  j["branch_flows"] = flows;
+  Json rightmost = Json::array();
+  for (size_t i = a.rotation_zeros; i < std::min(a.eigenvalues.size(), a.rotation_zeros + 5); ++i)
+    rightmost.push_back({a.eigenvalues[i].real(), a.eigenvalues[i].imag()});
+  j["eigenvalues_rightmost"] = rightmost;
+  if (!a.eigenvalues.empty()) j["small_signal_stable"] = a.small_signal_stable;
+  if (!a.eigenvalues.empty()) j["eigenvalues_complete"] = a.eigenvalues_complete;
+  if (!a.eigenvalues_note.empty()) j["eigenvalues_note"] = a.eigenvalues_note;
+  return j.dump(2);
+}
+
+std::string DispatchJson(const Network& net, const DispatchReport& r, const std::string& written) {
+  Json j;
+  j["unconstrained_lambda"] = r.unconstrained_lambda;
+  if (r.has_dc) j["dc"] = DispatchProblemJson(net, r.dc);
+  if (r.has_ac) j["ac"] = DispatchProblemJson(net, r.ac);
+  if (r.has_dc && r.has_ac) {
+    j["radial"] = r.radial;
+    j["max_u_difference"] = r.max_u_difference;
+    j["max_flow_difference"] = r.max_flow_difference;
+  }
+  if (!written.empty()) j["written"] = written;
+  return j.dump(2);
+}
+
+}  // namespace kron
