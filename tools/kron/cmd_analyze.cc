@@ -26,7 +26,8 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
   }
   const SteadyState& s = a.steady;
   for (size_t i = 0; i < s.omega.size(); ++i) {
-    const std::string island = s.omega.size() > 1 ? "[" + std::to_string(i) + "]" : "";
+    std::string island;  // (built by appends: GCC 12 misreports "[" + std::to_string(i))
+    if (s.omega.size() > 1) island.append("[").append(std::to_string(i)).append("]");
     std::printf("ω_sync%s = %+.10f rad/s\n", island.c_str(), s.omega[i]);
   }
   std::printf("%s\n", DescribeFeasibility(*study, s.feasibility).c_str());
