@@ -4,6 +4,9 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "kron/engine/simulation.h"
+#include "kron/engine/study.h"
+
 namespace kron {
 namespace {
 
@@ -114,6 +117,57 @@ std::string DispatchJson(const Network& net, const DispatchReport& r, const std:
     j["max_flow_difference"] = r.max_flow_difference;
   }
   if (!written.empty()) j["written"] = written;
+  return j.dump(2);
+}
+
+std::string SummaryJson(const Study& study, const SimulationResult& r) {
+  const std::vector<size_t>& buses = r.recorded_buses;
+  const Network& net = study.network();
+  Json j;
+  j["status"] = r.ok ? "completed" : "failed";
+  if (!r.ok) j["error"] = r.error;
+  j["scenario"] = study.scenario().path;
+  j["t_end"] = study.scenario().solver.t_end;
+  j["t_reached"] = r.t_reached;
+  j["omega_sync_initial"] = r.omega_sync;
+  j["gamma_initial"] = r.feasibility.gamma;
+  j["warnings"] = r.warnings;
+  auto layers = [](const std::vector<LayerSummary>& ls, bool with_lambda2) {
+    Json a = Json::array();
+    for (const LayerSummary& l : ls) {
+      Json o = {
+          {"name", l.name}, {"nodes", l.nodes}, {"links", l.links}, {"components", l.components}};
+      if (with_lambda2)
+        o["algebraic_connectivity"] =
+            std::isnan(l.algebraic_connectivity) ? Json() : Json(l.algebraic_connectivity);
+      a.push_back(o);
+    }
+    return a;
+  };
+  j["layers"] = layers(r.layers, true);
+  j["layers_final"] = layers(r.layers_final, false);
+  Json omega, p_e, theta;
+  if (!r.theta.empty()) {
+    for (size_t b : buses) {
+      omega[net.buses[b].id] = r.omega[b];
+      p_e[net.buses[b].id] = r.p_e[b];
+      theta[net.buses[b].id] = r.theta[b];
+    }
+  }
+  j["final"] = {{"omega", omega}, {"P_e", p_e}, {"theta", theta}};
+  j["solver"] = {{"steps", r.stats.steps},
+                 {"newton_iters", r.stats.newton_iters},
+                 {"residual_evals", r.stats.residual_evals},
+                 {"jacobian_evals", r.stats.jacobian_evals},
+                 {"error_test_failures", r.stats.error_test_failures},
+                 {"convergence_failures", r.stats.convergence_failures},
+                 {"unknowns", r.stats.unknowns},
+                 {"jacobian_nonzeros", r.stats.jacobian_nonzeros},
+                 {"factor_nonzeros", r.stats.factor_nonzeros},
+                 {"wall_s", r.stats.wall_s},
+                 {"steady_s", r.stats.steady_s},
+                 {"setup_s", r.stats.setup_s},
+                 {"peak_rss_mb", double(r.stats.peak_rss_kb) / 1024.0}};
   return j.dump(2);
 }
 

@@ -337,6 +337,7 @@ SimulationResult Simulate(const Study& study, Context& context,
                                       : SelectBuses(net, rec_sel, sc.path + ": [record] buses");
   RecordLayout layout;
   layout.buses = rec;
+  res.recorded_buses = rec;
   for (size_t b : rec) layout.columns.push_back("omega:" + net.buses[b].id);
   for (size_t b : rec) layout.columns.push_back("P_e:" + net.buses[b].id);
   for (Observer* o : observers) o->Start(study, layout);

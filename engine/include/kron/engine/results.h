@@ -30,7 +30,6 @@ class ResultFiles : public Observer {
 
  private:
   std::string dir_;
-  std::vector<size_t> buses_;  // recorded, for the summary's final values
   FILE* timeseries_ = nullptr;
   FILE* steps_ = nullptr;
 };

@@ -47,6 +47,7 @@ struct SimulationResult {
   std::vector<double> omega_sync;  ///< of the initial steady state, per island (init = "steady")
   std::vector<double> y, yp;       ///< final state
   std::vector<double> theta, omega, p_e;  ///< final, per bus
+  std::vector<size_t> recorded_buses;     ///< the buses [record] selects
 };
 
 /// Integrate `study` from the state of `context`, which the run's events and supervisors
