@@ -29,6 +29,12 @@ target_include_directories(kron_sdk INTERFACE
 target_compile_features(kron_sdk INTERFACE cxx_std_20)
 include(cmake/KronPlugin.cmake)
 
+# The Python module is built for Debian's python3 (where tools/setup.sh installs numpy,
+# pandas and pytest), not for another python3 that may come first on PATH; give
+# -DPython3_EXECUTABLE=... for another.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
 add_subdirectory(engine)
 add_subdirectory(plugins)
 add_subdirectory(tools)

@@ -65,3 +65,4 @@ set_source_files_properties(src/solver/fast_vector_ops.cc PROPERTIES COMPILE_OPT
 # GCC 12 reports a use-after-free inside Eigen's aligned_free as Spectra inlines it (a
 # false positive of -Wuse-after-free=2 on Eigen's own allocator).
 set_source_files_properties(src/solver/rightmost_eigenvalues.cc PROPERTIES COMPILE_OPTIONS "-Wno-use-after-free")
+add_subdirectory(python)

@@ -57,3 +57,10 @@ add_test(NAME install_outside_plugin
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_SOURCE_DIR}/docs/examples/outside_plugin)
 set_tests_properties(install_outside_plugin PROPERTIES TIMEOUT 600)
+
+# The Python module, with pytest, against the command line and the closed forms.
+add_test(NAME python_module
+         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python_module PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${KRON_PYTHON_DIR};KRON_TEST_SOURCE_DIR=${CMAKE_SOURCE_DIR};KRON_TEST_BINARY=$<TARGET_FILE:kron>"
+  TIMEOUT 600)

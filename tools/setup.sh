@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libspectra-dev
   coinor-libipopt-dev pkg-config
   python3 python3-matplotlib
+  python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -20,6 +20,8 @@ Context& Context::operator=(const Context& other) {
   if (this != &other) study_ = other.study_, state_ = std::make_unique<State>(*other.state_);
   return *this;
 }
+Context::Context(Context&& other) noexcept = default;
+Context& Context::operator=(Context&& other) noexcept = default;
 Context::~Context() = default;
 
 const Scenario& Context::scenario() const { return study_->scenario(); }

@@ -45,6 +45,8 @@ class Context {
   explicit Context(const Study& study);
   Context(const Context& other);
   Context& operator=(const Context& other);
+  Context(Context&& other) noexcept;
+  Context& operator=(Context&& other) noexcept;
   ~Context();
 
   const Study& study() const { return *study_; }
