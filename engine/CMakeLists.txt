@@ -54,6 +54,7 @@ add_library(kron_engine STATIC
   src/solver/reference_angles.cc
   src/solver/simulation.cc
   src/solver/analysis.cc
+  src/solver/recording.cc
   src/io/reports.cc)
 add_library(kron::engine ALIAS kron_engine)
 target_include_directories(kron_engine PUBLIC include PRIVATE src ${KLU_INCLUDE_DIR} ${SUNDIALS_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})

@@ -27,6 +27,7 @@ add_executable(kron_tests
   observer_test.cc
   context_test.cc
   library_test.cc
+  record_test.cc
   theory_integral_test.cc
   theory_dapi_test.cc
   theory_events_test.cc

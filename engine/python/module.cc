@@ -498,7 +498,7 @@ PYBIND11_MODULE(_kron, m) {
           [](const PyStudy& s, const py::object& params) {
             Context c = WithParams(*s.study, params);
             const SteadyState st = Released([&] { return SolveSteadyState(c); });
-            return JsonToPython(SteadyStateJson(s.study->network(), st));
+            return JsonToPython(SteadyStateJson(*s.study, st));
           },
           py::arg("params") = py::none(),
           "The synchronized steady state: the keys of kron steady --json.")

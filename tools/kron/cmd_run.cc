@@ -102,7 +102,7 @@ int Steady(const Common& c, const std::string& scenario, bool json) {
   const Network& net = study->network();
   const SteadyState s = SolveSteadyState(*study);
   if (json) {
-    std::printf("%s\n", SteadyStateJson(net, s).c_str());
+    std::printf("%s\n", SteadyStateJson(*study, s).c_str());
     return 0;
   }
   PrintFrequencies(net, s.omega);

@@ -59,6 +59,23 @@ std::string Context::NodeModel(size_t bus, const std::string& layer) const {
   return b ? b->model->id : "";
 }
 
+std::vector<std::string> Context::NodeLayers(size_t bus) const {
+  std::vector<std::string> out;
+  if (HasNode(bus, "electrical")) out.push_back("electrical");
+  for (const auto& [layer, place] : study_->impl_->placement)
+    if (layer != "electrical" && place.block[bus] >= 0) out.push_back(layer);
+  return out;
+}
+
+bool Context::NodeAt(size_t bus, const std::string& layer, size_t* block,
+                     size_t* instance) const {
+  auto it = study_->impl_->placement.find(layer);
+  if (it == study_->impl_->placement.end() || it->second.block[bus] < 0) return false;
+  *block = size_t(it->second.block[bus]);
+  *instance = size_t(it->second.instance[bus]);
+  return true;
+}
+
 bool Context::NodeParam(size_t bus, const std::string& name, double* value,
                         const std::string& layer) const {
   long k = 0;

@@ -451,7 +451,8 @@ void System::BusInjections(const double* y, double* p_e) {
   }
 }
 
-void System::BusInjections(const double* y, const std::vector<size_t>& buses, double* p_e) {
+void System::BusInjections(const double* y, const std::vector<size_t>& buses, double* p_e,
+                           size_t quantity) const {
   double pots[64], flows[64];  // one edge: 2 nq potentials and flows
   for (size_t i = 0; i < buses.size(); ++i) {
     const size_t bus = buses[i];
@@ -460,11 +461,11 @@ void System::BusInjections(const double* y, const std::vector<size_t>& buses, do
       const size_t line = bus_line_[q];
       const EdgeBlock& e = edges_[line_block_[line]];
       const size_t k = line_instance_[line], w = 2 * e.nq;
-      if (!e.in_service[k]) continue;
+      if (!e.in_service[k] || quantity >= e.nq) continue;
       for (size_t j = 0; j < w; ++j) pots[j] = y[e.pot[k * w + j]];
       kron_batch batch{sizeof(kron_batch), 1, e.params.data() + k * e.np, pots, nullptr, nullptr};
       e.model->residual(e.model->model_data, &batch, 0.0, flows);
-      p_e[i] += flows[e.from_bus[k] == bus ? 0 : e.nq];
+      p_e[i] += flows[(e.from_bus[k] == bus ? 0 : e.nq) + quantity];
     }
   }
 }

@@ -100,8 +100,10 @@ class System {
 
   /// Flow into the network at each bus, P_e,i = Σ_lines flow (first port quantity).
   void BusInjections(const double* y, double* p_e);
-  /// The same for a few buses only: evaluates just the lines at those buses.
-  void BusInjections(const double* y, const std::vector<size_t>& buses, double* p_e);
+  /// The same for a few buses only: evaluates just the lines at those buses. `quantity`
+  /// picks the port quantity (0: P_e; 1 on AC lines: Q_e); lines with fewer give 0.
+  void BusInjections(const double* y, const std::vector<size_t>& buses, double* p_e,
+                     size_t quantity = 0) const;
   /// Flow leaving the from end of each line.
   void LineFlows(const double* y, double* flow);
   /// Slope of each line's from-end flow with respect to its angle difference, at the

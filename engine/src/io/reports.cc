@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "../solver/recording.h"
 #include "kron/engine/simulation.h"
 #include "kron/engine/study.h"
 
@@ -45,9 +46,27 @@ Json DispatchProblemJson(const Network& net, const DispatchResult& r) {
   return j;
 }
 
+// With [record] variables: {bus: {layer: {variable: value}}} over the recorded buses.
+void AddVariables(const Study& study, const std::vector<size_t>& buses,
+                  const std::vector<double>& y, Json* j) {
+  if (study.scenario().record.variables.empty() || y.empty()) return;
+  Json all = Json::object();
+  for (size_t b : buses) {
+    Json at = Json::object();
+    for (const auto& [layer, vars] : solver::NodeVariables(study.initial(), b, y)) {
+      Json v = Json::object();
+      for (const auto& [name, value] : vars) v[name] = value;
+      at[layer] = v;
+    }
+    all[study.network().buses[b].id] = at;
+  }
+  (*j)["variables"] = all;
+}
+
 }  // namespace
 
-std::string SteadyStateJson(const Network& net, const SteadyState& s) {
+std::string SteadyStateJson(const Study& study, const SteadyState& s) {
+  const Network& net = study.network();
   Json j, theta, p_e;
   j["omega_sync"] = s.omega;
   j["gamma"] = s.feasibility.gamma;
@@ -62,6 +81,7 @@ std::string SteadyStateJson(const Network& net, const SteadyState& s) {
   j["P_e"] = p_e;
   j["newton_iterations"] = s.newton_iterations;
   j["residual_norm"] = s.residual_norm;
+  AddVariables(study, solver::RecordedBuses(study), s.y, &j);
   return j.dump(2);
 }
 
@@ -155,6 +175,7 @@ std::string SummaryJson(const Study& study, const SimulationResult& r) {
     }
   }
   j["final"] = {{"omega", omega}, {"P_e", p_e}, {"theta", theta}};
+  AddVariables(study, buses, r.y, &j["final"]);
   j["solver"] = {{"steps", r.stats.steps},
                  {"newton_iters", r.stats.newton_iters},
                  {"residual_evals", r.stats.residual_evals},

@@ -391,6 +391,19 @@ class Reader {
         auto b = v.value_exact<bool>();  // no conversion from a number
         if (!b) Fail(v, "'steps' must be true or false");
         r->steps = *b;
+      } else if (key == "variables") {
+        const toml::array* list = v.as_array();
+        if (!list) Fail(v, "'variables' must be a list of variable names, such as [\"E\", \"z\"]");
+        std::set<std::string> seen;
+        for (const toml::node& name : *list) {
+          const std::string n = Text(name, "variables entry");
+          if (n.empty() || n.find(':') != std::string::npos)
+            Fail(name, "'" + n + "' is not a variable name (no empty name, no ':')");
+          if (n == "omega" || n == "P_e") Fail(name, "'" + n + "' is always recorded");
+          if (!seen.insert(n).second) Fail(name, "'" + n + "' is listed twice");
+          r->variables.push_back(n);
+        }
+        r->variables_where = Where(v);
       } else
         Fail(v, "unknown key '" + key + "' in [record]");
     }

@@ -24,6 +24,7 @@
 #include "fast_vector_ops.h"
 #include "klu_linear_solver.h"
 #include "klu_solver.h"
+#include "recording.h"
 #include "kron/engine/error.h"
 #include "reference_angles.h"
 #include "tree_ordering.h"
@@ -331,15 +332,12 @@ SimulationResult Simulate(const Study& study, Context& context,
   const double setup_start = elapsed();
 
   std::vector<Event> events = ResolveEvents(context);
-  const Selector& rec_sel = sc.record.buses;
-  const std::vector<size_t> rec = rec_sel.kind == Selector::Kind::kIds && rec_sel.ids.empty()
-                                      ? std::vector<size_t>{}
-                                      : SelectBuses(net, rec_sel, sc.path + ": [record] buses");
+  const std::vector<size_t> rec = solver::RecordedBuses(study);
+  const solver::Recording recording(context, rec);
   RecordLayout layout;
   layout.buses = rec;
+  layout.columns = recording.columns();
   res.recorded_buses = rec;
-  for (size_t b : rec) layout.columns.push_back("omega:" + net.buses[b].id);
-  for (size_t b : rec) layout.columns.push_back("P_e:" + net.buses[b].id);
   for (Observer* o : observers) o->Start(study, layout);
 
   // SUNDIALS objects.
@@ -400,14 +398,10 @@ SimulationResult Simulate(const Study& study, Context& context,
     }
   }
 
-  std::vector<double> row(layout.columns.size()), rec_p(rec.size());
+  std::vector<double> row;
   auto record = [&](double t, const double* y_t, const double* yp_t) {
     if (rec.empty()) return;
-    sys.BusInjections(y_t, rec, rec_p.data());
-    for (size_t i = 0; i < rec.size(); ++i) {
-      row[i] = yp_t[sys.bus_potential()[rec[i]]];
-      row[rec.size() + i] = rec_p[i];
-    }
+    recording.Row(context, y_t, yp_t, &row);
     Notify(observers, t, [&](Observer& o) { o.Row(t, row); });
   };
   ida.row_y = N_VClone(ida.y);

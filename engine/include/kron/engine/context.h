@@ -63,6 +63,11 @@ class Context {
   /// its model has no such parameter.
   bool NodeParam(size_t bus, const std::string& name, double* value,
                  const std::string& layer = "electrical") const;
+  /// The layers with a node at `bus`: "electrical" first, then the others by name.
+  std::vector<std::string> NodeLayers(size_t bus) const;
+  /// The node block (in system().nodes()) and instance of the node on a bus and layer;
+  /// false when there is none (engine use).
+  bool NodeAt(size_t bus, const std::string& layer, size_t* block, size_t* instance) const;
   /// Set a parameter of the node on a bus and layer (checked against the model's bounds).
   void SetNodeParam(size_t bus, const std::string& name, double value,
                     const std::string& layer = "electrical");

@@ -17,7 +17,9 @@ namespace kron {
 
 /// summary.json: the run's status, start, final state at the recorded buses, counters.
 std::string SummaryJson(const Study& study, const SimulationResult& r);
-std::string SteadyStateJson(const Network& net, const SteadyState& s);
+/// With [record] variables, both also give every variable of every node at the recorded
+/// buses ("variables": {bus: {layer: {variable: value}}}).
+std::string SteadyStateJson(const Study& study, const SteadyState& s);
 std::string AnalysisJson(const Network& net, const Analysis& a);
 /// `written`: the scenario file a droop design was written to ("" for none).
 std::string DispatchJson(const Network& net, const DispatchReport& r,

@@ -112,6 +112,13 @@ struct RecordOptions {
   /// Also write steps.csv: every integration step's time, size and order, and the
   /// variable with the largest weighted local error estimate (what limits the step).
   bool steps = false;
+  /// More columns beside omega and P_e: for each name, "<name>:<bus>" at every recorded
+  /// bus with a node that has a variable or an output of that name (on any layer; a
+  /// layer's variable is named "<layer>.<name>" where two layers at a bus have one), and
+  /// Q_e, the reactive injection of AC lines. With variables, summary.json and kron
+  /// steady --json also give every variable of every node at the recorded buses.
+  std::vector<std::string> variables;
+  std::string variables_where;  ///< file:line of the list
 };
 
 /// [dispatch]: the economic dispatch problems (9) and (31) of `kron dispatch`.
