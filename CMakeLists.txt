@@ -44,14 +44,17 @@ if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 
-# Installed package: find_package(kron) gives kron::sdk and kron_add_plugin().
+# Installed package: find_package(kron) gives kron::sdk and kron_add_plugin() for plugins,
+# kron::engine (libkron.so and its headers) for embedding programs, and kron::kron and
+# KRON_EXECUTABLE, the command-line program.
 include(CMakePackageConfigHelpers)
 install(DIRECTORY engine/include/kron/abi engine/include/kron/sdk
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kron)
 install(TARGETS kron_sdk EXPORT kronTargets)
 install(EXPORT kronTargets NAMESPACE kron:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kron)
 configure_package_config_file(cmake/kronConfig.cmake.in
-  ${CMAKE_BINARY_DIR}/kronConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kron)
+  ${CMAKE_BINARY_DIR}/kronConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kron
+  PATH_VARS CMAKE_INSTALL_BINDIR)
 # The package version follows the plugin ABI's major: any 1.x kron takes a 1.x plugin.
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/kronConfigVersion.cmake
   VERSION 1.0 COMPATIBILITY SameMajorVersion)

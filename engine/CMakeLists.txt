@@ -13,7 +13,7 @@ find_path(SPECTRA_INCLUDE_DIR Spectra/SymEigsSolver.h REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
-add_library(kron_engine STATIC
+add_library(kron_engine SHARED
   src/network/network.cc
   src/network/network_reader.cc
   src/network/network_check.cc
@@ -57,7 +57,14 @@ add_library(kron_engine STATIC
   src/solver/recording.cc
   src/io/reports.cc)
 add_library(kron::engine ALIAS kron_engine)
-target_include_directories(kron_engine PUBLIC include PRIVATE src ${KLU_INCLUDE_DIR} ${SUNDIALS_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})
+# libkron.so in build/lib (the plugins sit in build/lib/kron/plugins beside it, where
+# the engine looks for them); its dependencies are private, so an embedding program links
+# the engine alone.
+set_target_properties(kron_engine PROPERTIES OUTPUT_NAME kron EXPORT_NAME engine
+                                             LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+target_include_directories(kron_engine
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE src ${KLU_INCLUDE_DIR} ${SUNDIALS_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})
 target_link_libraries(kron_engine
   PUBLIC kron::sdk
   PRIVATE Boost::headers Boost::graph Eigen3::Eigen nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
@@ -66,4 +73,6 @@ set_source_files_properties(src/solver/fast_vector_ops.cc PROPERTIES COMPILE_OPT
 # GCC 12 reports a use-after-free inside Eigen's aligned_free as Spectra inlines it (a
 # false positive of -Wuse-after-free=2 on Eigen's own allocator).
 set_source_files_properties(src/solver/rightmost_eigenvalues.cc PROPERTIES COMPILE_OPTIONS "-Wno-use-after-free")
+install(TARGETS kron_engine EXPORT kronTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/kron/engine DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kron)
 add_subdirectory(python)

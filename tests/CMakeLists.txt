@@ -56,7 +56,7 @@ gtest_discover_tests(kron_tests DISCOVERY_TIMEOUT 60)
 # An outside plugin project built against a staged install with find_package(kron).
 add_test(NAME install_outside_plugin
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
-                 ${CMAKE_SOURCE_DIR}/docs/examples/outside_plugin)
+                 ${CMAKE_SOURCE_DIR}/docs/examples/outside_plugin ${Python3_EXECUTABLE})
 set_tests_properties(install_outside_plugin PROPERTIES TIMEOUT 600)
 
 # The Python module, with pytest, against the command line and the closed forms.

@@ -9,5 +9,9 @@ add_executable(kron
   kron/cmd_plugins.cc
   kron/cmd_generate.cc)
 target_link_libraries(kron PRIVATE kron::engine CLI11::CLI11 nlohmann_json::nlohmann_json)
-install(TARGETS kron RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Installed, it finds libkron.so in the library folder beside its own.
+file(RELATIVE_PATH _kron_bin_to_lib ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR})
+set_target_properties(kron PROPERTIES INSTALL_RPATH "$ORIGIN/${_kron_bin_to_lib}")
+install(TARGETS kron EXPORT kronTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_subdirectory(bench)

@@ -9,8 +9,11 @@ set_target_properties(kron_python PROPERTIES OUTPUT_NAME _kron
 target_link_libraries(kron_python PRIVATE kron::engine)
 configure_file(kron/__init__.py ${KRON_PYTHON_DIR}/kron/__init__.py COPYONLY)
 
-# Installed where Debian's python3 looks (<prefix>/lib/python3/dist-packages); the package
-# finds the plugins at <prefix>/lib/kron/plugins from there.
+# Installed where Debian's python3 looks (<prefix>/lib/python3/dist-packages); the engine
+# it loads finds its plugins beside itself.
 set(KRON_PYTHON_INSTALL_DIR lib/python3/dist-packages/kron)
+file(RELATIVE_PATH _kron_python_to_lib ${CMAKE_INSTALL_PREFIX}/${KRON_PYTHON_INSTALL_DIR}
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR})
+set_target_properties(kron_python PROPERTIES INSTALL_RPATH "$ORIGIN/${_kron_python_to_lib}")
 install(TARGETS kron_python LIBRARY DESTINATION ${KRON_PYTHON_INSTALL_DIR})
 install(FILES kron/__init__.py DESTINATION ${KRON_PYTHON_INSTALL_DIR})

@@ -30,18 +30,16 @@ namespace py = pybind11;
 namespace kron::python {
 namespace {
 
-// The plugins every study of this process binds to: KRON_PLUGIN_PATH, the package's
-// plugin folders (set by kron/__init__.py) and what load_plugin adds.
+// The plugins every study of this process binds to: KRON_PLUGIN_PATH, the engine's own
+// plugin folder, and what load_plugin adds.
 struct Plugins {
   std::mutex mutex;
-  std::vector<std::string> folders;
   std::unique_ptr<PluginRegistry> registry;
   PluginRegistry& Get() {
     std::lock_guard<std::mutex> lock(mutex);
     if (!registry) {
       registry = std::make_unique<PluginRegistry>();
       registry->LoadDefault();
-      for (const std::string& f : folders) registry->LoadDirectory(f);
     }
     return *registry;
   }
@@ -402,10 +400,6 @@ PYBIND11_MODULE(_kron, m) {
   m.doc() = "kron's engine: networks, scenarios, studies and their runs";
   py::register_exception<Error>(m, "Error");
 
-  m.def(
-      "_set_plugin_folders",
-      [](std::vector<std::string> folders) { ThePlugins().folders = std::move(folders); },
-      "Plugin folders to load besides KRON_PLUGIN_PATH (used by kron/__init__.py).");
   m.def("plugins", &PluginList, "Every model the loaded plugins provide, with its parameters.");
   m.def(
       "plugin_failures",

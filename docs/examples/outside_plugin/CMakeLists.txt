@@ -10,3 +10,9 @@ enable_testing()
 add_executable(freqdep_load_test freqdep_load_test.cc freqdep_load.cc)
 target_link_libraries(freqdep_load_test PRIVATE kron::sdk)
 add_test(NAME freqdep_load_test COMMAND freqdep_load_test)
+
+# And kron's own check of its Jacobian, with the installed program (KRON_EXECUTABLE, or
+# the imported target kron::kron).
+add_test(NAME freqdep_load_kron_check
+         COMMAND ${KRON_EXECUTABLE} --plugin $<TARGET_FILE:acme_load_freqdep>
+                 plugins check acme.load.freqdep)

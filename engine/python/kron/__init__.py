@@ -19,18 +19,6 @@ __all__ = ["Error", "Network", "Scenario", "Study", "Result", "plugins", "plugin
            "load_plugin"]
 
 
-def _plugin_folders():
-    here = _os.path.dirname(_os.path.abspath(__file__))
-    candidates = [
-        _os.path.join(here, "..", "..", "lib", "kron", "plugins"),  # build tree: build/python/kron
-        _os.path.join(here, "..", "..", "..", "kron", "plugins"),  # <prefix>/lib/python3/dist-packages/kron
-    ]
-    return [_os.path.normpath(c) for c in candidates if _os.path.isdir(c)]
-
-
-_kron._set_plugin_folders(_plugin_folders())
-
-
 class Network(_kron.Network):
     __doc__ = _kron.Network.__doc__
 

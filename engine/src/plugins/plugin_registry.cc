@@ -34,11 +34,15 @@ PluginRegistry::~PluginRegistry() {
   libraries_.clear();
 }
 
-std::string ProgramPluginDirectory() {
+std::string EnginePluginDirectory() {
+  // The file this function was loaded from: the engine's shared library.
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&EnginePluginDirectory), &info) == 0 || !info.dli_fname)
+    return {};
   std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path library = fs::canonical(info.dli_fname, ec);
   if (ec) return {};
-  return (exe.parent_path().parent_path() / "lib" / "kron" / "plugins").string();
+  return (library.parent_path() / "kron" / "plugins").string();
 }
 
 void PluginRegistry::LoadDefault(const std::vector<std::string>& extra_files) {
@@ -48,7 +52,7 @@ void PluginRegistry::LoadDefault(const std::vector<std::string>& extra_files) {
     while (std::getline(ss, dir, ':'))
       if (!dir.empty()) LoadDirectory(dir);
   }
-  const std::string own = ProgramPluginDirectory();
+  const std::string own = EnginePluginDirectory();
   if (!own.empty() && fs::is_directory(own)) LoadDirectory(own);
   for (const std::string& f : extra_files) LoadFile(f);
 }

@@ -2,8 +2,8 @@
 /// Finds, checks and loads plugin libraries; holds every model type they provide.
 ///
 /// Search order: the folders of KRON_PLUGIN_PATH (colon-separated), then the plugin
-/// folder next to the running program (<prefix>/lib/kron/plugins, which is both the
-/// build tree's and the install's), then files given explicitly (--plugin FILE).
+/// folder next to the engine's library (<libdir>/kron/plugins, both the build tree's and
+/// the install's), then files given explicitly (--plugin FILE).
 /// Failures are collected with their reason and never stop the other plugins.
 #ifndef KRON_ENGINE_PLUGIN_REGISTRY_H_
 #define KRON_ENGINE_PLUGIN_REGISTRY_H_
@@ -52,7 +52,7 @@ class PluginRegistry {
   PluginRegistry(const PluginRegistry&) = delete;
   PluginRegistry& operator=(const PluginRegistry&) = delete;
 
-  /// KRON_PLUGIN_PATH, then the program's plugin folder, then `extra_files`.
+  /// KRON_PLUGIN_PATH, then the engine's plugin folder, then `extra_files`.
   void LoadDefault(const std::vector<std::string>& extra_files = {});
   /// Every lib*.so in `dir` (sorted by name, for determinism).
   void LoadDirectory(const std::string& dir);
@@ -76,8 +76,10 @@ class PluginRegistry {
   std::vector<std::string> loaded_paths_;
 };
 
-/// The plugin folder next to the running program: <exe dir>/../lib/kron/plugins.
-std::string ProgramPluginDirectory();
+/// The plugin folder next to the engine's library: <libdir>/kron/plugins (build/lib in
+/// the build tree, the install's library folder when installed), wherever the program
+/// that loaded the engine is: the kron command, an embedding program, Python.
+std::string EnginePluginDirectory();
 
 /// Reads the ABI note (".note.kron") from a plugin file without loading it.
 /// Returns false with a reason when the file is not an ELF shared object or has no
