@@ -9,7 +9,6 @@
 #include <functional>
 #include <list>
 #include <map>
-#include <mutex>
 #include <set>
 
 #include "../io/expression.h"
@@ -427,5 +426,13 @@ std::vector<LayerSummary> Study::Layers(bool algebraic_connectivity) const {
 size_t Study::size() const { return initial().size(); }
 const assembly::System& Study::system() const { return initial().system(); }
 const assembly::Supervisors& Study::supervisors() const { return *impl_->supervisors; }
+const assembly::SparsePattern& Study::pattern() const {
+  std::call_once(impl_->pattern_once, [this] {
+    const assembly::System& sys = system();
+    impl_->pattern = std::make_unique<assembly::SparsePattern>(
+        assembly::BuildPattern(long(sys.size()), sys.contrib_row(), sys.contrib_col()));
+  });
+  return *impl_->pattern;
+}
 
 }  // namespace kron

@@ -6,11 +6,13 @@
 #include <list>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include "kron/engine/context.h"
 #include "kron/engine/study.h"
+#include "sparse_pattern.h"
 #include "supervisors.h"
 #include "system.h"
 
@@ -34,6 +36,8 @@ struct Study::Impl {
   std::list<BoundModel> layouts;
   std::unique_ptr<Context> initial;
   std::unique_ptr<assembly::Supervisors> supervisors;
+  std::once_flag pattern_once;
+  std::unique_ptr<assembly::SparsePattern> pattern;
   // The node block of `sys` on a bus and layer, and the instance there (*k); null when none.
   template <class System>
   auto Find(System& sys, size_t bus, const std::string& layer, long* k) const

@@ -36,7 +36,7 @@ using io::Num;
 
 struct Integration {
   assembly::System* sys;
-  assembly::SparsePattern pattern;
+  const assembly::SparsePattern& pattern;  // the study's
   std::string last_ida_message;
   double rtol = 0.0, atol = 0.0;
   std::vector<long> angle_ref;  // per variable: its island's reference angle, −1 if no angle
@@ -342,7 +342,7 @@ SimulationResult Simulate(const Study& study, Context& context,
 
   // SUNDIALS objects.
   Integration c{&sys,
-                assembly::BuildPattern(long(n), sys.contrib_row(), sys.contrib_col()),
+                study.pattern(),
                 {},
                 sc.solver.rtol,
                 sc.solver.atol,

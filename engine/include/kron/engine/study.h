@@ -19,7 +19,8 @@ namespace kron {
 namespace assembly {
 class System;
 class Supervisors;
-}  // namespace assembly
+struct SparsePattern;
+}  // namespace assembly  // namespace assembly
 
 class Study {
  public:
@@ -51,6 +52,9 @@ class Study {
   const assembly::System& system() const;
   /// The supervisor nodes (ABI 1.2 discrete steps); their t = 0 step ran in Build.
   const assembly::Supervisors& supervisors() const;
+  /// The sparse pattern of the DAE's Jacobian, built on the first run and shared by every
+  /// run after (thread-safe; engine use).
+  const assembly::SparsePattern& pattern() const;
 
  private:
   friend class Context;
