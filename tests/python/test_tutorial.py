@@ -1,0 +1,17 @@
+"""docs/tutorial-python.md, executed: every python block in order, in one namespace, from
+the checkout's folder (as the tutorial tells a reader to run it)."""
+import os
+import re
+
+SOURCE = os.environ["KRON_TEST_SOURCE_DIR"]
+
+
+def test_tutorial_runs_as_written(monkeypatch):
+    with open(os.path.join(SOURCE, "docs", "tutorial-python.md")) as f:
+        blocks = re.findall(r"```python\n(.*?)```", f.read(), re.S)
+    assert len(blocks) >= 8
+    monkeypatch.chdir(SOURCE)
+    namespace = {}
+    for k, code in enumerate(blocks):
+        exec(compile(code, f"tutorial-python.md, block {k + 1}", "exec"), namespace)
+    assert os.path.getsize(os.path.join(SOURCE, "results", "tutorial", "nadir.png")) > 10000
