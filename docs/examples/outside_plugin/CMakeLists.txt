@@ -16,3 +16,14 @@ add_test(NAME freqdep_load_test COMMAND freqdep_load_test)
 add_test(NAME freqdep_load_kron_check
          COMMAND ${KRON_EXECUTABLE} --plugin $<TARGET_FILE:acme_load_freqdep>
                  plugins check acme.load.freqdep)
+
+# A differential test in a whole study (kron/engine/testkit.h, GoogleTest): the outside
+# model through the real loader against the built-in model it must equal.
+find_package(GTest REQUIRED)
+add_executable(freqdep_load_study_test freqdep_load_study_test.cc)
+target_link_libraries(freqdep_load_study_test PRIVATE kron::engine GTest::gtest_main)
+target_compile_definitions(freqdep_load_study_test PRIVATE
+  ACME_PLUGIN="$<TARGET_FILE:acme_load_freqdep>")
+add_dependencies(freqdep_load_study_test acme_load_freqdep)
+include(GoogleTest)
+gtest_discover_tests(freqdep_load_study_test)
