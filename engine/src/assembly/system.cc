@@ -67,13 +67,14 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     b.in_service.assign(b.count, 1);
     b.hold.assign(b.count * b.nv, 0.0);
     b.out.clear();
-    b.held_var.resize(b.nv);
-    for (size_t v = 0; v < b.nv; ++v) b.held_var[v] = int(v);
+    std::vector<int>& held_var = b.held_var.mut();
+    held_var.resize(b.nv);
+    for (size_t v = 0; v < b.nv; ++v) held_var[v] = int(v);
     for (uint32_t p = 0; b.layer == "electrical" && p < b.layout.n_ports; ++p)
       for (uint32_t q = 0; q < b.layout.ports[p].n_quantities; ++q) {
         const kron_port_quantity& pq = b.layout.ports[p].quantities[q];
-        b.held_var[pq.flow_row] = -1;
-        if (pq.potential_var != pq.flow_row) b.held_var[pq.potential_var] = pq.flow_row;
+        held_var[pq.flow_row] = -1;
+        if (pq.potential_var != pq.flow_row) held_var[pq.potential_var] = pq.flow_row;
       }
   }
   bus_pot_ = ports.count("electrical/theta") ? ports["electrical/theta"].pot
@@ -86,10 +87,14 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
   for (size_t ei = 0; ei < edges_.size(); ++ei) {
     EdgeBlock& e = edges_[ei];
     const size_t w = 2 * e.nq;
-    e.pot.assign(e.count * w, -1);
-    e.row.assign(e.count * w, -1);
-    e.coef.assign(e.count * w, 0.0);
-    e.nominal.assign(e.count * w, 0.0);
+    std::vector<long>& pot = e.pot.mut();
+    std::vector<long>& row = e.row.mut();
+    std::vector<double>& coef = e.coef.mut();
+    std::vector<double>& nominal = e.nominal.mut();
+    pot.assign(e.count * w, -1);
+    row.assign(e.count * w, -1);
+    coef.assign(e.count * w, 0.0);
+    nominal.assign(e.count * w, 0.0);
     for (size_t k = 0; k < e.count; ++k) {
       if (e.layer == "electrical") {
         line_block_[e.line[k]] = static_cast<long>(ei);
@@ -104,10 +109,10 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
             throw Error(std::string(e.model->id) + " on line " + bus_ids_[e.from_bus[k]] + "–" +
                         bus_ids_[e.to_bus[k]] + ": the node at bus " + bus_ids_[bus] +
                         " has no port quantity '" + name + "'");
-          e.pot[k * w + end * e.nq + q] = it->second.pot[bus];
-          e.row[k * w + end * e.nq + q] = it->second.row[bus];
-          e.coef[k * w + end * e.nq + q] = it->second.coef[bus];
-          e.nominal[k * w + end * e.nq + q] = it->second.nominal[bus];
+          pot[k * w + end * e.nq + q] = it->second.pot[bus];
+          row[k * w + end * e.nq + q] = it->second.row[bus];
+          coef[k * w + end * e.nq + q] = it->second.coef[bus];
+          nominal[k * w + end * e.nq + q] = it->second.nominal[bus];
         }
       }
     }
@@ -119,10 +124,12 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     // Linearization at the nominal potentials, for the DC network.
     kron_batch batch{sizeof(kron_batch), e.count, e.params.data(),
                      e.nominal.data(),   nullptr, nullptr};
-    e.flow0.assign(e.count * w, 0.0);
-    e.d0.assign(e.count * w * w, 0.0);
-    if (e.model->residual(e.model->model_data, &batch, 0.0, e.flow0.data()) != 0 ||
-        EdgeJacobian(e, batch, 0.0, e.d0.data()) != 0)
+    std::vector<double>& flow0 = e.flow0.mut();
+    std::vector<double>& d0 = e.d0.mut();
+    flow0.assign(e.count * w, 0.0);
+    d0.assign(e.count * w * w, 0.0);
+    if (e.model->residual(e.model->model_data, &batch, 0.0, flow0.data()) != 0 ||
+        EdgeJacobian(e, batch, 0.0, d0.data()) != 0)
       throw Error(std::string(e.model->id) + ": evaluation at the nominal potentials failed");
   }
 
@@ -139,37 +146,38 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
       bus_line_[fill[e.from_bus[k]]++] = bus_line_[fill[e.to_bus[k]]++] = e.line[k];
 
   // Contributions: node local blocks and input blocks, then edge blocks.
-  contrib_row_.clear();
-  contrib_col_.clear();
+  std::vector<long> contrib_row, contrib_col;
   for (NodeBlock& b : nodes_) {
-    b.contrib0 = contrib_row_.size();
+    b.contrib0 = contrib_row.size();
     for (size_t k = 0; k < b.count; ++k)
       for (size_t i = 0; i < b.nv; ++i)
         for (size_t j = 0; j < b.nv; ++j) {
-          contrib_row_.push_back(static_cast<long>(b.var0 + k * b.nv + i));
-          contrib_col_.push_back(static_cast<long>(b.var0 + k * b.nv + j));
+          contrib_row.push_back(static_cast<long>(b.var0 + k * b.nv + i));
+          contrib_col.push_back(static_cast<long>(b.var0 + k * b.nv + j));
         }
     for (size_t k = 0; k < b.count; ++k)
       for (size_t i = 0; i < b.nv; ++i)
         for (size_t j = 0; j < b.ni; ++j) {
-          contrib_row_.push_back(static_cast<long>(b.var0 + k * b.nv + i));
-          contrib_col_.push_back(b.input_src[k * b.ni + j]);  // -1: not in the pattern
+          contrib_row.push_back(static_cast<long>(b.var0 + k * b.nv + i));
+          contrib_col.push_back(b.input_src[k * b.ni + j]);  // -1: not in the pattern
         }
     b.inputs.assign(b.count * b.ni, 0.0);
     b.d_in.assign(b.count * b.nv * b.ni, 0.0);
   }
   for (EdgeBlock& e : edges_) {
-    e.contrib0 = contrib_row_.size();
+    e.contrib0 = contrib_row.size();
     const size_t w = 2 * e.nq;
     for (size_t k = 0; k < e.count; ++k)
       for (size_t i = 0; i < w; ++i)
         for (size_t j = 0; j < w; ++j) {
-          contrib_row_.push_back(e.row[k * w + i]);
-          contrib_col_.push_back(e.pot[k * w + j]);
+          contrib_row.push_back(e.row[k * w + i]);
+          contrib_col.push_back(e.pot[k * w + j]);
         }
   }
-  dy_.assign(contrib_row_.size(), 0.0);
-  dyp_.assign(contrib_row_.size(), 0.0);
+  dy_.assign(contrib_row.size(), 0.0);
+  dyp_.assign(contrib_row.size(), 0.0);
+  contrib_row_ = std::move(contrib_row);
+  contrib_col_ = std::move(contrib_col);
 }
 
 int System::NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, double* d_y,
@@ -204,10 +212,14 @@ void System::WireInputs(size_t n_buses) {
     consumed[bi].assign(nodes_[bi].count * nodes_[bi].layout.n_outputs, 0);
   for (size_t bi = 0; bi < nodes_.size(); ++bi) {
     NodeBlock& b = nodes_[bi];
-    b.input_src.assign(b.count * b.ni, -1);
-    b.input_dot.assign(b.count * b.ni, 0);
-    b.input_gain.assign(b.count * b.ni, 1.0);
-    b.input_gain_param.assign(b.count * b.ni, {-1, 0});
+    std::vector<long>& input_src = b.input_src.mut();
+    std::vector<uint8_t>& input_dot = b.input_dot.mut();
+    std::vector<double>& input_gain = b.input_gain.mut();
+    std::vector<std::pair<long, size_t>>& input_gain_param = b.input_gain_param.mut();
+    input_src.assign(b.count * b.ni, -1);
+    input_dot.assign(b.count * b.ni, 0);
+    input_gain.assign(b.count * b.ni, 1.0);
+    input_gain_param.assign(b.count * b.ni, {-1, 0});
     for (size_t k = 0; k < b.count; ++k) {
       for (size_t j = 0; j < b.ni; ++j) {
         const std::string name = b.layout.inputs[j].name;
@@ -223,13 +235,13 @@ void System::WireInputs(size_t n_buses) {
               throw Error("bus " + bus_ids_[b.bus[k]] + ": input '" + name + "' of " + b.model->id +
                           " matches the outputs of both " + found + " and " + here);
             found = here;
-            b.input_src[k * b.ni + j] = static_cast<long>(o.var0 + ok * o.nv + out.var);
-            b.input_dot[k * b.ni + j] = out.derivative != 0;
+            input_src[k * b.ni + j] = static_cast<long>(o.var0 + ok * o.nv + out.var);
+            input_dot[k * b.ni + j] = out.derivative != 0;
             // ABI 1.1 gains; the parameter is read at each evaluation (events change it).
             if (out.struct_size >= offsetof(kron_output_spec, gain_param) + sizeof(int32_t)) {
-              b.input_gain[k * b.ni + j] = out.gain;
+              input_gain[k * b.ni + j] = out.gain;
               if (out.gain_param >= 0)
-                b.input_gain_param[k * b.ni + j] = {long(oi), ok * o.np + size_t(out.gain_param)};
+                input_gain_param[k * b.ni + j] = {long(oi), ok * o.np + size_t(out.gain_param)};
             }
             consumed[oi][ok * o.layout.n_outputs + q] = 1;
           }

@@ -30,6 +30,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -39,28 +40,58 @@
 
 namespace kron::assembly {
 
+/// A vector shared by the copies of a System, the study's and every context's: the
+/// structure fixed when the study is bound (the wiring, the Jacobian's contributions),
+/// which a context has no reason to copy. Reads are const; mut() copies first if the
+/// vector is shared (copy on write), and is called only while the study is being bound.
+template <class T>
+class Shared {
+ public:
+  Shared() : v_(std::make_shared<std::vector<T>>()) {}
+  const T& operator[](size_t i) const { return (*v_)[i]; }
+  size_t size() const { return v_->size(); }
+  bool empty() const { return v_->empty(); }
+  const T* data() const { return v_->data(); }
+  typename std::vector<T>::const_iterator begin() const { return v_->begin(); }
+  typename std::vector<T>::const_iterator end() const { return v_->end(); }
+  const std::vector<T>& get() const { return *v_; }
+  std::vector<T>& mut() {
+    if (v_.use_count() > 1) v_ = std::make_shared<std::vector<T>>(*v_);
+    return *v_;
+  }
+  void assign(size_t n, const T& value) { mut().assign(n, value); }
+  void push_back(const T& value) { mut().push_back(value); }
+  Shared& operator=(std::vector<T> v) {
+    v_ = std::make_shared<std::vector<T>>(std::move(v));
+    return *this;
+  }
+
+ private:
+  std::shared_ptr<std::vector<T>> v_;
+};
+
 /// All instances of one node model type.
 struct NodeBlock {
   const kron_model* model = nullptr;
   std::string layer;
   kron_layout layout{};
   size_t nv = 0, ni = 0, np = 0, count = 0;
-  std::vector<size_t> bus;         // bus of each instance
-  std::vector<double> params;      // count × np
-  size_t var0 = 0;                 // first global variable
-  std::vector<long> input_src;     // count × ni: global variable, or -1 if unconnected
-  std::vector<uint8_t> input_dot;  // count × ni: 1 when the input is that variable's y'
-  std::vector<double> input_gain;  // count × ni: the output's constant gain
+  Shared<size_t> bus;          // bus of each instance
+  std::vector<double> params;  // count × np
+  size_t var0 = 0;             // first global variable
+  Shared<long> input_src;      // count × ni: global variable, or -1 if unconnected
+  Shared<uint8_t> input_dot;   // count × ni: 1 when the input is that variable's y'
+  Shared<double> input_gain;   // count × ni: the output's constant gain
   // count × ni: the output's parameter factor, as (node block, index into its params);
   // block −1: none. Indices, not pointers, so that a copy of the System is self-contained.
-  std::vector<std::pair<long, size_t>> input_gain_param;
+  Shared<std::pair<long, size_t>> input_gain_param;
   std::vector<double> inputs;       // count × ni, gathered before each call
   std::vector<double> d_in;         // count × nv × ni, Jacobian scratch
   size_t contrib0 = 0;              // first contribution: count × nv × nv local, then inputs
   std::vector<uint8_t> in_service;  // per instance
   std::vector<double> hold;         // count × nv: the values held while out of service
-  std::vector<int> held_var;  // per row: the variable it holds out of service, −1: flows only
-  std::vector<size_t> out;    // instances out of service
+  Shared<int> held_var;     // per row: the variable it holds out of service, −1: flows only
+  std::vector<size_t> out;  // instances out of service
 };
 
 /// All instances of one edge model type.
@@ -69,15 +100,15 @@ struct EdgeBlock {
   std::string layer;  // "electrical": the network's lines; else a communication layer
   kron_layout layout{};
   size_t nq = 0, np = 0, count = 0;
-  std::vector<size_t> line;  // network line of each instance
-  std::vector<size_t> from_bus, to_bus;
+  Shared<size_t> line;  // network line of each instance
+  Shared<size_t> from_bus, to_bus;
   std::vector<double> params;          // count × np
-  std::vector<long> pot;               // count × 2nq: global potential variables
-  std::vector<long> row;               // count × 2nq: global rows receiving the flows
-  std::vector<double> coef;            // count × 2nq: flow coefficients of those rows
+  Shared<long> pot;                    // count × 2nq: global potential variables
+  Shared<long> row;                    // count × 2nq: global rows receiving the flows
+  Shared<double> coef;                 // count × 2nq: flow coefficients of those rows
   std::vector<double> pots, flows, d;  // scratch
-  std::vector<double> nominal;         // count × 2nq: the nominal potentials at the ends
-  std::vector<double> flow0, d0;       // flows and Jacobian at the nominal potentials
+  Shared<double> nominal;              // count × 2nq: the nominal potentials at the ends
+  Shared<double> flow0, d0;            // flows and Jacobian at the nominal potentials
   size_t contrib0 = 0;                 // count × 2nq × 2nq contributions
   std::vector<uint8_t> in_service;     // switched in (a closed line, a link that is up)
   std::vector<size_t> out;             // instances carrying no flow
@@ -131,8 +162,8 @@ class System {
   std::string VariableName(size_t k) const;
 
   // Fixed structure.
-  const std::vector<long>& contrib_row() const { return contrib_row_; }
-  const std::vector<long>& contrib_col() const { return contrib_col_; }
+  const std::vector<long>& contrib_row() const { return contrib_row_.get(); }
+  const std::vector<long>& contrib_col() const { return contrib_col_.get(); }
   const std::vector<double>& dy() const { return dy_; }
   const std::vector<double>& dyp() const { return dyp_; }
   const std::vector<uint8_t>& differential() const { return differential_; }
@@ -177,7 +208,7 @@ class System {
   bool linear_edges_ = false;
   std::vector<NodeBlock> nodes_;
   std::vector<EdgeBlock> edges_;
-  std::vector<long> contrib_row_, contrib_col_;
+  Shared<long> contrib_row_, contrib_col_;
   std::vector<double> dy_, dyp_;
   std::vector<uint8_t> differential_, angle_;
   std::vector<double> nominal_;

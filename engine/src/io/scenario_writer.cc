@@ -34,7 +34,7 @@ void WriteScenarioWithDroop(const Study& study, const std::vector<std::pair<size
   toml::array* nodes = root["node"].as_array();
   const auto& blocks = study.system().nodes();
   for (size_t i = 0; nodes && i < nodes->size() && i < blocks.size(); ++i) {
-    const std::vector<size_t>& buses = blocks[i].bus;
+    const std::vector<size_t>& buses = blocks[i].bus.get();
     bool touched = false;
     double v = 0;
     for (size_t b : buses) touched |= value.count(b) && study.NodeParam(b, "D", &v, sc.nodes[i].layer);
