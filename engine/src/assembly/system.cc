@@ -10,7 +10,20 @@
 namespace kron::assembly {
 
 void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
-  bus_ids_ = bus_ids;
+  // The structure is written here and in WireInputs only, through the writable view
+  // (name_w) of each Shared vector; every copy of the System shares it after.
+  auto& angle_w = angle_.mut();
+  auto& nominal_w = nominal_.mut();
+  auto& var_bus_w = var_bus_.mut();
+  auto& var_block_w = var_block_.mut();
+  auto& declared_differential_w = declared_differential_.mut();
+  auto& bus_pot_w = bus_pot_.mut();
+  auto& line_block_w = line_block_.mut();
+  auto& line_instance_w = line_instance_.mut();
+  auto& bus_line_start_w = bus_line_start_.mut();
+  auto& bus_line_w = bus_line_.mut();
+  auto& bus_ids_w = bus_ids_.mut();
+  bus_ids_w = bus_ids;
   const size_t n_buses = bus_ids.size();
 
   // Variables: block after block, instance-major.
@@ -20,10 +33,10 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     n_ += b.count * b.nv;
   }
   differential_.assign(n_, 0);
-  angle_.assign(n_, 0);
-  nominal_.assign(n_, 0.0);
-  var_bus_.assign(n_, -1);
-  var_block_.assign(n_, -1);
+  angle_w.assign(n_, 0);
+  nominal_w.assign(n_, 0.0);
+  var_bus_w.assign(n_, -1);
+  var_block_w.assign(n_, -1);
 
   // Port quantities per bus, by layer and potential name ("electrical/theta").
   struct Port {
@@ -37,9 +50,9 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
       for (size_t v = 0; v < b.nv; ++v) {
         const size_t g = b.var0 + k * b.nv + v;
         differential_[g] = b.layout.vars[v].kind == KRON_VAR_DIFFERENTIAL;
-        angle_[g] = (b.layout.vars[v].flags & KRON_VAR_ANGLE) != 0;
-        var_bus_[g] = static_cast<long>(b.bus[k]);
-        var_block_[g] = static_cast<long>(bi);
+        angle_w[g] = (b.layout.vars[v].flags & KRON_VAR_ANGLE) != 0;
+        var_bus_w[g] = static_cast<long>(b.bus[k]);
+        var_block_w[g] = static_cast<long>(bi);
       }
       for (uint32_t p = 0; p < b.layout.n_ports; ++p) {
         const kron_port_spec& ps = b.layout.ports[p];
@@ -57,12 +70,12 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
           port.row[b.bus[k]] = static_cast<long>(g + pq.flow_row);
           port.coef[b.bus[k]] = pq.flow_coef;
           port.nominal[b.bus[k]] = NominalOf(pq);
-          nominal_[g + pq.potential_var] = NominalOf(pq);
+          nominal_w[g + pq.potential_var] = NominalOf(pq);
         }
       }
     }
   }
-  declared_differential_ = differential_;
+  declared_differential_w = differential_;
   for (NodeBlock& b : nodes_) {
     b.in_service.assign(b.count, 1);
     b.hold.assign(b.count * b.nv, 0.0);
@@ -77,13 +90,13 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
         if (pq.potential_var != pq.flow_row) held_var[pq.potential_var] = pq.flow_row;
       }
   }
-  bus_pot_ = ports.count("electrical/theta") ? ports["electrical/theta"].pot
-                                             : std::vector<long>(n_buses, -1);
+  bus_pot_w = ports.count("electrical/theta") ? ports["electrical/theta"].pot
+                                              : std::vector<long>(n_buses, -1);
   WireInputs(n_buses);
 
   // Edges: gather potentials from, and scatter flows into, the node ports.
-  line_block_.assign(n_lines, -1);
-  line_instance_.assign(n_lines, -1);
+  line_block_w.assign(n_lines, -1);
+  line_instance_w.assign(n_lines, -1);
   for (size_t ei = 0; ei < edges_.size(); ++ei) {
     EdgeBlock& e = edges_[ei];
     const size_t w = 2 * e.nq;
@@ -97,8 +110,8 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     nominal.assign(e.count * w, 0.0);
     for (size_t k = 0; k < e.count; ++k) {
       if (e.layer == "electrical") {
-        line_block_[e.line[k]] = static_cast<long>(ei);
-        line_instance_[e.line[k]] = static_cast<long>(k);
+        line_block_w[e.line[k]] = static_cast<long>(ei);
+        line_instance_w[e.line[k]] = static_cast<long>(k);
       }
       for (size_t q = 0; q < e.nq; ++q) {
         const std::string name = e.layout.ports[0].quantities[q].potential;
@@ -106,8 +119,8 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
         for (int end = 0; end < 2; ++end) {
           const size_t bus = end == 0 ? e.from_bus[k] : e.to_bus[k];
           if (it == ports.end() || it->second.pot[bus] < 0)
-            throw Error(std::string(e.model->id) + " on line " + bus_ids_[e.from_bus[k]] + "–" +
-                        bus_ids_[e.to_bus[k]] + ": the node at bus " + bus_ids_[bus] +
+            throw Error(std::string(e.model->id) + " on line " + bus_ids_w[e.from_bus[k]] + "–" +
+                        bus_ids_w[e.to_bus[k]] + ": the node at bus " + bus_ids_w[bus] +
                         " has no port quantity '" + name + "'");
           pot[k * w + end * e.nq + q] = it->second.pot[bus];
           row[k * w + end * e.nq + q] = it->second.row[bus];
@@ -118,9 +131,6 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     }
     e.in_service.assign(e.count, 1);
     e.out.clear();
-    e.pots.assign(e.count * w, 0.0);
-    e.flows.assign(e.count * w, 0.0);
-    e.d.assign(e.count * w * w, 0.0);
     // Linearization at the nominal potentials, for the DC network.
     kron_batch batch{sizeof(kron_batch), e.count, e.params.data(),
                      e.nominal.data(),   nullptr, nullptr};
@@ -134,16 +144,16 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
   }
 
   // The lines at each bus, for injections at a few buses.
-  bus_line_start_.assign(n_buses + 1, 0);
+  bus_line_start_w.assign(n_buses + 1, 0);
   for (const EdgeBlock& e : edges_)
     for (size_t k = 0; e.layer == "electrical" && k < e.count; ++k)
-      ++bus_line_start_[e.from_bus[k] + 1], ++bus_line_start_[e.to_bus[k] + 1];
-  for (size_t b = 0; b < n_buses; ++b) bus_line_start_[b + 1] += bus_line_start_[b];
-  bus_line_.assign(bus_line_start_[n_buses], 0);
-  std::vector<size_t> fill(bus_line_start_.begin(), bus_line_start_.end() - 1);
+      ++bus_line_start_w[e.from_bus[k] + 1], ++bus_line_start_w[e.to_bus[k] + 1];
+  for (size_t b = 0; b < n_buses; ++b) bus_line_start_w[b + 1] += bus_line_start_w[b];
+  bus_line_w.assign(bus_line_start_w[n_buses], 0);
+  std::vector<size_t> fill(bus_line_start_w.begin(), bus_line_start_w.end() - 1);
   for (const EdgeBlock& e : edges_)
     for (size_t k = 0; e.layer == "electrical" && k < e.count; ++k)
-      bus_line_[fill[e.from_bus[k]]++] = bus_line_[fill[e.to_bus[k]]++] = e.line[k];
+      bus_line_w[fill[e.from_bus[k]]++] = bus_line_w[fill[e.to_bus[k]]++] = e.line[k];
 
   // Contributions: node local blocks and input blocks, then edge blocks.
   std::vector<long> contrib_row, contrib_col;
@@ -161,8 +171,6 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
           contrib_row.push_back(static_cast<long>(b.var0 + k * b.nv + i));
           contrib_col.push_back(b.input_src[k * b.ni + j]);  // -1: not in the pattern
         }
-    b.inputs.assign(b.count * b.ni, 0.0);
-    b.d_in.assign(b.count * b.nv * b.ni, 0.0);
   }
   for (EdgeBlock& e : edges_) {
     e.contrib0 = contrib_row.size();
@@ -174,8 +182,6 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
           contrib_col.push_back(e.pot[k * w + j]);
         }
   }
-  dy_.assign(contrib_row.size(), 0.0);
-  dyp_.assign(contrib_row.size(), 0.0);
   contrib_row_ = std::move(contrib_row);
   contrib_col_ = std::move(contrib_col);
 }
@@ -193,19 +199,22 @@ int System::EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, 
 }
 
 void System::WireInputs(size_t n_buses) {
+  auto& bus_node_start_w = bus_node_start_.mut();
+  auto& bus_node_w = bus_node_.mut();
+  auto& bus_ids_w = bus_ids_.mut();
   // The nodes at each bus (one per layer).
-  bus_node_start_.assign(n_buses + 1, 0);
+  bus_node_start_w.assign(n_buses + 1, 0);
   for (const NodeBlock& b : nodes_)
-    for (size_t k = 0; k < b.count; ++k) ++bus_node_start_[b.bus[k] + 1];
-  for (size_t i = 0; i < n_buses; ++i) bus_node_start_[i + 1] += bus_node_start_[i];
-  bus_node_.assign(bus_node_start_[n_buses], {0, 0});
-  std::vector<size_t> fill(bus_node_start_.begin(), bus_node_start_.end() - 1);
+    for (size_t k = 0; k < b.count; ++k) ++bus_node_start_w[b.bus[k] + 1];
+  for (size_t i = 0; i < n_buses; ++i) bus_node_start_w[i + 1] += bus_node_start_w[i];
+  bus_node_w.assign(bus_node_start_w[n_buses], {0, 0});
+  std::vector<size_t> fill(bus_node_start_w.begin(), bus_node_start_w.end() - 1);
   for (size_t bi = 0; bi < nodes_.size(); ++bi)
-    for (size_t k = 0; k < nodes_[bi].count; ++k) bus_node_[fill[nodes_[bi].bus[k]]++] = {bi, k};
+    for (size_t k = 0; k < nodes_[bi].count; ++k) bus_node_w[fill[nodes_[bi].bus[k]]++] = {bi, k};
   auto at = [&](size_t bus) {
     return std::vector<std::pair<size_t, size_t>>(
-        bus_node_.begin() + long(bus_node_start_[bus]),
-        bus_node_.begin() + long(bus_node_start_[bus + 1]));
+        bus_node_w.begin() + long(bus_node_start_w[bus]),
+        bus_node_w.begin() + long(bus_node_start_w[bus + 1]));
   };
   std::vector<std::vector<uint8_t>> consumed(nodes_.size());  // per block: instance × output
   for (size_t bi = 0; bi < nodes_.size(); ++bi)
@@ -232,8 +241,8 @@ void System::WireInputs(size_t n_buses) {
             if (name != out.name) continue;
             const std::string here = std::string(o.model->id) + " on layer '" + o.layer + "'";
             if (!found.empty())
-              throw Error("bus " + bus_ids_[b.bus[k]] + ": input '" + name + "' of " + b.model->id +
-                          " matches the outputs of both " + found + " and " + here);
+              throw Error("bus " + bus_ids_w[b.bus[k]] + ": input '" + name + "' of " +
+                          b.model->id + " matches the outputs of both " + found + " and " + here);
             found = here;
             input_src[k * b.ni + j] = static_cast<long>(o.var0 + ok * o.nv + out.var);
             input_dot[k * b.ni + j] = out.derivative != 0;
@@ -257,14 +266,32 @@ void System::WireInputs(size_t n_buses) {
     for (size_t k = 0; k < b.count; ++k)
       for (uint32_t q = 0; q < b.layout.n_outputs; ++q)
         if (!consumed[bi][k * b.layout.n_outputs + q])
-          throw Error("bus " + bus_ids_[b.bus[k]] + ": the output '" + b.layout.outputs[q].name +
+          throw Error("bus " + bus_ids_w[b.bus[k]] + ": the output '" + b.layout.outputs[q].name +
                       "' of " + b.model->id + " (layer '" + b.layer +
                       "') reaches nothing: no other node at this bus has an input '" +
                       b.layout.outputs[q].name + "'");
   }
 }
 
+void System::EnsureScratch() {
+  if (scratch_ready_) return;
+  for (NodeBlock& b : nodes_) {
+    b.inputs.assign(b.count * b.ni, 0.0);
+    b.d_in.assign(b.count * b.nv * b.ni, 0.0);
+  }
+  for (EdgeBlock& e : edges_) {
+    const size_t w = 2 * e.nq;
+    e.pots.assign(e.count * w, 0.0);
+    e.flows.assign(e.count * w, 0.0);
+    e.d.assign(e.count * w * w, 0.0);
+  }
+  dy_.assign(contrib_row_.size(), 0.0);
+  dyp_.assign(contrib_row_.size(), 0.0);
+  scratch_ready_ = true;
+}
+
 void System::GatherInputs(NodeBlock& b, const double* y, const double* yp) {
+  EnsureScratch();
   for (size_t k = 0; k < b.count; ++k)
     for (size_t j = 0; j < b.ni; ++j) {
       const long src = b.input_src[k * b.ni + j];
@@ -372,7 +399,7 @@ bool System::LineInService(size_t l) const {
 }
 
 void System::UpdateService() {
-  differential_ = declared_differential_;
+  differential_ = declared_differential_.get();
   for (NodeBlock& b : nodes_) {
     b.out.clear();
     for (size_t k = 0; k < b.count; ++k) {
@@ -394,6 +421,7 @@ void System::UpdateService() {
 }
 
 int System::Residual(double t, const double* y, const double* yp, double* res) {
+  EnsureScratch();
   for (NodeBlock& b : nodes_) {
     GatherInputs(b, y, yp);
     kron_batch batch{sizeof(kron_batch), b.count,     b.params.data(),
@@ -409,6 +437,7 @@ int System::Residual(double t, const double* y, const double* yp, double* res) {
 }
 
 int System::Jacobian(double t, const double* y, const double* yp) {
+  EnsureScratch();
   for (NodeBlock& b : nodes_) {
     GatherInputs(b, y, yp);
     kron_batch batch{sizeof(kron_batch), b.count,     b.params.data(),
@@ -444,6 +473,7 @@ int System::Jacobian(double t, const double* y, const double* yp) {
 }
 
 void System::LineFlows(const double* y, double* flow) {
+  EnsureScratch();
   for (EdgeBlock& e : edges_) {
     if (e.layer != "electrical") continue;
     EvaluateEdges(e, 0.0, y, false);
@@ -452,6 +482,7 @@ void System::LineFlows(const double* y, double* flow) {
 }
 
 void System::BusInjections(const double* y, double* p_e) {
+  EnsureScratch();
   std::fill(p_e, p_e + bus_ids_.size(), 0.0);
   for (EdgeBlock& e : edges_) {
     if (e.layer != "electrical") continue;

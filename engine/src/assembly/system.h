@@ -156,7 +156,7 @@ class System {
 
   /// The state with every port potential at its nominal value and all else 0: the
   /// flat start.
-  const std::vector<double>& nominal_state() const { return nominal_; }
+  const std::vector<double>& nominal_state() const { return nominal_.get(); }
 
   /// "theta of kron.inverter.droop at bus 712".
   std::string VariableName(size_t k) const;
@@ -167,9 +167,9 @@ class System {
   const std::vector<double>& dy() const { return dy_; }
   const std::vector<double>& dyp() const { return dyp_; }
   const std::vector<uint8_t>& differential() const { return differential_; }
-  const std::vector<uint8_t>& angle() const { return angle_; }
-  const std::vector<long>& bus_of_variable() const { return var_bus_; }
-  const std::vector<long>& bus_potential() const { return bus_pot_; }
+  const std::vector<uint8_t>& angle() const { return angle_.get(); }
+  const std::vector<long>& bus_of_variable() const { return var_bus_.get(); }
+  const std::vector<long>& bus_potential() const { return bus_pot_.get(); }
 
   std::vector<NodeBlock>& nodes() { return nodes_; }
   const std::vector<NodeBlock>& nodes() const { return nodes_; }
@@ -203,23 +203,29 @@ class System {
                    double* d_in);
   int EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, double* d);
   int EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian);
+  // Allocates the evaluation scratch (inputs, edge potentials and flows, the Jacobian's
+  // contributions) on the first evaluation: a study's own state never evaluates, so it
+  // and the contexts copied from it before they run hold none.
+  void EnsureScratch();
 
   size_t n_ = 0;
   bool linear_edges_ = false;
+  bool scratch_ready_ = false;
   std::vector<NodeBlock> nodes_;
   std::vector<EdgeBlock> edges_;
   Shared<long> contrib_row_, contrib_col_;
   std::vector<double> dy_, dyp_;
-  std::vector<uint8_t> differential_, angle_;
-  std::vector<double> nominal_;
-  std::vector<uint8_t> declared_differential_;       // as the models declare them
-  std::vector<size_t> bus_node_start_;               // nodes at each bus (CSR) ...
-  std::vector<std::pair<size_t, size_t>> bus_node_;  // ... as (block, instance)
-  std::vector<long> var_bus_, var_block_;
-  std::vector<long> bus_pot_;                      // θ variable of each bus
-  std::vector<long> line_block_, line_instance_;   // edge block and instance of each line
-  std::vector<size_t> bus_line_start_, bus_line_;  // lines at each bus (CSR)
-  std::vector<std::string> bus_ids_;
+  std::vector<uint8_t> differential_;
+  Shared<uint8_t> angle_;
+  Shared<double> nominal_;
+  Shared<uint8_t> declared_differential_;       // as the models declare them
+  Shared<size_t> bus_node_start_;               // nodes at each bus (CSR) ...
+  Shared<std::pair<size_t, size_t>> bus_node_;  // ... as (block, instance)
+  Shared<long> var_bus_, var_block_;
+  Shared<long> bus_pot_;                      // θ variable of each bus
+  Shared<long> line_block_, line_instance_;   // edge block and instance of each line
+  Shared<size_t> bus_line_start_, bus_line_;  // lines at each bus (CSR)
+  Shared<std::string> bus_ids_;
   FiniteDifferenceScratch fd_;
 };
 
