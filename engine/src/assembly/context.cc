@@ -26,7 +26,7 @@ Context::~Context() = default;
 
 const Scenario& Context::scenario() const { return study_->scenario(); }
 const Network& Context::network() const { return study_->network(); }
-const Topology& Context::topology() const { return state_->topology; }
+const Topology& Context::topology() const { return *state_->topology; }
 size_t Context::size() const { return state_->system.size(); }
 assembly::System& Context::system() { return state_->system; }
 const assembly::System& Context::system() const { return state_->system; }
@@ -146,7 +146,7 @@ void Context::SetLineInService(size_t line, bool on) {
   sys.SetLineInService(line, on);
   std::vector<uint8_t> in_service(network().lines.size());
   for (size_t i = 0; i < in_service.size(); ++i) in_service[i] = sys.LineInService(i);
-  state_->topology = AnalyzeTopology(network(), in_service);
+  state_->topology = std::make_shared<const Topology>(AnalyzeTopology(network(), in_service));
 }
 
 }  // namespace kron

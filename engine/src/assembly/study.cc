@@ -257,7 +257,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
   s.network = std::move(network);
   auto state = std::make_unique<Context::State>();
   assembly::System& system = state->system;
-  state->topology = AnalyzeTopology(s.network);
+  state->topology = std::make_shared<const Topology>(AnalyzeTopology(s.network));
   const Network& net = s.network;
   const size_t n_buses = net.buses.size();
   const io::BusNames names(net);  // what node parameter rules may name
@@ -295,7 +295,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
       throw Error(sc.path + ": bus '" + net.buses[b].id +
                   "' has no node model; add a [[node]] "
                   "block that selects it (select = \"rest\" takes every remaining bus)");
-  const std::vector<size_t>& dfs = state->topology.dfs_position;
+  const std::vector<size_t>& dfs = state->topology->dfs_position;
 
   // Node blocks: one per [[node]] entry, in scenario order.
   auto& blocks = system.nodes();
@@ -370,7 +370,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
   }
   // Communication layers: generated over their participants, or read from a file.
   for (const LayerBlock& lb : sc.layers) {
-    const std::vector<Line> links = assembly::LayerLinks(lb, net, state->topology);
+    const std::vector<Line> links = assembly::LayerLinks(lb, net, *state->topology);
     const std::string element = (lb.graph == "file" ? lb.file : lb.where) + ": link ";
     system.edges().push_back(BuildEdges(registry, lb.model, lb.params, lb.where, lb.name, links,
                                         net, element, dfs, &s.layouts));

@@ -20,7 +20,8 @@ namespace kron {
 
 struct Context::State {
   assembly::System system;
-  Topology topology;
+  // Shared with the study until a line event changes it.
+  std::shared_ptr<const Topology> topology;
 };
 
 struct Study::Impl {
