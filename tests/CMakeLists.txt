@@ -38,7 +38,8 @@ add_executable(kron_tests
   matpower_test.cc
   graphml_test.cc
   opendss_test.cc
-  theory_dispatch_test.cc)
+  theory_dispatch_test.cc
+  sdk_dual_test.cc)
 target_include_directories(kron_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_SOURCE_DIR}/plugins)
 target_link_libraries(kron_tests PRIVATE kron::engine GTest::gtest_main Eigen3::Eigen)
 target_compile_definitions(kron_tests PRIVATE
@@ -65,3 +66,10 @@ add_test(NAME python_module
 set_tests_properties(python_module PROPERTIES
   ENVIRONMENT "PYTHONPATH=${KRON_PYTHON_DIR};KRON_TEST_SOURCE_DIR=${CMAKE_SOURCE_DIR};KRON_TEST_BINARY=$<TARGET_FILE:kron>"
   TIMEOUT 600)
+
+# A function without a derivative, called on a dual number, is a compile error that says so.
+add_test(NAME sdk_not_differentiable_is_a_compile_error
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${CMAKE_SOURCE_DIR}/engine/include
+                 ${CMAKE_CURRENT_SOURCE_DIR}/sdk_not_differentiable.cc)
+set_tests_properties(sdk_not_differentiable_is_a_compile_error PROPERTIES
+  PASS_REGULAR_EXPRESSION "kron::sdk::floor is not provided for dual numbers")

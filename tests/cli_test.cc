@@ -153,6 +153,10 @@ TEST(Cli, PluginsListAndCheck) {
   for (const char* s :
        {"kron.inverter.droop 1.0.0", "kron.load.constant_power", "kron.line.inductive", "pu*s/rad"})
     EXPECT_NE(list.out.find(s), std::string::npos) << s;
+  // Outputs with their gains: the integral controller's u = −p, DAPI's u = −D z.
+  for (const char* s : {"output   u [pu] = −p\n", "output   u [pu] = −D·z\n",
+                        "output   omega [rad/s] = d/dt theta\n"})
+    EXPECT_NE(list.out.find(s), std::string::npos) << s;
   const KronRun ok = Kron("plugins check kron.line.inductive");
   EXPECT_EQ(ok.code, 0) << ok.out;
   EXPECT_NE(ok.out.find("worst entry error"), std::string::npos);

@@ -3,6 +3,7 @@
 #include "kron/engine/scenario.h"
 
 #include "kron/engine/error.h"
+#include "kron/engine/steady_state.h"
 #include "kron/engine/study.h"
 #include "test_util.h"
 
@@ -186,6 +187,41 @@ TEST(ScenarioErrors, MissingNetworkFile) {
   TempDir dir;
   ExpectError([&] { BuildStudy(DroopScenario(dir, "nowhere.json")); },
               {"nowhere.json", "cannot open network file"});
+}
+
+}  // namespace
+}  // namespace kron
+
+namespace kron {
+namespace {
+
+// kLayer "electrical" is a constraint, any other value only a suggestion: the integral
+// controller (kLayer "control") works on a layer the scenario names "secondary", with the
+// same steady state; a device cannot leave the electrical layer, nor a controller enter it.
+TEST(Layers, OnlyTheElectricalLayerIsAConstraint) {
+  test::TempDir dir;
+  auto on = [&](const std::string& layer, const std::string& model,
+                const std::string& params = "k = 1.0\nepsilon = 0.5\n") {
+    return test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+                               "[[node]]\nlayer = \"" + layer + "\"\nmodel = \"" + model +
+                                   "\"\nselect = \"sources\"\n" + params);
+  };
+  const double control =
+      SolveSteadyState(*test::BuildStudy(on("control", "kron.secondary.integral"))).omega[0];
+  const double secondary =
+      SolveSteadyState(*test::BuildStudy(on("secondary", "kron.secondary.integral"))).omega[0];
+  EXPECT_EQ(control, secondary);
+  test::ExpectError(
+      [&] { test::BuildStudy(on("secondary", "kron.inverter.droop", "D = 1.0\nP_star = 0.0\n")); },
+      {"scenario.toml:", "kron.inverter.droop", "has an electrical port",
+       "cannot be placed on layer 'secondary'"});
+  test::ExpectError(
+      [&] {
+        test::BuildStudy(dir.File(
+            "s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + test::Ieee37() +
+                          "\"\n[[node]]\nmodel = \"kron.secondary.integral\"\nselect = \"all\"\n"));
+      },
+      {"s.toml:", "needs exactly one port on layer 'electrical'"});
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 // Without leak the frequency is restored exactly (and the equilibrium is a family,
 // Lemma 4.1, so there is no single steady state to solve for).
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "kron/engine/simulation.h"
 #include "kron/engine/steady_state.h"
@@ -114,9 +116,17 @@ TEST(IntegralControl, PureIntegralRestoresTheFrequency) {
   auto study = test::BuildStudy(p);
   // A family of equilibria (Lemma 4.1): no single steady state to solve for.
   test::ExpectError([&] { SolveSteadyState(*study); }, {"not unique", "Lemma 4.1"});
-  const SimulationResult r = Simulate(*study);
+  const SimulationResult r = test::SimulateInto(*study, dir.Path("out"));
   ASSERT_TRUE(r.ok) << r.error;
   for (double w : r.omega) EXPECT_LE(std::abs(w), 1e-8);
+  // Γ is not defined at t = 0, and the run says why instead of printing NaN.
+  EXPECT_TRUE(std::isnan(r.feasibility.gamma));
+  const std::string why = DescribeFeasibility(*study, r.feasibility);
+  for (const char* part : {"Γ is not defined at t = 0", "not unique", "Lemma 4.1"})
+    EXPECT_NE(why.find(part), std::string::npos) << why;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir.Path("out/summary.json")));
+  EXPECT_TRUE(j["gamma_initial"].is_null());
+  EXPECT_NE(j["gamma_undefined"].get<std::string>().find("Lemma 4.1"), std::string::npos);
   // The loads are still served: the inverters together carry the whole load.
   double supplied = 0;
   for (size_t b : Sources(study->network())) supplied += r.p_e[b];

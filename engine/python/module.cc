@@ -65,7 +65,7 @@ py::array_t<double> Owning(std::vector<double>&& v, size_t rows, size_t cols = 0
 
 // ---- Network from Python: columns (a mapping of name -> sequence) or a list of dicts.
 
-// Column `key` of `table` (argument `arg`) as doubles, `n` long.
+// A column (argument `arg`) as doubles, `n` long.
 std::vector<double> NumberColumn(const py::handle& values, const std::string& arg, size_t n) {
   py::array_t<double, py::array::c_style | py::array::forcecast> a;
   try {
@@ -128,8 +128,7 @@ double RowNumber(const py::handle& v, const std::string& arg) {
   }
 }
 
-// Rows: a list of dicts, each with the keys of one bus or line ("id" / "from", "to" as
-// ids; numbers otherwise); `number(key, value, arg)` takes each numeric key.
+// Rows: calls row(dict, "buses[i]", i) for each dict of the list (one bus or line).
 template <class F>
 void ForEachRow(const py::object& table, const std::string& arg, F&& row) {
   size_t i = 0;
@@ -386,6 +385,23 @@ py::list PluginList() {
     d["kind"] = m.kind == KRON_MODEL_NODE ? "node" : "edge";
     d["library"] = info.library;
     d["params"] = params;
+    // What it declares when bound: its variables and outputs (with their formulas).
+    py::list vars, outputs;
+    try {
+      const BoundModel bound(m, "bind");
+      const kron_layout& l = bound.layout();
+      for (uint32_t k = 0; k < l.n_vars; ++k) vars.append(l.vars[k].name);
+      for (uint32_t k = 0; k < l.n_outputs; ++k) {
+        py::dict o;
+        o["name"] = l.outputs[k].name, o["unit"] = l.outputs[k].unit;
+        o["formula"] = OutputFormula(m, l, l.outputs[k]);
+        outputs.append(o);
+      }
+    } catch (const Error& e) {
+      d["bind_error"] = e.what();
+    }
+    d["variables"] = vars;
+    d["outputs"] = outputs;
     out.append(d);
   }
   return out;

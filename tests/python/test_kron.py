@@ -109,6 +109,16 @@ def test_network_rows_as_dicts_and_extra_attributes():
     assert net.num_lines == 1 and net.lines["r"][0] == pytest.approx(0.01)
 
 
+def test_network_from_data_frames():
+    pandas = pytest.importorskip("pandas")
+    buses = pandas.DataFrame({"id": ["A", "L", "B"], "p_load": [0.0, 0.9, 0.0],
+                              "rating": [1.0, 0.0, 0.5], "E": [1.0, 1.0, 1.0]})
+    lines = pandas.DataFrame({"from": ["A", "L"], "to": ["L", "B"], "x": [0.1, 0.2]})
+    net = kron.Network(buses=buses, lines=lines)
+    study = kron.Study(net, kron.Scenario.parse(DROOP))
+    assert study.steady()["omega_sync"][0] == pytest.approx((0.75 - 0.9) / 1.5, abs=1e-12)
+
+
 def test_a_parameter_override_is_for_one_run():
     study = kron.Study(PRIMARY)
     base = study.steady()["omega_sync"][0]
@@ -204,6 +214,9 @@ def test_plugins_are_listed_and_a_bad_one_is_refused(tmp_path):
     assert {"kron.inverter.droop", "kron.secondary.dapi", "kron.line.ac"} <= ids
     droop = next(m for m in kron.plugins() if m["id"] == "kron.inverter.droop")
     assert "D" in [p["name"] for p in droop["params"]]
+    assert droop["variables"] == ["theta"]
+    dapi = next(m for m in kron.plugins() if m["id"] == "kron.secondary.dapi")
+    assert {"name": "u", "unit": "pu", "formula": "−D·z"} in dapi["outputs"]
     fake = tmp_path / "libfake.so"
     fake.write_text("not a library")
     with pytest.raises(kron.Error, match="libfake.so: cannot load the plugin"):

@@ -46,8 +46,8 @@ int PluginsList(const Common& c) {
       std::printf("    input    %s [%s]: %s\n", l.inputs[k].name, l.inputs[k].unit,
                   l.inputs[k].doc);
     for (uint32_t k = 0; k < l.n_outputs; ++k)
-      std::printf("    output   %s [%s] = %s%s\n", l.outputs[k].name, l.outputs[k].unit,
-                  l.outputs[k].derivative ? "d/dt " : "", l.vars[l.outputs[k].var].name);
+      std::printf("    output   %s [%s] = %s\n", l.outputs[k].name, l.outputs[k].unit,
+                  OutputFormula(m, l, l.outputs[k]).c_str());
     for (uint32_t k = 0; l.event && k < l.n_targets; ++k)
       std::printf("    sets     %s of the other nodes at its bus: %s\n", l.targets[k].param,
                   l.targets[k].doc);

@@ -150,7 +150,8 @@ std::string SummaryJson(const Study& study, const SimulationResult& r) {
   j["t_end"] = study.scenario().solver.t_end;
   j["t_reached"] = r.t_reached;
   j["omega_sync_initial"] = r.omega_sync;
-  j["gamma_initial"] = r.feasibility.gamma;
+  j["gamma_initial"] = r.feasibility.gamma;  // null when not defined, with the reason:
+  if (!r.feasibility.undefined.empty()) j["gamma_undefined"] = r.feasibility.undefined;
   j["warnings"] = r.warnings;
   auto layers = [](const std::vector<LayerSummary>& ls, bool with_lambda2) {
     Json a = Json::array();

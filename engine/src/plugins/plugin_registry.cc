@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstddef>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -32,6 +34,22 @@ PluginRegistry::PluginRegistry() = default;
 PluginRegistry::~PluginRegistry() {
   models_.clear();
   libraries_.clear();
+}
+
+std::string OutputFormula(const kron_model& m, const kron_layout& l, const kron_output_spec& o) {
+  std::string f;
+  const bool has_gain = o.struct_size >= offsetof(kron_output_spec, gain_param) + sizeof(int32_t);
+  const double gain = has_gain ? o.gain : 1.0;
+  if (gain == -1.0) {
+    f = "−";
+  } else if (gain != 1.0) {
+    char g[32];
+    std::snprintf(g, sizeof g, "%g·", gain);
+    f = g;
+  }
+  if (has_gain && o.gain_param >= 0 && uint32_t(o.gain_param) < m.n_params)
+    f += std::string(m.params[o.gain_param].name) + "·";
+  return f + (o.derivative ? "d/dt " : "") + l.vars[o.var].name;
 }
 
 std::string EnginePluginDirectory() {
@@ -144,7 +162,8 @@ BoundModel::BoundModel(const kron_model& m, const std::string& where)
     throw Error(where + ": " + m.id + " refused to bind: " + err);
   auto copy = [&](const auto* array, size_t count, auto* out, const char* what) {
     if (!plugins::CopyAbiArray(array, count, out))
-      throw Error(where + ": " + m.id + ": its " + what + " table is missing or older than ABI 1.0");
+      throw Error(where + ": " + m.id + ": its " + what +
+                  " table is missing or older than ABI 1.0");
     return out->data();
   };
   Arrays& a = *arrays_;

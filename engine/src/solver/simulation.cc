@@ -315,8 +315,9 @@ SimulationResult Simulate(const Study& study, Context& context,
     timed(&res.stats.steady_s, [&] {
       try {
         res.feasibility = steady_solver->Check(0.0);
-      } catch (const NonUniqueSteadyState&) {
+      } catch (const NonUniqueSteadyState& e) {
         res.feasibility.gamma = std::nan("");
+        res.feasibility.undefined = e.what();
       }
     });
   }

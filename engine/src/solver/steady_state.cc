@@ -160,6 +160,9 @@ int Newton(ShiftedSystem& s, solver::KluSolver& klu, std::vector<double>& x, con
 }  // namespace
 
 std::string DescribeFeasibility(const Study& study, const Feasibility& f) {
+  if (std::isnan(f.gamma))
+    return "Γ is not defined at t = 0" + (f.undefined.empty() ? "" : ": " + f.undefined) +
+           "; the run integrates without the test";
   std::string s = "Γ = " + Num(f.gamma);
   if (f.binding_line >= 0)
     s += " (binding line " + study.network().LineName(f.binding_line) + ": ξ = " + Num(f.flow) +

@@ -81,6 +81,11 @@ class PluginRegistry {
 /// that loaded the engine is: the kron command, an embedding program, Python.
 std::string EnginePluginDirectory();
 
+/// What an output of a bound model is: "d/dt theta", "−p", "−D·z", "2·k·x" (its gain,
+/// the parameter that multiplies it, and the variable or its derivative).
+std::string OutputFormula(const kron_model& model, const kron_layout& layout,
+                          const kron_output_spec& output);
+
 /// Reads the ABI note (".note.kron") from a plugin file without loading it.
 /// Returns false with a reason when the file is not an ELF shared object or has no
 /// note; otherwise sets *major and *minor.

@@ -40,6 +40,8 @@ struct Feasibility {
   double flow = 0.0;       ///< ξ on that line, pu (from → to)
   double capacity = 0.0;   ///< a_ij of that line, pu
   bool exact = true;       ///< false on meshed networks (DC approximation)
+  /// Why Γ is not defined (gamma NaN): a flat start whose equilibria are not unique.
+  std::string undefined;
 };
 
 struct SteadyState {

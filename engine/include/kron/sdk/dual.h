@@ -6,6 +6,12 @@
 /// the number of independent quantities of one instance (its variables, their time
 /// derivatives and its inputs). Dual<N> carries the value and the N partial
 /// derivatives:  f(a + b ε) = f(a) + f'(a) b ε,  ε² = 0.
+///
+/// Differentiable: + − * / (with doubles on either side), sin cos tan asin acos atan
+/// atan2 sinh cosh tanh exp expm1 log log1p log10 log2 sqrt cbrt pow (double or dual
+/// exponent) hypot abs fabs; call them unqualified or as kron::sdk::f, not std::f. The functions without
+/// a useful derivative (floor, ceil, round, trunc, fmod, erf, ...) are a compile error
+/// that names this list.
 #ifndef KRON_SDK_DUAL_H_
 #define KRON_SDK_DUAL_H_
 
@@ -152,15 +158,125 @@ Dual<N> tanh(const Dual<N>& a) {
   return Chain(a, t, 1.0 - t * t);
 }
 
+template <int N>
+Dual<N> tan(const Dual<N>& a) {
+  const double t = std::tan(a.v);
+  return Chain(a, t, 1.0 + t * t);
+}
+template <int N>
+Dual<N> asin(const Dual<N>& a) {
+  return Chain(a, std::asin(a.v), 1.0 / std::sqrt(1.0 - a.v * a.v));
+}
+template <int N>
+Dual<N> acos(const Dual<N>& a) {
+  return Chain(a, std::acos(a.v), -1.0 / std::sqrt(1.0 - a.v * a.v));
+}
+template <int N>
+Dual<N> atan(const Dual<N>& a) {
+  return Chain(a, std::atan(a.v), 1.0 / (1.0 + a.v * a.v));
+}
+template <int N>
+Dual<N> sinh(const Dual<N>& a) {
+  return Chain(a, std::sinh(a.v), std::cosh(a.v));
+}
+template <int N>
+Dual<N> cosh(const Dual<N>& a) {
+  return Chain(a, std::cosh(a.v), std::sinh(a.v));
+}
+template <int N>
+Dual<N> log1p(const Dual<N>& a) {
+  return Chain(a, std::log1p(a.v), 1.0 / (1.0 + a.v));
+}
+template <int N>
+Dual<N> log10(const Dual<N>& a) {
+  return Chain(a, std::log10(a.v), 1.0 / (a.v * std::log(10.0)));
+}
+template <int N>
+Dual<N> log2(const Dual<N>& a) {
+  return Chain(a, std::log2(a.v), 1.0 / (a.v * std::log(2.0)));
+}
+template <int N>
+Dual<N> cbrt(const Dual<N>& a) {
+  const double c = std::cbrt(a.v);
+  return Chain(a, c, 1.0 / (3.0 * c * c));
+}
+template <int N>
+Dual<N> expm1(const Dual<N>& a) {
+  return Chain(a, std::expm1(a.v), std::exp(a.v));
+}
+/// |a|, with the derivative sign(a) (0 at a = 0).
+template <int N>
+Dual<N> abs(const Dual<N>& a) {
+  return Chain(a, std::abs(a.v), a.v > 0 ? 1.0 : a.v < 0 ? -1.0 : 0.0);
+}
+template <int N>
+Dual<N> fabs(const Dual<N>& a) {
+  return abs(a);
+}
+template <int N>
+Dual<N> pow(const Dual<N>& a, const Dual<N>& b) {
+  return exp(b * log(a));
+}
+/// atan2(y, x), the angle of (x, y): d = (x dy − y dx) / (x² + y²).
+template <int N>
+Dual<N> atan2(const Dual<N>& y, const Dual<N>& x) {
+  const double r2 = x.v * x.v + y.v * y.v;
+  Dual<N> r(std::atan2(y.v, x.v));
+  for (int k = 0; k < N; ++k) r.d[k] = (x.v * y.d[k] - y.v * x.d[k]) / r2;
+  return r;
+}
+template <int N>
+Dual<N> hypot(const Dual<N>& a, const Dual<N>& b) {
+  return sqrt(a * a + b * b);
+}
+
+// Functions without a (useful) derivative: calling one on a dual number is a compile
+// error that says so, not a page of failed overloads.
+#define KRON_SDK_NOT_DIFFERENTIABLE(f)                                                          \
+  template <int N, class... Rest>                                                               \
+  Dual<N> f(const Dual<N>&, const Rest&...) {                                                   \
+    static_assert(N < 0, "kron::sdk::" #f                                                       \
+                         " is not provided for dual numbers (the Jacobian's scalar type): "     \
+                         "the differentiable functions are + - * /, sin cos tan asin acos atan " \
+                         "atan2 sinh cosh tanh exp expm1 log log1p log10 log2 sqrt cbrt pow hypot abs fabs; "   \
+                         "see docs/plugin-guide.md");                                           \
+    return {};                                                                                  \
+  }
+KRON_SDK_NOT_DIFFERENTIABLE(floor)
+KRON_SDK_NOT_DIFFERENTIABLE(ceil)
+KRON_SDK_NOT_DIFFERENTIABLE(round)
+KRON_SDK_NOT_DIFFERENTIABLE(trunc)
+KRON_SDK_NOT_DIFFERENTIABLE(fmod)
+KRON_SDK_NOT_DIFFERENTIABLE(erf)
+KRON_SDK_NOT_DIFFERENTIABLE(erfc)
+KRON_SDK_NOT_DIFFERENTIABLE(tgamma)
+KRON_SDK_NOT_DIFFERENTIABLE(lgamma)
+#undef KRON_SDK_NOT_DIFFERENTIABLE
+
 // The same names for plain doubles, so that templated code can call kron::sdk::sin
 // (or `using namespace kron::sdk`) whatever its scalar type.
 inline double sin(double a) { return std::sin(a); }
 inline double cos(double a) { return std::cos(a); }
+inline double tan(double a) { return std::tan(a); }
+inline double asin(double a) { return std::asin(a); }
+inline double acos(double a) { return std::acos(a); }
+inline double atan(double a) { return std::atan(a); }
+inline double atan2(double y, double x) { return std::atan2(y, x); }
+inline double sinh(double a) { return std::sinh(a); }
+inline double cosh(double a) { return std::cosh(a); }
+inline double tanh(double a) { return std::tanh(a); }
 inline double exp(double a) { return std::exp(a); }
+inline double expm1(double a) { return std::expm1(a); }
 inline double log(double a) { return std::log(a); }
+inline double log1p(double a) { return std::log1p(a); }
+inline double log10(double a) { return std::log10(a); }
+inline double log2(double a) { return std::log2(a); }
+inline double cbrt(double a) { return std::cbrt(a); }
 inline double sqrt(double a) { return std::sqrt(a); }
 inline double pow(double a, double p) { return std::pow(a, p); }
-inline double tanh(double a) { return std::tanh(a); }
+inline double hypot(double a, double b) { return std::hypot(a, b); }
+inline double abs(double a) { return std::abs(a); }
+inline double fabs(double a) { return std::fabs(a); }
 
 /// The value part of a scalar, for code templated on double or Dual.
 inline double Value(double x) { return x; }
