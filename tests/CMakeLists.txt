@@ -73,3 +73,8 @@ add_test(NAME sdk_not_differentiable_is_a_compile_error
                  ${CMAKE_CURRENT_SOURCE_DIR}/sdk_not_differentiable.cc)
 set_tests_properties(sdk_not_differentiable_is_a_compile_error PROPERTIES
   PASS_REGULAR_EXPRESSION "kron::sdk::floor is not provided for dual numbers")
+
+# The IEEE 37 studies' every output, byte for byte (tests/golden/ieee37_outputs.sha256).
+add_test(NAME golden_outputs_ieee37
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden_outputs.sh $<TARGET_FILE:kron>)
+set_tests_properties(golden_outputs_ieee37 PROPERTIES TIMEOUT 300)
