@@ -55,6 +55,7 @@ add_library(kron_engine SHARED
   src/solver/simulation.cc
   src/solver/analysis.cc
   src/solver/recording.cc
+  src/solver/consistent_start.cc
   src/solver/testkit.cc
   src/io/reports.cc)
 add_library(kron::engine ALIAS kron_engine)

@@ -28,6 +28,7 @@ add_executable(kron_tests
   context_test.cc
   library_test.cc
   record_test.cc
+  reinit_test.cc
   theory_integral_test.cc
   theory_dapi_test.cc
   theory_events_test.cc

@@ -111,5 +111,63 @@ TEST(Context, OfAnotherStudyIsRefused) {
   test::ExpectError([&] { Simulate(*one, context); }, {"the context was made for another study"});
 }
 
+// A run's own parameters feed its supervisors' first step: a tertiary's cost changed in
+// the context sets that unit's droop D = β/α at t = 0 of the run.
+TEST(Context, SupervisorsStartOnTheRunsParameters) {
+  const std::string path = std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee37/economic.toml";
+  Scenario sc = ReadScenario(path);
+  sc.solver.t_end = 0.5;  // before the first re-dispatch and the scenario's events
+  sc.events.clear();
+  auto study = Study::Build(sc, test::Plugins());
+  const size_t dg799 = study->network().BusIndex("DG799", "");
+  double d = 0;
+  ASSERT_TRUE(study->NodeParam(dg799, "D", &d));
+  EXPECT_DOUBLE_EQ(d, 0.15 / 1.0);
+  Context run(*study);
+  run.SetNodeParam(dg799, "alpha", 4.0, "tertiary");
+  ASSERT_TRUE(Simulate(*study, run).ok);
+  run.NodeParam(dg799, "D", &d);
+  EXPECT_DOUBLE_EQ(d, 0.15 / 4.0);
+  study->NodeParam(dg799, "D", &d);
+  EXPECT_DOUBLE_EQ(d, 0.15 / 1.0);  // the study keeps its own
+}
+
+// Events start from the context's switching state: a line the context has open can be
+// reclosed, and tripping it again is refused.
+TEST(Context, EventsStartFromTheContextsState) {
+  TempDir dir;
+  auto study = test::BuildStudy(
+      test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+                          "[[event]]\nt = 0.5\naction = \"reclose\"\nline = [\"702\", \"713\"]\n"
+                          "[solver]\nt_end = 1\n"));
+  const Network& net = study->network();
+  size_t line = 0;
+  for (size_t l = 0; l < net.lines.size(); ++l)
+    if (net.LineName(l) == "702–713" || net.LineName(l) == "713–702") line = l;
+  // From the study's own state (every line closed) the reclose changes nothing: refused.
+  test::ExpectError([&] { Simulate(*study); }, {"reclose", "is already closed"});
+  Context open(*study);
+  open.SetLineInService(line, false);
+  EXPECT_EQ(open.topology().n_islands, 2u);
+  const SimulationResult r = Simulate(*study, open);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.n_islands, 1u);
+  EXPECT_EQ(open.topology().n_islands, 1u);
+}
+
+// The final islands come with the result (kron simulate prints a frequency per island).
+TEST(Context, TheResultHasTheFinalIslands) {
+  TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(
+      dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+      "[[event]]\nt = 0.5\naction = \"trip\"\nline = [\"702\", \"713\"]\n[solver]\nt_end = 1\n"));
+  const SimulationResult r = Simulate(*study);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.n_islands, 2u);
+  EXPECT_EQ(study->topology().n_islands, 1u);
+  const size_t a = study->network().BusIndex("713", ""), b = study->network().BusIndex("799", "");
+  EXPECT_NE(r.island[a], r.island[b]);
+}
+
 }  // namespace
 }  // namespace kron

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "kron/engine/error.h"
 #include "kron/engine/simulation.h"
 #include "test_util.h"
 
@@ -120,6 +121,23 @@ TEST(Observer, ThatThrowsStopsTheRunAndTheRowsStay) {
   const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir.Path("out/summary.json")));
   EXPECT_EQ(j["status"], "failed");
   EXPECT_NE(j["error"].get<std::string>().find("enough rows"), std::string::npos);
+}
+
+// An observer that cannot start refuses the run; those started before it finish, failed.
+struct NoStart : Observer {
+  void Start(const Study&, const RecordLayout&) override { throw Error("cannot write there"); }
+};
+
+TEST(Observer, ThatCannotStartRefusesTheRun) {
+  TempDir dir;
+  auto study = test::BuildStudy(StepScenario(dir));
+  Recorder first;
+  NoStart refuses;
+  test::ExpectError([&] { Simulate(*study, {&first, &refuses}); }, {"cannot write there"});
+  EXPECT_EQ(first.started, 1);
+  EXPECT_EQ(first.finished, 1);
+  EXPECT_FALSE(first.finished_ok);
+  EXPECT_TRUE(first.rows.empty());
 }
 
 }  // namespace

@@ -33,10 +33,10 @@ namespace {
 // The plugins every study of this process binds to: KRON_PLUGIN_PATH, the engine's own
 // plugin folder, and what load_plugin adds.
 struct Plugins {
-  std::mutex mutex;
+  std::recursive_mutex mutex;  // held while the registry is read or changed
   std::unique_ptr<PluginRegistry> registry;
   PluginRegistry& Get() {
-    std::lock_guard<std::mutex> lock(mutex);
+    std::lock_guard<std::recursive_mutex> lock(mutex);
     if (!registry) {
       registry = std::make_unique<PluginRegistry>();
       registry->LoadDefault();
@@ -314,6 +314,7 @@ Context WithParams(const Study& study, const py::object& params) {
         throw Error("params: no node at bus " + bus_id + " has a parameter '" + name + "'");
     }
   }
+  context.StartSupervisors();  // what they set follows the changed parameters
   return context;
 }
 
@@ -357,6 +358,8 @@ py::dict RunSimulation(const PyStudy& s, const py::object& params, bool check) {
   out["error"] = r.error;
   out["warnings"] = r.warnings;
   out["summary"] = JsonToPython(SummaryJson(study, r));
+  const size_t n = r.y.size();
+  out["y"] = Owning(std::move(r.y), n);
   return out;
 }
 
@@ -368,6 +371,7 @@ auto Released(F&& f) {
 
 py::list PluginList() {
   py::list out;
+  std::lock_guard<std::recursive_mutex> lock(ThePlugins().mutex);
   PluginRegistry& registry = ThePlugins().Get();
   for (const ModelInfo& info : registry.models()) {
     const kron_model& m = *info.model;
@@ -429,6 +433,7 @@ PYBIND11_MODULE(_kron, m) {
   m.def(
       "load_plugin",
       [](const std::string& path) {
+        std::lock_guard<std::recursive_mutex> lock(ThePlugins().mutex);
         PluginRegistry& registry = ThePlugins().Get();
         if (!registry.LoadFile(path))
           throw Error(path + ": cannot load the plugin: " + registry.failures().back().reason);
@@ -487,12 +492,14 @@ PYBIND11_MODULE(_kron, m) {
   py::class_<PyStudy>(m, "Study")
       .def(
           py::init([](const Scenario& sc, const PyNetwork* net) {
+            std::lock_guard<std::recursive_mutex> lock(ThePlugins().mutex);
             PluginRegistry& registry = ThePlugins().Get();
             return PyStudy{net ? Study::Build(net->net, sc, registry) : Study::Build(sc, registry)};
           }),
           py::arg("scenario"), py::arg("network") = nullptr,
           "Bind a scenario to its network (the scenario's, or the one given) and plugins.")
       .def(py::init([](const PyNetwork& net, const Scenario& sc) {
+             std::lock_guard<std::recursive_mutex> lock(ThePlugins().mutex);
              return PyStudy{Study::Build(net.net, sc, ThePlugins().Get())};
            }),
            py::arg("network"), py::arg("scenario"))

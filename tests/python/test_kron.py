@@ -221,3 +221,34 @@ def test_plugins_are_listed_and_a_bad_one_is_refused(tmp_path):
     fake.write_text("not a library")
     with pytest.raises(kron.Error, match="libfake.so: cannot load the plugin"):
         kron.load_plugin(str(fake))
+
+
+def test_dispatch_in_two_threads_is_the_dispatch_of_one():
+    # Ipopt's MUMPS is not thread-safe: the engine solves one dispatch problem at a time.
+    study = kron.Study(os.path.join(IEEE37, "economic.toml"))
+    alone = study.dispatch("dc")
+    results = [None, None]
+
+    def work(k):
+        results[k] = study.dispatch("dc")
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert results[0] == alone and results[1] == alone
+
+
+def test_a_cost_override_reaches_the_tertiary():
+    # The tertiary sets D_i = β/α_i at t = 0, and under DAPI the units share in proportion
+    # to D_i (Theorem 4.3: P_e,i − P*_i ∝ D_i): a run's α for DG799 (1 → 4) changes its
+    # share against DG701's (α = 1.5) from 1.5/1 to 1.5/4.
+    study = kron.Study(os.path.join(IEEE37, "economic.toml"))
+    rating = dict(zip(study.network.bus_ids, study.network.buses["rating"]))
+
+    def ratio(steady):
+        extra = {b: steady["P_e"][b] - 0.6 * rating[b] for b in ("DG799", "DG701")}
+        return extra["DG799"] / extra["DG701"]
+    assert ratio(study.steady()) == pytest.approx(1.5 / 1.0, rel=1e-9)
+    assert ratio(study.steady(params={"DG799": {"alpha": 4.0}})) == pytest.approx(1.5 / 4.0, rel=1e-9)

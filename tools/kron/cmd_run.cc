@@ -66,16 +66,17 @@ int Simulate(const Common& c, const std::string& scenario, const std::string& ou
       std::printf("%.6g\n", l.algebraic_connectivity);
   }
   std::printf("%s\n", DescribeFeasibility(*study, r.feasibility).c_str());
-  // Final frequency and the injections of the sources (rating > 0).
-  const Topology& topo = study->topology();
-  for (size_t i = 0; i < topo.n_islands; ++i) {
+  // Final frequency per island (as the run's line events left them) and the injections
+  // of the sources (rating > 0).
+  for (size_t i = 0; i < r.n_islands; ++i) {
     double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (size_t b = 0; b < net.buses.size(); ++b)
-      if (size_t(topo.island[b]) == i) lo = std::min(lo, r.omega[b]), hi = std::max(hi, r.omega[b]);
+      if (size_t(r.island[b]) == i) lo = std::min(lo, r.omega[b]), hi = std::max(hi, r.omega[b]);
+    std::string in;  // (appended: GCC 12 misreports " in island " + std::to_string(i))
+    if (r.n_islands > 1) in.append(" in island ").append(std::to_string(i));
     std::printf(
         "frequency deviation at t = %g s%s: θ̇ = %+.10f rad/s (%+.6f Hz), spread over buses %.1e\n",
-        r.t_reached, topo.n_islands > 1 ? (" in island " + std::to_string(i)).c_str() : "", hi,
-        hi / (2 * M_PI), hi - lo);
+        r.t_reached, in.c_str(), hi, hi / (2 * M_PI), hi - lo);
   }
   std::printf("%-10s %-24s %12s %12s %10s\n", "bus", "model", "P_e [pu]", "rating [pu]",
               "P_e/rating");

@@ -29,7 +29,8 @@ class Network(_kron.Network):
 
 
 class Result:
-    """A run: t (s), the recorded columns ("omega:<bus>", "P_e:<bus>"), and summary.
+    """A run: t (s), the recorded columns ("omega:<bus>", "P_e:<bus>"), summary, and y,
+    the final state of every variable of the DAE.
 
     result["omega:DG712"] is one column, result.omega the rows × recorded buses of every
     omega column (views of one array, no copy); result.buses names those buses.
@@ -44,6 +45,7 @@ class Result:
         self.error = d["error"]
         self.warnings = d["warnings"]
         self.summary = d["summary"]
+        self.y = d["y"]
 
     def __getitem__(self, column):
         try:

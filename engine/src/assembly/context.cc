@@ -67,8 +67,7 @@ std::vector<std::string> Context::NodeLayers(size_t bus) const {
   return out;
 }
 
-bool Context::NodeAt(size_t bus, const std::string& layer, size_t* block,
-                     size_t* instance) const {
+bool Context::NodeAt(size_t bus, const std::string& layer, size_t* block, size_t* instance) const {
   auto it = study_->impl_->placement.find(layer);
   if (it == study_->impl_->placement.end() || it->second.block[bus] < 0) return false;
   *block = size_t(it->second.block[bus]);
@@ -137,6 +136,13 @@ size_t Context::VariableIndex(size_t bus, const std::string& var, const std::str
   }
   throw Error(where + ": " + b->model->id + " has no variable '" + var + "' (variables: " + names +
               ")");
+}
+
+void Context::StartSupervisors() {
+  const assembly::Supervisors& supervisors = *study_->impl_->supervisors;
+  if (supervisors.empty()) return;
+  const std::vector<double> zeros(size(), 0.0);
+  supervisors.Run(*this, 0.0, state_->system.nominal_state().data(), zeros.data());
 }
 
 bool Context::BusInService(size_t bus) const { return state_->system.BusInService(bus); }

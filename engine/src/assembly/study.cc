@@ -394,10 +394,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
   // Supervisors take their first step now (t = 0, on the nominal state), so that every
   // command (steady, analyze, dispatch, simulate) sees what they set.
   s.supervisors = std::make_unique<assembly::Supervisors>(*s.initial);
-  if (!s.supervisors->empty()) {
-    const std::vector<double> zeros(study->size(), 0.0);
-    s.supervisors->Run(*s.initial, 0.0, study->system().nominal_state().data(), zeros.data());
-  }
+  s.initial->StartSupervisors();
   return study;
 }
 

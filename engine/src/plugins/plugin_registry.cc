@@ -49,6 +49,8 @@ std::string OutputFormula(const kron_model& m, const kron_layout& l, const kron_
   }
   if (has_gain && o.gain_param >= 0 && uint32_t(o.gain_param) < m.n_params)
     f += std::string(m.params[o.gain_param].name) + "·";
+  if (o.var < 0 || uint32_t(o.var) >= l.n_vars)
+    return f + "(variable " + std::to_string(o.var) + ": out of range)";
   return f + (o.derivative ? "d/dt " : "") + l.vars[o.var].name;
 }
 

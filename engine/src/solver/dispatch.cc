@@ -6,6 +6,7 @@
 #include <IpTNLP.hpp>
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "../assembly/system.h"
 #include "../io/number.h"
@@ -16,24 +17,24 @@
 namespace kron {
 namespace {
 
+using io::Num;
 using Ipopt::Index;
 using Ipopt::Number;
-using io::Num;
 
 constexpr double kInf = 1e20;  // Ipopt's "no bound" beyond ±1e19
 
 // The data of one dispatch problem, gathered from the context as it is now.
 struct Problem {
-  size_t n = 0;                 // buses
-  std::vector<size_t> units;    // bus of each unit
-  std::vector<double> alpha;    // per unit
-  std::vector<long> unit_of;    // per bus: unit index or −1
-  std::vector<double> p_star;   // per bus (0 when out of service)
+  size_t n = 0;                // buses
+  std::vector<size_t> units;   // bus of each unit
+  std::vector<double> alpha;   // per unit
+  std::vector<long> unit_of;   // per bus: unit index or −1
+  std::vector<double> p_star;  // per bus (0 when out of service)
   std::vector<double> u_lo, u_hi;
-  std::vector<size_t> lines;    // in service
+  std::vector<size_t> lines;  // in service
   std::vector<size_t> from, to;
-  std::vector<double> a;        // slope a_ij per line in `lines`
-  std::vector<double> limit;    // per line in `lines`: on |θ_i − θ_j| (AC), |δ_i − δ_j| (DC)
+  std::vector<double> a;      // slope a_ij per line in `lines`
+  std::vector<double> limit;  // per line in `lines`: on |θ_i − θ_j| (AC), |δ_i − δ_j| (DC)
   std::vector<bool> reference;  // per bus: fixed angle 0
   bool ac = false;
 };
@@ -91,17 +92,18 @@ Problem Gather(const Context& context, bool ac) {
     p.u_hi.push_back(spec.generation_limits ? net.buses[b].rating - p.p_star[b] : kInf);
   }
   if (ac && context.scenario().lines.model != "kron.line.inductive")
-    throw Error("dispatch: the AC problem (9) is that of lossless lines with fixed voltages "
-                "(kron.line.inductive); the scenario's lines are " +
-                context.scenario().lines.model + " (the DC problem (31) takes any line model)");
+    throw Error(
+        "dispatch: the AC problem (9) is that of lossless lines with fixed voltages "
+        "(kron.line.inductive); the scenario's lines are " +
+        context.scenario().lines.model + " (the DC problem (31) takes any line model)");
   // A line's own angle limit (its attribute gamma, rad) overrides the [dispatch] one.
   const std::vector<double> slope = sys.LineSlopes();
   for (size_t l = 0; l < net.lines.size(); ++l) {
     if (!sys.LineInService(l)) continue;
     double gamma = spec.gamma;
     if (FindAttribute(net.lines[l], "gamma", &gamma) && !(gamma > 0 && gamma < M_PI / 2))
-      throw Error(net.source + ": line " + net.LineName(l) + ": angle limit gamma = " +
-                  Num(gamma) + " must be in (0, π/2)");
+      throw Error(net.source + ": line " + net.LineName(l) + ": angle limit gamma = " + Num(gamma) +
+                  " must be in (0, π/2)");
     p.lines.push_back(l);
     p.from.push_back(net.lines[l].from);
     p.to.push_back(net.lines[l].to);
@@ -128,14 +130,14 @@ class DispatchNlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l,
-                       Number* g_u) override {
+  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l, Number* g_u) override {
     for (size_t b = 0; b < p_.n; ++b) {
       x_l[b] = p_.reference[b] ? 0.0 : -kInf;
       x_u[b] = p_.reference[b] ? 0.0 : kInf;
       g_l[b] = g_u[b] = p_.p_star[b];
     }
-    for (size_t k = 0; k < p_.units.size(); ++k) x_l[p_.n + k] = p_.u_lo[k], x_u[p_.n + k] = p_.u_hi[k];
+    for (size_t k = 0; k < p_.units.size(); ++k)
+      x_l[p_.n + k] = p_.u_lo[k], x_u[p_.n + k] = p_.u_hi[k];
     for (size_t l = 0; l < p_.lines.size(); ++l)
       g_l[p_.n + l] = -p_.limit[l], g_u[p_.n + l] = p_.limit[l];
     return true;
@@ -207,12 +209,11 @@ class DispatchNlp : public Ipopt::TNLP {
 
   // Lower triangle of σ ∇²f + Σ λ_r ∇²g_r: α_k on the u diagonal; for the AC flows, per
   // line (λ_to − λ_from) a sin(d) times [[1, −1], [−1, 1]].
-  bool eval_h(Index, const Number* x, bool, Number sigma, Index, const Number* lambda, bool,
-              Index, Index* row, Index* col, Number* v) override {
+  bool eval_h(Index, const Number* x, bool, Number sigma, Index, const Number* lambda, bool, Index,
+              Index* row, Index* col, Number* v) override {
     size_t q = 0;
     if (!v) {
-      for (size_t k = 0; k < p_.units.size(); ++k)
-        row[q] = col[q] = Index(p_.n + k), ++q;
+      for (size_t k = 0; k < p_.units.size(); ++k) row[q] = col[q] = Index(p_.n + k), ++q;
       if (p_.ac)
         for (size_t l = 0; l < p_.lines.size(); ++l) {
           const Index f = Index(p_.from[l]), t = Index(p_.to[l]);
@@ -232,8 +233,8 @@ class DispatchNlp : public Ipopt::TNLP {
     return true;
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Index, const Number* x, const Number*,
-                         const Number*, Index, const Number*, const Number* lambda, Number f,
+  void finalize_solution(Ipopt::SolverReturn, Index, const Number* x, const Number*, const Number*,
+                         Index, const Number*, const Number* lambda, Number f,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     DispatchResult& r = *out_;
     r.ac = p_.ac;
@@ -273,8 +274,8 @@ std::vector<std::pair<size_t, double>> DispatchCosts(const Context& context) {
       throw Error(at + " has no droop unit (its model " + context.NodeModel(b) +
                   " has no parameter D)");
     if (!context.system().BusInService(b)) continue;  // unplugged: not dispatchable now
-    const double v =
-        alpha.At(bus.id, [&](const std::string& name, double* x) { return names.Find(bus, name, x); });
+    const double v = alpha.At(
+        bus.id, [&](const std::string& name, double* x) { return names.Find(bus, name, x); });
     if (!(v > 0) || !std::isfinite(v))
       throw Error(at + ": cost coefficient alpha = " + Num(v) + " must be finite and > 0");
     out.emplace_back(b, v);
@@ -304,7 +305,14 @@ DispatchResult SolveDispatch(const Context& context, bool ac) {
   }
   if (app->Initialize() != Ipopt::Solve_Succeeded)
     throw Error("dispatch: Ipopt could not be initialized");
-  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
+  // Debian's Ipopt (3.11) drives MUMPS, which is not thread-safe: dispatch problems of
+  // contexts in several threads are solved one at a time.
+  static std::mutex ipopt_mutex;
+  Ipopt::ApplicationReturnStatus status;
+  {
+    std::lock_guard<std::mutex> lock(ipopt_mutex);
+    status = app->OptimizeTNLP(nlp);
+  }
   const char* problem = ac ? "AC dispatch (9)" : "DC dispatch (31)";
   if (status == Ipopt::Infeasible_Problem_Detected)
     throw Error(std::string(problem) + " is infeasible: the line angle limits (γ = " +
@@ -362,8 +370,10 @@ DispatchReport SolveDispatchProblems(const Context& context, const std::string& 
   const std::string& lines = context.scenario().lines.model;
   const bool lossless = lines == "kron.line.inductive";
   if (problem == "ac" && !lossless)
-    throw Error("dispatch --problem ac: the AC problem (9) needs kron.line.inductive lines, the "
-                "scenario has " + lines);
+    throw Error(
+        "dispatch --problem ac: the AC problem (9) needs kron.line.inductive lines, the "
+        "scenario has " +
+        lines);
   DispatchReport r;
   r.has_dc = problem != "ac";
   r.has_ac = problem != "dc" && lossless;

@@ -21,11 +21,12 @@
 #include "../assembly/system.h"
 #include "../io/expression.h"
 #include "../io/number.h"
+#include "consistent_start.h"
 #include "fast_vector_ops.h"
 #include "klu_linear_solver.h"
 #include "klu_solver.h"
-#include "recording.h"
 #include "kron/engine/error.h"
+#include "recording.h"
 #include "reference_angles.h"
 #include "tree_ordering.h"
 
@@ -229,8 +230,10 @@ std::vector<Event> ResolveEvents(const Context& context) {
   }
   std::stable_sort(events.begin(), events.end(),
                    [](const Event& a, const Event& b) { return a.t < b.t; });
-  // The switching states the events go through.
-  std::vector<uint8_t> unit(net.buses.size(), 1), line(net.lines.size(), 1);
+  // The switching states the events go through, from the context's own.
+  std::vector<uint8_t> unit(net.buses.size()), line(net.lines.size());
+  for (size_t b = 0; b < unit.size(); ++b) unit[b] = sys.BusInService(b);
+  for (size_t l = 0; l < line.size(); ++l) line[l] = sys.LineInService(l);
   std::map<std::pair<size_t, size_t>, uint8_t> link;
   for (const Event& ev : events) {
     const EventSpec& e = *ev.spec;
@@ -258,7 +261,9 @@ std::vector<Event> ResolveEvents(const Context& context) {
         break;
       case Kind::kLinkDown:
       case Kind::kLinkUp: {
-        uint8_t& state = link.try_emplace({ev.block, ev.target}, 1).first->second;
+        uint8_t& state =
+            link.try_emplace({ev.block, ev.target}, sys.edges()[ev.block].in_service[ev.target])
+                .first->second;
         if (state == on)
           refuse("the link " + e.ends[0] + "–" + e.ends[1] + " is already " + (on ? "up" : "down"));
         state = on;
@@ -287,6 +292,9 @@ SimulationResult Simulate(const Study& study, Context& context,
   SimulationResult res;
   res.layers = context.Layers(true);
 
+  // The supervisors' first step on this context's parameters (a changed cost changes
+  // what they set); on the study's own parameters it sets what they already hold.
+  context.StartSupervisors();
   // Refuse an infeasible start (Theorem 3.2) before writing anything; start from the
   // synchronized state, or from θ = 0 (made consistent below).
   std::vector<double> y0 = sys.nominal_state(), yp0(n, 0.0);
@@ -339,15 +347,10 @@ SimulationResult Simulate(const Study& study, Context& context,
   layout.buses = rec;
   layout.columns = recording.columns();
   res.recorded_buses = rec;
-  for (Observer* o : observers) o->Start(study, layout);
 
   // SUNDIALS objects.
-  Integration c{&sys,
-                study.pattern(),
-                {},
-                sc.solver.rtol,
-                sc.solver.atol,
-                AngleReferences(context)};
+  Integration c{&sys,           study.pattern(), {},
+                sc.solver.rtol, sc.solver.atol,  AngleReferences(context)};
   Ida ida;
   if (SUNContext_Create(nullptr, &ida.ctx) != 0) throw Error("SUNContext_Create failed");
   ida.y = N_VNew_Serial(long(n), ida.ctx);
@@ -396,6 +399,23 @@ SimulationResult Simulate(const Study& study, Context& context,
       throw Error(sc.path + ": the flat start (θ = 0) could not be made consistent: " +
                   std::string(e.what()) +
                   "; start from the synchronized state with init = \"steady\"");
+    }
+  }
+  // The start is known to be feasible and consistent: the observers start. One that
+  // cannot (a results folder that cannot be written) refuses the run, and those started
+  // before it finish with the reason.
+  for (size_t k = 0; k < observers.size(); ++k) {
+    try {
+      observers[k]->Start(study, layout);
+    } catch (const std::exception& e) {
+      res.error = e.what();
+      for (size_t j = 0; j < k; ++j) {
+        try {
+          observers[j]->Finish(study, res);
+        } catch (...) {
+        }
+      }
+      throw;
     }
   }
 
@@ -455,9 +475,10 @@ SimulationResult Simulate(const Study& study, Context& context,
   long next_row = 0;
   double t = 0.0;
   size_t next_event = 0;
-  const assembly::Supervisors& supervisors = study.supervisors();  // t = 0 ran in Study::Build
+  const assembly::Supervisors& supervisors = study.supervisors();  // t = 0 ran above
   double next_supervisor = supervisors.Next(0.0);
   bool restart = true;  // the next step is the first after (re)initialization
+  std::unique_ptr<solver::ConsistentStart> reinit;  // after events, built at the first
   try {
     record(0.0, y, yp), ++next_row;
     while (t < t_end) {
@@ -510,6 +531,7 @@ SimulationResult Simulate(const Study& study, Context& context,
       }
       // Apply every event due now, check feasibility, and re-initialize.
       bool changed = false, topology_changed = false;
+      std::string applied;  // what changed at t, for messages: "set P_star (s.toml:40)"
       while (next_event < events.size() && events[next_event].t <= t) {
         const Event& ev = events[next_event++];
         const EventSpec& e = *ev.spec;
@@ -537,12 +559,15 @@ SimulationResult Simulate(const Study& study, Context& context,
             break;
         }
         changed = true;
+        applied += (applied.empty() ? "" : ", ") + e.action +
+                   (e.kind == Kind::kParam ? " " + e.param : "") + " (" + e.where + ")";
         Notify(observers, t, [&](Observer& o) { o.Event({t, e.action, e.where}); });
       }
       // Then the supervisors' discrete steps due now (tertiary after the physical events).
       if (next_supervisor <= t) {
         if (supervisors.Run(context, t, y, yp)) {
           changed = true;
+          applied += std::string(applied.empty() ? "" : ", ") + "a supervisor's step";
           Notify(observers, t, [&](Observer& o) { o.Event({t, "supervisor", ""}); });
         }
         next_supervisor = supervisors.Next(t);
@@ -560,7 +585,7 @@ SimulationResult Simulate(const Study& study, Context& context,
         } catch (const NonUniqueSteadyState&) {
           // no single Γ to test (see above)
         } catch (const Error& e) {
-          throw Error("after the event at t = " + Num(t) + " s: " + e.what());
+          throw Error("after the event at t = " + Num(t) + " s (" + applied + "): " + e.what());
         }
         for (const LayerSummary& l : context.Layers())
           if (l.components > 1)
@@ -571,9 +596,19 @@ SimulationResult Simulate(const Study& study, Context& context,
         set_id();
         stats();
         carried = res.stats;
+        // The algebraic variables (and the differential ones' rates) anew, by Newton on
+        // the residual: not IDACalcIC, whose test on the user's weights fails at round-off
+        // under tight tolerances (atol 1e-14).
+        if (!reinit)
+          reinit = std::make_unique<solver::ConsistentStart>(sys, study.pattern(),
+                                                             solver::EliminationOrder(study));
+        try {
+          reinit->Solve(t, y, yp);
+        } catch (const Error& e) {
+          throw Error("after the event at t = " + Num(t) + " s (" + applied + "): " + e.what());
+        }
         Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
         Check(IDASetId(ida.mem, ida.id), "id", c);
-        consistent_ic(t);
         restart = true;
       }
     }
@@ -597,6 +632,8 @@ SimulationResult Simulate(const Study& study, Context& context,
   res.p_e.resize(net.buses.size());
   sys.BusInjections(y, res.p_e.data());
   res.layers_final = context.Layers();
+  res.island = context.topology().island;
+  res.n_islands = context.topology().n_islands;
   // Every observer finishes; the first that throws is reported after the others.
   std::exception_ptr failed;
   for (Observer* o : observers) {

@@ -92,6 +92,10 @@ class Context {
   std::vector<LayerSummary> Layers(bool algebraic_connectivity = false) const;
   /// Number of DAE variables.
   size_t size() const;
+  /// The supervisors' first step (t = 0, on the nominal state) on this context's
+  /// parameters, so that what they set (a tertiary's droop from its costs) follows a
+  /// changed parameter. The study's initial state had it; Simulate takes it at its start.
+  void StartSupervisors();
 
   /// The assembled DAE with this context's parameters and service flags (engine use).
   assembly::System& system();

@@ -48,7 +48,9 @@ struct EventReport {
 class Observer {
  public:
   virtual ~Observer() = default;
-  /// Before the first row, once the start is known to be feasible.
+  /// Before the first row, once the start is known to be feasible and consistent. An
+  /// observer that throws here refuses the run (Simulate rethrows); the observers
+  /// started before it get Finish with ok = false.
   virtual void Start(const Study& study, const RecordLayout& layout) { (void)study, (void)layout; }
   /// A recorded row: values[k] is column k of the layout.
   virtual void Row(double t, const std::vector<double>& values) { (void)t, (void)values; }

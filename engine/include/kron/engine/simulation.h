@@ -48,6 +48,8 @@ struct SimulationResult {
   std::vector<double> y, yp;       ///< final state
   std::vector<double> theta, omega, p_e;  ///< final, per bus
   std::vector<size_t> recorded_buses;     ///< the buses [record] selects
+  std::vector<int> island;                ///< final island of each bus (after line events)
+  size_t n_islands = 0;
 };
 
 /// Integrate `study` from the state of `context`, which the run's events and supervisors

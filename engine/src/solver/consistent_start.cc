@@ -1,0 +1,86 @@
+#include "consistent_start.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "../io/number.h"
+#include "kron/engine/error.h"
+
+namespace kron::solver {
+namespace {
+
+double NormInf(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = std::max(m, std::abs(x));
+  return m;
+}
+
+}  // namespace
+
+ConsistentStart::ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern,
+                                 std::vector<int64_t> order)
+    : sys_(sys), pattern_(pattern), klu_(pattern, std::move(order)) {}
+
+int ConsistentStart::Solve(double t, double* y, double* yp) {
+  const size_t n = sys_.size();
+  const std::vector<uint8_t>& differential = sys_.differential();
+  f_.assign(n, 0.0);
+  auto residual = [&](const double* yy, const double* yyp, std::vector<double>& out) {
+    std::fill(out.begin(), out.end(), 0.0);
+    if (sys_.Residual(t, yy, yyp, out.data()) != 0) return HUGE_VAL;
+    const double norm = NormInf(out);
+    return std::isfinite(norm) ? norm : HUGE_VAL;
+  };
+  double norm = residual(y, yp, f_);
+  // Newton down to 1e-10, then on while it still gains (to round-off, where IDA starts
+  // best), at most 50 steps.
+  constexpr double kConverged = 1e-10;
+  int it = 0;
+  for (; it < 50 && norm > 0; ++it) {
+    // The unknowns: y of the algebraic variables, y' of the differential ones.
+    if (sys_.Jacobian(t, y, yp) != 0) break;
+    values_.assign(size_t(pattern_.nnz()), 0.0);
+    const std::vector<long>& col = sys_.contrib_col();
+    const std::vector<double>& dy = sys_.dy();
+    const std::vector<double>& dyp = sys_.dyp();
+    for (size_t q = 0; q < dy.size(); ++q)
+      if (pattern_.slot[q] >= 0) values_[pattern_.slot[q]] += differential[col[q]] ? dyp[q] : dy[q];
+    if (!klu_.Factor(values_.data())) break;
+    dx_ = f_;
+    klu_.Solve(dx_.data());
+    // Damped: the step halved until the residual decreases.
+    double lambda = 1.0, trial = HUGE_VAL;
+    trial_y_.assign(y, y + n);
+    trial_yp_.assign(yp, yp + n);
+    ft_.assign(n, 0.0);
+    for (int half = 0; half < 30; ++half, lambda *= 0.5) {
+      for (size_t i = 0; i < n; ++i) {
+        trial_y_[i] = differential[i] ? y[i] : y[i] - lambda * dx_[i];
+        trial_yp_[i] = differential[i] ? yp[i] - lambda * dx_[i] : yp[i];
+      }
+      trial = residual(trial_y_.data(), trial_yp_.data(), ft_);
+      if (trial < norm) break;
+    }
+    if (!(trial < norm)) break;  // no progress: converged to round-off, or stuck
+    std::copy(trial_y_.begin(), trial_y_.end(), y);
+    std::copy(trial_yp_.begin(), trial_yp_.end(), yp);
+    f_.swap(ft_);
+    const double gain = norm / trial;
+    norm = trial;
+    if (norm <= kConverged && gain < 10) break;  // converged, and no longer gaining much
+  }
+  if (norm > kConverged) {
+    size_t at = 0;
+    for (size_t k = 1; k < n; ++k)
+      if (std::abs(f_[k]) > std::abs(f_[at])) at = k;
+    throw Error(
+        "no consistent state after it: Newton on the algebraic variables stopped at "
+        "‖F‖∞ = " +
+        io::Num(norm) + " after " + std::to_string(it) + " steps, worst in the row of " +
+        sys_.VariableName(at) +
+        " (no operating point: the network cannot carry what the event asks)");
+  }
+  return it;
+}
+
+}  // namespace kron::solver

@@ -1,0 +1,39 @@
+// Consistent values after an event: with the differential variables held, Newton's
+// method (KLU, on the study's Jacobian pattern) solves F(t, y, y') = 0 for the algebraic
+// variables and the derivatives of the differential ones, the problem IDACalcIC solves
+// with IDA_YA_YDP_INIT. Its convergence test is on the residual itself, independent of
+// the user's tolerances: IDACalcIC's weighted test sits at round-off when atol is tiny
+// (1e-14), and fails there for reasons that are not physical.
+#ifndef KRON_ENGINE_SRC_SOLVER_CONSISTENT_START_H_
+#define KRON_ENGINE_SRC_SOLVER_CONSISTENT_START_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "../assembly/sparse_pattern.h"
+#include "../assembly/system.h"
+#include "klu_solver.h"
+
+namespace kron::solver {
+
+class ConsistentStart {
+ public:
+  /// `order`: KLU's elimination order for `pattern` (empty: AMD).
+  ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern,
+                  std::vector<int64_t> order);
+  /// Updates the algebraic components of y and the differential components of y' in
+  /// place. Throws Error naming the worst residual row when Newton does not reach
+  /// ‖F‖∞ ≤ 1e-10 (the Jacobian singular, or no convergence in 50 damped steps).
+  int Solve(double t, double* y, double* yp);
+
+ private:
+  assembly::System& sys_;
+  const assembly::SparsePattern& pattern_;
+  KluSolver klu_;
+  std::vector<double> values_, f_, trial_y_, trial_yp_, ft_, dx_;
+};
+
+}  // namespace kron::solver
+
+#endif  // KRON_ENGINE_SRC_SOLVER_CONSISTENT_START_H_
