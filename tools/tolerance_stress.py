@@ -10,7 +10,8 @@ inverters), under primary, integral (with leak), CAPI and DAPI control, with eac
 event at t = 1 s (a load step on one bus and on all, an unplug, an unplug and replug, a
 line trip into two islands, a failed communication link), at rtol 1e-6, 1e-9 and 1e-12
 (atol = rtol × 1e-2): every run must complete, and the final states at rtol 1e-9 and
-1e-12 agree to 1e-7. Prints one line per case and exits non-zero on any failure.
+1e-12 agree to 1e-7: every bus's frequency and injection and the angle difference across
+every line at t = 6 s (angles themselves are defined up to a rotation of each island). Prints one line per case and exits non-zero on any failure.
 tests/python/test_tolerance_stress.py runs a slice of this grid in CI.
 """
 import argparse
@@ -105,7 +106,7 @@ def scenario(net, path, control, event, rtol):
         ends = [hub, sources[0]] if control == "capi" else [sources[0], sources[1]]
         s += f'[[event]]\nt = 1.0\naction = "link_down"\nlayer = "comm"\nlink = {ids(ends)}\n'
     s += f"[solver]\nt_end = 6.0\nrtol = {rtol:g}\natol = {rtol * 1e-2:g}\n"
-    s += "[record]\ninterval = 0.5\nbuses = []\n"
+    s += "[record]\ninterval = 6.0\nbuses = \"all\"\n"
     return s
 
 
@@ -117,16 +118,24 @@ def cases(controls=CONTROLS, events=EVENTS):
             yield control, event
 
 
+def final_state(net, run):
+    """The final state in frame-free terms: every bus's frequency and injection, and the
+    angle difference across every line (angles are defined up to a rotation per island)."""
+    theta = run.summary["final"]["theta"]
+    across = [theta[f] - theta[t] for f, t in zip(net.lines["from"], net.lines["to"])]
+    return np.concatenate([run.omega[-1], run.P_e[-1], across])
+
+
 def compare(kron, net, path, control, event):
     """(ok, message): every tolerance completes, and rtol 1e-9 and 1e-12 agree to 1e-7."""
     states = {}
     for rtol in TOLERANCES:
         study = kron.Study(kron.Scenario.parse(scenario(net, path, control, event, rtol)))
         try:
-            states[rtol] = study.simulate().y
+            states[rtol] = final_state(net, study.simulate())
         except kron.Error as e:
             return False, f"rtol {rtol:g}: {e}"
-    diff = np.max(np.abs(states[1e-9] - states[1e-12]) / np.maximum(1.0, np.abs(states[1e-12])))
+    diff = np.max(np.abs(states[1e-9] - states[1e-12]))
     return diff <= 1e-7, f"final states at rtol 1e-9 and 1e-12 differ by {diff:.1e}"
 
 
