@@ -509,6 +509,22 @@ PYBIND11_MODULE(_kron, m) {
                              })
       .def_property_readonly("scenario", [](const PyStudy& s) { return s.study->scenario(); })
       .def_property_readonly("num_variables", [](const PyStudy& s) { return s.study->size(); })
+      .def_property_readonly(
+          "variable_names",
+          [](const PyStudy& s) {
+            std::vector<std::string> names;
+            for (size_t k = 0; k < s.study->size(); ++k) names.push_back(s.study->VariableName(k));
+            return names;
+          },
+          "What each entry of a result's y is: \"theta of kron.inverter.droop at bus 712\".")
+      .def_property_readonly(
+          "angle_variables",
+          [](const PyStudy& s) {
+            std::vector<bool> angle;
+            for (size_t k = 0; k < s.study->size(); ++k) angle.push_back(s.study->IsAngle(k));
+            return angle;
+          },
+          "Whether each entry of y is a phase angle (defined up to a rotation of its island).")
       .def("_simulate", &RunSimulation, py::arg("params") = py::none(), py::arg("check") = true)
       .def(
           "steady",

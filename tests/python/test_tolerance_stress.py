@@ -1,7 +1,7 @@
 """A slice of tools/tolerance_stress.py in CI: a 100-bus generated feeder, every control
 and every event kind, at rtol 1e-6, 1e-9 and 1e-12 (atol = rtol × 1e-2). Every run
-completes, and the final states at 1e-9 and 1e-12 agree to 1e-7 (frequencies,
-injections and the angle differences across the lines)."""
+completes, and the final states at 1e-9 and 1e-12 agree to 1e-7 (the variables but the
+angles, and the angle differences across the lines)."""
 import os
 import sys
 

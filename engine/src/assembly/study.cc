@@ -421,6 +421,8 @@ std::vector<LayerSummary> Study::Layers(bool algebraic_connectivity) const {
   return initial().Layers(algebraic_connectivity);
 }
 size_t Study::size() const { return initial().size(); }
+std::string Study::VariableName(size_t k) const { return system().VariableName(k); }
+bool Study::IsAngle(size_t k) const { return k < size() && system().angle()[k] != 0; }
 const assembly::System& Study::system() const { return initial().system(); }
 const assembly::Supervisors& Study::supervisors() const { return *impl_->supervisors; }
 const assembly::SparsePattern& Study::pattern() const {

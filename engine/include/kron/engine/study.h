@@ -49,6 +49,10 @@ class Study {
                        const std::string& context) const;
   std::vector<LayerSummary> Layers(bool algebraic_connectivity = false) const;
   size_t size() const;
+  /// What variable k of the DAE state is: "theta of kron.inverter.droop at bus 712".
+  std::string VariableName(size_t k) const;
+  /// Whether variable k is a phase angle (defined up to a rotation of its island).
+  bool IsAngle(size_t k) const;
   const assembly::System& system() const;
   /// The supervisor nodes (ABI 1.2 discrete steps); their t = 0 step ran in Build.
   const assembly::Supervisors& supervisors() const;
