@@ -86,16 +86,16 @@ TEST(Cli, Dispatch) {
   const std::string econ = std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee37/economic.toml";
   const KronRun r = Kron("dispatch " + econ + " --write " + dir.Path("opt.toml") + " --beta 0.3");
   EXPECT_EQ(r.code, 0) << r.out;
-  for (const char* s : {"λ = -0.02515033229", "DC dispatch (31)", "AC dispatch (9)", "(equal)",
-                        "Theorem 5.1 (tree: the two agree)", "D_i = β / α_i (Theorem 5.2), β = 0.3"})
+  for (const char* s :
+       {"λ = -0.02515033229", "DC dispatch (31)", "AC dispatch (9)", "(equal)",
+        "Theorem 5.1 (tree: the two agree)", "D_i = β / α_i (Theorem 5.2), β = 0.3"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
   const KronRun s = Kron("steady " + dir.Path("opt.toml"));
   EXPECT_EQ(s.code, 0) << s.out;
   EXPECT_EQ(Kron("dispatch " + econ + " --setpoint x.csv").code, 1);
   // Droop units without a cost share the load too: said when the design is written.
   const std::string partial = dir.File(
-      "partial.toml", "format = \"kron-scenario/1\"\nname = \"p\"\nnetwork = \"" +
-                          test::Ieee37() +
+      "partial.toml", "format = \"kron-scenario/1\"\nname = \"p\"\nnetwork = \"" + test::Ieee37() +
                           "\"\n[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\n"
                           "D = 0.05\nP_star = \"0.6 * rating\"\n[[node]]\nmodel = "
                           "\"kron.load.constant_power\"\nselect = \"rest\"\nP_star = \"-p_load\"\n"
@@ -108,21 +108,19 @@ TEST(Cli, Dispatch) {
   EXPECT_EQ(Kron("dispatch " + kPrimary).code, 1);  // no [dispatch]
 
   // A meshed network: the two problems differ in the loop flows, and kron says so.
-  const std::string net = dir.File(
-      "mesh.json",
-      R"({"format": "kron-network/1", "name": "mesh", "buses": [
+  const std::string net = dir.File("mesh.json",
+                                   R"({"format": "kron-network/1", "name": "mesh", "buses": [
   {"id": "A", "p_load": 0, "rating": 1.0}, {"id": "B", "p_load": 0, "rating": 1.0},
   {"id": "C", "p_load": 1.2, "rating": 0}, {"id": "D", "p_load": 0.3, "rating": 0}],
  "lines": [{"from": "A", "to": "C", "r": 0, "x": 0.5}, {"from": "B", "to": "C", "r": 0, "x": 0.5},
   {"from": "A", "to": "B", "r": 0, "x": 1.0}, {"from": "C", "to": "D", "r": 0, "x": 0.5}]})");
-  const std::string mesh = test::DroopScenario(
-      dir, net, "rating", "0.5 * rating",
-      "[dispatch]\nalpha = { A = 1.0, B = 3.0 }\n");
+  const std::string mesh = test::DroopScenario(dir, net, "rating", "0.5 * rating",
+                                               "[dispatch]\nalpha = { A = 1.0, B = 3.0 }\n");
   const KronRun m = Kron("dispatch " + mesh + " --json");
   ASSERT_EQ(m.code, 0) << m.out;
   const auto j = nlohmann::json::parse(m.out);
   EXPECT_FALSE(j["radial"].get<bool>());
-  EXPECT_LT(j["max_u_difference"].get<double>(), 1e-7);   // u is set by the balance alone
+  EXPECT_LT(j["max_u_difference"].get<double>(), 1e-7);     // u is set by the balance alone
   EXPECT_GT(j["max_flow_difference"].get<double>(), 1e-4);  // the loop flows are not
   const KronRun t = Kron("dispatch " + mesh);
   EXPECT_NE(t.out.find("meshed network (Theorem 5.1 does not apply)"), std::string::npos) << t.out;
@@ -177,9 +175,55 @@ TEST(Cli, ExplicitPluginFileAndItsFailure) {
   const KronRun r = Kron("--plugin " + std::string(KRON_TEST_BAD_PLUGIN_DIR) +
                          "/libbad_ramping_load.so --plugin "
                          "/nonexistent.so plugins list");
-  EXPECT_EQ(r.code, 0) << r.out;
+  // The list is printed, with the one that failed; a library the user named that cannot
+  // load is an error, here as on every command.
+  EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("test.ramping_load"), std::string::npos);
   EXPECT_NE(r.out.find("not loaded: /nonexistent.so: no such file"), std::string::npos);
+  EXPECT_NE(r.out.find("kron: error: --plugin /nonexistent.so: cannot load the plugin: no such "
+                       "file"),
+            std::string::npos);
+}
+
+TEST(Cli, ANamedPluginThatCannotLoadIsAnErrorOnEveryCommand) {
+  const std::vector<std::string> commands{"steady " + kPrimary, "analyze " + kPrimary,
+                                          "plugins check kron.inverter.droop"};
+  for (const std::string& command : commands) {
+    const KronRun notelf = Kron("--plugin /etc/passwd " + command);
+    EXPECT_EQ(notelf.code, 1) << command;
+    EXPECT_NE(notelf.out.find("--plugin /etc/passwd: cannot load the plugin"), std::string::npos)
+        << notelf.out;
+    const KronRun dir = Kron("--plugin /tmp " + command);
+    EXPECT_EQ(dir.code, 1) << command;
+    EXPECT_NE(dir.out.find("--plugin /tmp: cannot load the plugin: is a directory"),
+              std::string::npos)
+        << dir.out;
+  }
+  const KronRun dev = Kron("--plugin /dev/zero plugins list");
+  EXPECT_EQ(dev.code, 1);
+  EXPECT_NE(dev.out.find("/dev/zero: cannot load the plugin: is not a regular file"),
+            std::string::npos)
+      << dev.out;
+}
+
+TEST(Cli, ANetworkOrScenarioPathThatIsNotAFileIsRefused) {
+  test::TempDir dir;
+  std::filesystem::create_directories(dir.Path("dir.m"));
+  for (const std::string& path : {dir.Path("dir.m"), std::string("/dev/zero"),
+                                  std::string("/dev/null"), dir.Path("none.json")}) {
+    const KronRun r = Kron("network info " + path);
+    EXPECT_EQ(r.code, 1) << path;
+    EXPECT_NE(r.out.find(path + ": cannot open network file: "), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("internal error"), std::string::npos) << r.out;
+  }
+  EXPECT_NE(Kron("network info " + dir.Path("dir.m")).out.find("is a directory"),
+            std::string::npos);
+  EXPECT_NE(Kron("network info /dev/zero").out.find("is not a regular file"), std::string::npos);
+  const KronRun s = Kron("steady /dev/zero");
+  EXPECT_EQ(s.code, 1);
+  EXPECT_NE(s.out.find("/dev/zero: cannot open scenario file: is not a regular file"),
+            std::string::npos)
+      << s.out;
 }
 
 TEST(Cli, SteadyJson) {

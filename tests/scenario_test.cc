@@ -224,5 +224,24 @@ TEST(Layers, OnlyTheElectricalLayerIsAConstraint) {
       {"s.toml:", "needs exactly one port on layer 'electrical'"});
 }
 
+// A count that is not a whole number in range is refused quoting it (1e300 once became
+// {most_loaded = 0} through an unchecked conversion).
+TEST(Layers, MostLoadedCountsAreWholeNumbersInRange) {
+  test::TempDir dir;
+  for (const char* count : {"1e300", "0", "2.5", "-3"}) {
+    const std::string p =
+        test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+                            "[[node]]\nlayer = \"control\"\nmodel = \"kron.secondary.integral\"\n"
+                            "select = {most_loaded = " + std::string(count) + "}\n");
+    test::ExpectError([&] { ReadScenario(p); },
+                      {"scenario.toml:", "'most_loaded' must be a whole number from 1"});
+  }
+  const std::string p =
+      test::DroopScenario(dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+                          "[[node]]\nlayer = \"control\"\nmodel = \"kron.secondary.integral\"\n"
+                          "select = {most_loaded = 1e300}\n");
+  test::ExpectError([&] { ReadScenario(p); }, {"not 1e+300"});
+}
+
 }  // namespace
 }  // namespace kron

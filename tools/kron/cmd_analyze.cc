@@ -15,7 +15,7 @@ namespace kron::cli {
 
 int Analyze(const Common& c, const std::string& scenario, bool json) {
   PluginRegistry registry;
-  registry.LoadDefault(c.plugins);
+  RequirePlugins(registry, c);
   auto study = Study::Build(ReadScenario(scenario), registry);
   const Network& net = study->network();
   Context context(*study);

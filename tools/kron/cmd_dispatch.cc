@@ -50,7 +50,7 @@ int Dispatch(const Common& c, const DispatchOptions& o) {
   if (!o.setpoint.empty() && o.write.empty())
     throw Error("dispatch --setpoint: give --write OUT.toml for the designed scenario");
   PluginRegistry registry;
-  registry.LoadDefault(c.plugins);
+  RequirePlugins(registry, c);
   auto study = Study::Build(ReadScenario(o.scenario), registry);
   const Network& net = study->network();
   Context context(*study);

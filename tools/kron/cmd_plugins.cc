@@ -12,7 +12,7 @@ namespace kron::cli {
 
 int PluginsList(const Common& c) {
   PluginRegistry registry;
-  registry.LoadDefault(c.plugins);
+  const std::vector<LoadFailure> named = LoadPlugins(registry, c);
   for (const ModelInfo& info : registry.models()) {
     const kron_model& m = *info.model;
     std::printf("%s %s  (%s)\n  %s\n  from %s\n", m.id, m.version,
@@ -64,12 +64,15 @@ int PluginsList(const Common& c) {
                  "kron: error: no plugin model found (set KRON_PLUGIN_PATH or use --plugin)\n");
     return 1;
   }
-  return 0;
+  for (const LoadFailure& f : named)
+    std::fprintf(stderr, "kron: error: --plugin %s: cannot load the plugin: %s\n", f.path.c_str(),
+                 f.reason.c_str());
+  return named.empty() ? 0 : 1;
 }
 
 int PluginsCheck(const Common& c, const std::string& id, int points, uint64_t seed, double tol) {
   PluginRegistry registry;
-  registry.LoadDefault(c.plugins);
+  RequirePlugins(registry, c);
   const kron_model& m = registry.Require(id, "kron plugins check");
   testkit::JacobianCheckOptions opt;
   opt.points = points;

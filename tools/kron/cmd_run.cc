@@ -17,7 +17,7 @@ namespace kron::cli {
 namespace {
 
 std::unique_ptr<Study> Load(const Common& c, const std::string& path, PluginRegistry& registry) {
-  registry.LoadDefault(c.plugins);
+  RequirePlugins(registry, c);
   const Scenario sc = ReadScenario(path);
   std::unique_ptr<Study> study = Study::Build(sc, registry);
   for (const std::string& w : study->import_report().warnings)

@@ -7,11 +7,18 @@
 #include <string>
 #include <vector>
 
+#include "kron/engine/plugin_registry.h"
+
 namespace kron::cli {
 
 struct Common {
   std::vector<std::string> plugins;  // --plugin FILE
 };
+
+/// The default plugins and every --plugin FILE; returns the named files that failed.
+std::vector<LoadFailure> LoadPlugins(PluginRegistry& registry, const Common& c);
+/// The same, and a named file that failed is an error (Error naming it and why).
+void RequirePlugins(PluginRegistry& registry, const Common& c);
 
 int Simulate(const Common& c, const std::string& scenario, const std::string& out, bool quiet);
 int Steady(const Common& c, const std::string& scenario, bool json);

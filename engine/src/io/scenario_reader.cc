@@ -9,6 +9,8 @@
 
 #include "kron/engine/error.h"
 #include "kron/engine/scenario.h"
+#include "number.h"
+#include "regular_file.h"
 
 namespace kron {
 namespace {
@@ -64,8 +66,9 @@ class Reader {
       const toml::node* k = t->get("most_loaded");
       if (t->size() != 1 || !k) Fail(n, "'" + key + "' as a table must be {most_loaded = <count>}");
       const double count = Number(*k, "most_loaded");
-      if (!(count >= 1) || count != std::floor(count))
-        Fail(*k, "'most_loaded' must be a whole number >= 1");
+      if (!(count >= 1) || count != std::floor(count) || count > 1e15)
+        Fail(*k, "'most_loaded' must be a whole number from 1 to the number of buses, not " +
+                     io::Num(count));
       s.kind = Selector::Kind::kMostLoaded;
       s.count = size_t(count);
       s.text = "{most_loaded = " + std::to_string(s.count) + "}";
@@ -445,7 +448,9 @@ class Reader {
 }  // namespace
 
 Scenario ReadScenario(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw Error(path + ": no such scenario file");
+  const std::string why = io::NotARegularFile(path);
+  if (why == "no such file") throw Error(path + ": no such scenario file");
+  if (!why.empty()) throw Error(path + ": cannot open scenario file: " + why);
   return Reader(path, std::filesystem::path(path).parent_path()).Read(nullptr);
 }
 

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "../io/regular_file.h"
 #include "kron/engine/error.h"
 #include "kron/engine/network.h"
 #include "lowercase.h"
@@ -210,6 +211,7 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
 }  // namespace
 
 Network ReadNetwork(const std::string& path) {
+  io::RequireRegularFile(path, "network file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open network file");
   Network net;
@@ -236,6 +238,7 @@ Network ReadNetwork(const std::string& path) {
 }
 
 Network ReadAnyNetwork(const std::string& path, ImportReport* report) {
+  io::RequireRegularFile(path, "network file");
   const std::string ext = Lower(path.substr(
       path.find_last_of('.') == std::string::npos ? path.size() : path.find_last_of('.')));
   Network net = ext == ".m"         ? ReadMatpower(path, report)

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "../io/regular_file.h"
 #include "abi_arrays.h"
 #include "kron/engine/error.h"
 
@@ -102,7 +103,7 @@ bool PluginRegistry::LoadFile(const std::string& path) {
     failures_.push_back({path, reason});
     return false;
   };
-  if (!fs::exists(path, ec)) return fail("no such file");
+  if (const std::string why = io::NotARegularFile(path); !why.empty()) return fail(why);
 
   // Refuse another ABI major before dlopen runs any of the plugin's code.
   uint32_t major = 0, minor = 0;
