@@ -333,6 +333,22 @@ TEST(OpenDss, MalformedInputIsRefusedWithFileAndLine) {
   refuse(
       "New Linecode.d nphases=3 rmatrix=[0.3 | 0.1 0.3]\nNew Line.a Bus1=head Bus2=a LineCode=d\n",
       {"bad.dss:8", "rmatrix has 2 rows for 3 phases"});
+  // Numbers are whole tokens, finite, and refused naming the file, the line and the token.
+  refuse("New Load.l Bus1=head kW=0.0899x\n", {"bad.dss:8", "kw = '0.0899x' is not a number"});
+  refuse("New Load.l Bus1=head kW=1e999\n", {"bad.dss:8", "kw = '1e999' is not a number"});
+  refuse("New Linecode.d nphases=1 rmatrix=[abc]\nNew Line.a Bus1=head.1 Bus2=a.1 LineCode=d\n",
+         {"bad.dss:8", "rmatrix entry 'abc' is not a number"});
+  refuse("New Linecode.d nphases=1 rmatrix=[1e999]\nNew Line.a Bus1=head.1 Bus2=a.1 LineCode=d\n",
+         {"bad.dss:8", "rmatrix entry '1e999' is not a number"});
+  refuse("New Line.a Bus1=head.99999999999 Bus2=a LineCode=c Length=1\n",
+         {"bad.dss:8", "node '99999999999' is not a node number"});
+  for (const char* f : {"abc", "1e999", "-60"})
+    test::ExpectError(
+        [&] {
+          ReadOpenDss(
+              dir.File("f.dss", "Set DefaultBaseFrequency=" + std::string(f) + "\n" + Circuit("")));
+        },
+        {"f.dss:1", "DefaultBaseFrequency = '" + std::string(f) + "' is not a frequency"});
 }
 
 }  // namespace

@@ -35,6 +35,7 @@
 //    XYCurve, TCC_Curve are ignored with a warning; other element types are refused.
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <complex>
 #include <cstdint>
@@ -52,6 +53,15 @@
 
 namespace kron {
 namespace {
+
+// A token that is wholly a finite number ("0.0899x", "abc" and "1e999" are not).
+bool WholeNumber(const std::string& token, double* value) {
+  const char* begin = token.data();
+  const char* end = begin + token.size();
+  if (begin != end && *begin == '+') ++begin;  // from_chars takes no leading '+'
+  const auto [ptr, ec] = std::from_chars(begin, end, *value);
+  return ec == std::errc() && ptr == end && std::isfinite(*value);
+}
 
 struct Element {
   std::string type, name, where;  // type and name lowercase; where = file:line
@@ -101,7 +111,10 @@ class Parser {
         last_ = nullptr;
       } else if (cmd == "set" && tokens.size() > 1 &&
                  Lower(tokens[1]).rfind("defaultbasefrequency=", 0) == 0) {
-        base_frequency_ = std::stod(tokens[1].substr(tokens[1].find('=') + 1));
+        const std::string value = tokens[1].substr(tokens[1].find('=') + 1);
+        if (!WholeNumber(value, &base_frequency_) || !(base_frequency_ > 0))
+          throw Error(where + ": DefaultBaseFrequency = '" + value +
+                      "' is not a frequency (a finite number > 0, Hz)");
       } else if (kIgnored.count(cmd)) {
         if (report_) report_->notes.push_back(where + ": '" + tokens[0] + "' ignored");
       } else {
@@ -276,9 +289,8 @@ double Rpn(const std::string& text) {
                      : op == "ln"   ? std::log(a)
                                     : std::exp(a));
       } else {
-        char* end = nullptr;
-        const double v = std::strtod(t.c_str(), &end);
-        if (*end != '\0') return std::nan("");
+        double v = 0;
+        if (!WholeNumber(t, &v)) return std::nan("");
         st.push_back(v);
       }
     } catch (const std::runtime_error&) {
@@ -294,14 +306,13 @@ double Number(const Element& e, const std::string& key, double fallback, bool re
     if (required) throw Error(e.where + ": " + e.type + "." + e.name + " needs " + key);
     return fallback;
   }
-  char* end = nullptr;
-  double v = std::strtod(it->second.c_str(), &end);
   const std::string& text = it->second;
-  if (!text.empty() && (text.front() == '(' || text.front() == '[') && text.size() > 2)
-    v = Rpn(text), end = nullptr;
-  if (end == nullptr ? !std::isfinite(v)
-                     : (it->second.empty() || *end != '\0' || !std::isfinite(v)))
-    throw Error(e.where + ": " + e.type + "." + e.name + ": " + key + " = '" + it->second +
+  double v = 0;
+  const bool ok = !text.empty() && (text.front() == '(' || text.front() == '[') && text.size() > 2
+                      ? std::isfinite(v = Rpn(text))
+                      : WholeNumber(text, &v);
+  if (!ok)
+    throw Error(e.where + ": " + e.type + "." + e.name + ": " + key + " = '" + text +
                 "' is not a number");
   return v;
 }
@@ -310,8 +321,15 @@ double Number(const Element& e, const std::string& key, double fallback, bool re
 std::vector<double> MatrixProp(const Element& e, const std::string& key, size_t n) {
   std::string text = e.props.at(key);
   for (char& c : text)
-    if (c == '[' || c == ']' || c == '(' || c == ')' || c == '"' || c == '\'') c = ' ';
+    if (c == '[' || c == ']' || c == '(' || c == ')' || c == '"' || c == '\'' || c == ',') c = ' ';
   std::vector<std::vector<double>> rows(1);
+  auto entry = [&](const std::string& tok) {
+    double v = 0;
+    if (!WholeNumber(tok, &v))
+      throw Error(e.where + ": " + e.type + "." + e.name + ": " + key + " entry '" + tok +
+                  "' is not a number");
+    rows.back().push_back(v);
+  };
   std::stringstream in(text);
   for (std::string tok; in >> tok;) {
     if (tok == "|") {
@@ -319,11 +337,11 @@ std::vector<double> MatrixProp(const Element& e, const std::string& key, size_t 
       continue;
     }
     for (size_t bar; (bar = tok.find('|')) != std::string::npos;) {
-      if (bar > 0) rows.back().push_back(std::stod(tok.substr(0, bar)));
+      if (bar > 0) entry(tok.substr(0, bar));
       rows.emplace_back();
       tok = tok.substr(bar + 1);
     }
-    if (!tok.empty()) rows.back().push_back(std::stod(tok));
+    if (!tok.empty()) entry(tok);
   }
   std::vector<double> m(n * n, 0.0);
   if (rows.size() != n)
@@ -402,13 +420,19 @@ size_t ContractTinyBranches(Network* net, double tiny) {
 std::string BusName(const std::string& spec) { return Lower(spec.substr(0, spec.find('.'))); }
 
 // The phases a bus spec names ("701.1.2" → {1, 2}; none → {1, 2, 3}); node 0 is ground.
-std::set<int> Phases(const std::string& spec) {
+// A node that is not a whole number from 0 to 1000 is refused naming `where`.
+std::set<int> Phases(const std::string& spec, const std::string& where) {
   std::set<int> out;
   std::stringstream in(
       spec.substr(spec.find('.') == std::string::npos ? spec.size() : spec.find('.') + 1));
-  for (std::string t; std::getline(in, t, '.');)
-    if (!t.empty() && std::isdigit(static_cast<unsigned char>(t[0])) && std::stoi(t) > 0)
-      out.insert(std::stoi(t));
+  for (std::string t; std::getline(in, t, '.');) {
+    int node = -1;
+    const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), node);
+    if (ec != std::errc() || ptr != t.data() + t.size() || node < 0 || node > 1000)
+      throw Error(where + ": bus '" + spec + "': node '" + t +
+                  "' is not a node number (a whole number from 0 to 1000)");
+    if (node > 0) out.insert(node);
+  }
   return out.empty() ? std::set<int>{1, 2, 3} : out;
 }
 
@@ -702,7 +726,7 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
       // the balanced equivalent (loads summed over the phases) the same voltage drop
       // needs 3/k times its impedance. Elements between the same two buses (the phases
       // of one run, say) are in parallel.
-      const double k = double(std::min<size_t>(3, Phases(e.props.at("bus1")).size()));
+      const double k = double(std::min<size_t>(3, Phases(e.props.at("bus1"), e.where).size()));
       const std::complex<double> z = std::complex<double>(r1, x1) * length * 3.0 / k;
       const double b = omega * c1 * 1e-9 * length * k / 3.0;
       auto key = std::minmax(b1, b2);
