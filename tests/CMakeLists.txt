@@ -29,6 +29,7 @@ add_executable(kron_tests
   library_test.cc
   record_test.cc
   reinit_test.cc
+  input_hygiene_test.cc
   theory_integral_test.cc
   theory_dapi_test.cc
   theory_events_test.cc

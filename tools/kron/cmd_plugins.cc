@@ -64,6 +64,7 @@ int PluginsList(const Common& c) {
                  "kron: error: no plugin model found (set KRON_PLUGIN_PATH or use --plugin)\n");
     return 1;
   }
+  std::fflush(stdout);  // the list first, then the error
   for (const LoadFailure& f : named)
     std::fprintf(stderr, "kron: error: --plugin %s: cannot load the plugin: %s\n", f.path.c_str(),
                  f.reason.c_str());

@@ -1,6 +1,8 @@
 #include "expression.h"
 
 #include <cctype>
+#include <charconv>
+#include <cmath>
 #include <cstdlib>
 
 #include "kron/engine/error.h"
@@ -78,9 +80,10 @@ class Parser {
     }
     auto n = std::make_shared<Expression::Node>();
     if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
-      char* end = nullptr;
       n->op = 'n';
-      n->number = std::strtod(s_.c_str() + i_, &end);
+      const auto [end, ec] = std::from_chars(s_.c_str() + i_, s_.c_str() + s_.size(), n->number);
+      if (ec != std::errc() || !std::isfinite(n->number))
+        Fail("'" + s_.substr(i_, size_t(end - (s_.c_str() + i_)) + 1) + "' is not a finite number");
       i_ = static_cast<size_t>(end - s_.c_str());
       return n;
     }

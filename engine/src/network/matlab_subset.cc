@@ -1,6 +1,7 @@
 #include "matlab_subset.h"
 
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -324,9 +325,10 @@ class Interpreter {
     const char c = src_[pos_];
     if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
       const char* begin = src_.c_str() + pos_;
-      char* end = nullptr;
-      const double x = std::strtod(begin, &end);
-      if (end == begin) Fail("not a number: '" + src_.substr(pos_) + "'");
+      double x = 0;
+      const auto [end, ec] = std::from_chars(begin, src_.c_str() + src_.size(), x);
+      if (ec != std::errc() || !std::isfinite(x))
+        Fail("not a finite number: '" + src_.substr(pos_, size_t(end - begin) + 1) + "'");
       pos_ += size_t(end - begin);
       return Scalar(x);
     }

@@ -1,0 +1,71 @@
+// One standard for every reader (docs/formats.md, "Refusals"): the network rules hold
+// whatever format a network came from, and numbers are whole and finite.
+#include "io/expression.h"
+#include "kron/engine/network.h"
+#include "test_util.h"
+
+namespace kron {
+namespace {
+
+using test::TempDir;
+
+const std::string kMatpowerHead =
+    "function mpc = bad\nmpc.version = '2';\nmpc.baseMVA = 10;\nmpc.bus = [\n"
+    "1 3 0 0 0 0 1 1 0 12.66 1 1 1;\n2 1 100 60 0 0 1 1 0 12.66 1 1.1 0.9;\n];\n"
+    "mpc.gen = [\n1 0 0 10 -10 1 100 1 10 0;\n];\n";
+
+std::string Graphml(const std::string& body) {
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+         "<graphml xmlns=\"http://graphml.graphdrawing.org/xmlns\">\n"
+         "<key id=\"x\" for=\"edge\" attr.name=\"x\" attr.type=\"double\"/>\n"
+         "<graph id=\"G\" edgedefault=\"undirected\">\n" +
+         body + "</graph></graphml>\n";
+}
+
+TEST(InputHygiene, SelfLoopsAreRefusedInEveryFormat) {
+  TempDir dir;
+  test::ExpectError(
+      [&] {
+        ReadAnyNetwork(dir.File(
+            "loop.m", kMatpowerHead + "mpc.branch = [\n1 2 0.09 0.05 0 0 0 0 0 0 1 -360 360;\n"
+                                      "2 2 0.09 0.05 0 0 0 0 0 0 1 -360 360;\n];\n"));
+      },
+      {"loop.m", "line 2–2", "connects bus '2' to itself"});
+  test::ExpectError(
+      [&] {
+        ReadAnyNetwork(dir.File(
+            "loop.graphml",
+            Graphml("<node id=\"a\"/><node id=\"b\"/>\n"
+                    "<edge source=\"a\" target=\"b\"><data key=\"x\">0.1</data></edge>\n"
+                    "<edge source=\"b\" target=\"b\"><data key=\"x\">0.1</data></edge>\n")));
+      },
+      {"loop.graphml", "line b–b", "connects bus 'b' to itself"});
+}
+
+TEST(InputHygiene, EmptyNetworksAreRefusedInEveryFormat) {
+  TempDir dir;
+  test::ExpectError([&] { ReadAnyNetwork(dir.File("empty.graphml", Graphml(""))); },
+                    {"empty.graphml", "network has no buses"});
+  test::ExpectError(
+      [&] { ReadAnyNetwork(dir.File("only.dss", "Clear\nNew Circuit.t basekv=12.47 bus1=src\n")); },
+      {"only.dss", "network has no buses"});
+}
+
+TEST(InputHygiene, NumbersAreWholeAndFinite) {
+  TempDir dir;
+  test::ExpectError(
+      [&] {
+        ReadAnyNetwork(dir.File(
+            "inf.m",
+            kMatpowerHead + "mpc.branch = [\n1 2 0.09 1e999 0 0 0 0 0 0 1 -360 360;\n];\n"));
+      },
+      {"inf.m", "not a finite number", "1e999"});
+  const auto none = [](const std::string&, double*) { return false; };
+  test::ExpectError([&] { io::Expression("1e999", "s.toml:3").Evaluate(none); },
+                    {"s.toml:3", "'1e999' is not a finite number"});
+  test::ExpectError([&] { io::Expression("2 * 0.5x", "s.toml:4").Evaluate(none); }, {"s.toml:4"});
+  EXPECT_DOUBLE_EQ(io::Expression("2 * .25 + 1e-1", "s.toml:5").Evaluate(none), 0.6);
+}
+
+}  // namespace
+}  // namespace kron
