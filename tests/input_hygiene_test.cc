@@ -67,5 +67,44 @@ TEST(InputHygiene, NumbersAreWholeAndFinite) {
   EXPECT_DOUBLE_EQ(io::Expression("2 * .25 + 1e-1", "s.toml:5").Evaluate(none), 0.6);
 }
 
+// Inputs nested or chained deeper than any real file are refused with a message; each of
+// these crashed kron with a stack overflow before.
+TEST(InputHygiene, DeepNestingIsRefusedNotACrash) {
+  TempDir dir;
+  const auto none = [](const std::string&, double*) { return false; };
+  const std::string parens = std::string(100000, '(') + "1" + std::string(100000, ')');
+  const std::string signs = std::string(100000, '-') + "1";
+  std::string terms = "1";
+  for (int k = 0; k < 1000000; ++k) terms += "+1";
+  for (const std::string& rule : {parens, signs, terms})
+    test::ExpectError([&] { io::Expression(rule, "s.toml:9").Evaluate(none); },
+                      {"s.toml:9", "nested or chained deeper than 1000 levels"});
+  for (const std::string& value : {parens, signs})
+    test::ExpectError(
+        [&] {
+          std::string head = kMatpowerHead;
+          head.replace(head.find("mpc.baseMVA = 10"), 16, "mpc.baseMVA = " + value);
+          ReadAnyNetwork(dir.File(
+              "deep.m", head + "mpc.branch = [\n1 2 0.09 0.05 0 0 0 0 0 0 1 -360 360;\n];\n"));
+        },
+        {"deep.m:3", "nested deeper than 1000 levels"});
+  std::string xml;
+  for (int k = 0; k < 100000; ++k) xml += "<data key=\"x\">";
+  for (int k = 0; k < 100000; ++k) xml += "</data>";
+  test::ExpectError([&] { ReadAnyNetwork(dir.File("deep.graphml", Graphml(xml))); },
+                    {"deep.graphml:", "elements nested deeper than 64 levels"});
+  // A Redirect that comes back: to itself, or through another file.
+  test::ExpectError(
+      [&] {
+        ReadAnyNetwork(dir.File("self.dss",
+                                "Clear\nNew Circuit.t basekv=12.47 bus1=src\n"
+                                "Redirect self.dss\n"));
+      },
+      {"self.dss:3", "which is already being read: a cycle"});
+  dir.File("b.dss", "Redirect a.dss\n");
+  test::ExpectError([&] { ReadAnyNetwork(dir.File("a.dss", "Redirect b.dss\n")); },
+                    {"b.dss:1", "a cycle", "a.dss:1"});
+}
+
 }  // namespace
 }  // namespace kron

@@ -1,5 +1,6 @@
 #include "expression.h"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -14,11 +15,16 @@ struct Expression::Node {
   double number = 0;
   std::string name;
   std::shared_ptr<const Node> a, b;
+  int depth = 1;  // of the tree below, bounded by kMaxDepth
 };
 
 namespace {
 
 using NodePtr = std::shared_ptr<const Expression::Node>;
+
+// Parsing, evaluating and freeing a tree recurse over its depth: a rule nested deeper
+// (parentheses, signs, a chain of terms) is refused before the stack could run out.
+constexpr int kMaxDepth = 1000;
 
 class Parser {
  public:
@@ -38,12 +44,19 @@ class Parser {
     throw Error(where_ + ": bad expression \"" + s_ + "\" at column " + std::to_string(i_ + 1) +
                 ": " + what);
   }
-  static NodePtr Make(char op, NodePtr a, NodePtr b) {
+  NodePtr Make(char op, NodePtr a, NodePtr b) {
     auto n = std::make_shared<Expression::Node>();
     n->op = op;
+    n->depth = 1 + std::max(a ? a->depth : 0, b ? b->depth : 0);
+    if (n->depth > kMaxDepth) TooDeep();
     n->a = std::move(a);
     n->b = std::move(b);
     return n;
+  }
+  [[noreturn]] void TooDeep() {
+    throw Error(where_ + ": bad expression (" + std::to_string(s_.size()) +
+                " characters): nested or chained deeper than " + std::to_string(kMaxDepth) +
+                " levels (parentheses, signs or terms)");
   }
   NodePtr Sum() {
     NodePtr n = Product();
@@ -65,14 +78,19 @@ class Parser {
     Skip();
     if (i_ >= s_.size()) Fail("expression ends too early");
     const char c = s_[i_];
+    if (c == '-' || c == '+' || c == '(') {
+      if (++nesting_ > kMaxDepth) TooDeep();
+    }
     if (c == '-' || c == '+') {
       ++i_;
       NodePtr u = Unary();
+      --nesting_;
       return c == '-' ? Make('~', u, nullptr) : u;
     }
     if (c == '(') {
       ++i_;
       NodePtr n = Sum();
+      --nesting_;
       Skip();
       if (i_ >= s_.size() || s_[i_] != ')') Fail("missing ')'");
       ++i_;
@@ -99,6 +117,7 @@ class Parser {
   const std::string& s_;
   const std::string& where_;
   size_t i_ = 0;
+  int nesting_ = 0;  // signs and parentheses open above the current position
 };
 
 double Eval(const Expression::Node& n,

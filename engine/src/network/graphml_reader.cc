@@ -6,13 +6,16 @@
 // Other attributes are ignored and reported. Boost's reader does not expose the node ids,
 // so they are read from the same file with Boost.PropertyTree, in document order (the
 // order in which read_graphml creates the vertices).
+#include <algorithm>
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/graphml.hpp>
 #include <boost/property_map/dynamic_property_map.hpp>
 #include <boost/property_tree/ptree.hpp>
 #include <boost/property_tree/xml_parser.hpp>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 #include <set>
 
 #include "kron/engine/error.h"
@@ -35,11 +38,57 @@ struct GraphData {
 using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, VertexData,
                                     EdgeData, GraphData>;
 
+// Boost's XML reader recurses once per nested element: a file nested deeper than any
+// GraphML needs is refused before it runs (GraphML itself is 4 levels deep, data
+// included). Comments, CDATA, declarations and quoted attribute values are skipped.
+constexpr int kMaxXmlDepth = 64;
+
+void CheckXmlDepth(const std::string& path, std::istream& in) {
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.clear();
+  in.seekg(0);
+  int depth = 0, line = 1;
+  auto skip_to = [&](size_t& i, const char* end) {
+    const size_t at = text.find(end, i);
+    for (size_t k = i; k < std::min(at, text.size()); ++k) line += text[k] == '\n';
+    i = at == std::string::npos ? text.size() : at + std::strlen(end) - 1;
+  };
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') ++line;
+    if (text[i] != '<') continue;
+    if (text.compare(i, 4, "<!--") == 0) {
+      skip_to(i, "-->");
+    } else if (text.compare(i, 9, "<![CDATA[") == 0) {
+      skip_to(i, "]]>");
+    } else if (text.compare(i, 2, "<?") == 0 || text.compare(i, 2, "<!") == 0) {
+      skip_to(i, ">");
+    } else if (text.compare(i, 2, "</") == 0) {
+      --depth;
+      skip_to(i, ">");
+    } else {
+      // An opening tag: to its '>' outside quotes; "/>" closes it at once.
+      char quote = 0;
+      size_t k = i + 1;
+      for (; k < text.size() && (quote || text[k] != '>'); ++k) {
+        if (text[k] == '\n') ++line;
+        if (quote ? text[k] == quote : (text[k] == '"' || text[k] == '\''))
+          quote = quote ? 0 : text[k];
+      }
+      if (k >= text.size() || text[k - 1] != '/') ++depth;
+      if (depth > kMaxXmlDepth)
+        throw Error(path + ":" + std::to_string(line) + ": elements nested deeper than " +
+                    std::to_string(kMaxXmlDepth) + " levels (GraphML needs 4)");
+      i = k;
+    }
+  }
+}
+
 }  // namespace
 
 Network ReadGraphml(const std::string& path, ImportReport* report) {
   std::ifstream in(path);
   if (!in) throw Error(path + ": cannot read the file");
+  CheckXmlDepth(path, in);
   Graph g;
   std::set<std::string> ignored;
   boost::dynamic_properties dp([&](const std::string& name, const boost::any&, const boost::any&) {

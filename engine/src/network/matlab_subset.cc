@@ -229,7 +229,20 @@ class Interpreter {
   }
 
   // Expressions -------------------------------------------------------------------
+  // Evaluation recurses over parentheses and signs: deeper than this is refused before
+  // the stack could run out.
+  static constexpr int kMaxDepth = 1000;
+  struct Deeper {
+    explicit Deeper(Interpreter* in) : in_(in) {
+      if (++in_->depth_ > kMaxDepth)
+        in_->Fail("nested deeper than " + std::to_string(kMaxDepth) +
+                  " levels (parentheses or signs)");
+    }
+    ~Deeper() { --in_->depth_; }
+    Interpreter* in_;
+  };
   Matrix Evaluate(const std::string& text) {
+    const Deeper deeper(this);
     const std::string saved = src_;
     const size_t saved_pos = pos_;
     src_ = text;
@@ -298,6 +311,7 @@ class Interpreter {
     }
   }
   Matrix Unary() {
+    const Deeper deeper(this);
     if (Eat("-")) return Apply(Scalar(0), Unary(), '-', true);
     if (Eat("+")) return Unary();
     Matrix v = Primary();
@@ -387,6 +401,7 @@ class Interpreter {
   std::map<std::string, Matrix> vars_;
   std::string src_;
   size_t pos_ = 0;
+  int depth_ = 0;
 };
 
 }  // namespace

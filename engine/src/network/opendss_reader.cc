@@ -46,6 +46,7 @@
 #include <set>
 #include <sstream>
 
+#include "../io/regular_file.h"
 #include "kron/engine/error.h"
 #include "kron/engine/network.h"
 #include "line_constants.h"
@@ -74,8 +75,26 @@ class Parser {
   explicit Parser(ImportReport* report) : report_(report) {}
 
   void File(const std::string& path, const std::string& from) {
+    // A Redirect chain that comes back to a file it is reading loops forever: refused,
+    // naming the chain.
+    std::error_code ec;
+    const std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
+    for (const auto& open : chain_)
+      if (open.first == canonical) {
+        std::string loop;
+        for (const auto& link : chain_) loop += link.second + " → ";
+        throw Error(from + ": Redirect to " + path + ", which is already being read: a cycle (" +
+                    loop + from + ")");
+      }
+    if (const std::string why = io::NotARegularFile(path); !why.empty())
+      throw Error(from + ": cannot open " + path + ": " + why);
     std::ifstream in(path);
     if (!in) throw Error(from + ": cannot open " + path);
+    chain_.emplace_back(canonical, from);
+    struct Pop {
+      std::vector<std::pair<std::string, std::string>>* chain;
+      ~Pop() { chain->pop_back(); }
+    } pop{&chain_};
     int line_no = 0;
     bool block_comment = false;
     for (std::string line; std::getline(in, line);) {
@@ -99,6 +118,8 @@ class Parser {
         Properties(tokens, 1, last_, where);
       } else if (cmd == "redirect" || cmd == "compile") {
         if (tokens.size() < 2) throw Error(where + ": " + tokens[0] + " needs a file");
+        if (chain_.size() >= 64)
+          throw Error(where + ": " + tokens[0] + " nested deeper than 64 files");
         const std::filesystem::path target =
             std::filesystem::path(path).parent_path() / Unquote(tokens[1]);
         if (!std::filesystem::exists(target))
@@ -256,6 +277,8 @@ class Parser {
 
   ImportReport* report_;
   double base_frequency_ = 60.0;  // Set DefaultBaseFrequency=
+  // The files being read, outermost first: (canonical path, where it was redirected from).
+  std::vector<std::pair<std::string, std::string>> chain_;
   std::vector<Element> elements_;
   Element* last_ = nullptr;
 };
