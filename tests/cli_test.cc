@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -303,6 +304,62 @@ TEST(Cli, GenerateFeeder) {
   EXPECT_EQ(j["buses"], 2000);
   EXPECT_EQ(j["lines"], 1999);
   EXPECT_EQ(j["radial"], true);
+}
+
+// A long run (max_step forces 10^5 steps) on a generated feeder.
+std::string LongRun(const test::TempDir& dir) {
+  const KronRun gen =
+      Kron("generate feeder --buses 2000 --seed 1 --out " + dir.Path("feeder.json"));
+  EXPECT_EQ(gen.code, 0) << gen.out;
+  return test::DroopScenario(
+      dir, dir.Path("feeder.json"), "rating", "0.5 * rating",
+      "[solver]\nt_end = 100\nmax_step = 0.001\n[record]\ninterval = 0.01\n");
+}
+
+// SIGINT and SIGTERM stop kron simulate at its next step: the rows so far, summary.json
+// with "status": "interrupted" and t_reached, exit 128 + the signal.
+TEST(Cli, ASignalStopsTheRunAndKeepsItsOutput) {
+  test::TempDir dir;
+  const std::string scenario = LongRun(dir);
+  for (const auto& [name, code] : {std::pair{"INT", 130}, std::pair{"TERM", 143}}) {
+    const std::string out = dir.Path(std::string("out-") + name);
+    const std::string cmd = std::string("bash -c '") + KRON_TEST_BINARY + " simulate " + scenario +
+                            " --out " + out + " --quiet & pid=$!; sleep 1.5; kill -" + name +
+                            " $pid; wait $pid; echo code=$?' 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string text;
+    char buf[4096];
+    while (size_t n = fread(buf, 1, sizeof buf, p)) text.append(buf, n);
+    pclose(p);
+    EXPECT_NE(text.find("code=" + std::to_string(code)), std::string::npos) << text;
+    EXPECT_NE(text.find("interrupted at t = "), std::string::npos) << text;
+    const nlohmann::json j = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+    EXPECT_EQ(j["status"], "interrupted");
+    const double t = j["t_reached"].get<double>();
+    EXPECT_GT(t, 0.0);
+    EXPECT_LT(t, 100.0);
+    std::ifstream csv(out + "/timeseries.csv");
+    int rows = 0;
+    for (std::string l; std::getline(csv, l);) ++rows;
+    EXPECT_GT(rows, 2);
+    EXPECT_FALSE(std::filesystem::exists(out + "/summary.json.part"));
+  }
+}
+
+// A write that fails (a full disk: the rows go to /dev/full) stops the run naming the file;
+// the summary says so.
+TEST(Cli, AFullDiskStopsTheRunNamingTheFile) {
+  test::TempDir dir;
+  const std::string out = dir.Path("out");
+  std::filesystem::create_directories(out);
+  std::filesystem::create_symlink("/dev/full", out + "/timeseries.csv");
+  const KronRun r = Kron("simulate " + kPrimary + " --out " + out + " --quiet");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find(out + "/timeseries.csv: write failed: No space left on device"),
+            std::string::npos)
+      << r.out;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  EXPECT_EQ(j["status"], "failed");
 }
 
 }  // namespace

@@ -8,7 +8,8 @@ add_executable(kron
   kron/cmd_network.cc
   kron/cmd_plugins.cc
   kron/cmd_generate.cc
-  kron/plugins_option.cc)
+  kron/plugins_option.cc
+  kron/signal_stop.cc)
 target_link_libraries(kron PRIVATE kron::engine CLI11::CLI11 nlohmann_json::nlohmann_json)
 # Installed, it finds libkron.so in the library folder beside its own.
 file(RELATIVE_PATH _kron_bin_to_lib ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}

@@ -12,6 +12,7 @@
 #include "kron/engine/simulation.h"
 #include "kron/engine/steady_state.h"
 #include "kron/engine/study.h"
+#include "signal_stop.h"
 
 namespace kron::cli {
 namespace {
@@ -45,16 +46,19 @@ int Simulate(const Common& c, const std::string& scenario, const std::string& ou
                 net.name.c_str(), net.buses.size(), net.lines.size(), study->size());
   ResultFiles files(out);
   TerminalProgress progress;
-  std::vector<Observer*> observers{&files};
+  SignalStop signals;  // SIGINT, SIGTERM: stop at the next step
+  std::vector<Observer*> observers{&files, &signals};
   if (!quiet) observers.push_back(&progress);
   const SimulationResult r = Simulate(*study, observers);
   for (const std::string& w : r.warnings) std::fprintf(stderr, "kron: warning: %s\n", w.c_str());
   if (!r.ok) {
+    const char* status = r.interrupted ? "interrupted" : "failed";
     std::fprintf(stderr,
-                 "kron: error: %s\nkron: output up to t = %g s kept in %s (summary.json "
-                 "says \"status\": \"failed\")\n",
-                 r.error.c_str(), r.t_reached, out.c_str());
-    return 1;
+                 "kron: %s: %s\nkron: output up to t = %g s kept in %s (summary.json "
+                 "says \"status\": \"%s\")\n",
+                 r.interrupted ? "stopped" : "error", r.error.c_str(), r.t_reached, out.c_str(),
+                 status);
+    return r.interrupted ? 128 + signals.signal() : 1;
   }
   if (quiet) return 0;
   for (const LayerSummary& l : r.layers) {

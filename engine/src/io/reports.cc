@@ -144,7 +144,7 @@ std::string SummaryJson(const Study& study, const SimulationResult& r) {
   const std::vector<size_t>& buses = r.recorded_buses;
   const Network& net = study.network();
   Json j;
-  j["status"] = r.ok ? "completed" : "failed";
+  j["status"] = r.ok ? "completed" : r.interrupted ? "interrupted" : "failed";
   if (!r.ok) j["error"] = r.error;
   j["scenario"] = study.scenario().path;
   j["t_end"] = study.scenario().solver.t_end;

@@ -1,6 +1,8 @@
 #include "kron/engine/results.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -43,26 +45,43 @@ void ResultFiles::Start(const Study& study, const RecordLayout& layout) {
   }
 }
 
+// A write that failed (a full disk) stops the run: what was written before stays.
+static void Flush(FILE* f, const std::string& path) {
+  if (std::fflush(f) != 0 || std::ferror(f))
+    throw Error(path + ": write failed: " + std::strerror(errno));
+}
+
 void ResultFiles::Row(double t, const std::vector<double>& values) {
   if (!timeseries_) return;
   std::fprintf(timeseries_, "%.10g", t);
   for (double v : values) std::fprintf(timeseries_, ",%.12g", v);
   std::fprintf(timeseries_, "\n");
-  std::fflush(timeseries_);  // what was written survives a failure
+  Flush(timeseries_, dir_ + "/timeseries.csv");  // what was written survives a failure
 }
 
 void ResultFiles::Step(const StepReport& s) {
   if (!steps_) return;
   std::fprintf(steps_, "%.12g,%.12g,%d,%.4g,\"%s\"\n", s.t, s.h, s.order, s.worst_error,
                s.worst_variable.c_str());
-  std::fflush(steps_);
+  Flush(steps_, dir_ + "/steps.csv");
 }
 
 void ResultFiles::Finish(const Study& study, const SimulationResult& r) {
-  const std::string& dir = dir_;
-  std::ofstream out(dir + "/summary.json");
-  out << SummaryJson(study, r) << "\n";
-  if (!out) throw Error(dir + "/summary.json: cannot write");
+  // Written beside and renamed: a reader never sees half a summary.
+  const std::string path = dir_ + "/summary.json", part = path + ".part";
+  {
+    std::ofstream out(part);
+    out << SummaryJson(study, r) << "\n";
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(part, ec);
+      throw Error(path + ": cannot write");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(part, path, ec);
+  if (ec) throw Error(path + ": cannot write: " + ec.message());
 }
 
 }  // namespace kron

@@ -527,6 +527,11 @@ SimulationResult Simulate(const Study& study, Context& context,
           res.t_reached = t;
           stats();
           report_step(t);
+          for (const Observer* o : observers)
+            if (o->Interrupted()) {
+              res.interrupted = true;
+              throw Error("interrupted at t = " + Num(t) + " s");
+            }
         }
       }
       // Apply every event due now, check feasibility, and re-initialize.

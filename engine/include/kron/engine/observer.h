@@ -55,6 +55,10 @@ class Observer {
   /// A recorded row: values[k] is column k of the layout.
   virtual void Row(double t, const std::vector<double>& values) { (void)t, (void)values; }
   virtual void Step(const StepReport& step) { (void)step; }
+  /// Asked after every step: true stops the run there, as interrupted (SimulationResult
+  /// interrupted = true; summary.json "status": "interrupted"), the rows so far kept. The
+  /// kron command's answer to SIGINT and SIGTERM.
+  virtual bool Interrupted() const { return false; }
   virtual void Event(const EventReport& event) { (void)event; }
   /// At the end, whether the run completed or not (see result.ok).
   virtual void Finish(const Study& study, const SimulationResult& result) {

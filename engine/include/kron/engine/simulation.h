@@ -37,6 +37,7 @@ struct SolverStats {
 
 struct SimulationResult {
   bool ok = false;
+  bool interrupted = false;                ///< an observer stopped it (Observer::Interrupted)
   std::string error;                       ///< why the run stopped early (when !ok)
   std::vector<std::string> warnings;       ///< for example a layer split by an event
   std::vector<LayerSummary> layers;        ///< the communication layers at t = 0, with λ2
