@@ -5,18 +5,9 @@
 
 #include "../io/number.h"
 #include "kron/engine/error.h"
+#include "norm.h"
 
 namespace kron::solver {
-namespace {
-
-double NormInf(const std::vector<double>& v) {
-  double m = 0;
-  for (double x : v) m = std::max(m, std::abs(x));
-  return m;
-}
-
-}  // namespace
-
 ConsistentStart::ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern,
                                  std::vector<int64_t> order)
     : sys_(sys), pattern_(pattern), klu_(pattern, std::move(order)) {}
@@ -71,8 +62,7 @@ int ConsistentStart::Solve(double t, double* y, double* yp) {
   }
   if (norm > kConverged) {
     size_t at = 0;
-    for (size_t k = 1; k < n; ++k)
-      if (std::abs(f_[k]) > std::abs(f_[at])) at = k;
+    NormInf(f_, &at);
     throw Error(
         "no consistent state after it: Newton on the algebraic variables stopped at "
         "‖F‖∞ = " +

@@ -9,6 +9,7 @@
 #include "../io/number.h"
 #include "klu_solver.h"
 #include "kron/engine/error.h"
+#include "norm.h"
 #include "reference_angles.h"
 #include "tree_ordering.h"
 
@@ -16,6 +17,7 @@ namespace kron {
 namespace {
 
 using io::Num;
+using solver::NormInf;
 
 // The shifted system: unknowns x = [y (n), ω (one per island)]; rows = the DAE rows
 // with y' = ω for angle variables and 0 otherwise, then one reference row per island.
@@ -112,16 +114,6 @@ class ShiftedSystem {
   assembly::SparsePattern pattern_;
   std::vector<double> values_, yp_;
 };
-
-double NormInf(const std::vector<double>& v, size_t* at = nullptr) {
-  double m = 0;
-  for (size_t i = 0; i < v.size(); ++i)
-    if (!(std::abs(v[i]) <= m)) {
-      m = std::abs(v[i]);
-      if (at) *at = i;
-    }
-  return m;
-}
 
 // Damped Newton: x ← x − λ J⁻¹F with λ halved until ‖F‖∞ decreases.
 int Newton(ShiftedSystem& s, solver::KluSolver& klu, std::vector<double>& x, const char* what) {
