@@ -15,20 +15,13 @@
 namespace kron::cli {
 namespace {
 
-// Per unit: whether it is at a generation limit.
-std::vector<bool> AtLimit(const DispatchResult& r) {
-  std::vector<bool> at(r.units.size(), false);
-  for (size_t k : r.units_at_limit) at[k] = true;
-  return at;
-}
-
 void Print(const Network& net, const char* name, const DispatchResult& r) {
   const auto [lo, hi] = MarginalCostRange(r);
   std::printf("%s: cost %.10g, %d Ipopt iterations; marginal costs α_i u_i %.8g … %.8g%s\n", name,
               r.cost, r.iterations, lo, hi, hi - lo < 1e-8 ? " (equal)" : "");
   std::printf("  %-12s %12s %14s %14s %14s\n", "unit", "alpha", "u", "P_e", "alpha*u");
   const size_t shown = std::min<size_t>(r.units.size(), 40);
-  const std::vector<bool> at = AtLimit(r);
+  const std::vector<bool> at = UnitsAtLimit(r);
   for (size_t k = 0; k < shown; ++k) {
     const bool limit = at[k];
     std::printf("  %-12s %12.6g %+14.8f %+14.8f %+14.8f%s\n", net.buses[r.units[k]].id.c_str(),

@@ -355,9 +355,14 @@ UnconstrainedDispatch SolveUnconstrainedDispatch(const Context& context) {
   return out;
 }
 
-std::pair<double, double> MarginalCostRange(const DispatchResult& r) {
+std::vector<bool> UnitsAtLimit(const DispatchResult& r) {
   std::vector<bool> at(r.units.size(), false);
   for (size_t k : r.units_at_limit) at[k] = true;
+  return at;
+}
+
+std::pair<double, double> MarginalCostRange(const DispatchResult& r) {
+  const std::vector<bool> at = UnitsAtLimit(r);
   double lo = HUGE_VAL, hi = -HUGE_VAL;
   for (size_t k = 0; k < r.units.size(); ++k)
     if (!at[k]) lo = std::min(lo, r.alpha[k] * r.u[k]), hi = std::max(hi, r.alpha[k] * r.u[k]);

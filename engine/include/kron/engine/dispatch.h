@@ -47,6 +47,8 @@ struct DispatchResult {
   int iterations = 0;
 };
 
+/// Per unit of r.units: whether it is at a generation limit.
+std::vector<bool> UnitsAtLimit(const DispatchResult& r);
 /// The marginal costs α_i u_i of the units off their limits, least and greatest: equal
 /// at the optimum.
 std::pair<double, double> MarginalCostRange(const DispatchResult& r);
