@@ -139,6 +139,27 @@ void ForEachRow(const py::object& table, const std::string& arg, F&& row) {
   }
 }
 
+// A numeric field by its key: one of the fixed ones, else an extra attribute.
+void SetNumber(Bus& b, const std::string& key, double v) {
+  if (key == "p_load")
+    b.p_load = v;
+  else if (key == "q_load")
+    b.q_load = v;
+  else if (key == "rating")
+    b.rating = v;
+  else
+    b.extra.emplace_back(key, v);
+}
+
+void SetNumber(Line& l, const std::string& key, double v) {
+  if (key == "x")
+    l.x = v;
+  else if (key == "r")
+    l.r = v;
+  else
+    l.extra.emplace_back(key, v);
+}
+
 struct PyNetwork {
   Network net;
   ImportReport report;
@@ -159,14 +180,8 @@ PyNetwork MakeNetwork(const py::object& buses, const py::object& lines, const st
         const std::string key = py::str(k), arg = at + "['" + key + "']";
         if (key == "id")
           b.id = TextColumn(py::make_tuple(v), arg).front();
-        else if (key == "p_load")
-          b.p_load = RowNumber(v, arg);
-        else if (key == "q_load")
-          b.q_load = RowNumber(v, arg);
-        else if (key == "rating")
-          b.rating = RowNumber(v, arg);
         else
-          b.extra.emplace_back(key, RowNumber(v, arg));
+          SetNumber(b, key, RowNumber(v, arg));
       }
     });
   } else {
@@ -180,17 +195,7 @@ PyNetwork MakeNetwork(const py::object& buses, const py::object& lines, const st
     for (const auto& [key, values] : bc) {
       if (key == "id") continue;
       const std::vector<double> v = NumberColumn(values, "buses['" + key + "']", n);
-      for (size_t i = 0; i < n; ++i) {
-        Bus& b = net.buses[i];
-        if (key == "p_load")
-          b.p_load = v[i];
-        else if (key == "q_load")
-          b.q_load = v[i];
-        else if (key == "rating")
-          b.rating = v[i];
-        else
-          b.extra.emplace_back(key, v[i]);
-      }
+      for (size_t i = 0; i < n; ++i) SetNumber(net.buses[i], key, v[i]);
     }
   }
   const size_t n = net.buses.size();
@@ -214,12 +219,8 @@ PyNetwork MakeNetwork(const py::object& buses, const py::object& lines, const st
         if (key == "from" || key == "to")
           (key == "from" ? l.from : l.to) =
               end_bus(TextColumn(py::make_tuple(v), arg).front(), arg);
-        else if (key == "x")
-          l.x = RowNumber(v, arg);
-        else if (key == "r")
-          l.r = RowNumber(v, arg);
         else
-          l.extra.emplace_back(key, RowNumber(v, arg));
+          SetNumber(l, key, RowNumber(v, arg));
       }
     });
   } else if (!lines.is_none()) {
@@ -241,14 +242,7 @@ PyNetwork MakeNetwork(const py::object& buses, const py::object& lines, const st
     for (const auto& [key, values] : lc) {
       if (key == "from" || key == "to") continue;
       const std::vector<double> v = NumberColumn(values, "lines['" + key + "']", m);
-      for (size_t l = 0; l < m; ++l) {
-        if (key == "x")
-          net.lines[l].x = v[l];
-        else if (key == "r")
-          net.lines[l].r = v[l];
-        else
-          net.lines[l].extra.emplace_back(key, v[l]);
-      }
+      for (size_t l = 0; l < m; ++l) SetNumber(net.lines[l], key, v[l]);
     }
   }
   CheckNetwork(net);
