@@ -18,8 +18,9 @@ struct KronRun {
   std::string out;  // stdout and stderr
 };
 
-KronRun Kron(const std::string& args) {
-  const std::string cmd = std::string(KRON_TEST_BINARY) + " " + args + " 2>&1";
+// A shell command, its stdout and stderr together.
+KronRun Shell(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -27,6 +28,8 @@ KronRun Kron(const std::string& args) {
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+
+KronRun Kron(const std::string& args) { return Shell(std::string(KRON_TEST_BINARY) + " " + args); }
 
 const std::string kPrimary = std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee37/primary.toml";
 
@@ -325,12 +328,8 @@ TEST(Cli, ASignalStopsTheRunAndKeepsItsOutput) {
     const std::string out = dir.Path(std::string("out-") + name);
     const std::string cmd = std::string("bash -c '") + KRON_TEST_BINARY + " simulate " + scenario +
                             " --out " + out + " --quiet & pid=$!; sleep 1.5; kill -" + name +
-                            " $pid; wait $pid; echo code=$?' 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string text;
-    char buf[4096];
-    while (size_t n = fread(buf, 1, sizeof buf, p)) text.append(buf, n);
-    pclose(p);
+                            " $pid; wait $pid; echo code=$?'";
+    const std::string text = Shell(cmd).out;
     EXPECT_NE(text.find("code=" + std::to_string(code)), std::string::npos) << text;
     EXPECT_NE(text.find("interrupted at t = "), std::string::npos) << text;
     const nlohmann::json j = nlohmann::json::parse(std::ifstream(out + "/summary.json"));

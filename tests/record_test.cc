@@ -10,20 +10,8 @@
 namespace kron {
 namespace {
 
+using test::Rows;
 using test::TempDir;
-
-struct Rows : Observer {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  void Start(const Study&, const RecordLayout& l) override { columns = l.columns; }
-  void Row(double, const std::vector<double>& v) override { rows.push_back(v); }
-  double At(size_t row, const std::string& column) const {
-    for (size_t k = 0; k < columns.size(); ++k)
-      if (columns[k] == column) return rows.at(row)[k];
-    ADD_FAILURE() << "no column " << column;
-    return 0;
-  }
-};
 
 // The IEEE 37 feeder with AC lines, Q–V droop (n_Q = 0.05, E* = 1) and DAPI, from its
 // synchronized state: every row is the steady state.

@@ -11,12 +11,8 @@
 namespace kron {
 namespace {
 
+using test::Rows;
 using test::TempDir;
-
-struct Rows : Observer {
-  std::vector<std::vector<double>> rows;
-  void Row(double, const std::vector<double>& v) override { rows.push_back(v); }
-};
 
 std::string Text(const std::string& path) {
   std::ifstream in(path);

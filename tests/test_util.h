@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "kron/engine/observer.h"
 #include "kron/engine/plugin_registry.h"
 #include "kron/engine/results.h"
 #include "kron/engine/scenario.h"
@@ -58,6 +59,20 @@ inline SimulationResult SimulateInto(Study& study, const std::string& dir) {
   ResultFiles files(dir);
   return Simulate(study, {&files});
 }
+
+/// Keeps a run's rows in memory, by column name.
+struct Rows : Observer {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  void Start(const Study&, const RecordLayout& l) override { columns = l.columns; }
+  void Row(double, const std::vector<double>& v) override { rows.push_back(v); }
+  double At(size_t row, const std::string& column) const {
+    for (size_t k = 0; k < columns.size(); ++k)
+      if (columns[k] == column) return rows.at(row)[k];
+    ADD_FAILURE() << "no column " << column;
+    return 0;
+  }
+};
 
 inline std::string Ieee37() {
   return std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee37/ieee37.json";
