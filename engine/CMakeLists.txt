@@ -37,6 +37,7 @@ add_library(kron_engine SHARED
   src/assembly/sparse_pattern.cc
   src/assembly/finite_difference.cc
   src/assembly/system.cc
+  src/assembly/junction.cc
   src/assembly/layer_graph.cc
   src/assembly/layer_links.cc
   src/assembly/supervisors.cc

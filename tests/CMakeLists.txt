@@ -35,6 +35,7 @@ add_executable(kron_tests
   theory_events_test.cc
   theory_capi_test.cc
   theory_devices_test.cc
+  devices_on_buses_test.cc
   theory_lines_test.cc
   theory_ac_test.cc
   matpower_test.cc

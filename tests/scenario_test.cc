@@ -140,23 +140,6 @@ TEST(ScenarioErrors, SelectorMatchingNothing) {
               {"scenario.toml:4", "\"sources\" matches no bus"});
 }
 
-TEST(ScenarioErrors, BusWithoutNodeAndBusClaimedTwice) {
-  TempDir dir;
-  const std::string a = dir.File(
-      "a.toml",
-      "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() +
-          "\"\n"
-          "[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\nD = 1\nP_star = 0\n");
-  ExpectError([&] { BuildStudy(a); }, {"a.toml", "bus '701' has no node model"});
-  const std::string b = dir.File(
-      "b.toml",
-      "format = \"kron-scenario/1\"\nnetwork = \"" + Ieee37() +
-          "\"\n"
-          "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"all\"\nP_star = 0\n"
-          "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = [\"701\"]\nP_star = 0\n");
-  ExpectError([&] { BuildStudy(b); }, {"b.toml:7", "bus '701' already has a node model"});
-}
-
 TEST(ScenarioErrors, UnknownBusIdInSelector) {
   TempDir dir;
   const std::string p =

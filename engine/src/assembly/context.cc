@@ -54,50 +54,79 @@ bool Context::HasNode(size_t bus, const std::string& layer) const {
 }
 
 std::string Context::NodeModel(size_t bus, const std::string& layer) const {
-  long k = 0;
-  const assembly::NodeBlock* b = study_->impl_->Find(state_->system, bus, layer, &k);
-  return b ? b->model->id : "";
+  std::string out;
+  for (const auto& [bi, k] : study_->impl_->Devices(bus, layer))
+    out += (out.empty() ? "" : " + ") + std::string(state_->system.nodes()[bi].model->id);
+  return out;
 }
 
 std::vector<std::string> Context::NodeLayers(size_t bus) const {
   std::vector<std::string> out;
   if (HasNode(bus, "electrical")) out.push_back("electrical");
   for (const auto& [layer, place] : study_->impl_->placement)
-    if (layer != "electrical" && place.block[bus] >= 0) out.push_back(layer);
+    if (layer != "electrical" && place.count(bus) > 0) out.push_back(layer);
   return out;
 }
 
+std::vector<std::pair<size_t, size_t>> Context::Devices(size_t bus,
+                                                        const std::string& layer) const {
+  return study_->impl_->Devices(bus, layer);
+}
+
 bool Context::NodeAt(size_t bus, const std::string& layer, size_t* block, size_t* instance) const {
-  auto it = study_->impl_->placement.find(layer);
-  if (it == study_->impl_->placement.end() || it->second.block[bus] < 0) return false;
-  *block = size_t(it->second.block[bus]);
-  *instance = size_t(it->second.instance[bus]);
+  long k = 0;
+  const assembly::NodeBlock* b = study_->impl_->Find(state_->system, bus, layer, &k);
+  if (!b) return false;
+  *block = size_t(b - state_->system.nodes().data());
+  *instance = size_t(k);
   return true;
 }
 
+namespace {
+// The index of parameter `name` of a model, or −1.
+long ParamIndex(const kron_model& m, const std::string& name) {
+  for (uint32_t p = 0; p < m.n_params; ++p)
+    if (name == m.params[p].name) return long(p);
+  return -1;
+}
+}  // namespace
+
 bool Context::NodeParam(size_t bus, const std::string& name, double* value,
                         const std::string& layer) const {
-  long k = 0;
-  const assembly::NodeBlock* b = study_->impl_->Find(state_->system, bus, layer, &k);
-  for (uint32_t p = 0; b && p < b->np; ++p)
-    if (name == b->model->params[p].name) return *value = b->params[k * b->np + p], true;
+  for (const auto& [bi, k] : study_->impl_->Devices(bus, layer)) {
+    const assembly::NodeBlock& b = state_->system.nodes()[bi];
+    if (const long p = ParamIndex(*b.model, name); p >= 0)
+      return *value = b.params[k * b.np + size_t(p)], true;
+  }
   return false;
+}
+
+size_t Context::AdjustNodeParam(size_t bus, const std::string& name, bool scale, double value,
+                                const std::string& layer) {
+  const std::string where = "bus " + network().buses[bus].id;
+  const auto devices = study_->impl_->Devices(bus, layer);
+  if (devices.empty()) throw Error(where + " has no node on layer '" + layer + "'");
+  size_t set = 0;
+  for (const auto& [bi, k] : devices) {
+    assembly::NodeBlock& b = state_->system.nodes()[bi];
+    const long p = ParamIndex(*b.model, name);
+    if (p < 0) continue;
+    double& v = b.params[k * b.np + size_t(p)];
+    const double next = scale ? v * value : value;
+    assembly::CheckParam(b.model->params[p], next, [&] { return where; });
+    v = next;
+    ++set;
+  }
+  if (set == 0)
+    throw Error(where + ": " + NodeModel(bus, layer) + " has no parameter '" + name +
+                "' (parameters: " + assembly::KnownParams(*state_->system.nodes()[devices[0].first].model) +
+                ")");
+  return set;
 }
 
 void Context::SetNodeParam(size_t bus, const std::string& name, double value,
                            const std::string& layer) {
-  long k = 0;
-  assembly::NodeBlock* b = study_->impl_->Find(state_->system, bus, layer, &k);
-  const std::string where = "bus " + network().buses[bus].id;
-  if (!b) throw Error(where + " has no node on layer '" + layer + "'");
-  for (uint32_t p = 0; p < b->np; ++p) {
-    if (name != b->model->params[p].name) continue;
-    assembly::CheckParam(b->model->params[p], value, [&] { return where; });
-    b->params[k * b->np + p] = value;
-    return;
-  }
-  throw Error(where + ": " + b->model->id + " has no parameter '" + name +
-              "' (parameters: " + assembly::KnownParams(*b->model) + ")");
+  AdjustNodeParam(bus, name, false, value, layer);
 }
 
 bool Context::BusParam(size_t bus, const std::string& name, double* value,
@@ -125,17 +154,19 @@ size_t Context::SetBusParam(size_t bus, const std::string& name, double value,
 
 size_t Context::VariableIndex(size_t bus, const std::string& var, const std::string& layer,
                               const std::string& context) const {
-  long k = 0;
-  const assembly::NodeBlock* b = study_->impl_->Find(state_->system, bus, layer, &k);
   const std::string where = context + ": bus " + network().buses[bus].id;
-  if (!b) throw Error(where + " has no node on layer '" + layer + "'");
+  const auto devices = study_->impl_->Devices(bus, layer);
+  if (devices.empty()) throw Error(where + " has no node on layer '" + layer + "'");
   std::string names;
-  for (size_t v = 0; v < b->nv; ++v) {
-    if (var == b->layout.vars[v].name) return b->var0 + size_t(k) * b->nv + v;
-    names += (v ? ", " : "") + std::string(b->layout.vars[v].name);
+  for (const auto& [bi, k] : devices) {
+    const assembly::NodeBlock& b = state_->system.nodes()[bi];
+    for (size_t v = 0; v < b.nv; ++v) {
+      if (var == b.layout.vars[v].name) return state_->system.Canonical(b.var0 + k * b.nv + v);
+      names += (names.empty() ? "" : ", ") + std::string(b.layout.vars[v].name);
+    }
   }
-  throw Error(where + ": " + b->model->id + " has no variable '" + var + "' (variables: " + names +
-              ")");
+  throw Error(where + ": " + NodeModel(bus, layer) + " has no variable '" + var +
+              "' (variables: " + names + ")");
 }
 
 void Context::StartSupervisors() {

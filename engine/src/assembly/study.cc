@@ -15,6 +15,7 @@
 #include "../io/number.h"
 #include "../io/param_rule.h"
 #include "kron/engine/error.h"
+#include "junction.h"
 #include "layer_links.h"
 #include "param_check.h"
 #include "study_impl.h"
@@ -186,6 +187,50 @@ assembly::EdgeBlock BuildEdges(const PluginRegistry& registry, const std::string
   return e;
 }
 
+// The passive junctions (junction.h) on `buses`: one variable per quantity the lines
+// carry, flagged and started like that quantity at the study's devices.
+assembly::NodeBlock JunctionBlock(const assembly::System& system, const std::vector<size_t>& buses,
+                                  const std::vector<size_t>& dfs,
+                                  std::unique_ptr<assembly::Junction>* junction,
+                                  std::list<BoundModel>* layouts) {
+  const kron_port_spec& line_port = system.edges().front().layout.ports[0];
+  std::vector<std::string> names;
+  std::vector<uint32_t> flags;
+  std::vector<double> nominal;
+  for (uint32_t q = 0; q < line_port.n_quantities; ++q) {
+    names.emplace_back(line_port.quantities[q].potential);
+    flags.push_back(names.back() == "theta" ? KRON_VAR_ANGLE : 0u);
+    nominal.push_back(0.0);
+    for (const assembly::NodeBlock& b : system.nodes()) {
+      if (b.layer != "electrical" || b.layout.n_ports == 0) continue;
+      const kron_port_spec& ps = b.layout.ports[0];
+      for (uint32_t i = 0; i < ps.n_quantities; ++i)
+        if (names.back() == ps.quantities[i].potential) {
+          flags.back() = b.layout.vars[ps.quantities[i].potential_var].flags;
+          nominal.back() = ps.quantities[i].struct_size >=
+                                   offsetof(kron_port_quantity, nominal) + sizeof(double)
+                               ? ps.quantities[i].nominal
+                               : 0.0;
+        }
+    }
+  }
+  *junction = std::make_unique<assembly::Junction>(names, flags, nominal);
+  const kron_model& m = (*junction)->model();
+  assembly::NodeBlock blk;
+  blk.model = &m;
+  blk.layer = "electrical";
+  blk.where = "the buses with no device";
+  blk.layout = Bind(m, blk.where, layouts);
+  blk.nv = blk.layout.n_vars;
+  blk.count = buses.size();
+  const std::vector<size_t> order =
+      SortedOrder(blk.count, [&](size_t k) { return dfs[buses[k]]; });
+  std::vector<size_t> sorted(blk.count);
+  for (size_t k = 0; k < blk.count; ++k) sorted[k] = buses[order[k]];
+  blk.bus = std::move(sorted);
+  return blk;
+}
+
 }  // namespace
 
 std::vector<size_t> SelectBuses(const Network& net, const Selector& s, const std::string& context) {
@@ -262,39 +307,34 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
   const size_t n_buses = net.buses.size();
   const io::BusNames names(net);  // what node parameter rules may name
 
-  // Node placement, layer by layer: explicit selectors first, then "rest" takes what is
-  // left on its layer. One node per bus and layer; every bus needs an electrical node.
-  std::map<std::string, std::vector<long>> owner;  // layer -> block of each bus
+  // Node placement: each [[node]] block puts a device on every bus it selects, and
+  // several devices may share a bus (system.h); "rest" takes, on its layer, the buses no
+  // other block selects.
+  std::map<std::string, std::vector<uint8_t>> claimed;  // per layer: buses with a device
   std::vector<std::vector<size_t>> chosen(sc.nodes.size());
   for (int pass = 0; pass < 2; ++pass) {
     for (size_t i = 0; i < sc.nodes.size(); ++i) {
       const NodeBlock& nb = sc.nodes[i];
       const bool rest = nb.select.kind == Selector::Kind::kRest;
       if (rest != (pass == 1)) continue;
-      std::vector<long>& own = owner.try_emplace(nb.layer, n_buses, -1).first->second;
+      std::vector<uint8_t>& own = claimed.try_emplace(nb.layer, n_buses, 0).first->second;
       if (rest) {
         for (size_t b = 0; b < n_buses; ++b)
-          if (own[b] < 0) chosen[i].push_back(b);
+          if (!own[b]) chosen[i].push_back(b);
         if (chosen[i].empty()) throw Error(nb.where + ": selector \"rest\" matches no bus");
       } else {
         chosen[i] = SelectBuses(net, nb.select, nb.where);
       }
-      for (size_t b : chosen[i]) {
-        if (own[b] >= 0)
-          throw Error(nb.where + ": bus '" + net.buses[b].id +
-                      "' already has a node model on layer '" + nb.layer +
-                      "' from the [[node]] block at " + sc.nodes[own[b]].where +
-                      " (one node per bus and layer)");
-        own[b] = static_cast<long>(i);
-      }
+      for (size_t b : chosen[i]) own[b] = 1;
     }
   }
-  const std::vector<long>& electrical = owner.try_emplace("electrical", n_buses, -1).first->second;
+  const std::vector<uint8_t>& electrical = claimed.try_emplace("electrical", n_buses, 0).first->second;
+  std::vector<size_t> junctions;  // buses with no device: passive junctions
   for (size_t b = 0; b < n_buses; ++b)
-    if (electrical[b] < 0)
-      throw Error(sc.path + ": bus '" + net.buses[b].id +
-                  "' has no node model; add a [[node]] "
-                  "block that selects it (select = \"rest\" takes every remaining bus)");
+    if (!electrical[b]) junctions.push_back(b);
+  if (!junctions.empty() && net.lines.empty())
+    throw Error(sc.path + ": bus '" + net.buses[junctions[0]].id +
+                "' has no device and no line; add a [[node]] block that selects it");
   const std::vector<size_t>& dfs = state->topology->dfs_position;
 
   // Node blocks: one per [[node]] entry, in scenario order.
@@ -347,17 +387,11 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
     const std::vector<size_t> order =
         SortedOrder(blk.count, [&](size_t k) { return dfs[blk.bus[k]]; });
     std::vector<size_t> buses(blk.count);
-    Impl::Placement& place = s.placement[nb.layer];
-    place.block.resize(n_buses, -1);
-    place.instance.resize(n_buses, -1);
-    for (size_t k = 0; k < blk.count; ++k) {
-      buses[k] = blk.bus[order[k]];
-      place.block[buses[k]] = static_cast<long>(blocks.size());
-      place.instance[buses[k]] = static_cast<long>(k);
-    }
+    for (size_t k = 0; k < blk.count; ++k) buses[k] = blk.bus[order[k]];
     blk.bus = std::move(buses);
     blk.params = Permuted(blk.params, blk.np, order);
     blk.layer = nb.layer;
+    blk.where = nb.where;
     blocks.push_back(std::move(blk));
   }
 
@@ -374,6 +408,23 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
     const std::string element = (lb.graph == "file" ? lb.file : lb.where) + ": link ";
     system.edges().push_back(BuildEdges(registry, lb.model, lb.params, lb.where, lb.name, links,
                                         net, element, dfs, &s.layouts));
+  }
+
+  if (!junctions.empty()) blocks.push_back(JunctionBlock(system, junctions, dfs, &s.junction, &s.layouts));
+
+  // Where each device is, per layer and bus, in block order.
+  for (size_t bi = 0; bi < blocks.size(); ++bi) {
+    Impl::Placement& place = s.placement[blocks[bi].layer];
+    place.start.resize(n_buses + 1, 0);
+    for (size_t b : blocks[bi].bus) ++place.start[b + 1];
+  }
+  for (auto& [layer, place] : s.placement) {
+    for (size_t b = 0; b < n_buses; ++b) place.start[b + 1] += place.start[b];
+    place.at.resize(place.start[n_buses]);
+    std::vector<size_t> fill(place.start.begin(), place.start.end() - 1);
+    for (size_t bi = 0; bi < blocks.size(); ++bi)
+      if (blocks[bi].layer == layer)
+        for (size_t k = 0; k < blocks[bi].count; ++k) place.at[fill[blocks[bi].bus[k]]++] = {bi, k};
   }
 
   std::vector<std::string> ids(n_buses);

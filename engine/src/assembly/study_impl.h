@@ -12,6 +12,7 @@
 
 #include "kron/engine/context.h"
 #include "kron/engine/study.h"
+#include "junction.h"
 #include "sparse_pattern.h"
 #include "supervisors.h"
 #include "system.h"
@@ -28,25 +29,36 @@ struct Study::Impl {
   Scenario scenario;
   Network network;
   ImportReport import_report;  // when the network came from a foreign format
-  // Per layer: the node block and instance on each bus (−1: none).
+  // Per layer: the devices (node block, instance) on each bus, in scenario order (CSR).
   struct Placement {
-    std::vector<long> block, instance;
+    std::vector<size_t> start;                     // n_buses + 1
+    std::vector<std::pair<size_t, size_t>> at;     // (block, instance)
+    size_t count(size_t bus) const { return start[bus + 1] - start[bus]; }
   };
   std::map<std::string, Placement> placement;
+  // The devices on a bus and layer (empty when none).
+  std::vector<std::pair<size_t, size_t>> Devices(size_t bus, const std::string& layer) const {
+    auto it = placement.find(layer);
+    if (it == placement.end()) return {};
+    const Placement& p = it->second;
+    return {p.at.begin() + long(p.start[bus]), p.at.begin() + long(p.start[bus + 1])};
+  }
   // The bound model types, which own the arrays their layouts point into.
   std::list<BoundModel> layouts;
+  std::unique_ptr<assembly::Junction> junction;  // the model of the buses with no device
   std::unique_ptr<Context> initial;
   std::unique_ptr<assembly::Supervisors> supervisors;
   std::once_flag pattern_once;
   std::unique_ptr<assembly::SparsePattern> pattern;
-  // The node block of `sys` on a bus and layer, and the instance there (*k); null when none.
+  // The first device of `sys` on a bus and layer, and its instance (*k); null when none.
   template <class System>
   auto Find(System& sys, size_t bus, const std::string& layer, long* k) const
       -> decltype(&sys.nodes()[0]) {
     auto it = placement.find(layer);
-    if (it == placement.end() || it->second.block[bus] < 0) return nullptr;
-    *k = it->second.instance[bus];
-    return &sys.nodes()[size_t(it->second.block[bus])];
+    if (it == placement.end() || it->second.count(bus) == 0) return nullptr;
+    const auto [block, instance] = it->second.at[it->second.start[bus]];
+    *k = long(instance);
+    return &sys.nodes()[block];
   }
 };
 

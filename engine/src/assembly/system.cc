@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cmath>
 #include <cstring>
 #include <map>
 
@@ -38,41 +39,77 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
   var_bus_w.assign(n_, -1);
   var_block_w.assign(n_, -1);
 
-  // Port quantities per bus, by layer and potential name ("electrical/theta").
+  // Port quantities per bus, by layer and potential name ("electrical/theta"): the
+  // primary device's potential, balance row and flow coefficient (see system.h).
   struct Port {
     std::vector<long> pot, row;
     std::vector<double> coef, nominal;
+    std::vector<uint8_t> rank;  // 3 angle owner, 2 differential potential, 1 other
+    std::vector<uint8_t> carried;  // an edge at the bus reads the quantity
   };
   std::map<std::string, Port> ports;
-  for (size_t bi = 0; bi < nodes_.size(); ++bi) {
-    NodeBlock& b = nodes_[bi];
-    for (size_t k = 0; k < b.count; ++k) {
-      for (size_t v = 0; v < b.nv; ++v) {
-        const size_t g = b.var0 + k * b.nv + v;
-        differential_[g] = b.layout.vars[v].kind == KRON_VAR_DIFFERENTIAL;
-        angle_w[g] = (b.layout.vars[v].flags & KRON_VAR_ANGLE) != 0;
-        var_bus_w[g] = static_cast<long>(b.bus[k]);
-        var_block_w[g] = static_cast<long>(bi);
-      }
-      for (uint32_t p = 0; p < b.layout.n_ports; ++p) {
-        const kron_port_spec& ps = b.layout.ports[p];
-        for (uint32_t q = 0; q < ps.n_quantities; ++q) {
-          const kron_port_quantity& pq = ps.quantities[q];
-          Port& port = ports[b.layer + "/" + pq.potential];
-          if (port.pot.empty()) {
-            port.pot.assign(n_buses, -1);
-            port.row.assign(n_buses, -1);
-            port.coef.assign(n_buses, 0.0);
-            port.nominal.assign(n_buses, 0.0);
+  auto describe = [&](long g) {
+    const NodeBlock& b = nodes_[var_block_w[g]];
+    return std::string(b.model->id) + " (" + b.where + ")";
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    for (size_t bi = 0; bi < nodes_.size(); ++bi) {
+      NodeBlock& b = nodes_[bi];
+      std::vector<NodeBlock::Alias> aliases;
+      std::vector<Port*> port_of;  // per port quantity
+      for (uint32_t q = 0; b.layout.n_ports > 0 && q < b.layout.ports[0].n_quantities; ++q)
+        port_of.push_back(&ports[b.layer + "/" + b.layout.ports[0].quantities[q].potential]);
+      for (size_t k = 0; k < b.count; ++k) {
+        const size_t g = b.var0 + k * b.nv;
+        for (size_t v = 0; pass == 0 && v < b.nv; ++v) {
+          differential_[g + v] = b.layout.vars[v].kind == KRON_VAR_DIFFERENTIAL;
+          angle_w[g + v] = (b.layout.vars[v].flags & KRON_VAR_ANGLE) != 0;
+          var_bus_w[g + v] = static_cast<long>(b.bus[k]);
+          var_block_w[g + v] = static_cast<long>(bi);
+        }
+        for (uint32_t q = 0; q < port_of.size(); ++q) {
+          const kron_port_quantity& pq = b.layout.ports[0].quantities[q];
+          Port& port = *port_of[q];
+          const size_t bus = b.bus[k];
+          const long pot = long(g) + pq.potential_var;
+          if (pass == 0) {
+            if (port.pot.empty()) {
+              port.pot.assign(n_buses, -1);
+              port.row.assign(n_buses, -1);
+              port.coef.assign(n_buses, 0.0);
+              port.nominal.assign(n_buses, 0.0);
+              port.rank.assign(n_buses, 0);
+              port.carried.assign(n_buses, 0);
+            }
+            if (pq.flow_coef == 0 || !std::isfinite(pq.flow_coef))
+              throw Error(b.where + ": " + b.model->id + ": port quantity '" + pq.potential +
+                          "' has flow coefficient " + std::to_string(pq.flow_coef) +
+                          " (must be finite and non-zero)");
+            const uint8_t rank = pq.potential_var != pq.flow_row ? 3
+                                 : differential_[size_t(pot)]   ? 2
+                                                                : 1;
+            if (rank == 3 && port.rank[bus] == 3)
+              throw Error("bus " + bus_ids[bus] + ": two devices own the potential '" +
+                          pq.potential + "' (each has an equation of its own for it, so it "
+                          "would be over-determined): " + describe(port.pot[bus]) + " and " +
+                          describe(pot) + "; at most one angle owner per bus");
+            if (rank > port.rank[bus]) {
+              port.pot[bus] = pot;
+              port.row[bus] = long(g) + pq.flow_row;
+              port.coef[bus] = pq.flow_coef;
+              port.nominal[bus] = NominalOf(pq);
+              port.rank[bus] = rank;
+            }
+            nominal_w[size_t(pot)] = NominalOf(pq);
+          } else if (port.pot[bus] != pot) {
+            aliases.push_back({k, size_t(pq.potential_var), port.pot[bus], port.row[bus],
+                               port.coef[bus] / pq.flow_coef});
+            if (differential_[size_t(pot)]) differential_[size_t(port.pot[bus])] = 1;
+            differential_[size_t(pot)] = 0;
           }
-          const size_t g = b.var0 + k * b.nv;
-          port.pot[b.bus[k]] = static_cast<long>(g + pq.potential_var);
-          port.row[b.bus[k]] = static_cast<long>(g + pq.flow_row);
-          port.coef[b.bus[k]] = pq.flow_coef;
-          port.nominal[b.bus[k]] = NominalOf(pq);
-          nominal_w[g + pq.potential_var] = NominalOf(pq);
         }
       }
+      if (pass == 1) b.aliases = std::move(aliases);
     }
   }
   declared_differential_w = differential_;
@@ -95,6 +132,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
   WireInputs(n_buses);
 
   // Edges: gather potentials from, and scatter flows into, the node ports.
+  std::map<std::string, std::vector<uint8_t>> touched;  // per layer: buses with an edge
   line_block_w.assign(n_lines, -1);
   line_instance_w.assign(n_lines, -1);
   for (size_t ei = 0; ei < edges_.size(); ++ei) {
@@ -120,8 +158,10 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
           const size_t bus = end == 0 ? e.from_bus[k] : e.to_bus[k];
           if (it == ports.end() || it->second.pot[bus] < 0)
             throw Error(std::string(e.model->id) + " on line " + bus_ids_w[e.from_bus[k]] + "–" +
-                        bus_ids_w[e.to_bus[k]] + ": the node at bus " + bus_ids_w[bus] +
-                        " has no port quantity '" + name + "'");
+                        bus_ids_w[e.to_bus[k]] + ": no device at bus " + bus_ids_w[bus] +
+                        " has the port quantity '" + name + "'");
+          it->second.carried[bus] = 1;
+          touched.try_emplace(e.layer, n_buses, 0).first->second[bus] = 1;
           pot[k * w + end * e.nq + q] = it->second.pot[bus];
           row[k * w + end * e.nq + q] = it->second.row[bus];
           coef[k * w + end * e.nq + q] = it->second.coef[bus];
@@ -143,6 +183,26 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
       throw Error(std::string(e.model->id) + ": evaluation at the nominal potentials failed");
   }
 
+  // A device's port quantity must be one the edges at its bus carry (a voltage port on
+  // a bus of inductive lines would receive no flow).
+  for (const NodeBlock& b : nodes_) {
+    auto it = touched.find(b.layer);
+    if (it == touched.end() || b.layout.n_ports == 0) continue;
+    std::vector<const Port*> port_of;  // per port quantity
+    for (uint32_t q = 0; q < b.layout.ports[0].n_quantities; ++q)
+      port_of.push_back(&ports[b.layer + "/" + b.layout.ports[0].quantities[q].potential]);
+    for (size_t k = 0; k < b.count; ++k) {
+      if (!it->second[b.bus[k]]) continue;  // no edge there: nothing to carry
+      for (uint32_t q = 0; q < port_of.size(); ++q) {
+        const std::string name = b.layout.ports[0].quantities[q].potential;
+        if (!port_of[q]->carried[b.bus[k]])
+          throw Error(b.where + ": bus " + bus_ids_w[b.bus[k]] + ": the port of " + b.model->id +
+                      " names the quantity '" + name + "', which the edges of layer '" + b.layer +
+                      "' at this bus do not carry");
+      }
+    }
+  }
+
   // The lines at each bus, for injections at a few buses.
   bus_line_start_w.assign(n_buses + 1, 0);
   for (const EdgeBlock& e : edges_)
@@ -155,20 +215,25 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     for (size_t k = 0; e.layer == "electrical" && k < e.count; ++k)
       bus_line_w[fill[e.from_bus[k]]++] = bus_line_w[fill[e.to_bus[k]]++] = e.line[k];
 
-  // Contributions: node local blocks and input blocks, then edge blocks.
+  // Contributions: node local blocks and input blocks, then edge blocks, then the alias
+  // rows. An alias's row lands in the balance row, its column on the owner's.
   std::vector<long> contrib_row, contrib_col;
   for (NodeBlock& b : nodes_) {
     b.contrib0 = contrib_row.size();
+    std::vector<long> row(b.count * b.nv), col(b.count * b.nv);
+    for (size_t g = 0; g < row.size(); ++g) row[g] = col[g] = long(b.var0 + g);
+    for (const NodeBlock::Alias& a : b.aliases)
+      row[a.k * b.nv + a.var] = a.row, col[a.k * b.nv + a.var] = a.owner;
     for (size_t k = 0; k < b.count; ++k)
       for (size_t i = 0; i < b.nv; ++i)
         for (size_t j = 0; j < b.nv; ++j) {
-          contrib_row.push_back(static_cast<long>(b.var0 + k * b.nv + i));
-          contrib_col.push_back(static_cast<long>(b.var0 + k * b.nv + j));
+          contrib_row.push_back(row[k * b.nv + i]);
+          contrib_col.push_back(col[k * b.nv + j]);
         }
     for (size_t k = 0; k < b.count; ++k)
       for (size_t i = 0; i < b.nv; ++i)
         for (size_t j = 0; j < b.ni; ++j) {
-          contrib_row.push_back(static_cast<long>(b.var0 + k * b.nv + i));
+          contrib_row.push_back(row[k * b.nv + i]);
           contrib_col.push_back(b.input_src[k * b.ni + j]);  // -1: not in the pattern
         }
   }
@@ -182,6 +247,13 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
           contrib_col.push_back(e.pot[k * w + j]);
         }
   }
+  alias_contrib0_ = contrib_row.size();
+  for (const NodeBlock& b : nodes_)
+    for (const NodeBlock::Alias& a : b.aliases) {
+      const long g = long(b.var0 + a.k * b.nv + a.var);
+      contrib_row.insert(contrib_row.end(), {g, g});
+      contrib_col.insert(contrib_col.end(), {g, a.owner});
+    }
   contrib_row_ = std::move(contrib_row);
   contrib_col_ = std::move(contrib_col);
 }
@@ -234,17 +306,31 @@ void System::WireInputs(size_t n_buses) {
         const std::string name = b.layout.inputs[j].name;
         std::string found;  // the node already wired to this input, for messages
         for (const auto& [oi, ok] : at(b.bus[k])) {
-          if (oi == bi) continue;
+          if (oi == bi && ok == k) continue;
           const NodeBlock& o = nodes_[oi];
           for (uint32_t q = 0; q < o.layout.n_outputs; ++q) {
             const kron_output_spec& out = o.layout.outputs[q];
             if (name != out.name) continue;
+            // Through aliases, the devices at a bus may offer the same quantity (the
+            // frequency θ' of the bus): one source, not two.
+            const long src = long(Canonical(o.var0 + ok * o.nv + size_t(out.var)));
+            const bool same = !found.empty() && src == input_src[k * b.ni + j] &&
+                              out.derivative == input_dot[k * b.ni + j] &&
+                              (out.struct_size < offsetof(kron_output_spec, gain_param) +
+                                                     sizeof(int32_t) ||
+                               (out.gain == 1.0 && out.gain_param < 0)) &&
+                              input_gain[k * b.ni + j] == 1.0 &&
+                              input_gain_param[k * b.ni + j].first < 0;
+            if (same) {
+              consumed[oi][ok * o.layout.n_outputs + q] = 1;
+              continue;
+            }
             const std::string here = std::string(o.model->id) + " on layer '" + o.layer + "'";
             if (!found.empty())
               throw Error("bus " + bus_ids_w[b.bus[k]] + ": input '" + name + "' of " +
                           b.model->id + " matches the outputs of both " + found + " and " + here);
             found = here;
-            input_src[k * b.ni + j] = static_cast<long>(o.var0 + ok * o.nv + out.var);
+            input_src[k * b.ni + j] = src;
             input_dot[k * b.ni + j] = out.derivative != 0;
             // ABI 1.1 gains; the parameter is read at each evaluation (events change it).
             if (out.struct_size >= offsetof(kron_output_spec, gain_param) + sizeof(int32_t)) {
@@ -287,6 +373,13 @@ void System::EnsureScratch() {
   }
   dy_.assign(contrib_row_.size(), 0.0);
   dyp_.assign(contrib_row_.size(), 0.0);
+  for (size_t c = alias_contrib0_; c < dy_.size(); c += 2) dy_[c] = 1.0, dy_[c + 1] = -1.0;
+  for (NodeBlock& b : nodes_) {
+    if (b.aliases.empty()) continue;
+    b.y_local.assign(b.count * b.nv, 0.0);
+    b.yp_local.assign(b.count * b.nv, 0.0);
+    b.alias_res.assign(b.aliases.size(), 0.0);
+  }
   scratch_ready_ = true;
 }
 
@@ -327,6 +420,18 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian
       std::fill_n(e.flows.begin() + long(k * w), w, 0.0);
   }
   return 0;
+}
+
+std::pair<const double*, const double*> System::BatchState(NodeBlock& b, const double* y,
+                                                           const double* yp) {
+  if (b.aliases.empty()) return {y + b.var0, yp + b.var0};
+  std::copy_n(y + b.var0, b.count * b.nv, b.y_local.begin());
+  std::copy_n(yp + b.var0, b.count * b.nv, b.yp_local.begin());
+  for (const NodeBlock::Alias& a : b.aliases) {
+    b.y_local[a.k * b.nv + a.var] = y[a.owner];
+    b.yp_local[a.k * b.nv + a.var] = yp[a.owner];
+  }
+  return {b.y_local.data(), b.yp_local.data()};
 }
 
 void System::HeldResidual(const NodeBlock& b, const double* y, double* res) const {
@@ -424,11 +529,21 @@ int System::Residual(double t, const double* y, const double* yp, double* res) {
   EnsureScratch();
   for (NodeBlock& b : nodes_) {
     GatherInputs(b, y, yp);
-    kron_batch batch{sizeof(kron_batch), b.count,     b.params.data(),
-                     y + b.var0,         yp + b.var0, b.inputs.data()};
+    const auto [yb, ypb] = BatchState(b, y, yp);
+    kron_batch batch{sizeof(kron_batch), b.count, b.params.data(), yb, ypb, b.inputs.data()};
     if (int rc = b.model->residual(b.model->model_data, &batch, t, res + b.var0)) return rc;
     HeldResidual(b, y, res);
+    for (size_t i = 0; i < b.aliases.size(); ++i) {
+      const NodeBlock::Alias& a = b.aliases[i];
+      const size_t g = b.var0 + a.k * b.nv + a.var;
+      b.alias_res[i] = res[g];
+      res[g] = y[g] - y[a.owner];
+    }
   }
+  // The aliases' rows join their balance rows once every block has written its own.
+  for (const NodeBlock& b : nodes_)
+    for (size_t i = 0; i < b.aliases.size(); ++i)
+      res[b.aliases[i].row] += b.aliases[i].scale * b.alias_res[i];
   for (EdgeBlock& e : edges_) {
     if (int rc = EvaluateEdges(e, t, y, false)) return rc;
     for (size_t k = 0; k < e.count * 2 * e.nq; ++k) res[e.row[k]] += e.coef[k] * e.flows[k];
@@ -440,8 +555,8 @@ int System::Jacobian(double t, const double* y, const double* yp) {
   EnsureScratch();
   for (NodeBlock& b : nodes_) {
     GatherInputs(b, y, yp);
-    kron_batch batch{sizeof(kron_batch), b.count,     b.params.data(),
-                     y + b.var0,         yp + b.var0, b.inputs.data()};
+    const auto [yb, ypb] = BatchState(b, y, yp);
+    kron_batch batch{sizeof(kron_batch), b.count, b.params.data(), yb, ypb, b.inputs.data()};
     // The local blocks land in place; the input block goes to dy or dyp by source.
     if (int rc = NodeJacobian(b, batch, t, dy_.data() + b.contrib0, dyp_.data() + b.contrib0,
                               b.d_in.data()))
@@ -457,6 +572,14 @@ int System::Jacobian(double t, const double* y, const double* yp) {
           dyp_[c] = dot ? d : 0.0;
         }
     HeldJacobian(b);
+    // An alias's row enters its balance row scaled (the ratio of flow coefficients).
+    for (const NodeBlock::Alias& a : b.aliases) {
+      if (a.scale == 1.0) continue;
+      const size_t local = b.contrib0 + (a.k * b.nv + a.var) * b.nv;
+      for (size_t j = 0; j < b.nv; ++j) dy_[local + j] *= a.scale, dyp_[local + j] *= a.scale;
+      const size_t in = in0 + (a.k * b.nv + a.var) * b.ni;
+      for (size_t j = 0; j < b.ni; ++j) dy_[in + j] *= a.scale, dyp_[in + j] *= a.scale;
+    }
   }
   for (EdgeBlock& e : edges_) {
     if (int rc = EvaluateEdges(e, t, y, true)) return rc;
@@ -523,6 +646,15 @@ std::vector<double> System::LineSlopes() const {
     a[l] = e.d0[(k * w) * w];
   }
   return a;
+}
+
+size_t System::Canonical(size_t g) const {
+  if (g >= n_) return g;
+  const NodeBlock& b = nodes_[var_block_[g]];
+  const size_t k = (g - b.var0) / b.nv, v = (g - b.var0) % b.nv;
+  for (const NodeBlock::Alias& a : b.aliases)
+    if (a.k == k && a.var == v) return size_t(a.owner);
+  return g;
 }
 
 std::string System::VariableName(size_t g) const {

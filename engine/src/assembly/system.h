@@ -5,6 +5,17 @@
 // frequency, the device's "u" to the controller's output); an input nothing offers stays
 // at its unconnected value.
 //
+// Several devices at a bus: every device at a bus that declares a port quantity (the
+// potential θ with its flow P, say) shares one potential variable and one balance row,
+// those of the bus's *primary* device: the one whose potential has a row of its own
+// (θ' = ω of a machine: the *angle owner*, at most one per bus), else the first whose
+// potential is differential (a droop inverter), else the first. Each other device keeps
+// its variables and rows, but reads the primary's potential (and its derivative) in
+// place of its own, and its flow row (which is its potential's row) is added to the
+// balance row, scaled by the ratio of the flow coefficients; its own potential becomes
+// an alias, with the row y_alias − y_primary = 0. So a droop inverter and a load at one
+// bus give  D θ' = P* − P_load − P_e,  two inverters (D1 + D2) θ' = P1 + P2 − P_e.
+//
 // In and out of service: a node instance out of service holds every variable at the value
 // it had when it left (row: y_v − hold_v), except that a row receiving electrical flows
 // keeps only them, so its bus becomes a junction (Σ flows = 0) and the port potential is
@@ -92,6 +103,18 @@ struct NodeBlock {
   std::vector<double> hold;         // count × nv: the values held while out of service
   Shared<int> held_var;     // per row: the variable it holds out of service, −1: flows only
   std::vector<size_t> out;  // instances out of service
+  std::string where;        // the scenario block that placed it, for messages
+  // Instances sharing a bus with a primary device (see above): local variable `var` of
+  // instance k reads global variable `owner`; its row is added, times `scale`, to `row`.
+  struct Alias {
+    size_t k;
+    size_t var;
+    long owner, row;
+    double scale;
+  };
+  Shared<Alias> aliases;
+  std::vector<double> y_local, yp_local;  // count × nv, with the owners' values (scratch)
+  std::vector<double> alias_res;          // per alias: the row moved to the balance row
 };
 
 /// All instances of one edge model type.
@@ -160,6 +183,9 @@ class System {
 
   /// "theta of kron.inverter.droop at bus 712".
   std::string VariableName(size_t k) const;
+  /// The variable that `g` stands for: the primary's potential when g is an alias (see
+  /// above), else g.
+  size_t Canonical(size_t g) const;
 
   // Fixed structure.
   const std::vector<long>& contrib_row() const { return contrib_row_.get(); }
@@ -193,6 +219,10 @@ class System {
   // Overwrite the rows and local Jacobian blocks of the instances out of service.
   void HeldResidual(const NodeBlock& b, const double* y, double* res) const;
   void HeldJacobian(const NodeBlock& b);
+  // Where node b's batch reads y and y': in place, or its local copy with the owners'
+  // values at the aliases.
+  std::pair<const double*, const double*> BatchState(NodeBlock& b, const double* y,
+                                                     const double* yp);
   // The factor an input sees its source with (the output's gain).
   double InputGain(const NodeBlock& b, size_t i) const {
     const auto [block, p] = b.input_gain_param[i];
@@ -223,6 +253,7 @@ class System {
   Shared<std::pair<size_t, size_t>> bus_node_;  // ... as (block, instance)
   Shared<long> var_bus_, var_block_;
   Shared<long> bus_pot_;                      // θ variable of each bus
+  size_t alias_contrib0_ = 0;                 // 2 per alias: (alias, alias) 1, (alias, owner) −1
   Shared<long> line_block_, line_instance_;   // edge block and instance of each line
   Shared<size_t> bus_line_start_, bus_line_;  // lines at each bus (CSR)
   Shared<std::string> bus_ids_;

@@ -543,11 +543,7 @@ SimulationResult Simulate(const Study& study, Context& context,
         using Kind = EventSpec::Kind;
         switch (e.kind) {
           case Kind::kParam:
-            for (size_t b : ev.buses) {
-              double v = 0;
-              context.NodeParam(b, e.param, &v, e.layer);
-              context.SetNodeParam(b, e.param, e.scale ? v * e.value : e.value, e.layer);
-            }
+            for (size_t b : ev.buses) context.AdjustNodeParam(b, e.param, e.scale, e.value, e.layer);
             break;
           case Kind::kUnplug:
           case Kind::kReplug:

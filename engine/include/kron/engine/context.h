@@ -13,6 +13,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kron/engine/network.h"
@@ -55,22 +56,31 @@ class Context {
   /// Islands and radiality as the lines in service make them.
   const Topology& topology() const;
 
+  // A bus may carry several devices on a layer (a load and an inverter): "the node on a
+  // bus and layer" below means its devices, in scenario order.
+
   /// Whether a bus has a node on `layer`.
   bool HasNode(size_t bus, const std::string& layer = "electrical") const;
-  /// Model id of the node on a bus and layer ("" when there is none).
+  /// Model id of the node on a bus and layer, "a + b" for several devices ("" when none).
   std::string NodeModel(size_t bus, const std::string& layer = "electrical") const;
-  /// A parameter of the node on a bus and layer; false when there is no such node or
-  /// its model has no such parameter.
+  /// A parameter of the first device on a bus and layer that has it; false when none has.
   bool NodeParam(size_t bus, const std::string& name, double* value,
                  const std::string& layer = "electrical") const;
   /// The layers with a node at `bus`: "electrical" first, then the others by name.
   std::vector<std::string> NodeLayers(size_t bus) const;
-  /// The node block (in system().nodes()) and instance of the node on a bus and layer;
-  /// false when there is none (engine use).
+  /// The node block (in system().nodes()) and instance of the first device on a bus and
+  /// layer; false when there is none (engine use).
   bool NodeAt(size_t bus, const std::string& layer, size_t* block, size_t* instance) const;
-  /// Set a parameter of the node on a bus and layer (checked against the model's bounds).
+  /// Every device on a bus and layer, as (node block, instance) (engine use).
+  std::vector<std::pair<size_t, size_t>> Devices(size_t bus, const std::string& layer) const;
+  /// Set a parameter of every device on a bus and layer that has it (checked against the
+  /// model's bounds). Throws Error when none has it.
   void SetNodeParam(size_t bus, const std::string& name, double value,
                     const std::string& layer = "electrical");
+  /// The same, or (scale) multiply each device's own value by `value`; returns how many
+  /// were changed.
+  size_t AdjustNodeParam(size_t bus, const std::string& name, bool scale, double value,
+                         const std::string& layer = "electrical");
   /// The first node at `bus` with parameter `name`, over the layers in name order and
   /// leaving out `except_layer`: its value; false when no node there has it.
   bool BusParam(size_t bus, const std::string& name, double* value,
@@ -79,7 +89,8 @@ class Context {
   /// `except_layer` (each checked against its model's bounds); returns how many were set.
   size_t SetBusParam(size_t bus, const std::string& name, double value,
                      const std::string& except_layer = "");
-  /// Index in the DAE state of variable `var` of the node on a bus and layer; throws
+  /// Index in the DAE state of variable `var` of the first device on a bus and layer that
+  /// has one (the bus potential for a shared potential); throws
   /// Error naming `context`, the bus and the model's variables when there is none.
   size_t VariableIndex(size_t bus, const std::string& var, const std::string& layer,
                        const std::string& context) const;
