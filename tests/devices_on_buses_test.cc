@@ -7,6 +7,7 @@
 // in the synchronized state to 1e-12 (θ, ω_sync and P_e), and along a transient to the
 // integrator's tolerance. And the refusals: two angle owners at a bus, a port quantity the
 // bus's lines do not carry.
+#include <algorithm>
 #include <cmath>
 
 #include "kron/engine/simulation.h"
@@ -148,6 +149,74 @@ TEST(DevicesOnBuses, ControllerAtASharedBusReadsTheBusFrequency) {
   for (double w : r.omega) EXPECT_NEAR(w, 0.0, 1e-6);
 }
 
+// The IEEE 8500-node feeder on AC lines, every one of its 1177 loads kept (PQ loads),
+// with a voltage-droop inverter added at each of the 200 most loaded buses: at the
+// synchronized state every bus balances, P_e,i = Σ its devices' injections
+// (P*_inv − D ω_sync − p_load at the shared buses, −p_load at the other loaded ones, 0 at
+// the junctions); after 5 s with a load step, the shared buses' merged rows still hold
+// with the bus frequency θ' of the run.
+TEST(DevicesOnBuses, Ieee8500KeepsItsLoadsBesideTwoHundredInverters) {
+  TempDir dir;
+  const std::string path = dir.File(
+      "s.toml", std::string(kHead) + "network = \"" + KRON_TEST_SOURCE_DIR +
+                    "/networks/opendss/IEEETestCases/8500-Node/Master.dss\"\n"
+                    "[lines]\nmodel = \"kron.line.ac\"\n" +
+                    Node("kron.load.pq", "\"loaded\"", "P_star = \"-p_load\"\nQ_star = \"-q_load\"\n") +
+                    Node("kron.inverter.droop_qv", "{most_loaded = 200}",
+                         "D = \"total_load / 0.4 / 200\"\nP_star = \"total_load / 200\"\n"
+                         "n_Q = 0.05\n") +
+                    "[solver]\nt_end = 5\n[record]\nbuses = {most_loaded = 2}\n"
+                    "[[event]]\nt = 1\nselect = {most_loaded = 10}\nparam = \"P_star\"\n"
+                    "model = \"kron.load.pq\"\nscale = 1.2\n");
+  auto study = BuildStudy(path);
+  const Network& net = study->network();
+  size_t loads = 0, inverters = 0;
+  double total = 0;
+  for (size_t b = 0; b < net.buses.size(); ++b) {
+    const std::string m = study->NodeModel(b);
+    loads += m.find("kron.load.pq") != std::string::npos;
+    inverters += m.find("kron.inverter.droop_qv") != std::string::npos;
+    double p = 0;
+    if (m.find("kron.load.pq") != std::string::npos) {
+      ASSERT_TRUE(study->NodeParam(b, "P_star", &p));  // the load comes first at its bus
+      total -= p;
+    }
+  }
+  EXPECT_EQ(loads, 1177u);
+  EXPECT_EQ(inverters, 200u);
+  EXPECT_NEAR(total, net.TotalLoad(), 1e-12);
+
+  // Injection of the devices at bus b for bus frequency w.
+  const double d = net.TotalLoad() / 0.4 / 200, p_inv = net.TotalLoad() / 200;
+  auto injection = [&](size_t b, double w, double load_scale) {
+    const std::string m = study->NodeModel(b);
+    double p = m.find("kron.load.pq") != std::string::npos ? -load_scale * net.buses[b].p_load : 0;
+    if (m.find("droop_qv") != std::string::npos) p += p_inv - d * w;
+    return p;
+  };
+  const SteadyState s = SolveSteadyState(*study);
+  EXPECT_LT(s.feasibility.gamma, 1.0);
+  EXPECT_LT(s.residual_norm, 1e-9);
+  for (size_t b = 0; b < net.buses.size(); ++b)
+    EXPECT_NEAR(s.p_e[b], injection(b, s.omega[0], 1.0), 1e-9) << net.buses[b].id;
+
+  const SimulationResult r = Simulate(*study);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_DOUBLE_EQ(r.t_reached, 5.0);
+  std::vector<size_t> stepped;  // the 10 most loaded buses, whose loads were scaled
+  for (size_t b = 0; b < net.buses.size(); ++b) stepped.push_back(b);
+  std::stable_sort(stepped.begin(), stepped.end(),
+                   [&](size_t a, size_t b) { return net.buses[a].p_load > net.buses[b].p_load; });
+  stepped.resize(10);
+  double moved = 0;
+  for (size_t b = 0; b < net.buses.size(); ++b) {
+    const bool step = std::find(stepped.begin(), stepped.end(), b) != stepped.end();
+    EXPECT_NEAR(r.p_e[b], injection(b, r.omega[b], step ? 1.2 : 1.0), 1e-6) << net.buses[b].id;
+    moved = std::max(moved, std::abs(r.omega[b] - s.omega[0]));
+  }
+  EXPECT_GT(moved, 1e-3);
+}
+
 TEST(DevicesOnBusesErrors, TwoAngleOwnersAtABus) {
   TempDir dir;
   const std::string p = Scenario(
@@ -157,7 +226,7 @@ TEST(DevicesOnBusesErrors, TwoAngleOwnersAtABus) {
           Node("kron.load.constant_power", "\"rest\"", "P_star = \"-p_load\"\n"));
   ExpectError([&] { BuildStudy(p); },
               {"bus 701", "two devices own the potential 'theta'", "s.toml:9", "s.toml:15",
-               "at most one angle owner"});
+               "at most one owner per bus"});
 }
 
 TEST(DevicesOnBusesErrors, PortQuantityTheLinesDoNotCarry) {

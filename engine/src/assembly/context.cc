@@ -102,7 +102,7 @@ bool Context::NodeParam(size_t bus, const std::string& name, double* value,
 }
 
 size_t Context::AdjustNodeParam(size_t bus, const std::string& name, bool scale, double value,
-                                const std::string& layer) {
+                                const std::string& layer, const std::string& model) {
   const std::string where = "bus " + network().buses[bus].id;
   const auto devices = study_->impl_->Devices(bus, layer);
   if (devices.empty()) throw Error(where + " has no node on layer '" + layer + "'");
@@ -110,7 +110,7 @@ size_t Context::AdjustNodeParam(size_t bus, const std::string& name, bool scale,
   for (const auto& [bi, k] : devices) {
     assembly::NodeBlock& b = state_->system.nodes()[bi];
     const long p = ParamIndex(*b.model, name);
-    if (p < 0) continue;
+    if (p < 0 || (!model.empty() && model != b.model->id)) continue;
     double& v = b.params[k * b.np + size_t(p)];
     const double next = scale ? v * value : value;
     assembly::CheckParam(b.model->params[p], next, [&] { return where; });
@@ -118,9 +118,10 @@ size_t Context::AdjustNodeParam(size_t bus, const std::string& name, bool scale,
     ++set;
   }
   if (set == 0)
-    throw Error(where + ": " + NodeModel(bus, layer) + " has no parameter '" + name +
-                "' (parameters: " + assembly::KnownParams(*state_->system.nodes()[devices[0].first].model) +
-                ")");
+    throw Error(where + ": " + NodeModel(bus, layer) + " has no parameter '" + name + "'" +
+                (model.empty() ? "" : " in a device of model " + model) + " (parameters of " +
+                std::string(state_->system.nodes()[devices[0].first].model->id) + ": " +
+                assembly::KnownParams(*state_->system.nodes()[devices[0].first].model) + ")");
   return set;
 }
 

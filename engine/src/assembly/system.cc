@@ -44,7 +44,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
   struct Port {
     std::vector<long> pot, row;
     std::vector<double> coef, nominal;
-    std::vector<uint8_t> rank;  // 3 angle owner, 2 differential potential, 1 other
+    std::vector<uint8_t> rank;  // 3 owner, 2 differential potential, 1 other
     std::vector<uint8_t> carried;  // an edge at the bus reads the quantity
   };
   std::map<std::string, Port> ports;
@@ -85,14 +85,17 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
               throw Error(b.where + ": " + b.model->id + ": port quantity '" + pq.potential +
                           "' has flow coefficient " + std::to_string(pq.flow_coef) +
                           " (must be finite and non-zero)");
-            const uint8_t rank = pq.potential_var != pq.flow_row ? 3
-                                 : differential_[size_t(pot)]   ? 2
-                                                                : 1;
+            const bool differential = differential_[size_t(pot)];
+            const uint8_t rank = differential && pq.potential_var != pq.flow_row ? 3
+                                 : differential                                   ? 2
+                                                                                  : 1;
             if (rank == 3 && port.rank[bus] == 3)
               throw Error("bus " + bus_ids[bus] + ": two devices own the potential '" +
-                          pq.potential + "' (each has an equation of its own for it, so it "
-                          "would be over-determined): " + describe(port.pot[bus]) + " and " +
-                          describe(pot) + "; at most one angle owner per bus");
+                          pq.potential +
+                          "' (each has a differential equation of its own for it, so it would "
+                          "be over-determined): " +
+                          describe(port.pot[bus]) + " and " + describe(pot) +
+                          "; at most one owner per bus (one machine, one voltage droop)");
             if (rank > port.rank[bus]) {
               port.pot[bus] = pot;
               port.row[bus] = long(g) + pq.flow_row;
@@ -102,8 +105,8 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
             }
             nominal_w[size_t(pot)] = NominalOf(pq);
           } else if (port.pot[bus] != pot) {
-            aliases.push_back({k, size_t(pq.potential_var), port.pot[bus], port.row[bus],
-                               port.coef[bus] / pq.flow_coef});
+            aliases.push_back({k, size_t(pq.potential_var), size_t(pq.flow_row), port.pot[bus],
+                               port.row[bus], port.coef[bus] / pq.flow_coef});
             if (differential_[size_t(pot)]) differential_[size_t(port.pot[bus])] = 1;
             differential_[size_t(pot)] = 0;
           }
@@ -223,7 +226,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     std::vector<long> row(b.count * b.nv), col(b.count * b.nv);
     for (size_t g = 0; g < row.size(); ++g) row[g] = col[g] = long(b.var0 + g);
     for (const NodeBlock::Alias& a : b.aliases)
-      row[a.k * b.nv + a.var] = a.row, col[a.k * b.nv + a.var] = a.owner;
+      row[a.k * b.nv + a.flow] = a.row, col[a.k * b.nv + a.var] = a.owner;
     for (size_t k = 0; k < b.count; ++k)
       for (size_t i = 0; i < b.nv; ++i)
         for (size_t j = 0; j < b.nv; ++j) {
@@ -250,9 +253,9 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
   alias_contrib0_ = contrib_row.size();
   for (const NodeBlock& b : nodes_)
     for (const NodeBlock::Alias& a : b.aliases) {
-      const long g = long(b.var0 + a.k * b.nv + a.var);
-      contrib_row.insert(contrib_row.end(), {g, g});
-      contrib_col.insert(contrib_col.end(), {g, a.owner});
+      const long g = long(b.var0 + a.k * b.nv);
+      contrib_row.insert(contrib_row.end(), {g + long(a.flow), g + long(a.flow)});
+      contrib_col.insert(contrib_col.end(), {g + long(a.var), a.owner});
     }
   contrib_row_ = std::move(contrib_row);
   contrib_col_ = std::move(contrib_col);
@@ -535,9 +538,9 @@ int System::Residual(double t, const double* y, const double* yp, double* res) {
     HeldResidual(b, y, res);
     for (size_t i = 0; i < b.aliases.size(); ++i) {
       const NodeBlock::Alias& a = b.aliases[i];
-      const size_t g = b.var0 + a.k * b.nv + a.var;
-      b.alias_res[i] = res[g];
-      res[g] = y[g] - y[a.owner];
+      const size_t g = b.var0 + a.k * b.nv;
+      b.alias_res[i] = res[g + a.flow];
+      res[g + a.flow] = y[g + a.var] - y[a.owner];
     }
   }
   // The aliases' rows join their balance rows once every block has written its own.
@@ -575,9 +578,9 @@ int System::Jacobian(double t, const double* y, const double* yp) {
     // An alias's row enters its balance row scaled (the ratio of flow coefficients).
     for (const NodeBlock::Alias& a : b.aliases) {
       if (a.scale == 1.0) continue;
-      const size_t local = b.contrib0 + (a.k * b.nv + a.var) * b.nv;
+      const size_t local = b.contrib0 + (a.k * b.nv + a.flow) * b.nv;
       for (size_t j = 0; j < b.nv; ++j) dy_[local + j] *= a.scale, dyp_[local + j] *= a.scale;
-      const size_t in = in0 + (a.k * b.nv + a.var) * b.ni;
+      const size_t in = in0 + (a.k * b.nv + a.flow) * b.ni;
       for (size_t j = 0; j < b.ni; ++j) dy_[in + j] *= a.scale, dyp_[in + j] *= a.scale;
     }
   }

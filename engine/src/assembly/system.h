@@ -7,14 +7,17 @@
 //
 // Several devices at a bus: every device at a bus that declares a port quantity (the
 // potential θ with its flow P, say) shares one potential variable and one balance row,
-// those of the bus's *primary* device: the one whose potential has a row of its own
-// (θ' = ω of a machine: the *angle owner*, at most one per bus), else the first whose
-// potential is differential (a droop inverter), else the first. Each other device keeps
-// its variables and rows, but reads the primary's potential (and its derivative) in
-// place of its own, and its flow row (which is its potential's row) is added to the
-// balance row, scaled by the ratio of the flow coefficients; its own potential becomes
-// an alias, with the row y_alias − y_primary = 0. So a droop inverter and a load at one
-// bus give  D θ' = P* − P_load − P_e,  two inverters (D1 + D2) θ' = P1 + P2 − P_e.
+// those of the bus's *primary* device: the *owner* of the potential if there is one (a
+// device whose potential has a differential equation of a row of its own, θ' = ω of a
+// machine, τ E' = ... of a voltage droop; at most one per bus, else the potential would
+// be over-determined), else the first whose potential is differential (a droop inverter),
+// else the first. Each other device keeps its variables and rows, but reads the primary's
+// potential (and its derivative) in place of its own, and its flow row is added to the
+// balance row, scaled by the ratio of the flow coefficients; its own potential becomes an
+// alias, with the row y_alias − y_primary = 0 in the place of the flow row. So a droop
+// inverter and a load at one bus give  D θ' = P* − P_load − P_e,  two inverters
+// (D1 + D2) θ' = P1 + P2 − P_e, and a PQ load beside a voltage-droop inverter
+// q_inverter + q_load = Q_e with q_load = Q*.
 //
 // In and out of service: a node instance out of service holds every variable at the value
 // it had when it left (row: y_v − hold_v), except that a row receiving electrical flows
@@ -105,10 +108,11 @@ struct NodeBlock {
   std::vector<size_t> out;  // instances out of service
   std::string where;        // the scenario block that placed it, for messages
   // Instances sharing a bus with a primary device (see above): local variable `var` of
-  // instance k reads global variable `owner`; its row is added, times `scale`, to `row`.
+  // instance k reads global variable `owner`; local row `flow` is added, times `scale`,
+  // to the balance row `row`, and holds the alias row instead.
   struct Alias {
     size_t k;
-    size_t var;
+    size_t var, flow;
     long owner, row;
     double scale;
   };
@@ -253,7 +257,7 @@ class System {
   Shared<std::pair<size_t, size_t>> bus_node_;  // ... as (block, instance)
   Shared<long> var_bus_, var_block_;
   Shared<long> bus_pot_;                      // θ variable of each bus
-  size_t alias_contrib0_ = 0;                 // 2 per alias: (alias, alias) 1, (alias, owner) −1
+  size_t alias_contrib0_ = 0;  // 2 per alias, in its flow row: (alias) 1, (owner) −1
   Shared<long> line_block_, line_instance_;   // edge block and instance of each line
   Shared<size_t> bus_line_start_, bus_line_;  // lines at each bus (CSR)
   Shared<std::string> bus_ids_;

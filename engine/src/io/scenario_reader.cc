@@ -297,6 +297,8 @@ class Reader {
         for (const toml::node& id : *a) e.ends.push_back(Text(id, key + " end"));
       } else if (key == "param") {
         e.param = Text(v, key);
+      } else if (key == "model") {
+        e.model = Text(v, key);
       } else if (key == "scale" || key == "set") {
         if (has_value) Fail(v, "give either 'scale' or 'set', not both");
         e.scale = key == "scale";
@@ -317,6 +319,7 @@ class Reader {
       case Kind::kUnplug:
       case Kind::kReplug:
         if (e.select.kind == Selector::Kind::kNone || !e.param.empty() || has_value ||
+            !e.model.empty() ||
             !e.ends.empty() || has_layer)
           throw Error(head + "takes select (the buses of the units) and nothing else");
         break;

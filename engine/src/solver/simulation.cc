@@ -194,13 +194,20 @@ std::vector<Event> ResolveEvents(const Context& context) {
       ev.buses = SelectBuses(net, e.select, e.where);
     if (e.kind == Kind::kParam) {
       for (size_t b : ev.buses) {
-        double v;
         if (!context.HasNode(b, e.layer))
           throw Error(e.where + ": bus " + net.buses[b].id + " has no node on layer '" + e.layer +
                       "'");
-        if (!context.NodeParam(b, e.param, &v, e.layer))
+        bool found = false;
+        for (const auto& [bi, k] : context.Devices(b, e.layer)) {
+          const assembly::NodeBlock& blk = sys.nodes()[bi];
+          bool has = false;
+          for (uint32_t p = 0; p < blk.np; ++p) has |= e.param == blk.model->params[p].name;
+          found |= has && (e.model.empty() || e.model == blk.model->id);
+        }
+        if (!found)
           throw Error(e.where + ": the node at bus " + net.buses[b].id + " (" +
-                      context.NodeModel(b, e.layer) + ") has no parameter '" + e.param + "'");
+                      context.NodeModel(b, e.layer) + ") has no parameter '" + e.param + "'" +
+                      (e.model.empty() ? "" : " in a device of model " + e.model));
       }
     } else if (e.kind == Kind::kTrip || e.kind == Kind::kReclose) {
       const size_t a = net.BusIndex(e.ends[0], e.where), b = net.BusIndex(e.ends[1], e.where);
@@ -543,7 +550,8 @@ SimulationResult Simulate(const Study& study, Context& context,
         using Kind = EventSpec::Kind;
         switch (e.kind) {
           case Kind::kParam:
-            for (size_t b : ev.buses) context.AdjustNodeParam(b, e.param, e.scale, e.value, e.layer);
+            for (size_t b : ev.buses)
+              context.AdjustNodeParam(b, e.param, e.scale, e.value, e.layer, e.model);
             break;
           case Kind::kUnplug:
           case Kind::kReplug:

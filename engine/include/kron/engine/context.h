@@ -77,10 +77,10 @@ class Context {
   /// model's bounds). Throws Error when none has it.
   void SetNodeParam(size_t bus, const std::string& name, double value,
                     const std::string& layer = "electrical");
-  /// The same, or (scale) multiply each device's own value by `value`; returns how many
-  /// were changed.
+  /// The same, or (scale) multiply each device's own value by `value`, on the devices of
+  /// model `model` only when it is not empty; returns how many were changed.
   size_t AdjustNodeParam(size_t bus, const std::string& name, bool scale, double value,
-                         const std::string& layer = "electrical");
+                         const std::string& layer = "electrical", const std::string& model = "");
   /// The first node at `bus` with parameter `name`, over the layers in name order and
   /// leaving out `except_layer`: its value; false when no node there has it.
   bool BusParam(size_t bus, const std::string& name, double* value,

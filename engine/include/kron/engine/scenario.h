@@ -65,7 +65,8 @@ struct LayerBlock {
 };
 
 /// At time t, one action:
-///  - kParam: set or scale parameter `param` of the nodes of `layer` on the selected buses;
+///  - kParam: set or scale parameter `param` of the nodes of `layer` on the selected buses
+///    (every device there that has it, or those of model `model` only);
 ///  - kUnplug / kReplug: take every node on the selected buses out of service (the unit's
 ///    injection goes to zero, it leaves its communication layers) or bring it back;
 ///  - kTrip / kReclose: open or close the network line between the two buses `ends`;
@@ -79,6 +80,7 @@ struct EventSpec {
   std::string layer = "electrical";
   std::vector<std::string> ends;  ///< the two buses of a line or link
   std::string param;
+  std::string model;  ///< kParam: only the devices of this model ("" : all)
   bool scale = true;  ///< true: multiply by value; false: set to value
   double value = 1.0;
   std::string where;
