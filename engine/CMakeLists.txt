@@ -27,6 +27,7 @@ add_library(kron_engine SHARED
   src/network/feeder_generator.cc
   src/plugins/abi_note.cc
   src/plugins/plugin_registry.cc
+  src/plugins/extensions.cc
   src/io/expression.cc
   src/io/param_rule.cc
   src/io/scenario_reader.cc

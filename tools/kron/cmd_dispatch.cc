@@ -62,7 +62,7 @@ int Dispatch(const Common& c, const DispatchOptions& o) {
     for (const auto& [b, d] : droop) unit[b] = true;
     double d = 0;
     for (size_t b = 0; b < net.buses.size(); ++b)
-      if (!unit[b] && study->NodeParam(b, "D", &d) && d != 0)
+      if (!unit[b] && study->initial().BusRole(b, Role::kDroop, &d) && d != 0)
         std::fprintf(stderr,
                      "kron: warning: bus %s has droop (D = %g) but no cost in [dispatch]: it "
                      "shares the load too, so the written scenario's steady state is not the "

@@ -3,6 +3,7 @@
 #include "kron/engine/context.h"
 
 #include "../io/number.h"
+#include "../plugins/extensions.h"
 #include "kron/engine/error.h"
 #include "layer_graph.h"
 #include "param_check.h"
@@ -122,6 +123,56 @@ size_t Context::AdjustNodeParam(size_t bus, const std::string& name, bool scale,
                 (model.empty() ? "" : " in a device of model " + model) + " (parameters of " +
                 std::string(state_->system.nodes()[devices[0].first].model->id) + ": " +
                 assembly::KnownParams(*state_->system.nodes()[devices[0].first].model) + ")");
+  return set;
+}
+
+bool Context::BusRole(size_t bus, Role role, double* value, const std::string& layer) const {
+  bool found = false;
+  double sum = 0;
+  for (const auto& [bi, k] : study_->impl_->Devices(bus, layer)) {
+    const assembly::NodeBlock& b = state_->system.nodes()[bi];
+    const long p = b.role_param[size_t(role)];
+    if (p < 0) continue;
+    sum += b.params[k * b.np + size_t(p)];
+    found = true;
+  }
+  if (found) *value = sum;
+  return found;
+}
+
+void Context::SetBusRole(size_t bus, Role role, double value, const std::string& layer) {
+  double sum = 0;
+  const std::string where = "bus " + network().buses[bus].id;
+  if (!BusRole(bus, role, &sum, layer))
+    throw Error(where + ": no device on layer '" + layer + "' (" + NodeModel(bus, layer) +
+                ") has a parameter of role " + plugins::RoleName(int(role)));
+  std::vector<std::pair<double*, const kron_param_spec*>> params;
+  for (const auto& [bi, k] : study_->impl_->Devices(bus, layer)) {
+    assembly::NodeBlock& b = state_->system.nodes()[bi];
+    if (const long p = b.role_param[size_t(role)]; p >= 0)
+      params.emplace_back(&b.params[k * b.np + size_t(p)], &b.model->params[p]);
+  }
+  std::vector<double> next;
+  for (const auto& [v, spec] : params) {
+    next.push_back(sum != 0 ? *v * (value / sum) : value / double(params.size()));
+    assembly::CheckParam(*spec, next.back(), [&] { return where; });
+  }
+  for (size_t i = 0; i < params.size(); ++i) *params[i].first = next[i];
+}
+
+size_t Context::SetBusRoleAllLayers(size_t bus, Role role, double value,
+                                    const std::string& except_layer) {
+  size_t set = 0;
+  double old = 0;
+  for (const auto& [layer, place] : study_->impl_->placement) {
+    if (layer == except_layer || !BusRole(bus, role, &old, layer)) continue;
+    try {
+      SetBusRole(bus, role, value, layer);
+    } catch (const Error& e) {
+      throw Error(std::string(e.what()) + " (layer '" + layer + "')");
+    }
+    ++set;
+  }
   return set;
 }
 

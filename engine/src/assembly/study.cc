@@ -14,6 +14,7 @@
 #include "../io/expression.h"
 #include "../io/number.h"
 #include "../io/param_rule.h"
+#include "../plugins/extensions.h"
 #include "kron/engine/error.h"
 #include "junction.h"
 #include "layer_links.h"
@@ -46,8 +47,9 @@ const ParamRule* FindRule(const std::vector<ParamRule>& rules, const std::string
 }
 
 // Bind a model type; `store` keeps the bound arrays the layout points into.
-kron_layout Bind(const kron_model& m, const std::string& where, std::list<BoundModel>* store) {
-  return store->emplace_back(m, where).layout();
+kron_layout Bind(const kron_model& m, const std::string& where, std::list<BoundModel>* store,
+                 PluginLog* log = nullptr) {
+  return store->emplace_back(m, where, log).layout();
 }
 
 // A node on the electrical layer has exactly one port, on that layer; a node on another
@@ -109,14 +111,15 @@ assembly::EdgeBlock BuildEdges(const PluginRegistry& registry, const std::string
                                const std::vector<ParamRule>& rules, const std::string& where,
                                const std::string& layer, const std::vector<Line>& lines,
                                const Network& net, const std::string& element,
-                               const std::vector<size_t>& dfs, std::list<BoundModel>* store) {
+                               const std::vector<size_t>& dfs, std::list<BoundModel>* store,
+                               PluginLog* log) {
   const kron_model& m = registry.Require(model, where);
   if (m.kind != KRON_MODEL_EDGE) throw Error(where + ": " + model + " is not an edge model");
   CheckRuleNames(m, rules);
   assembly::EdgeBlock e;
   e.model = &m;
   e.layer = layer;
-  e.layout = Bind(m, where, store);
+  e.layout = Bind(m, where, store, log);
   // An edge model on the electrical layer must say so; one for a communication layer
   // binds to the layer it is placed on.
   if (e.layout.n_ports != 1 ||
@@ -223,6 +226,7 @@ assembly::NodeBlock JunctionBlock(const assembly::System& system, const std::vec
   blk.layout = Bind(m, blk.where, layouts);
   blk.nv = blk.layout.n_vars;
   blk.count = buses.size();
+  blk.role_param.fill(-1);
   const std::vector<size_t> order =
       SortedOrder(blk.count, [&](size_t k) { return dfs[buses[k]]; });
   std::vector<size_t> sorted(blk.count);
@@ -346,7 +350,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
     CheckRuleNames(m, nb.params);
     assembly::NodeBlock blk;
     blk.model = &m;
-    blk.layout = Bind(m, nb.where, &s.layouts);
+    blk.layout = Bind(m, nb.where, &s.layouts, &s.plugin_log);
     CheckNodeLayout(m, blk.layout, nb.layer, nb.where);
     blk.nv = blk.layout.n_vars;
     blk.ni = blk.layout.n_inputs;
@@ -392,6 +396,9 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
     blk.params = Permuted(blk.params, blk.np, order);
     blk.layer = nb.layer;
     blk.where = nb.where;
+    const plugins::ModelRoles roles = plugins::RolesOf(m);
+    blk.role_param = roles.param;
+    blk.layer_needs = roles.layer_needs;
     blocks.push_back(std::move(blk));
   }
 
@@ -400,14 +407,15 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
     const LineBlock& lb = sc.lines;
     const std::string where = lb.where.empty() ? sc.path + ": [lines]" : lb.where;
     system.edges().push_back(BuildEdges(registry, lb.model, lb.params, where, "electrical",
-                                        net.lines, net, net.source + ": line ", dfs, &s.layouts));
+                                        net.lines, net, net.source + ": line ", dfs, &s.layouts,
+                                        &s.plugin_log));
   }
   // Communication layers: generated over their participants, or read from a file.
   for (const LayerBlock& lb : sc.layers) {
     const std::vector<Line> links = assembly::LayerLinks(lb, net, *state->topology);
     const std::string element = (lb.graph == "file" ? lb.file : lb.where) + ": link ";
     system.edges().push_back(BuildEdges(registry, lb.model, lb.params, lb.where, lb.name, links,
-                                        net, element, dfs, &s.layouts));
+                                        net, element, dfs, &s.layouts, &s.plugin_log));
   }
 
   if (!junctions.empty()) blocks.push_back(JunctionBlock(system, junctions, dfs, &s.junction, &s.layouts));
@@ -431,9 +439,14 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
   for (size_t b = 0; b < n_buses; ++b) ids[b] = net.buses[b].id;
   system.Finalize(ids, net.lines.size());
   s.initial.reset(new Context(study.get(), std::move(state)));
-  // DAPI's steady state is unique and shares power only over a connected layer.
+  // DAPI's steady state is unique and shares power only over a connected layer: a layer
+  // with a node whose model needs it (kron.roles/1) must be connected.
   for (const LayerSummary& l : study->Layers()) {
     if (l.components <= 1) continue;
+    bool needed = false;
+    for (const assembly::NodeBlock& b : blocks)
+      needed |= b.layer == l.name && (b.layer_needs & KRON_NEED_CONNECTED_LAYER);
+    if (!needed) continue;
     std::string where;
     for (const LayerBlock& lb : sc.layers)
       if (lb.name == l.name) where = lb.where + ": ";
@@ -452,6 +465,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
 const Scenario& Study::scenario() const { return impl_->scenario; }
 const Network& Study::network() const { return impl_->network; }
 const ImportReport& Study::import_report() const { return impl_->import_report; }
+const PluginLog& Study::plugin_log() const { return impl_->plugin_log; }
 const Context& Study::initial() const { return *impl_->initial; }
 const Topology& Study::topology() const { return initial().topology(); }
 bool Study::HasNode(size_t bus, const std::string& layer) const {

@@ -3,10 +3,30 @@
 #include <cmath>
 
 #include "../io/number.h"
+#include "../plugins/extensions.h"
 #include "kron/engine/error.h"
 #include "system.h"
 
 namespace kron::assembly {
+namespace {
+
+// "parameter 'D'", or "the droop (role)" for a target by role.
+std::string TargetName(const kron_target_spec& t) {
+  return t.role > 0 ? std::string("the ") + plugins::RoleName(t.role) + " (role)"
+                    : "parameter '" + std::string(t.param) + "'";
+}
+
+// A target's current value: the first layer at the bus but the supervisor's with it.
+bool TargetValue(const Context& context, size_t bus, const kron_target_spec& t,
+                 const std::string& own_layer, double* value) {
+  if (t.role <= 0) return context.BusParam(bus, t.param, value, own_layer);
+  for (const std::string& layer : context.NodeLayers(bus))
+    if (layer != own_layer && context.BusRole(bus, Role(t.role), value, layer)) return true;
+  return false;
+}
+
+}  // namespace
+
 namespace {
 
 bool Due(double t, double period) {
@@ -34,11 +54,10 @@ Supervisors::Supervisors(const Context& initial) {
         throw Error(at + ": every instance of a supervisor must have the same period '" +
                     b.model->params[b.layout.period_param].name + "'");
       for (uint32_t j = 0; j < b.layout.n_targets; ++j) {
-        const std::string param = b.layout.targets[j].param;
         double v = 0;
-        if (!initial.BusParam(b.bus[k], param, &v, b.layer))
-          throw Error(at + " (layer '" + b.layer + "') sets parameter '" + param +
-                      "', which no other node at this bus has");
+        if (!TargetValue(initial, b.bus[k], b.layout.targets[j], b.layer, &v))
+          throw Error(at + " (layer '" + b.layer + "') sets " + TargetName(b.layout.targets[j]) +
+                      ", which no other node at this bus has");
       }
     }
     blocks_.push_back({i, period});
@@ -64,7 +83,7 @@ bool Supervisors::Run(Context& context, double t, const double* y, const double*
     std::vector<double> targets(b.count * nt, std::nan(""));
     for (size_t k = 0; k < b.count; ++k)
       for (size_t j = 0; j < nt; ++j)
-        context.BusParam(b.bus[k], b.layout.targets[j].param, &targets[k * nt + j], b.layer);
+        TargetValue(context, b.bus[k], b.layout.targets[j], b.layer, &targets[k * nt + j]);
     const std::vector<double> before = targets;
     kron_batch batch{sizeof(kron_batch), b.count,     b.params.data(),
                      y + b.var0,         yp + b.var0, b.inputs.data()};
@@ -76,12 +95,15 @@ bool Supervisors::Run(Context& context, double t, const double* y, const double*
       for (size_t j = 0; j < nt; ++j) {
         const double v = targets[k * nt + j];
         if (v == before[k * nt + j] || (std::isnan(v) && std::isnan(before[k * nt + j]))) continue;
-        const std::string param = b.layout.targets[j].param;
+        const kron_target_spec& target = b.layout.targets[j];
         try {
-          changed |= context.SetBusParam(b.bus[k], param, v, b.layer) > 0;
+          changed |= (target.role > 0 ? context.SetBusRoleAllLayers(b.bus[k], Role(target.role),
+                                                                   v, b.layer)
+                                      : context.SetBusParam(b.bus[k], target.param, v, b.layer)) >
+                     0;
         } catch (const Error& e) {
-          throw Error(std::string(b.model->id) + " at t = " + io::Num(t) + " s set " + param +
-                      " = " + io::Num(v) + ": " + e.what());
+          throw Error(std::string(b.model->id) + " at t = " + io::Num(t) + " s set " +
+                      TargetName(target) + " = " + io::Num(v) + ": " + e.what());
         }
       }
   }

@@ -42,6 +42,7 @@
 #ifndef KRON_ENGINE_SRC_ASSEMBLY_SYSTEM_H_
 #define KRON_ENGINE_SRC_ASSEMBLY_SYSTEM_H_
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -107,6 +108,10 @@ struct NodeBlock {
   Shared<int> held_var;     // per row: the variable it holds out of service, −1: flows only
   std::vector<size_t> out;  // instances out of service
   std::string where;        // the scenario block that placed it, for messages
+  // Per kron_role: the index of the parameter with that role, or −1 (kron.roles/1, or
+  // the ABI 1.2 names); and what the model needs of its layer (kron_layer_need).
+  std::array<long, KRON_ROLE_COUNT> role_param{};
+  uint32_t layer_needs = 0;
   // Instances sharing a bus with a primary device (see above): local variable `var` of
   // instance k reads global variable `owner`; local row `flow` is added, times `scale`,
   // to the balance row `row`, and holds the alias row instead.

@@ -3,7 +3,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <sstream>
 
 #include "../assembly/system.h"
@@ -30,23 +29,24 @@ void WriteScenarioWithDroop(const Study& study, const std::vector<std::pair<size
       if (!sc.layers[i].file.empty())
         layers->get(i)->as_table()->insert_or_assign("file", relative(sc.layers[i].file));
 
-  std::map<size_t, double> value(d.begin(), d.end());
+  // The droop of each bus, shared by its devices on every layer as SetBusRole does; each
+  // block touched gets its droop coefficient (whatever its model calls it) per bus.
+  Context next(study);
+  std::vector<bool> changed(net.buses.size(), false);
+  for (const auto& [b, v] : d) next.SetBusRoleAllLayers(b, Role::kDroop, v), changed[b] = true;
   toml::array* nodes = root["node"].as_array();
-  const auto& blocks = study.system().nodes();
+  const auto& blocks = next.system().nodes();
   for (size_t i = 0; nodes && i < nodes->size() && i < blocks.size(); ++i) {
-    const std::vector<size_t>& buses = blocks[i].bus.get();
+    const assembly::NodeBlock& blk = blocks[i];
+    const long p = blk.role_param[size_t(Role::kDroop)];
     bool touched = false;
-    double v = 0;
-    for (size_t b : buses) touched |= value.count(b) && study.NodeParam(b, "D", &v, sc.nodes[i].layer);
+    for (size_t k = 0; p >= 0 && k < blk.count; ++k) touched |= changed[blk.bus[k]];
     if (!touched) continue;
     toml::table per_bus;
     per_bus.is_inline(true);
-    for (size_t b : buses) {
-      study.NodeParam(b, "D", &v, sc.nodes[i].layer);
-      auto it = value.find(b);
-      per_bus.insert_or_assign(net.buses[b].id, it != value.end() ? it->second : v);
-    }
-    nodes->get(i)->as_table()->insert_or_assign("D", std::move(per_bus));
+    for (size_t k = 0; k < blk.count; ++k)
+      per_bus.insert_or_assign(net.buses[blk.bus[k]].id, blk.params[k * blk.np + size_t(p)]);
+    nodes->get(i)->as_table()->insert_or_assign(blk.model->params[p].name, std::move(per_bus));
   }
   std::ostringstream text;
   std::istringstream lines(header);

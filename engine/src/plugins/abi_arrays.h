@@ -20,6 +20,8 @@ template <class T>
 constexpr size_t MinimumAbiSize() {
   if constexpr (std::is_same_v<T, kron_output_spec>) return offsetof(kron_output_spec, gain);
   if constexpr (std::is_same_v<T, kron_port_quantity>) return offsetof(kron_port_quantity, nominal);
+  if constexpr (std::is_same_v<T, kron_target_spec>) return offsetof(kron_target_spec, role);
+  if constexpr (std::is_same_v<T, kron_model>) return offsetof(kron_model, extensions);
   return sizeof(T);
 }
 

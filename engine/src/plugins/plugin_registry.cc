@@ -14,6 +14,7 @@
 
 #include "../io/regular_file.h"
 #include "abi_arrays.h"
+#include "extensions.h"
 #include "kron/engine/error.h"
 
 namespace kron {
@@ -137,6 +138,8 @@ bool PluginRegistry::LoadFile(const std::string& path) {
     if (!plugins::CopyAbiArray(m.params, m.n_params, &lib->params[k]))
       return fail("model '" + id + "': its parameter table is missing or older than ABI 1.0");
     m.params = lib->params[k].data();
+    if (const std::string why = plugins::CheckExtensions(m); !why.empty())
+      return fail("model '" + id + "': " + why);
     if (const ModelInfo* other = Find(id))
       return fail("duplicate model id '" + id + "' (already provided by " + other->library + ")");
     for (uint32_t j = 0; j < k; ++j)
@@ -148,6 +151,30 @@ bool PluginRegistry::LoadFile(const std::string& path) {
   return true;
 }
 
+void PluginLog::Add(const std::string& model, int level, const std::string& message) {
+  const std::string text = model + ": " + message;
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (Entry& e : entries_)
+    if (e.level == level && e.text == text) return void(++e.count);
+  entries_.push_back({level, text, 1});
+}
+
+std::vector<std::string> PluginLog::Messages() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> out;
+  for (const Entry& e : entries_)
+    out.push_back((e.level == KRON_LOG_WARNING ? "" : "info: ") + e.text +
+                  (e.count > 1 ? " (×" + std::to_string(e.count) + ")" : ""));
+  return out;
+}
+
+std::vector<std::string> PluginLog::Warnings() const {
+  std::vector<std::string> out;
+  for (std::string& m : Messages())
+    if (m.rfind("info: ", 0) != 0) out.push_back(std::move(m));
+  return out;
+}
+
 struct BoundModel::Arrays {
   std::vector<kron_var_spec> vars;
   std::vector<kron_input_spec> inputs;
@@ -155,21 +182,41 @@ struct BoundModel::Arrays {
   std::vector<kron_port_spec> ports;
   std::vector<std::vector<kron_port_quantity>> quantities;
   std::vector<kron_target_spec> targets;
+  // The host table handed to the plugin: here, so that it survives moves.
+  kron_host host{};
+  std::string id;
+  PluginLog* log = nullptr;
+  static void Log(const kron_host* host, int32_t level, const char* message) {
+    const Arrays& a = *static_cast<const Arrays*>(host->host_data);
+    if (a.log && message) a.log->Add(a.id, level, message);
+  }
 };
 
-BoundModel::BoundModel(const kron_model& m, const std::string& where)
+BoundModel::BoundModel(const kron_model& m, const std::string& where, PluginLog* log)
     : arrays_(std::make_unique<Arrays>()) {
+  Arrays& a = *arrays_;
+  a.id = m.id;
+  a.log = log;
+  a.host = {sizeof(kron_host), &a, &Arrays::Log};
   layout_.struct_size = sizeof(kron_layout);
+  layout_.host = &a.host;
   char err[512] = {0};
   if (m.bind(m.model_data, &layout_, err, sizeof err) != 0)
     throw Error(where + ": " + m.id + " refused to bind: " + err);
+  layout_.struct_size = sizeof(kron_layout);  // the engine's own copy, whatever the plugin set
+  layout_.host = &a.host;
+  if (const kron_events_ext* ev = plugins::EventsOf(m)) {
+    layout_.event = ev->event;
+    layout_.period_param = ev->period_param;
+    layout_.n_targets = ev->n_targets;
+    layout_.targets = ev->targets;
+  }
   auto copy = [&](const auto* array, size_t count, auto* out, const char* what) {
     if (!plugins::CopyAbiArray(array, count, out))
       throw Error(where + ": " + m.id + ": its " + what +
                   " table is missing or older than ABI 1.0");
     return out->data();
   };
-  Arrays& a = *arrays_;
   layout_.vars = copy(layout_.vars, layout_.n_vars, &a.vars, "variable");
   layout_.inputs = copy(layout_.inputs, layout_.n_inputs, &a.inputs, "input");
   layout_.outputs = copy(layout_.outputs, layout_.n_outputs, &a.outputs, "output");

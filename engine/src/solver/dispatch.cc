@@ -39,6 +39,13 @@ struct Problem {
   bool ac = false;
 };
 
+// The rating P̄ of the unit at bus b: its devices' (role rating) when they give one,
+// else the bus's.
+double UnitRating(const Context& context, size_t b) {
+  double r = 0;
+  return context.BusRole(b, Role::kRating, &r) && r > 0 ? r : context.network().buses[b].rating;
+}
+
 Problem Gather(const Context& context, bool ac) {
   const Network& net = context.network();
   const assembly::System& sys = context.system();
@@ -56,7 +63,7 @@ Problem Gather(const Context& context, bool ac) {
   p.p_star.assign(p.n, 0.0);
   for (size_t b = 0; b < p.n; ++b) {
     double v = 0;
-    if (sys.BusInService(b) && context.NodeParam(b, "P_star", &v)) p.p_star[b] = v;
+    if (sys.BusInService(b) && context.BusRole(b, Role::kPowerSetpoint, &v)) p.p_star[b] = v;
   }
   // Each island must be able to balance: 0 ≤ Σ P_e over its units ≤ Σ P̄ (limits), and
   // it needs a unit at all.
@@ -67,7 +74,7 @@ Problem Gather(const Context& context, bool ac) {
     const int i = topo.island[b];
     if (example[i].empty()) example[i] = net.buses[b].id;
     if (p.unit_of[b] >= 0) {
-      capacity[i] += net.buses[b].rating, ++n_units[i];
+      capacity[i] += UnitRating(context, b), ++n_units[i];
     } else {
       demand[i] -= p.p_star[b];
     }
@@ -84,12 +91,12 @@ Problem Gather(const Context& context, bool ac) {
   }
   for (size_t k = 0; k < p.units.size(); ++k) {
     const size_t b = p.units[k];
-    if (spec.generation_limits && !(net.buses[b].rating > 0))
+    if (spec.generation_limits && !(UnitRating(context, b) > 0))
       throw Error(spec.where + ": [dispatch] bus " + net.buses[b].id +
                   " has rating 0, so 0 ≤ P_e ≤ P̄ leaves it nothing to dispatch; give the bus a "
                   "rating or set generation_limits = false");
     p.u_lo.push_back(spec.generation_limits ? -p.p_star[b] : -kInf);
-    p.u_hi.push_back(spec.generation_limits ? net.buses[b].rating - p.p_star[b] : kInf);
+    p.u_hi.push_back(spec.generation_limits ? UnitRating(context, b) - p.p_star[b] : kInf);
   }
   if (ac && context.scenario().lines.model != "kron.line.inductive")
     throw Error(
@@ -270,9 +277,9 @@ std::vector<std::pair<size_t, double>> DispatchCosts(const Context& context) {
     const Bus& bus = net.buses[b];
     const std::string at = spec.where + ": [dispatch] bus " + bus.id;
     double d = 0;
-    if (!context.NodeParam(b, "D", &d))
+    if (!context.BusRole(b, Role::kDroop, &d))
       throw Error(at + " has no droop unit (its model " + context.NodeModel(b) +
-                  " has no parameter D)");
+                  " has no droop coefficient)");
     if (!context.system().BusInService(b)) continue;  // unplugged: not dispatchable now
     const double v = alpha.At(
         bus.id, [&](const std::string& name, double* x) { return names.Find(bus, name, x); });
@@ -347,7 +354,7 @@ UnconstrainedDispatch SolveUnconstrainedDispatch(const Context& context) {
   const assembly::System& sys = context.system();
   double total = 0, inv = 0, v = 0;
   for (size_t b = 0; b < context.network().buses.size(); ++b)
-    if (sys.BusInService(b) && context.NodeParam(b, "P_star", &v)) total += v;
+    if (sys.BusInService(b) && context.BusRole(b, Role::kPowerSetpoint, &v)) total += v;
   for (const auto& [b, alpha] : costs) inv += 1 / alpha;
   UnconstrainedDispatch out;
   out.lambda = total / inv;

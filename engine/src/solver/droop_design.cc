@@ -13,16 +13,17 @@ namespace {
 
 using io::Num;
 
-// Set parameter D of every node at each given bus (the unit and its controllers).
+// Set the droop of each given bus, in every node there with a droop coefficient (the
+// unit or units, and their controllers).
 void ApplyDroop(Context& context, const std::vector<std::pair<size_t, double>>& d) {
-  for (const auto& [b, v] : d) context.SetBusParam(b, "D", v);
+  for (const auto& [b, v] : d) context.SetBusRoleAllLayers(b, Role::kDroop, v);
 }
 
 std::vector<std::pair<size_t, double>> CurrentDroop(const Context& context,
                                                     const std::vector<size_t>& buses) {
   std::vector<std::pair<size_t, double>> d;
   double v = 0;
-  for (size_t b : buses) d.emplace_back(b, context.NodeParam(b, "D", &v) ? v : 0.0);
+  for (size_t b : buses) d.emplace_back(b, context.BusRole(b, Role::kDroop, &v) ? v : 0.0);
   return d;
 }
 
@@ -77,7 +78,7 @@ std::vector<std::pair<size_t, double>> EconomicDroop(const Context& context, dou
   if (!(beta > 0)) {
     double sum_d = 0, sum_inv = 0, d = 0;
     for (const auto& [b, alpha] : costs) {
-      context.NodeParam(b, "D", &d);
+      context.BusRole(b, Role::kDroop, &d);
       sum_d += d, sum_inv += 1 / alpha;
     }
     beta = sum_d / sum_inv;
@@ -98,20 +99,20 @@ std::vector<std::pair<size_t, double>> SetpointDroop(
     if (has_setpoint[b]) throw Error(at + ": given twice");
     has_setpoint[b] = true;
     double d = 0;
-    if (!context.NodeParam(b, "D", &d))
-      throw Error(at + ": its model " + context.NodeModel(b) + " has no droop coefficient D");
+    if (!context.BusRole(b, Role::kDroop, &d))
+      throw Error(at + ": its model " + context.NodeModel(b) + " has no droop coefficient");
     if (!sys.BusInService(b)) throw Error(at + ": the unit is unplugged");
     if (!std::isfinite(p_set)) throw Error(at + ": P_set must be finite");
-    context.NodeParam(b, "P_star", &v);
+    context.BusRole(b, Role::kPowerSetpoint, &v);
     sum_d += d, sum_gap += v - p_set, sum_set += p_set;
   }
   // Every other droop unit would share the load too and move the steady state.
   for (size_t b = 0; b < net.buses.size(); ++b) {
     if (has_setpoint[b] || !sys.BusInService(b)) continue;
-    if (context.NodeParam(b, "D", &v) && v != 0)
+    if (context.BusRole(b, Role::kDroop, &v) && v != 0)
       throw Error("bus " + net.buses[b].id + " has droop (D = " + Num(v) +
                   ") but no setpoint: give P_set for every droop unit");
-    if (context.NodeParam(b, "P_star", &v)) load += v;
+    if (context.BusRole(b, Role::kPowerSetpoint, &v)) load += v;
   }
   // Power balance: the setpoints must carry the rest of the network (Σ P_set = −Σ P*_rest).
   const double imbalance = sum_set + load;
@@ -126,7 +127,7 @@ std::vector<std::pair<size_t, double>> SetpointDroop(
   std::vector<double> injection(net.buses.size(), 0.0);
   long bad = -1;
   for (const auto& [b, p_set] : setpoint) {
-    context.NodeParam(b, "P_star", &v);
+    context.BusRole(b, Role::kPowerSetpoint, &v);
     const double d = beta * (v - p_set);
     if (!(d > 0) && bad < 0) bad = long(out.size());
     out.emplace_back(b, d);
@@ -134,11 +135,11 @@ std::vector<std::pair<size_t, double>> SetpointDroop(
   }
   if (bad >= 0) {
     const size_t b = out[size_t(bad)].first;
-    context.NodeParam(b, "P_star", &v);
+    context.BusRole(b, Role::kPowerSetpoint, &v);
     for (size_t k = 0; k < net.buses.size(); ++k)
-      if (!has_setpoint[k] && sys.BusInService(k) && context.NodeParam(k, "P_star", &v)) injection[k] = v;
+      if (!has_setpoint[k] && sys.BusInService(k) && context.BusRole(k, Role::kPowerSetpoint, &v)) injection[k] = v;
     const double right = RightmostDesignEigenvalue(context, injection, out);
-    context.NodeParam(b, "P_star", &v);
+    context.BusRole(b, Role::kPowerSetpoint, &v);
     throw Error("the setpoint is sign-indefinite: at bus " + net.buses[b].id + " P* − P_set = " +
                 Num(v - setpoint[size_t(bad)].second) + " pu has the opposite sign (or is 0) to the sum " +
                 Num(sum_gap) + " pu, so D_i = β (P*_i − P_set,i) = " + Num(out[size_t(bad)].second) +

@@ -256,16 +256,18 @@ SteadySolver::DcNetwork SteadySolver::Dc(double t) {
 
 LoadingMargin SteadySolver::Margin() {
   Context& context = impl_->context;
-  const Network& net = context.network();
-  // The loads: electrical nodes with P_star < 0.
-  std::vector<std::pair<size_t, double>> loads;
-  double p = 0;
-  for (size_t b = 0; b < net.buses.size(); ++b)
-    if (context.NodeParam(b, "P_star", &p) && p < 0) loads.emplace_back(b, p);
+  // The loads: electrical devices whose power setpoint (role) is < 0.
+  std::vector<std::pair<double*, double>> loads;
+  for (assembly::NodeBlock& b : context.system().nodes()) {
+    const long p = b.role_param[size_t(Role::kPowerSetpoint)];
+    if (b.layer != "electrical" || p < 0) continue;
+    for (size_t k = 0; k < b.count; ++k)
+      if (double& v = b.params[k * b.np + size_t(p)]; v < 0) loads.emplace_back(&v, v);
+  }
   if (loads.empty())
-    throw Error(context.scenario().path + ": no load (no node with P_star < 0) to scale");
+    throw Error(context.scenario().path + ": no load (no device with a power setpoint < 0) to scale");
   auto scale = [&](double s) {
-    for (const auto& [b, p0] : loads) context.SetNodeParam(b, "P_star", s * p0);
+    for (const auto& [v, p0] : loads) *v = s * p0;
   };
   std::vector<double> at0, at1;
   try {

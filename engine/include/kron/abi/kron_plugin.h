@@ -1,5 +1,5 @@
 /*
- * kron plugin ABI, version 1.
+ * kron plugin ABI, version 1.3: plugin contract 2.
  *
  * The only contract a kron plugin is built against. Plain C so that any compiler
  * (and any language with a C FFI) can produce a plugin; the C++ SDK in kron/sdk/
@@ -43,6 +43,19 @@
  *      [event] (ABI 1.2) at discrete times: when the study is built (t = 0) and
  *              every period after; may change parameters of the other nodes at its
  *              bus (its declared targets). May allocate; returns 0 or an error message.
+ *  - Optional capabilities (ABI 1.3) are *extensions*, found by id the way CLAP finds
+ *    them: a model lists the ids it offers in kron_model::extensions ("kron.roles/1")
+ *    and returns each one's table from get_extension(id). The id's number is the
+ *    extension's version: a table never changes within a version, a new version gets a
+ *    new id, and the engine refuses a model that offers a known extension in a version
+ *    it does not read (rather than ignoring what the model meant). Extensions of ABI
+ *    1.3: kron.roles/1 (what the parameters mean, what a layer must be) and
+ *    kron.events/1 (a discrete step, formerly the layout's ABI 1.2 fields).
+ *  - Threads. A study's [setup] and [event] callbacks run on the thread that builds or
+ *    runs it. Hot callbacks of one study run on one thread at a time; several studies
+ *    (or contexts of one study, kron sweep) may run on different threads at once, so
+ *    a hot callback must not write model_data or anything else shared without its own
+ *    lock. kron_host::log may be called from any callback on any thread.
  *  - Plugins are stateless with respect to the simulation: the engine owns all
  *    variables and parameters and passes them in. Plugins never hold pointers to each
  *    other.
@@ -56,7 +69,7 @@
 #include <stdint.h>
 
 #define KRON_ABI_MAJOR 1
-#define KRON_ABI_MINOR 2
+#define KRON_ABI_MINOR 3
 
 #if defined(__GNUC__)
 #define KRON_PLUGIN_EXPORT __attribute__((visibility("default")))
@@ -161,11 +174,15 @@ typedef struct kron_port_spec {
 } kron_port_spec;
 
 /** ABI 1.2: a parameter that a node's [event] callback sets in the other nodes at its
- *  bus: every node there (any layer but the caller's) with a parameter of this name. */
+ *  bus: every node there (any layer but the caller's) with a parameter of this name,
+ *  or (ABI 1.3, role > 0) with a parameter of this role (kron_role): on each layer the
+ *  value is the bus's total, shared by the devices there in the ratio they have. */
 typedef struct kron_target_spec {
   uint32_t struct_size;
-  const char* param; /**< parameter name, e.g. "D" */
+  const char* param; /**< parameter name, e.g. "D" (ignored when role > 0) */
   const char* doc;   /**< one sentence */
+  /* ABI 1.3 */
+  int32_t role; /**< kron_role, or 0: by name */
 } kron_target_spec;
 
 /**
@@ -181,6 +198,17 @@ typedef struct kron_target_spec {
 struct kron_batch;
 typedef int (*kron_event_fn)(void* model_data, const struct kron_batch* batch, double t,
                              double* targets, char* err, size_t err_len);
+
+/** ABI 1.3: what the engine offers a plugin, in the layout at bind. Valid until the
+ *  study that bound the model is destroyed. */
+enum kron_log_level { KRON_LOG_INFO = 0, KRON_LOG_WARNING = 1 };
+typedef struct kron_host {
+  uint32_t struct_size;
+  void* host_data; /**< the engine's: pass the table back unchanged */
+  /** Report a message (one sentence, no newline). Warnings reach stderr and the run's
+   *  summary.json, prefixed by the model id; may be called from any callback and thread. */
+  void (*log)(const struct kron_host* host, int32_t level, const char* message);
+} kron_host;
 
 /** What a model type declares when the engine binds it (filled by kron_model::bind). */
 typedef struct kron_layout {
@@ -201,6 +229,8 @@ typedef struct kron_layout {
                              after t = 0; a period <= 0 means at t = 0 only */
   uint32_t n_targets;   /**< the parameters the event callback sets */
   const kron_target_spec* targets;
+  /* ABI 1.3: set by the engine before bind (a plugin must not overwrite it). */
+  const kron_host* host;
 } kron_layout;
 
 /**
@@ -255,6 +285,55 @@ typedef int (*kron_residual_fn)(void* model_data, const kron_batch* batch, doubl
 typedef int (*kron_jacobian_fn)(void* model_data, const kron_batch* batch, double t,
                                 double* d_y, double* d_yp, double* d_in);
 
+/**
+ * ABI 1.3: an extension's table, by id; NULL when the model does not offer it. Called
+ * at [setup]; the table must stay valid until the plugin is unloaded.
+ */
+typedef const void* (*kron_get_extension_fn)(void* model_data, const char* id);
+
+/* Extension kron.roles/1: what a model's parameters mean, so that the engine's analyses
+ * (steady, analyze, dispatch, the droop design, the tertiary supervisor, the scenario
+ * writer) find a droop coefficient whatever it is called. A model without it is read by
+ * the conventions of ABI 1.2: D, P_star, rating, alpha, E_star by name. */
+#define KRON_EXT_ROLES "kron.roles/1"
+enum kron_role {
+  KRON_ROLE_NONE = 0,
+  KRON_ROLE_DROOP = 1,            /**< D_i of D_i θ̇ = P*_i − P_e,i + u_i, pu·s/rad */
+  KRON_ROLE_POWER_SETPOINT = 2,   /**< P*_i, the active injection at ω* (< 0 consumes), pu */
+  KRON_ROLE_RATING = 3,           /**< P̄_i, the unit's active-power rating, pu */
+  KRON_ROLE_COST = 4,             /**< α_i of the cost ½ α_i u_i², 1/pu */
+  KRON_ROLE_VOLTAGE_SETPOINT = 5  /**< E*_i, pu */
+};
+#define KRON_ROLE_COUNT 6
+/** What a model needs of the layer it is placed on (kron_roles_ext::layer_needs). */
+enum kron_layer_need {
+  /** Its participants must form one connected graph (a consensus: DAPI, Theorem 4.3). */
+  KRON_NEED_CONNECTED_LAYER = 1u << 0
+};
+typedef struct kron_param_role {
+  uint32_t struct_size;
+  int32_t param; /**< index into kron_model::params */
+  int32_t role;  /**< kron_role; each at most once per model */
+} kron_param_role;
+typedef struct kron_roles_ext {
+  uint32_t struct_size;
+  uint32_t n_params;
+  const kron_param_role* params;
+  uint32_t layer_needs; /**< kron_layer_need flags */
+} kron_roles_ext;
+
+/* Extension kron.events/1: a discrete step (a supervisor such as tertiary control). The
+ * same fields as the ABI 1.2 layout's event, period_param and targets, which the engine
+ * still reads from a plugin that does not offer the extension. */
+#define KRON_EXT_EVENTS "kron.events/1"
+typedef struct kron_events_ext {
+  uint32_t struct_size;
+  kron_event_fn event;
+  int32_t period_param;
+  uint32_t n_targets;
+  const kron_target_spec* targets;
+} kron_events_ext;
+
 /** One model type. */
 typedef struct kron_model {
   uint32_t struct_size;
@@ -269,6 +348,9 @@ typedef struct kron_model {
   kron_validate_fn validate;
   kron_residual_fn residual;
   kron_jacobian_fn jacobian;
+  /* ABI 1.3 */
+  const char* const* extensions; /**< the ids it offers, NULL-terminated; NULL: none */
+  kron_get_extension_fn get_extension;
 } kron_model;
 
 /** What kron_plugin_entry returns. */

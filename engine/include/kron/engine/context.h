@@ -40,6 +40,15 @@ struct LayerSummary {
   std::string note;
 };
 
+/// What a parameter means, whatever a model calls it (kron_role, extension kron.roles/1).
+enum class Role : int {
+  kDroop = 1,          ///< D_i of D_i θ̇ = P*_i − P_e,i + u_i
+  kPowerSetpoint = 2,  ///< P*_i, the active injection at ω* (< 0 consumes)
+  kRating = 3,         ///< P̄_i
+  kCost = 4,           ///< α_i of ½ α_i u_i²
+  kVoltageSetpoint = 5 ///< E*_i
+};
+
 class Context {
  public:
   /// A context in the study's initial state. The study must outlive it.
@@ -89,6 +98,18 @@ class Context {
   /// `except_layer` (each checked against its model's bounds); returns how many were set.
   size_t SetBusParam(size_t bus, const std::string& name, double value,
                      const std::string& except_layer = "");
+  /// The bus's value of a role: the sum over its devices on `layer` of their parameters
+  /// of that role (a load's and an inverter's P* at one bus: the net setpoint); false when
+  /// no device there has the role.
+  bool BusRole(size_t bus, Role role, double* value, const std::string& layer = "electrical") const;
+  /// Set the bus's value of a role on `layer`: its devices with the role share `value` in
+  /// the ratio they have now (equally when their sum is 0). Throws Error when none has it
+  /// or a value leaves a parameter's bounds.
+  void SetBusRole(size_t bus, Role role, double value, const std::string& layer = "electrical");
+  /// SetBusRole on every layer of the bus with a device of that role but `except_layer`;
+  /// returns how many layers were set.
+  size_t SetBusRoleAllLayers(size_t bus, Role role, double value,
+                             const std::string& except_layer = "");
   /// Index in the DAE state of variable `var` of the first device on a bus and layer that
   /// has one (the bus potential for a shared potential); throws
   /// Error naming `context`, the bus and the model's variables when there is none.

@@ -99,9 +99,10 @@ std::vector<std::pair<size_t, double>> SetpointDroop(
 /// pu). Throws Error naming the file and line on malformed lines and unknown buses.
 std::vector<std::pair<size_t, double>> ReadSetpoint(const std::string& path, const Network& net);
 
-/// Write the scenario anew to `out` with parameter D of every node at the given buses
-/// set to the given values (on every layer: the inverter and its DAPI controller carry the
-/// same D_i), as per-bus tables; `header` becomes the file's first comment lines. The
+/// Write the scenario anew to `out` with the droop of each given bus set to the given
+/// value (on every layer: the inverter and its DAPI controller carry the same D_i; the
+/// droop coefficients of several devices at a bus share it, Context::SetBusRole), as
+/// per-bus tables of each model's droop parameter; `header` becomes the file's first comment lines. The
 /// network path is rewritten relative to `out`.
 void WriteScenarioWithDroop(const Study& study, const std::vector<std::pair<size_t, double>>& d,
                             const std::string& out, const std::string& header);

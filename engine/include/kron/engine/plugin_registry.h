@@ -9,6 +9,7 @@
 #define KRON_ENGINE_PLUGIN_REGISTRY_H_
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -21,13 +22,35 @@ struct ModelInfo {
   std::string library;  ///< file it came from
 };
 
+/// What plugins report through the host table (kron_host::log), for one study:
+/// thread-safe; a message repeated is kept once, with its count.
+class PluginLog {
+ public:
+  void Add(const std::string& model, int level, const std::string& message);
+  /// "kron.x.y: message" (" (×3)" when repeated), warnings only, in the order first seen.
+  std::vector<std::string> Warnings() const;
+  /// The same for every level, info included ("info: kron.x.y: ...").
+  std::vector<std::string> Messages() const;
+
+ private:
+  struct Entry {
+    int level;
+    std::string text;
+    size_t count;
+  };
+  mutable std::mutex mutex_;
+  std::vector<Entry> entries_;
+};
+
 /// A model type bound once (kron_model::bind), with the arrays of its layout copied into
 /// the engine's struct layout, whatever ABI minor the plugin was built for (a plugin lays
-/// out its arrays with its own struct sizes). Throws Error naming `where` when the plugin
+/// out its arrays with its own struct sizes), and a discrete step offered as the
+/// extension kron.events/1 read into the layout's event fields. The plugin logs into
+/// `log` (may be null: messages dropped). Throws Error naming `where` when the plugin
 /// refuses to bind or a table is missing or older than ABI 1.0.
 class BoundModel {
  public:
-  BoundModel(const kron_model& model, const std::string& where);
+  BoundModel(const kron_model& model, const std::string& where, PluginLog* log = nullptr);
   ~BoundModel();
   BoundModel(BoundModel&&) noexcept;
   BoundModel& operator=(BoundModel&&) noexcept;

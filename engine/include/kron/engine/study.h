@@ -37,6 +37,9 @@ class Study {
   const Network& network() const;
   /// What the importer simplified, when the scenario names a foreign network file.
   const ImportReport& import_report() const;
+  /// What the plugins reported through the host table (kron_host::log) so far: when the
+  /// study was bound, and in every run of it.
+  const PluginLog& plugin_log() const;
   /// The state every new Context starts from (parameters as bound, everything in
   /// service), and read-outs of it; a run changes its own Context, never the study.
   const Context& initial() const;
