@@ -4,22 +4,46 @@
 /// A node model is a struct with static members
 ///
 ///   kId, kVersion, kDoc                      strings
-///   kParams   std::array<sdk::Param, P>      parameter schema (units, defaults, bounds)
+///   kParams   std::array<sdk::Param, P>      parameter schema (units, defaults, bounds, roles)
 ///   kVars     std::array<sdk::Var, V>        variables; row i belongs to variable i
 ///   kInputs   std::array<sdk::Input, I>      inputs wired to other nodes' outputs
 ///   kOutputs  std::array<sdk::Output, O>     published outputs
 ///   kLayer    const char*                    the layer of its port ("electrical")
 ///   kPort     std::array<sdk::PortQuantity, Q>
 ///   template <class T>
-///   static void Residual(const double* p, const T* y, const T* yp, const T* in, T* r);
+///   static void Residual(double t, const double* p, const T* y, const T* yp, const T* in,
+///                        T* r);
 ///
-/// and optionally  static const char* Validate(const double* p)  (nullptr when valid), and
+/// (the residual may leave out t: Residual(p, y, yp, in, r)), each declared by name, with
+/// an index enum for every array it indexes:
+///
+///   enum ParamIndex { kD, kPStar };
+///   static constexpr std::array<sdk::Param, 2> kParams{{
+///       sdk::Required("D", "pu*s/rad", "droop coefficient", 0.0, sdk::kInf,
+///                     KRON_PARAM_MIN_EXCLUSIVE).As(sdk::kRoleDroop),
+///       sdk::Required("P_star", "pu", "setpoint").As(sdk::kRolePowerSetpoint)}};
+///   enum VarIndex { kTheta };
+///   static constexpr std::array<sdk::Var, 1> kVars{{sdk::Differential("theta", "rad", sdk::kAngle)}};
+///   enum InputIndex { kU };
+///   static constexpr std::array<sdk::Input, 1> kInputs{{sdk::Subscribe("u", "pu", "secondary input")}};
+///   static constexpr std::array<sdk::Output, 1> kOutputs{
+///       {sdk::Publish("omega", "rad/s", sdk::RateOf(kTheta))}};
+///   static constexpr std::array<sdk::PortQuantity, 1> kPort{{sdk::Port("theta", kTheta)}};
+///
+/// A parameter's role (.As) tells the engine's analyses what it means, whatever its name
+/// (extension kron.roles/1); a model that declares no role is read by the ABI 1.2 names
+/// (D, P_star, rating, alpha, E_star). `static constexpr uint32_t kLayerNeeds` declares
+/// what the model needs of its layer (KRON_NEED_CONNECTED_LAYER for a consensus).
+///
+/// Optionally  static const char* Validate(const double* p)  (nullptr when valid), and
 /// for a relation across instances (one ratio for every line, say)
 ///   static std::string ValidateAll(const double* params, size_t count, size_t* bad)
 /// ("" when valid; else the message, with *bad the offending instance).
 ///
-/// A node may also take discrete steps (ABI 1.2; a supervisor such as tertiary control):
-///   kTargets      std::array<sdk::Target, T>  parameters it sets in the other nodes at its bus
+/// A node may also take discrete steps (extension kron.events/1; a supervisor such as
+/// tertiary control):
+///   kTargets      std::array<sdk::Target, T>  what it sets in the other nodes at its bus,
+///                                             by role (sdk::SetsRole) or by name (sdk::Sets)
 ///   kPeriodParam  int                         index of its parameter holding the period (s)
 ///   static const char* Event(const double* p, const double* y, const double* yp,
 ///                            const double* in, double t, double* targets)
@@ -38,11 +62,13 @@
 ///
 ///   KRON_SDK_PLUGIN("my_plugin", MyModelA, MyModelB)
 ///
-/// which defines the one entry symbol and stamps the ABI note.
+/// which defines the one entry symbol and stamps the ABI note. sdk::Log(warning) reports
+/// through the engine's host table (kron_host::log) from any callback.
 #ifndef KRON_SDK_MODEL_H_
 #define KRON_SDK_MODEL_H_
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
@@ -58,6 +84,13 @@ namespace kron::sdk {
 
 inline constexpr double kInf = HUGE_VAL;
 
+/// Roles of parameters (kron_role): what the engine's analyses look for.
+inline constexpr int32_t kRoleDroop = KRON_ROLE_DROOP;
+inline constexpr int32_t kRolePowerSetpoint = KRON_ROLE_POWER_SETPOINT;
+inline constexpr int32_t kRoleRating = KRON_ROLE_RATING;
+inline constexpr int32_t kRoleCost = KRON_ROLE_COST;
+inline constexpr int32_t kRoleVoltageSetpoint = KRON_ROLE_VOLTAGE_SETPOINT;
+
 /// A parameter of a model type; see kron_param_spec.
 struct Param {
   const char* name;
@@ -67,6 +100,13 @@ struct Param {
   double min_value;
   double max_value;
   uint32_t flags;
+  int32_t role = KRON_ROLE_NONE;  ///< kron_role (extension kron.roles/1)
+  /// The same parameter with a role: Required("D", ...).As(sdk::kRoleDroop).
+  constexpr Param As(int32_t r) const {
+    Param p = *this;
+    p.role = r;
+    return p;
+  }
 };
 
 /// A required parameter (no default).
@@ -80,21 +120,54 @@ constexpr Param Optional(const char* name, const char* unit, const char* doc, do
   return {name, unit, doc, default_value, min_value, max_value, flags};
 }
 
-/// A variable; see kron_var_spec.
+/// Variable flag: a phase angle (KRON_VAR_ANGLE).
+inline constexpr uint32_t kAngle = KRON_VAR_ANGLE;
+
+/// A variable; see kron_var_spec. Declare with Differential or Algebraic.
 struct Var {
   const char* name;
   const char* unit;
   int32_t kind;
   uint32_t flags;
 };
-/// An input; see kron_input_spec.
+/// A variable whose derivative appears in the residual.
+constexpr Var Differential(const char* name, const char* unit, uint32_t flags = 0) {
+  return {name, unit, KRON_VAR_DIFFERENTIAL, flags};
+}
+/// A variable whose derivative does not appear.
+constexpr Var Algebraic(const char* name, const char* unit, uint32_t flags = 0) {
+  return {name, unit, KRON_VAR_ALGEBRAIC, flags};
+}
+
+/// An input; see kron_input_spec. Declare with Subscribe.
 struct Input {
   const char* name;
   const char* unit;
   const char* doc;
   double unconnected_value;
 };
-/// An output; see kron_output_spec.
+/// An input wired to the output of this name of another node at the bus; it reads
+/// `unconnected` when none has one.
+constexpr Input Subscribe(const char* name, const char* unit, const char* doc,
+                          double unconnected = 0.0) {
+  return {name, unit, doc, unconnected};
+}
+
+/// What an output publishes: a variable or its rate, times a gain and a parameter.
+struct Source {
+  int32_t var;
+  int32_t derivative;
+  double gain = 1.0;
+  int32_t gain_param = -1;
+  constexpr Source Times(double g) const { return {var, derivative, gain * g, gain_param}; }
+  constexpr Source TimesParam(int32_t p) const { return {var, derivative, gain, p}; }
+};
+/// Variable `var` itself.
+constexpr Source ValueOf(int32_t var) { return {var, 0}; }
+/// The time derivative of variable `var` (a frequency θ̇).
+constexpr Source RateOf(int32_t var) { return {var, 1}; }
+
+/// An output; see kron_output_spec. Declare with Publish.
 struct Output {
   const char* name;
   const char* unit;
@@ -103,19 +176,44 @@ struct Output {
   double gain = 1.0;        ///< see kron_output_spec::gain
   int32_t gain_param = -1;  ///< see kron_output_spec::gain_param
 };
-/// A parameter set by a node's discrete step; see kron_target_spec.
+/// Publish `source` as output `name`: Publish("u", "pu", ValueOf(kZ).Times(-1).TimesParam(kD)).
+constexpr Output Publish(const char* name, const char* unit, Source source) {
+  return {name, unit, source.var, source.derivative, source.gain, source.gain_param};
+}
+
+/// What a node's discrete step sets; see kron_target_spec. Declare with Sets or SetsRole.
 struct Target {
   const char* param;
   const char* doc;
+  int32_t role = KRON_ROLE_NONE;
 };
-/// A port quantity of a node; see kron_port_quantity.
+/// The parameter of this name in the other nodes at the bus.
+constexpr Target Sets(const char* param, const char* doc) { return {param, doc, KRON_ROLE_NONE}; }
+/// The parameter of this role in the other nodes at the bus (on each layer, the bus's
+/// total, shared by its devices as they share it now).
+constexpr Target SetsRole(int32_t role, const char* doc) { return {"", doc, role}; }
+
+/// A port quantity of a node; see kron_port_quantity. Declare with Port.
 struct PortQuantity {
   const char* potential;
   int32_t potential_var;
   int32_t flow_row;
   double flow_coef;
   double nominal = 0.0;  ///< see kron_port_quantity::nominal
+  /// The flow enters the row of variable `row` instead (a machine's swing row).
+  constexpr PortQuantity FlowInto(int32_t row) const {
+    return {potential, potential_var, row, flow_coef, nominal};
+  }
+  /// The potential's nominal value (1 pu for a voltage magnitude).
+  constexpr PortQuantity Nominal(double v) const {
+    return {potential, potential_var, flow_row, flow_coef, v};
+  }
 };
+/// Quantity `potential` of the node's port is variable `var`; the edges' flow enters the
+/// row of that variable with coefficient +1.
+constexpr PortQuantity Port(const char* potential, int32_t var) {
+  return {potential, var, var, +1.0, 0.0};
+}
 
 namespace detail {
 
@@ -173,7 +271,8 @@ std::array<kron_port_quantity, N> ToAbi(const std::array<const char*, N>& in) {
 template <std::size_t N>
 std::array<kron_target_spec, N> ToAbi(const std::array<Target, N>& in) {
   std::array<kron_target_spec, N> out{};
-  for (std::size_t i = 0; i < N; ++i) out[i] = {sizeof(kron_target_spec), in[i].param, in[i].doc};
+  for (std::size_t i = 0; i < N; ++i)
+    out[i] = {sizeof(kron_target_spec), in[i].param, in[i].doc, in[i].role};
   return out;
 }
 
@@ -212,6 +311,60 @@ int Validate(void*, const double* params, size_t count, size_t* bad, char* err, 
   }
   return 0;
 }
+
+// The host table of the study that bound model M last (kron_host), for Log<M>.
+template <class M>
+inline std::atomic<const kron_host*> host_of{nullptr};
+
+template <class M>
+void KeepHost(const kron_layout* layout) {
+  if (layout->struct_size >= offsetof(kron_layout, host) + sizeof(layout->host))
+    host_of<M>.store(layout->host);
+}
+
+// Extensions (kron.roles/1, kron.events/1) ---------------------------------------
+
+template <class M>
+concept HasLayerNeeds = requires {
+  { M::kLayerNeeds } -> std::convertible_to<uint32_t>;
+};
+
+template <class M>
+constexpr uint32_t LayerNeeds() {
+  if constexpr (HasLayerNeeds<M>) return M::kLayerNeeds;
+  return 0;
+}
+
+template <class M>
+constexpr std::size_t RoleCount() {
+  std::size_t n = 0;
+  for (const Param& p : M::kParams) n += p.role != KRON_ROLE_NONE;
+  return n;
+}
+
+// A model offers kron.roles/1 when it declares a role or a layer need; else the engine
+// reads it by the ABI 1.2 names.
+template <class M>
+constexpr bool OffersRoles() {
+  return RoleCount<M>() > 0 || LayerNeeds<M>() != 0;
+}
+
+template <class M>
+struct RoleTables {
+  std::array<kron_param_role, RoleCount<M>()> params{};
+  kron_roles_ext ext{};
+  RoleTables() {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < M::kParams.size(); ++i)
+      if (M::kParams[i].role != KRON_ROLE_NONE)
+        params[n++] = {sizeof(kron_param_role), static_cast<int32_t>(i), M::kParams[i].role};
+    ext = {sizeof(kron_roles_ext), static_cast<uint32_t>(n), params.data(), LayerNeeds<M>()};
+  }
+  static const RoleTables& Get() {
+    static const RoleTables tables;
+    return tables;
+  }
+};
 
 // Node models --------------------------------------------------------------------
 
@@ -265,6 +418,43 @@ int NodeEvent(void*, const kron_batch* b, double t, double* targets, char* err, 
 }
 
 template <class M>
+struct EventTables {
+  kron_events_ext ext{};
+  EventTables() {
+    auto& t = NodeTables<M>::Get();
+    ext = {sizeof(kron_events_ext), &NodeEvent<M>, M::kPeriodParam,
+           static_cast<uint32_t>(t.targets.size()), t.targets.data()};
+  }
+  static const EventTables& Get() {
+    static const EventTables tables;
+    return tables;
+  }
+};
+
+// The ids model M offers, NULL-terminated.
+template <class M>
+const char* const* ExtensionIds() {
+  static constexpr std::array<const char*, 3> ids = [] {
+    std::array<const char*, 3> a{};
+    std::size_t n = 0;
+    if (OffersRoles<M>()) a[n++] = KRON_EXT_ROLES;
+    if (HasEvent<M>) a[n++] = KRON_EXT_EVENTS;
+    return a;
+  }();
+  return ids.data();
+}
+
+template <class M>
+const void* GetExtension(void*, const char* id) {
+  if (id == nullptr) return nullptr;
+  if constexpr (OffersRoles<M>())
+    if (std::strcmp(id, KRON_EXT_ROLES) == 0) return &RoleTables<M>::Get().ext;
+  if constexpr (HasEvent<M>)
+    if (std::strcmp(id, KRON_EXT_EVENTS) == 0) return &EventTables<M>::Get().ext;
+  return nullptr;
+}
+
+template <class M>
 int BindNode(void*, kron_layout* layout, char*, size_t) {
   auto& t = NodeTables<M>::Get();
   layout->n_vars = static_cast<uint32_t>(t.vars.size());
@@ -275,32 +465,37 @@ int BindNode(void*, kron_layout* layout, char*, size_t) {
   layout->outputs = t.outputs.data();
   layout->n_ports = M::kPort.empty() ? 0u : 1u;
   layout->ports = &t.port;
-  if constexpr (HasEvent<M>) {
-    if (layout->struct_size >= offsetof(kron_layout, targets) + sizeof(layout->targets)) {
-      layout->event = &NodeEvent<M>;
-      layout->period_param = M::kPeriodParam;
-      layout->n_targets = static_cast<uint32_t>(t.targets.size());
-      layout->targets = t.targets.data();
-    }
-  }
+  KeepHost<M>(layout);
   return 0;
 }
 
 template <class M>
+concept HasTimedResidual = requires(double t, const double* p, double* r) {
+  M::template Residual<double>(t, p, p, p, p, r);
+};
+
+// The model's residual at time t, whichever of the two signatures it has.
+template <class M, class T>
+void CallResidual(double t, const double* p, const T* y, const T* yp, const T* in, T* r) {
+  if constexpr (HasTimedResidual<M>)
+    M::template Residual<T>(t, p, y, yp, in, r);
+  else
+    M::template Residual<T>(p, y, yp, in, r);
+}
+
+template <class M>
 int NodeResidual(void*, const kron_batch* b, double t, double* res) {
-  (void)t;
   using Tb = NodeTables<M>;
   constexpr std::size_t nv = Tb::nv, ni = Tb::ni, np = Tb::np;
   for (size_t k = 0; k < b->count; ++k) {
-    M::template Residual<double>(b->params + k * np, b->y + k * nv, b->yp + k * nv,
-                                 b->inputs + k * ni, res + k * nv);
+    CallResidual<M, double>(t, b->params + k * np, b->y + k * nv, b->yp + k * nv,
+                            b->inputs + k * ni, res + k * nv);
   }
   return 0;
 }
 
 template <class M>
 int NodeJacobian(void*, const kron_batch* b, double t, double* d_y, double* d_yp, double* d_in) {
-  (void)t;
   using Tb = NodeTables<M>;
   constexpr int nv = static_cast<int>(Tb::nv), ni = static_cast<int>(Tb::ni);
   constexpr std::size_t np = Tb::np;
@@ -315,7 +510,7 @@ int NodeJacobian(void*, const kron_batch* b, double t, double* d_y, double* d_yp
       yp[j] = D::Seed(b->yp[k * nv + j], nv + j);
     }
     for (int j = 0; j < ni; ++j) in[j] = D::Seed(b->inputs[k * ni + j], 2 * nv + j);
-    M::template Residual<D>(b->params + k * np, y.data(), yp.data(), in.data(), r.data());
+    CallResidual<M, D>(t, b->params + k * np, y.data(), yp.data(), in.data(), r.data());
     for (int i = 0; i < nv; ++i) {
       for (int j = 0; j < nv; ++j) {
         d_y[(k * nv + i) * nv + j] = r[i].d[j];
@@ -347,10 +542,9 @@ struct EdgeTables {
 template <class M>
 int BindEdge(void*, kron_layout* layout, char*, size_t) {
   auto& t = EdgeTables<M>::Get();
-  *layout = kron_layout{};
-  layout->struct_size = sizeof(kron_layout);
   layout->n_ports = 1;
   layout->ports = &t.port;
+  KeepHost<M>(layout);
   return 0;
 }
 
@@ -393,24 +587,30 @@ template <class M>
 kron_model MakeModel() {
   if constexpr (EdgeModel<M>) {
     auto& t = EdgeTables<M>::Get();
-    return {sizeof(kron_model), M::kId,
-            M::kVersion,        M::kDoc,
-            KRON_MODEL_EDGE,    static_cast<uint32_t>(t.params.size()),
-            t.params.data(),    nullptr,
-            &BindEdge<M>,       &Validate<M>,
-            &EdgeResidual<M>,   &EdgeJacobian<M>};
+    return {sizeof(kron_model), M::kId,           M::kVersion,
+            M::kDoc,            KRON_MODEL_EDGE,  static_cast<uint32_t>(t.params.size()),
+            t.params.data(),    nullptr,          &BindEdge<M>,
+            &Validate<M>,       &EdgeResidual<M>, &EdgeJacobian<M>,
+            nullptr,            nullptr};
   } else {
     auto& t = NodeTables<M>::Get();
-    return {sizeof(kron_model), M::kId,
-            M::kVersion,        M::kDoc,
-            KRON_MODEL_NODE,    static_cast<uint32_t>(t.params.size()),
-            t.params.data(),    nullptr,
-            &BindNode<M>,       &Validate<M>,
-            &NodeResidual<M>,   &NodeJacobian<M>};
+    return {sizeof(kron_model), M::kId,           M::kVersion,
+            M::kDoc,            KRON_MODEL_NODE,  static_cast<uint32_t>(t.params.size()),
+            t.params.data(),    nullptr,          &BindNode<M>,
+            &Validate<M>,       &NodeResidual<M>, &NodeJacobian<M>,
+            ExtensionIds<M>(),  &GetExtension<M>};
   }
 }
 
 }  // namespace detail
+
+/// Report a warning for model M through the host table of the study that bound it last
+/// (kron_host::log: to stderr and the run's summary.json). Any callback, any thread.
+template <class M>
+void Log(const char* message, int32_t level = KRON_LOG_WARNING) {
+  if (const kron_host* h = detail::host_of<M>.load())
+    if (h->log) h->log(h, level, message);
+}
 
 /// The plugin table for models Ms..., or nullptr when the host's ABI major differs.
 template <class... Ms>
