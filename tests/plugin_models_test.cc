@@ -181,7 +181,7 @@ TEST(EconomicTertiary, MarginalCostAndDiscreteStep) {
   const kron_layout& l = bound.layout();
   ASSERT_NE(l.event, nullptr);
   ASSERT_EQ(l.n_targets, 1u);
-  EXPECT_STREQ(l.targets[0].param, "D");
+  EXPECT_EQ(l.targets[0].role, KRON_ROLE_DROOP);  // the droop, whatever the unit calls it
   EXPECT_STREQ(m.params[l.period_param].name, "period");
   double target = 99;
   char err[64] = {0};

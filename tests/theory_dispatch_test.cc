@@ -445,7 +445,7 @@ TEST(Tertiary, SetsDroopFromCostsAndRedispatchesDuringARun) {
             "[[node]]\nlayer = \"tertiary\"\nmodel = \"kron.tertiary.economic\"\n"
             "select = [\"701\"]\nalpha = 1.0\nbeta = 0.1\n"));
       },
-      {"bus 701", "kron.tertiary.economic", "sets parameter 'D', which no other node"});
+      {"bus 701", "kron.tertiary.economic", "sets the droop (role), which no other node"});
 }
 
 }  // namespace

@@ -38,26 +38,30 @@ struct DroopInverter {
   enum ParamIndex { kD, kPStar, kRating };
   static constexpr std::array<sdk::Param, 3> kParams{{
       sdk::Required("D", "pu*s/rad", "inverse droop coefficient D_i", 0.0, sdk::kInf,
-                    KRON_PARAM_MIN_EXCLUSIVE),
-      sdk::Required("P_star", "pu", "active-power setpoint P*_i"),
-      sdk::Optional("rating", "pu", "rating P-bar_i (used by sharing checks)", 0.0, 0.0),
+                    KRON_PARAM_MIN_EXCLUSIVE)
+          .As(sdk::kRoleDroop),
+      sdk::Required("P_star", "pu", "active-power setpoint P*_i").As(sdk::kRolePowerSetpoint),
+      sdk::Optional("rating", "pu", "rating P-bar_i (used by sharing checks)", 0.0, 0.0)
+          .As(sdk::kRoleRating),
   }};
+  enum VarIndex { kTheta };
   static constexpr std::array<sdk::Var, 1> kVars{{
-      {"theta", "rad", KRON_VAR_DIFFERENTIAL, KRON_VAR_ANGLE},
+      sdk::Differential("theta", "rad", sdk::kAngle),
   }};
+  enum InputIndex { kU };
   static constexpr std::array<sdk::Input, 1> kInputs{{
-      {"u", "pu", "secondary control input u_i", 0.0},
+      sdk::Subscribe("u", "pu", "secondary control input u_i"),
   }};
   static constexpr std::array<sdk::Output, 1> kOutputs{{
-      {"omega", "rad/s", 0, 1},
+      sdk::Publish("omega", "rad/s", sdk::RateOf(kTheta)),
   }};
   static constexpr const char* kLayer = "electrical";
-  static constexpr std::array<sdk::PortQuantity, 1> kPort{{{"theta", 0, 0, +1.0}}};
+  static constexpr std::array<sdk::PortQuantity, 1> kPort{{sdk::Port("theta", kTheta)}};
 
   template <class T>
   static void Residual(const double* p, const T* y, const T* yp, const T* in, T* r) {
     (void)y;
-    r[0] = p[kD] * yp[0] - p[kPStar] - in[0];
+    r[kTheta] = p[kD] * yp[kTheta] - p[kPStar] - in[kU];
   }
 };
 

@@ -45,27 +45,32 @@ struct DroopLagInverter {
   enum ParamIndex { kD, kT, kPStar, kRating };
   static constexpr std::array<sdk::Param, 4> kParams{{
       sdk::Required("D", "pu*s/rad", "inverse droop coefficient D_i", 0.0, sdk::kInf,
-                    KRON_PARAM_MIN_EXCLUSIVE),
+                    KRON_PARAM_MIN_EXCLUSIVE)
+          .As(sdk::kRoleDroop),
       sdk::Required("T", "s", "measurement time constant T_i", 0.0, sdk::kInf,
                     KRON_PARAM_MIN_EXCLUSIVE),
-      sdk::Required("P_star", "pu", "active-power setpoint P*_i"),
-      sdk::Optional("rating", "pu", "rating P-bar_i (used by sharing checks)", 0.0, 0.0),
+      sdk::Required("P_star", "pu", "active-power setpoint P*_i").As(sdk::kRolePowerSetpoint),
+      sdk::Optional("rating", "pu", "rating P-bar_i (used by sharing checks)", 0.0, 0.0)
+          .As(sdk::kRoleRating),
   }};
   enum VarIndex { kTheta, kS };
   static constexpr std::array<sdk::Var, 2> kVars{{
-      {"theta", "rad", KRON_VAR_DIFFERENTIAL, KRON_VAR_ANGLE},
-      {"s", "pu", KRON_VAR_DIFFERENTIAL, 0},
+      sdk::Differential("theta", "rad", sdk::kAngle),
+      sdk::Differential("s", "pu"),
   }};
+  enum InputIndex { kU };
   static constexpr std::array<sdk::Input, 1> kInputs{{
-      {"u", "pu", "secondary control input u_i", 0.0},
+      sdk::Subscribe("u", "pu", "secondary control input u_i"),
   }};
-  static constexpr std::array<sdk::Output, 1> kOutputs{{{"omega", "rad/s", kTheta, 1}}};
+  static constexpr std::array<sdk::Output, 1> kOutputs{
+      {sdk::Publish("omega", "rad/s", sdk::RateOf(kTheta))}};
   static constexpr const char* kLayer = "electrical";
-  static constexpr std::array<sdk::PortQuantity, 1> kPort{{{"theta", kTheta, kS, -1.0}}};
+  static constexpr std::array<sdk::PortQuantity, 1> kPort{
+      {sdk::Port("theta", kTheta).FlowInto(kS).Coefficient(-1.0)}};
 
   template <class T>
   static void Residual(const double* p, const T* y, const T* yp, const T* in, T* r) {
-    r[kTheta] = p[kD] * yp[kTheta] - p[kPStar] + y[kS] - in[0];
+    r[kTheta] = p[kD] * yp[kTheta] - p[kPStar] + y[kS] - in[kU];
     r[kS] = p[kT] * yp[kS] + y[kS];
   }
 };

@@ -49,11 +49,14 @@ struct DroopQvInverter {
   enum ParamIndex { kD, kPStar, kRating, kEStar, kTau, kNQ, kQuadratic };
   static constexpr std::array<sdk::Param, 7> kParams{{
       sdk::Required("D", "pu*s/rad", "inverse frequency droop D_i", 0.0, sdk::kInf,
-                    KRON_PARAM_MIN_EXCLUSIVE),
-      sdk::Required("P_star", "pu", "active-power setpoint P*_i"),
-      sdk::Optional("rating", "pu", "rating P-bar_i (used by sharing checks)", 0.0, 0.0),
+                    KRON_PARAM_MIN_EXCLUSIVE)
+          .As(sdk::kRoleDroop),
+      sdk::Required("P_star", "pu", "active-power setpoint P*_i").As(sdk::kRolePowerSetpoint),
+      sdk::Optional("rating", "pu", "rating P-bar_i (used by sharing checks)", 0.0, 0.0)
+          .As(sdk::kRoleRating),
       sdk::Optional("E_star", "pu", "voltage setpoint E*_i", 1.0, 0.0, sdk::kInf,
-                    KRON_PARAM_MIN_EXCLUSIVE),
+                    KRON_PARAM_MIN_EXCLUSIVE)
+          .As(sdk::kRoleVoltageSetpoint),
       sdk::Optional("tau", "s", "voltage time constant tau_i", 0.05, 0.0, sdk::kInf,
                     KRON_PARAM_MIN_EXCLUSIVE),
       sdk::Optional("n_Q", "pu/pu", "Q-V droop coefficient", 0.0, 0.0),
@@ -62,17 +65,19 @@ struct DroopQvInverter {
   }};
   enum VarIndex { kTheta, kE, kQ };
   static constexpr std::array<sdk::Var, 3> kVars{{
-      {"theta", "rad", KRON_VAR_DIFFERENTIAL, KRON_VAR_ANGLE},
-      {"E", "pu", KRON_VAR_DIFFERENTIAL, 0},
-      {"q", "pu", KRON_VAR_ALGEBRAIC, 0},
+      sdk::Differential("theta", "rad", sdk::kAngle),
+      sdk::Differential("E", "pu"),
+      sdk::Algebraic("q", "pu"),
   }};
+  enum InputIndex { kU };
   static constexpr std::array<sdk::Input, 1> kInputs{{
-      {"u", "pu", "secondary control input u_i", 0.0},
+      sdk::Subscribe("u", "pu", "secondary control input u_i"),
   }};
-  static constexpr std::array<sdk::Output, 1> kOutputs{{{"omega", "rad/s", kTheta, 1}}};
+  static constexpr std::array<sdk::Output, 1> kOutputs{
+      {sdk::Publish("omega", "rad/s", sdk::RateOf(kTheta))}};
   static constexpr const char* kLayer = "electrical";
   static constexpr std::array<sdk::PortQuantity, 2> kPort{
-      {{"theta", kTheta, kTheta, +1.0, 0.0}, {"E", kE, kQ, +1.0, 1.0}}};
+      {sdk::Port("theta", kTheta), sdk::Port("E", kE).FlowInto(kQ).Nominal(1.0)}};
 
   static const char* Validate(const double* p) {
     return p[kQuadratic] == 0.0 || p[kQuadratic] == 1.0 ? nullptr : "quadratic must be 0 or 1";
@@ -82,7 +87,7 @@ struct DroopQvInverter {
   static void Residual(const double* p, const T* y, const T* yp, const T* in, T* r) {
     const T dev = y[kE] - p[kEStar];
     const T v = p[kQuadratic] == 1.0 ? y[kE] * dev / p[kEStar] : dev;
-    r[kTheta] = p[kD] * yp[kTheta] - p[kPStar] - in[0];
+    r[kTheta] = p[kD] * yp[kTheta] - p[kPStar] - in[kU];
     r[kE] = p[kTau] * yp[kE] + v + p[kNQ] * y[kQ];
     r[kQ] = -y[kQ];
   }

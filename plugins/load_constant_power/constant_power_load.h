@@ -30,20 +30,23 @@ struct ConstantPowerLoad {
 
   enum ParamIndex { kPStar };
   static constexpr std::array<sdk::Param, 1> kParams{{
-      sdk::Required("P_star", "pu", "injection P*_i (negative for consumption)"),
+      sdk::Required("P_star", "pu", "injection P*_i (negative for consumption)")
+          .As(sdk::kRolePowerSetpoint),
   }};
+  enum VarIndex { kTheta };
   static constexpr std::array<sdk::Var, 1> kVars{{
-      {"theta", "rad", KRON_VAR_ALGEBRAIC, KRON_VAR_ANGLE},
+      sdk::Algebraic("theta", "rad", sdk::kAngle),
   }};
   static constexpr std::array<sdk::Input, 0> kInputs{};
-  static constexpr std::array<sdk::Output, 1> kOutputs{{{"omega", "rad/s", 0, 1}}};
+  static constexpr std::array<sdk::Output, 1> kOutputs{
+      {sdk::Publish("omega", "rad/s", sdk::RateOf(kTheta))}};
   static constexpr const char* kLayer = "electrical";
-  static constexpr std::array<sdk::PortQuantity, 1> kPort{{{"theta", 0, 0, +1.0}}};
+  static constexpr std::array<sdk::PortQuantity, 1> kPort{{sdk::Port("theta", kTheta)}};
 
   template <class T>
   static void Residual(const double* p, const T* y, const T* yp, const T* in, T* r) {
     (void)y, (void)yp, (void)in;
-    r[0] = T(-p[kPStar]);
+    r[kTheta] = T(-p[kPStar]);
   }
 };
 

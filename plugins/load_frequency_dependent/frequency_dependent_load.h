@@ -37,8 +37,10 @@ struct FrequencyDependentLoad : DroopInverter {
   // The first two parameters of DroopInverter, at the same indices.
   static constexpr std::array<sdk::Param, 2> kParams{{
       sdk::Required("D", "pu*s/rad", "frequency sensitivity D_i", 0.0, sdk::kInf,
-                    KRON_PARAM_MIN_EXCLUSIVE),
-      sdk::Required("P_star", "pu", "consumption at nominal frequency P*_i (< 0 consumes)"),
+                    KRON_PARAM_MIN_EXCLUSIVE)
+          .As(sdk::kRoleDroop),
+      sdk::Required("P_star", "pu", "consumption at nominal frequency P*_i (< 0 consumes)")
+          .As(sdk::kRolePowerSetpoint),
   }};
   static_assert(kD == 0 && kPStar == 1);
 };

@@ -38,22 +38,24 @@ struct PqLoad {
 
   enum ParamIndex { kPStar, kQStar, kEFixed };
   static constexpr std::array<sdk::Param, 3> kParams{{
-      sdk::Required("P_star", "pu", "active injection P*_i (negative for consumption)"),
+      sdk::Required("P_star", "pu", "active injection P*_i (negative for consumption)")
+          .As(sdk::kRolePowerSetpoint),
       sdk::Optional("Q_star", "pu", "reactive injection Q*_i (negative for consumption)", 0.0),
       sdk::Optional("E_fixed", "pu", "0: PQ bus; > 0: voltage magnitude held at this value", 0.0,
                     0.0),
   }};
   enum VarIndex { kTheta, kE, kQ };
   static constexpr std::array<sdk::Var, 3> kVars{{
-      {"theta", "rad", KRON_VAR_ALGEBRAIC, KRON_VAR_ANGLE},
-      {"E", "pu", KRON_VAR_ALGEBRAIC, 0},
-      {"q", "pu", KRON_VAR_ALGEBRAIC, 0},
+      sdk::Algebraic("theta", "rad", sdk::kAngle),
+      sdk::Algebraic("E", "pu"),
+      sdk::Algebraic("q", "pu"),
   }};
   static constexpr std::array<sdk::Input, 0> kInputs{};
-  static constexpr std::array<sdk::Output, 1> kOutputs{{{"omega", "rad/s", kTheta, 1}}};
+  static constexpr std::array<sdk::Output, 1> kOutputs{
+      {sdk::Publish("omega", "rad/s", sdk::RateOf(kTheta))}};
   static constexpr const char* kLayer = "electrical";
   static constexpr std::array<sdk::PortQuantity, 2> kPort{
-      {{"theta", kTheta, kTheta, +1.0, 0.0}, {"E", kE, kQ, +1.0, 1.0}}};
+      {sdk::Port("theta", kTheta), sdk::Port("E", kE).FlowInto(kQ).Nominal(1.0)}};
 
   template <class T>
   static void Residual(const double* p, const T* y, const T*, const T*, T* r) {

@@ -46,26 +46,31 @@ struct SyncMachine {
   static constexpr std::array<sdk::Param, 4> kParams{{
       sdk::Required("M", "pu*s^2/rad", "inertia M_i", 0.0, sdk::kInf, KRON_PARAM_MIN_EXCLUSIVE),
       sdk::Required("D", "pu*s/rad", "damping and droop D_i", 0.0, sdk::kInf,
-                    KRON_PARAM_MIN_EXCLUSIVE),
-      sdk::Required("P_star", "pu", "mechanical power setpoint P*_i"),
-      sdk::Optional("rating", "pu", "rating P-bar_i (used by sharing checks)", 0.0, 0.0),
+                    KRON_PARAM_MIN_EXCLUSIVE)
+          .As(sdk::kRoleDroop),
+      sdk::Required("P_star", "pu", "mechanical power setpoint P*_i").As(sdk::kRolePowerSetpoint),
+      sdk::Optional("rating", "pu", "rating P-bar_i (used by sharing checks)", 0.0, 0.0)
+          .As(sdk::kRoleRating),
   }};
   enum VarIndex { kTheta, kOmega };
   static constexpr std::array<sdk::Var, 2> kVars{{
-      {"theta", "rad", KRON_VAR_DIFFERENTIAL, KRON_VAR_ANGLE},
-      {"omega", "rad/s", KRON_VAR_DIFFERENTIAL, 0},
+      sdk::Differential("theta", "rad", sdk::kAngle),
+      sdk::Differential("omega", "rad/s"),
   }};
+  enum InputIndex { kU };
   static constexpr std::array<sdk::Input, 1> kInputs{{
-      {"u", "pu", "secondary control input u_i", 0.0},
+      sdk::Subscribe("u", "pu", "secondary control input u_i"),
   }};
-  static constexpr std::array<sdk::Output, 1> kOutputs{{{"omega", "rad/s", kOmega, 0}}};
+  static constexpr std::array<sdk::Output, 1> kOutputs{
+      {sdk::Publish("omega", "rad/s", sdk::ValueOf(kOmega))}};
   static constexpr const char* kLayer = "electrical";
-  static constexpr std::array<sdk::PortQuantity, 1> kPort{{{"theta", kTheta, kOmega, +1.0}}};
+  static constexpr std::array<sdk::PortQuantity, 1> kPort{
+      {sdk::Port("theta", kTheta).FlowInto(kOmega)}};
 
   template <class T>
   static void Residual(const double* p, const T* y, const T* yp, const T* in, T* r) {
     r[kTheta] = yp[kTheta] - y[kOmega];
-    r[kOmega] = p[kM] * yp[kOmega] + p[kD] * y[kOmega] - p[kPStar] - in[0];
+    r[kOmega] = p[kM] * yp[kOmega] + p[kD] * y[kOmega] - p[kPStar] - in[kU];
   }
 };
 

@@ -44,25 +44,29 @@ struct CapiControl {
   enum ParamIndex { kD };
   static constexpr std::array<sdk::Param, 1> kParams{{
       sdk::Required("D", "pu*s/rad", "droop coefficient D_i of the inverter", 0.0, sdk::kInf,
-                    KRON_PARAM_MIN_EXCLUSIVE),
+                    KRON_PARAM_MIN_EXCLUSIVE)
+          .As(sdk::kRoleDroop),
   }};
   enum VarIndex { kM, kDv, kU };
   static constexpr std::array<sdk::Var, 3> kVars{{
-      {"m", "pu", KRON_VAR_ALGEBRAIC, 0},
-      {"d", "pu*s/rad", KRON_VAR_ALGEBRAIC, 0},
-      {"u", "pu", KRON_VAR_ALGEBRAIC, 0},
+      sdk::Algebraic("m", "pu"),
+      sdk::Algebraic("d", "pu*s/rad"),
+      sdk::Algebraic("u", "pu"),
   }};
+  enum InputIndex { kOmega };
   static constexpr std::array<sdk::Input, 1> kInputs{{
-      {"omega", "rad/s", "frequency of the controlled inverter", 0.0},
+      sdk::Subscribe("omega", "rad/s", "frequency of the controlled inverter"),
   }};
-  static constexpr std::array<sdk::Output, 1> kOutputs{{{"u", "pu", kU, 0}}};
+  static constexpr std::array<sdk::Output, 1> kOutputs{{sdk::Publish("u", "pu", sdk::ValueOf(kU))}};
   static constexpr const char* kLayer = "capi";
+  // A consensus over the layer: its participants must form one connected graph.
+  static constexpr uint32_t kLayerNeeds = KRON_NEED_CONNECTED_LAYER;
   static constexpr std::array<sdk::PortQuantity, 2> kPort{
-      {{"x", kM, kU, +1.0}, {"d", kDv, kDv, +1.0}}};
+      {sdk::Port("x", kM).FlowInto(kU), sdk::Port("d", kDv)}};
 
   template <class T>
   static void Residual(const double* p, const T* y, const T*, const T* in, T* r) {
-    r[kM] = y[kM] - p[kD] * in[0];
+    r[kM] = y[kM] - p[kD] * in[kOmega];
     r[kDv] = y[kDv] - p[kD];
     r[kU] = y[kU] / p[kD];
   }

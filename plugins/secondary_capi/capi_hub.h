@@ -38,14 +38,15 @@ struct CapiHub {
   }};
   enum VarIndex { kQ, kS };
   static constexpr std::array<sdk::Var, 2> kVars{{
-      {"q", "rad/s", KRON_VAR_DIFFERENTIAL, 0},
-      {"s", "pu*s/rad", KRON_VAR_ALGEBRAIC, 0},
+      sdk::Differential("q", "rad/s"),
+      sdk::Algebraic("s", "pu*s/rad"),
   }};
   static constexpr std::array<sdk::Input, 0> kInputs{};
   static constexpr std::array<sdk::Output, 0> kOutputs{};
   static constexpr const char* kLayer = "capi";
-  static constexpr std::array<sdk::PortQuantity, 2> kPort{
-      {{"x", kQ, kQ, +1.0}, {"d", kS, kS, +1.0}}};
+  // A consensus over the layer: its participants must form one connected graph.
+  static constexpr uint32_t kLayerNeeds = KRON_NEED_CONNECTED_LAYER;
+  static constexpr std::array<sdk::PortQuantity, 2> kPort{{sdk::Port("x", kQ), sdk::Port("d", kS)}};
 
   template <class T>
   static void Residual(const double* p, const T* y, const T* yp, const T*, T* r) {

@@ -43,23 +43,28 @@ struct DapiControl {
   static constexpr std::array<sdk::Param, 2> kParams{{
       sdk::Required("k", "rad/pu", "integral gain k_i", 0.0, sdk::kInf, KRON_PARAM_MIN_EXCLUSIVE),
       sdk::Required("D", "pu*s/rad", "droop coefficient D_i of the inverter", 0.0, sdk::kInf,
-                    KRON_PARAM_MIN_EXCLUSIVE),
+                    KRON_PARAM_MIN_EXCLUSIVE)
+          .As(sdk::kRoleDroop),
   }};
   enum VarIndex { kZ };
   static constexpr std::array<sdk::Var, 1> kVars{{
-      {"z", "rad/s", KRON_VAR_DIFFERENTIAL, 0},
+      sdk::Differential("z", "rad/s"),
   }};
+  enum InputIndex { kOmega };
   static constexpr std::array<sdk::Input, 1> kInputs{{
-      {"omega", "rad/s", "frequency of the controlled inverter", 0.0},
+      sdk::Subscribe("omega", "rad/s", "frequency of the controlled inverter"),
   }};
-  static constexpr std::array<sdk::Output, 1> kOutputs{{{"u", "pu", kZ, 0, -1.0, kD}}};
+  static constexpr std::array<sdk::Output, 1> kOutputs{
+      {sdk::Publish("u", "pu", sdk::ValueOf(kZ).Times(-1.0).TimesParam(kD))}};
   static constexpr const char* kLayer = "comm";
-  static constexpr std::array<sdk::PortQuantity, 1> kPort{{{"z", kZ, kZ, +1.0}}};
+  // A consensus over the layer: its participants must form one connected graph.
+  static constexpr uint32_t kLayerNeeds = KRON_NEED_CONNECTED_LAYER;
+  static constexpr std::array<sdk::PortQuantity, 1> kPort{{sdk::Port("z", kZ)}};
 
   template <class T>
   static void Residual(const double* p, const T* y, const T* yp, const T* in, T* r) {
     (void)y;
-    r[kZ] = p[kK] * p[kD] * yp[kZ] - p[kD] * in[0];
+    r[kZ] = p[kK] * p[kD] * yp[kZ] - p[kD] * in[kOmega];
   }
 };
 

@@ -46,18 +46,20 @@ struct IntegralControl {
   }};
   enum VarIndex { kP };
   static constexpr std::array<sdk::Var, 1> kVars{{
-      {"p", "pu", KRON_VAR_DIFFERENTIAL, 0},
+      sdk::Differential("p", "pu"),
   }};
+  enum InputIndex { kOmega };
   static constexpr std::array<sdk::Input, 1> kInputs{{
-      {"omega", "rad/s", "frequency of the controlled device", 0.0},
+      sdk::Subscribe("omega", "rad/s", "frequency of the controlled device"),
   }};
-  static constexpr std::array<sdk::Output, 1> kOutputs{{{"u", "pu", kP, 0, -1.0}}};
+  static constexpr std::array<sdk::Output, 1> kOutputs{
+      {sdk::Publish("u", "pu", sdk::ValueOf(kP).Times(-1.0))}};
   static constexpr const char* kLayer = "control";
   static constexpr std::array<sdk::PortQuantity, 0> kPort{};
 
   template <class T>
   static void Residual(const double* p, const T* y, const T* yp, const T* in, T* r) {
-    r[kP] = p[kK] * yp[kP] - in[0] + p[kEpsilon] * y[kP];
+    r[kP] = p[kK] * yp[kP] - in[kOmega] + p[kEpsilon] * y[kP];
   }
 };
 

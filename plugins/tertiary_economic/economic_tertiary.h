@@ -48,26 +48,28 @@ struct EconomicTertiary {
   enum ParamIndex { kAlpha, kBeta, kPeriod };
   static constexpr std::array<sdk::Param, 3> kParams{{
       sdk::Required("alpha", "1/pu", "cost coefficient alpha_i of alpha_i u_i^2 / 2", 0.0,
-                    sdk::kInf, KRON_PARAM_MIN_EXCLUSIVE),
+                    sdk::kInf, KRON_PARAM_MIN_EXCLUSIVE)
+          .As(sdk::kRoleCost),
       sdk::Required("beta", "pu*s/rad", "beta of D_i = beta / alpha_i", 0.0, sdk::kInf,
                     KRON_PARAM_MIN_EXCLUSIVE),
       sdk::Optional("period", "s", "re-dispatch period; 0: at t = 0 only", 0.0, 0.0, sdk::kInf),
   }};
   enum VarIndex { kLambda };
   static constexpr std::array<sdk::Var, 1> kVars{{
-      {"lambda", "pu", KRON_VAR_ALGEBRAIC, 0},
+      sdk::Algebraic("lambda", "pu"),
   }};
   enum InputIndex { kU, kOmega };
   static constexpr std::array<sdk::Input, 2> kInputs{{
-      {"u", "pu", "secondary input of the unit", 0.0},
-      {"omega", "rad/s", "frequency of the unit", 0.0},
+      sdk::Subscribe("u", "pu", "secondary input of the unit"),
+      sdk::Subscribe("omega", "rad/s", "frequency of the unit"),
   }};
   static constexpr std::array<sdk::Output, 0> kOutputs{};
   static constexpr const char* kLayer = "tertiary";
   static constexpr std::array<sdk::PortQuantity, 0> kPort{};
 
   static constexpr std::array<sdk::Target, 1> kTargets{{
-      {"D", "droop coefficient of the unit (and of its secondary controller)"},
+      sdk::SetsRole(sdk::kRoleDroop,
+                    "droop coefficient of the unit (and of its secondary controller)"),
   }};
   static constexpr int kPeriodParam = kPeriod;
 

@@ -154,7 +154,9 @@ void Context::SetBusRole(size_t bus, Role role, double value, const std::string&
   }
   std::vector<double> next;
   for (const auto& [v, spec] : params) {
-    next.push_back(sum != 0 ? *v * (value / sum) : value / double(params.size()));
+    next.push_back(params.size() == 1 ? value
+                   : sum != 0         ? *v * (value / sum)
+                                      : value / double(params.size()));
     assembly::CheckParam(*spec, next.back(), [&] { return where; });
   }
   for (size_t i = 0; i < params.size(); ++i) *params[i].first = next[i];

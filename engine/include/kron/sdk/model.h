@@ -23,11 +23,13 @@
 ///                     KRON_PARAM_MIN_EXCLUSIVE).As(sdk::kRoleDroop),
 ///       sdk::Required("P_star", "pu", "setpoint").As(sdk::kRolePowerSetpoint)}};
 ///   enum VarIndex { kTheta };
-///   static constexpr std::array<sdk::Var, 1> kVars{{sdk::Differential("theta", "rad", sdk::kAngle)}};
+///   static constexpr std::array<sdk::Var, 1> kVars{{
+///       sdk::Differential("theta", "rad", sdk::kAngle)}};
 ///   enum InputIndex { kU };
-///   static constexpr std::array<sdk::Input, 1> kInputs{{sdk::Subscribe("u", "pu", "secondary input")}};
-///   static constexpr std::array<sdk::Output, 1> kOutputs{
-///       {sdk::Publish("omega", "rad/s", sdk::RateOf(kTheta))}};
+///   static constexpr std::array<sdk::Input, 1> kInputs{{
+///       sdk::Subscribe("u", "pu", "secondary input")}};
+///   static constexpr std::array<sdk::Output, 1> kOutputs{{
+///       sdk::Publish("omega", "rad/s", sdk::RateOf(kTheta))}};
 ///   static constexpr std::array<sdk::PortQuantity, 1> kPort{{sdk::Port("theta", kTheta)}};
 ///
 /// A parameter's role (.As) tells the engine's analyses what it means, whatever its name
@@ -204,6 +206,10 @@ struct PortQuantity {
   constexpr PortQuantity FlowInto(int32_t row) const {
     return {potential, potential_var, row, flow_coef, nominal};
   }
+  /// The flow enters with coefficient c (F[row] += c · flow) instead of +1.
+  constexpr PortQuantity Coefficient(double c) const {
+    return {potential, potential_var, flow_row, c, nominal};
+  }
   /// The potential's nominal value (1 pu for a voltage magnitude).
   constexpr PortQuantity Nominal(double v) const {
     return {potential, potential_var, flow_row, flow_coef, v};
@@ -264,7 +270,8 @@ std::array<kron_port_quantity, N> ToAbi(const std::array<PortQuantity, N>& in) {
 template <std::size_t N>
 std::array<kron_port_quantity, N> ToAbi(const std::array<const char*, N>& in) {
   std::array<kron_port_quantity, N> out{};
-  for (std::size_t i = 0; i < N; ++i) out[i] = {sizeof(kron_port_quantity), in[i], -1, -1, 0.0, 0.0};
+  for (std::size_t i = 0; i < N; ++i)
+    out[i] = {sizeof(kron_port_quantity), in[i], -1, -1, 0.0, 0.0};
   return out;
 }
 
@@ -587,17 +594,28 @@ template <class M>
 kron_model MakeModel() {
   if constexpr (EdgeModel<M>) {
     auto& t = EdgeTables<M>::Get();
-    return {sizeof(kron_model), M::kId,           M::kVersion,
-            M::kDoc,            KRON_MODEL_EDGE,  static_cast<uint32_t>(t.params.size()),
-            t.params.data(),    nullptr,          &BindEdge<M>,
-            &Validate<M>,       &EdgeResidual<M>, &EdgeJacobian<M>,
-            nullptr,            nullptr};
+    return {sizeof(kron_model),
+            M::kId,
+            M::kVersion,
+            M::kDoc,
+            KRON_MODEL_EDGE,
+            static_cast<uint32_t>(t.params.size()),
+            t.params.data(),
+            nullptr,
+            &BindEdge<M>,
+            &Validate<M>,
+            &EdgeResidual<M>,
+            &EdgeJacobian<M>,
+            nullptr,
+            nullptr};
   } else {
     auto& t = NodeTables<M>::Get();
-    return {sizeof(kron_model), M::kId,           M::kVersion,
-            M::kDoc,            KRON_MODEL_NODE,  static_cast<uint32_t>(t.params.size()),
-            t.params.data(),    nullptr,          &BindNode<M>,
-            &Validate<M>,       &NodeResidual<M>, &NodeJacobian<M>,
+    return {sizeof(kron_model), M::kId,
+            M::kVersion,        M::kDoc,
+            KRON_MODEL_NODE,    static_cast<uint32_t>(t.params.size()),
+            t.params.data(),    nullptr,
+            &BindNode<M>,       &Validate<M>,
+            &NodeResidual<M>,   &NodeJacobian<M>,
             ExtensionIds<M>(),  &GetExtension<M>};
   }
 }
