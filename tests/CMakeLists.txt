@@ -12,6 +12,21 @@ foreach(bad wrong_abi no_entry no_note duplicate_id ramping_load no_jacobian wro
   set_target_properties(bad_${bad} PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${KRON_BAD_PLUGIN_DIR})
 endforeach()
 
+# Plugins of contract 2 (ABI 1.3) and one built against the frozen ABI 1.2 header.
+set(KRON_CONTRACT2_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/contract2_plugins)
+foreach(plugin outside_droop logging_load roles_twice extension_v9 abi12_droop)
+  if(plugin STREQUAL "abi12_droop")
+    add_library(c2_${plugin} MODULE plugins_contract2/${plugin}.c)  # no SDK, no engine header
+  else()
+    add_library(c2_${plugin} MODULE plugins_contract2/${plugin}.cc)
+    target_link_libraries(c2_${plugin} PRIVATE kron::sdk)
+    target_include_directories(c2_${plugin} PRIVATE ${CMAKE_SOURCE_DIR}/plugins)
+  endif()
+  set_target_properties(c2_${plugin} PROPERTIES PREFIX "lib"
+                        LIBRARY_OUTPUT_DIRECTORY ${KRON_CONTRACT2_PLUGIN_DIR})
+  list(APPEND KRON_CONTRACT2_PLUGINS c2_${plugin})
+endforeach()
+
 add_executable(kron_tests
   network_test.cc
   generator_test.cc
@@ -36,6 +51,7 @@ add_executable(kron_tests
   theory_capi_test.cc
   theory_devices_test.cc
   devices_on_buses_test.cc
+  contract2_test.cc
   theory_lines_test.cc
   theory_ac_test.cc
   matpower_test.cc
@@ -48,13 +64,15 @@ target_link_libraries(kron_tests PRIVATE kron::engine GTest::gtest_main Eigen3::
 target_compile_definitions(kron_tests PRIVATE
   KRON_TEST_PLUGIN_DIR="${KRON_PLUGIN_OUTPUT_DIR}"
   KRON_TEST_BAD_PLUGIN_DIR="${KRON_BAD_PLUGIN_DIR}"
+  KRON_TEST_CONTRACT2_PLUGIN_DIR="${KRON_CONTRACT2_PLUGIN_DIR}"
   KRON_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   KRON_TEST_BINARY="$<TARGET_FILE:kron>")
 add_dependencies(kron_tests kron kron_inverter_droop kron_load_constant_power kron_line_inductive
   kron_secondary_integral kron_secondary_dapi kron_link_consensus kron_secondary_capi
   kron_machine_sync2 kron_inverter_droop_lag kron_load_frequency_dependent kron_line_uniform_rx
   kron_line_ac kron_inverter_droop_qv kron_load_pq kron_tertiary_economic
-  bad_wrong_abi bad_no_entry bad_no_note bad_duplicate_id bad_ramping_load bad_no_jacobian bad_wrong_jacobian bad_abi10_droop)
+  bad_wrong_abi bad_no_entry bad_no_note bad_duplicate_id bad_ramping_load bad_no_jacobian bad_wrong_jacobian bad_abi10_droop
+  ${KRON_CONTRACT2_PLUGINS})
 gtest_discover_tests(kron_tests DISCOVERY_TIMEOUT 60)
 
 # An outside plugin project built against a staged install with find_package(kron).

@@ -641,6 +641,7 @@ SimulationResult Simulate(const Study& study, Context& context,
   res.p_e.resize(net.buses.size());
   sys.BusInjections(y, res.p_e.data());
   res.layers_final = context.Layers();
+  for (std::string& w : study.plugin_log().Warnings()) res.warnings.push_back(std::move(w));
   res.island = context.topology().island;
   res.n_islands = context.topology().n_islands;
   // Every observer finishes; the first that throws is reported after the others.

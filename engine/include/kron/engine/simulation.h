@@ -39,7 +39,7 @@ struct SimulationResult {
   bool ok = false;
   bool interrupted = false;                ///< an observer stopped it (Observer::Interrupted)
   std::string error;                       ///< why the run stopped early (when !ok)
-  std::vector<std::string> warnings;       ///< for example a layer split by an event
+  std::vector<std::string> warnings;       ///< a layer split by an event; what plugins logged
   std::vector<LayerSummary> layers;        ///< the communication layers at t = 0, with λ2
   std::vector<LayerSummary> layers_final;  ///< and as the run left them (without λ2)
   double t_reached = 0.0;
