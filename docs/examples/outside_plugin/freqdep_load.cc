@@ -23,22 +23,27 @@ struct FreqDepLoad {
 
   enum ParamIndex { kPStar, kKf };
   static constexpr std::array<kron::sdk::Param, 2> kParams{{
-      kron::sdk::Required("P_star", "pu", "demand at nominal frequency (negative consumes)"),
+      kron::sdk::Required("P_star", "pu", "demand at nominal frequency (negative consumes)")
+          .As(kron::sdk::kRolePowerSetpoint),  // a load, for the loading margin
       kron::sdk::Optional("k_f", "s/rad", "relative demand change per rad/s", 0.02, 0.0),
   }};
+  enum VarIndex { kTheta };
   static constexpr std::array<kron::sdk::Var, 1> kVars{{
-      {"theta", "rad", KRON_VAR_DIFFERENTIAL, KRON_VAR_ANGLE},
+      kron::sdk::Differential("theta", "rad", kron::sdk::kAngle),
   }};
   static constexpr std::array<kron::sdk::Input, 0> kInputs{};
-  static constexpr std::array<kron::sdk::Output, 1> kOutputs{{{"omega", "rad/s", 0, 1}}};
+  static constexpr std::array<kron::sdk::Output, 1> kOutputs{{
+      kron::sdk::Publish("omega", "rad/s", kron::sdk::RateOf(kTheta)),
+  }};
   static constexpr const char* kLayer = "electrical";
-  static constexpr std::array<kron::sdk::PortQuantity, 1> kPort{{{"theta", 0, 0, +1.0}}};
+  // θ is the bus angle the lines read; its row receives + P_e from them.
+  static constexpr std::array<kron::sdk::PortQuantity, 1> kPort{{
+      kron::sdk::Port("theta", kTheta),
+  }};
 
-  // The engine adds + P_e to row 0 through the port.
   template <class T>
-  static void Residual(const double* p, const T* y, const T* yp, const T* in, T* r) {
-    (void)y, (void)in;
-    r[0] = -p[kPStar] * (1.0 + p[kKf] * yp[0]);
+  static void Residual(const double* p, const T*, const T* yp, const T*, T* r) {
+    r[kTheta] = -p[kPStar] * (1.0 + p[kKf] * yp[kTheta]);
   }
 
   static const char* Validate(const double* p) {
