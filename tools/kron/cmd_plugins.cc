@@ -17,8 +17,14 @@ int PluginsList(const Common& c) {
     const kron_model& m = *info.model;
     std::printf("%s %s  (%s)\n  %s\n  from %s\n", m.id, m.version,
                 m.kind == KRON_MODEL_NODE ? "node" : "edge", m.doc, info.library.c_str());
+    const ModelRoleSummary roles = DescribeRoles(m);
+    if (m.kind == KRON_MODEL_NODE)
+      std::printf("    roles %s%s\n",
+                  roles.declared ? "declared (kron.roles/1)" : "by name (ABI 1.2)",
+                  roles.needs_connected_layer ? "; needs a connected layer" : "");
     for (uint32_t k = 0; k < m.n_params; ++k) {
       const kron_param_spec& p = m.params[k];
+      const int role = m.kind == KRON_MODEL_NODE ? roles.param_role[k] : KRON_ROLE_NONE;
       std::printf("    %-10s %-10s ", p.name, p.unit);
       if (p.flags & KRON_PARAM_REQUIRED)
         std::printf("%-16s", "required");
@@ -26,8 +32,9 @@ int PluginsList(const Common& c) {
         std::printf("default %-8g", p.default_value);
       const bool lo_open = (p.flags & KRON_PARAM_MIN_EXCLUSIVE) || std::isinf(p.min_value);
       const bool hi_open = (p.flags & KRON_PARAM_MAX_EXCLUSIVE) || std::isinf(p.max_value);
-      std::printf(" bounds %s%g, %g%s  %s\n", lo_open ? "(" : "[", p.min_value, p.max_value,
-                  hi_open ? ")" : "]", p.doc);
+      std::printf(" bounds %s%g, %g%s  %s%s%s%s\n", lo_open ? "(" : "[", p.min_value, p.max_value,
+                  hi_open ? ")" : "]", p.doc, role ? " [role: " : "", role ? RoleName(role) : "",
+                  role ? "]" : "");
     }
     // What it declares when bound: variables, inputs, outputs.
     std::unique_ptr<BoundModel> bound;
@@ -49,7 +56,9 @@ int PluginsList(const Common& c) {
       std::printf("    output   %s [%s] = %s\n", l.outputs[k].name, l.outputs[k].unit,
                   OutputFormula(m, l, l.outputs[k]).c_str());
     for (uint32_t k = 0; l.event && k < l.n_targets; ++k)
-      std::printf("    sets     %s of the other nodes at its bus: %s\n", l.targets[k].param,
+      std::printf("    sets     %s%s of the other nodes at its bus: %s\n",
+                  l.targets[k].role > 0 ? "the " : "",
+                  l.targets[k].role > 0 ? RoleName(l.targets[k].role) : l.targets[k].param,
                   l.targets[k].doc);
     if (l.event)
       std::printf("    discrete step at t = 0 and every '%s'\n",

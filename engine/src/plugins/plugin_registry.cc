@@ -56,6 +56,19 @@ std::string OutputFormula(const kron_model& m, const kron_layout& l, const kron_
   return f + (o.derivative ? "d/dt " : "") + l.vars[o.var].name;
 }
 
+ModelRoleSummary DescribeRoles(const kron_model& m) {
+  const plugins::ModelRoles roles = plugins::RolesOf(m);
+  ModelRoleSummary out;
+  out.declared = roles.declared;
+  out.needs_connected_layer = (roles.layer_needs & KRON_NEED_CONNECTED_LAYER) != 0;
+  out.param_role.assign(m.n_params, KRON_ROLE_NONE);
+  for (int r = 1; r < KRON_ROLE_COUNT; ++r)
+    if (roles.param[size_t(r)] >= 0) out.param_role[size_t(roles.param[size_t(r)])] = r;
+  return out;
+}
+
+const char* RoleName(int role) { return plugins::RoleName(role); }
+
 std::string EnginePluginDirectory() {
   // The file this function was loaded from: the engine's shared library.
   Dl_info info{};

@@ -7,8 +7,9 @@
  *
  * The shape of a study
  * --------------------
- * A study is a set of layers over the same buses. Every bus of a layer hosts one
- * *node* model instance, every branch an *edge* model instance. The engine turns them
+ * A study is a set of layers over the same buses. A bus of a layer hosts any number of
+ * *node* model instances (devices: a load and an inverter; none makes it a passive
+ * junction), every branch an *edge* model instance. The engine turns them
  * into one DAE  F(t, y, y') = 0  and integrates it. A node model owns variables and as
  * many residual rows as it has variables. It couples to the rest of the study in two
  * explicit ways only:
@@ -18,6 +19,9 @@
  *    that edges read, and one of its rows receives the flow that edges deliver:
  *        F[flow_row] += flow_coef * sum_{edges at the bus} flow
  *    The electrical injection P_e,i(theta) of eq. (1a) enters every node this way.
+ *    The devices at one bus share its potential, and their flow rows are summed into
+ *    one balance row (at most one device may have a differential equation of its own
+ *    for a potential, such as a machine's theta' = omega).
  *  - through named *inputs* (for example the secondary-control input u) that the
  *    engine wires to *outputs* published by other nodes. An output is one of the
  *    publisher's variables or the time derivative of one, times a gain, so every

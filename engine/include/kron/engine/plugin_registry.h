@@ -109,6 +109,16 @@ std::string EnginePluginDirectory();
 std::string OutputFormula(const kron_model& model, const kron_layout& layout,
                           const kron_output_spec& output);
 
+/// What a model's parameters mean (extension kron.roles/1, or the ABI 1.2 names).
+struct ModelRoleSummary {
+  bool declared = false;           ///< by kron.roles/1; false: by name
+  bool needs_connected_layer = false;
+  std::vector<int> param_role;     ///< per parameter: its kron_role, or KRON_ROLE_NONE
+};
+ModelRoleSummary DescribeRoles(const kron_model& model);
+/// "droop", "power setpoint", "rating", "cost", "voltage setpoint" ("none").
+const char* RoleName(int role);
+
 /// Reads the ABI note (".note.kron") from a plugin file without loading it.
 /// Returns false with a reason when the file is not an ELF shared object or has no
 /// note; otherwise sets *major and *minor.
