@@ -15,8 +15,7 @@ namespace kron::cli {
 
 int Analyze(const Common& c, const std::string& scenario, bool json) {
   PluginRegistry registry;
-  RequirePlugins(registry, c);
-  auto study = Study::Build(ReadScenario(scenario), registry);
+  auto study = LoadStudy(c, scenario, registry);
   const Network& net = study->network();
   Context context(*study);
   const Analysis a = Analyze(context);

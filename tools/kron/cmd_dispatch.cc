@@ -43,8 +43,7 @@ int Dispatch(const Common& c, const DispatchOptions& o) {
   if (!o.setpoint.empty() && o.write.empty())
     throw Error("dispatch --setpoint: give --write OUT.toml for the designed scenario");
   PluginRegistry registry;
-  RequirePlugins(registry, c);
-  auto study = Study::Build(ReadScenario(o.scenario), registry);
+  auto study = LoadStudy(c, o.scenario, registry);
   const Network& net = study->network();
   Context context(*study);
   const DispatchReport report = SolveDispatchProblems(context, o.problem);

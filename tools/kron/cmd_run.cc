@@ -17,15 +17,6 @@
 namespace kron::cli {
 namespace {
 
-std::unique_ptr<Study> Load(const Common& c, const std::string& path, PluginRegistry& registry) {
-  RequirePlugins(registry, c);
-  const Scenario sc = ReadScenario(path);
-  std::unique_ptr<Study> study = Study::Build(sc, registry);
-  for (const std::string& w : study->import_report().warnings)
-    std::fprintf(stderr, "kron: warning: %s\n", w.c_str());
-  return study;
-}
-
 void PrintFrequencies(const Network& net, const std::vector<double>& omega) {
   for (size_t i = 0; i < omega.size(); ++i)
     std::printf("ω_sync%s = %+.10f rad/s  (%+.6f Hz)\n",
@@ -38,7 +29,7 @@ void PrintFrequencies(const Network& net, const std::vector<double>& omega) {
 
 int Simulate(const Common& c, const std::string& scenario, const std::string& out, bool quiet) {
   PluginRegistry registry;
-  auto study = Load(c, scenario, registry);
+  auto study = LoadStudy(c, scenario, registry, false);  // the run reports the plugin log
   const Network& net = study->network();
   if (!quiet)
     std::printf("kron simulate: %s on %s (%zu buses, %zu lines, %zu variables)\n",
@@ -103,7 +94,7 @@ int Simulate(const Common& c, const std::string& scenario, const std::string& ou
 
 int Steady(const Common& c, const std::string& scenario, bool json) {
   PluginRegistry registry;
-  auto study = Load(c, scenario, registry);
+  auto study = LoadStudy(c, scenario, registry);
   const Network& net = study->network();
   const SteadyState s = SolveSteadyState(*study);
   if (json) {

@@ -4,10 +4,12 @@
 #define KRON_TOOLS_KRON_COMMANDS_H_
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "kron/engine/plugin_registry.h"
+#include "kron/engine/study.h"
 
 namespace kron::cli {
 
@@ -19,6 +21,10 @@ struct Common {
 std::vector<LoadFailure> LoadPlugins(PluginRegistry& registry, const Common& c);
 /// The same, and a named file that failed is an error (Error naming it and why).
 void RequirePlugins(PluginRegistry& registry, const Common& c);
+/// RequirePlugins, then bind the scenario at `path`; the importer's warnings and (unless
+/// the run reports them itself) what the plugins logged while binding go to stderr.
+std::unique_ptr<Study> LoadStudy(const Common& c, const std::string& path, PluginRegistry& registry,
+                                 bool print_plugin_log = true);
 
 int Simulate(const Common& c, const std::string& scenario, const std::string& out, bool quiet);
 int Steady(const Common& c, const std::string& scenario, bool json);
@@ -27,9 +33,9 @@ struct DispatchOptions {
   std::string scenario;
   std::string problem = "both";  // dc, ac or both
   bool json = false;
-  double beta = 0;        // D_i = β/α_i; 0: keep Σ D_i
-  std::string write;      // write the scenario with the designed D here
-  std::string setpoint;   // design for this setpoint (Theorem 3.4) instead
+  double beta = 0;       // D_i = β/α_i; 0: keep Σ D_i
+  std::string write;     // write the scenario with the designed D here
+  std::string setpoint;  // design for this setpoint (Theorem 3.4) instead
 };
 int Dispatch(const Common& c, const DispatchOptions& o);
 int NetworkInfo(const std::string& file, bool json);

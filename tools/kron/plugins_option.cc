@@ -1,9 +1,12 @@
-// --plugin FILE: a library the user named must load, on every command.
+// --plugin FILE: a library the user named must load, on every command; and the study
+// every scenario command binds.
+#include <cstdio>
 #include <string>
 #include <vector>
 
 #include "commands.h"
 #include "kron/engine/error.h"
+#include "kron/engine/scenario.h"
 
 namespace kron::cli {
 
@@ -20,6 +23,18 @@ void RequirePlugins(PluginRegistry& registry, const Common& c) {
   const std::vector<LoadFailure> failed = LoadPlugins(registry, c);
   if (!failed.empty())
     throw Error("--plugin " + failed[0].path + ": cannot load the plugin: " + failed[0].reason);
+}
+
+std::unique_ptr<Study> LoadStudy(const Common& c, const std::string& path, PluginRegistry& registry,
+                                 bool print_plugin_log) {
+  RequirePlugins(registry, c);
+  std::unique_ptr<Study> study = Study::Build(ReadScenario(path), registry);
+  for (const std::string& w : study->import_report().warnings)
+    std::fprintf(stderr, "kron: warning: %s\n", w.c_str());
+  for (const std::string& w :
+       print_plugin_log ? study->plugin_log().Warnings() : std::vector<std::string>{})
+    std::fprintf(stderr, "kron: warning: %s\n", w.c_str());
+  return study;
 }
 
 }  // namespace kron::cli
