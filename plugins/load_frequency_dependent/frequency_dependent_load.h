@@ -34,11 +34,12 @@ struct FrequencyDependentLoad : DroopInverter {
   static constexpr const char* kDoc =
       "Frequency-dependent load: D dtheta/dt = P* - P_e(theta) (+ u).";
 
-  // The first two parameters of DroopInverter, at the same indices.
+  // The first two parameters of DroopInverter, at the same indices. D is the load's
+  // physical sensitivity, not a unit's droop: no role, so the droop design, the tertiary
+  // and the dispatch leave it alone (it still counts in ω_sync through the steady state).
   static constexpr std::array<sdk::Param, 2> kParams{{
       sdk::Required("D", "pu*s/rad", "frequency sensitivity D_i", 0.0, sdk::kInf,
-                    KRON_PARAM_MIN_EXCLUSIVE)
-          .As(sdk::kRoleDroop),
+                    KRON_PARAM_MIN_EXCLUSIVE),
       sdk::Required("P_star", "pu", "consumption at nominal frequency P*_i (< 0 consumes)")
           .As(sdk::kRolePowerSetpoint),
   }};

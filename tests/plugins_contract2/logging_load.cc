@@ -11,7 +11,7 @@ struct LoggingLoad : kron::plugins::ConstantPowerLoad {
   template <class T>
   static void Residual(double t, const double* p, const T* y, const T* yp, const T* in, T* r) {
     if constexpr (std::is_same_v<T, double>)
-      if (t > 0.5) kron::sdk::Log<LoggingLoad>("past its horizon of 0.5 s");
+      if (t > 0.5) kron::sdk::Log("past its horizon of 0.5 s");
     ConstantPowerLoad::Residual(p, y, yp, in, r);
   }
 };

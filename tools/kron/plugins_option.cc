@@ -32,7 +32,7 @@ std::unique_ptr<Study> LoadStudy(const Common& c, const std::string& path, Plugi
   for (const std::string& w : study->import_report().warnings)
     std::fprintf(stderr, "kron: warning: %s\n", w.c_str());
   for (const std::string& w :
-       print_plugin_log ? study->plugin_log().Warnings() : std::vector<std::string>{})
+       print_plugin_log ? study->bind_warnings() : std::vector<std::string>{})
     std::fprintf(stderr, "kron: warning: %s\n", w.c_str());
   return study;
 }

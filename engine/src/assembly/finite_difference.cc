@@ -34,7 +34,7 @@ int NodeJacobianByDifferences(const kron_model& m, const kron_batch& b, size_t n
   s.in.assign(b.inputs, b.inputs + n * ni);
   s.res_plus.resize(n * nv);
   s.res_minus.resize(n * nv);
-  kron_batch pb{sizeof(kron_batch), n, b.params, s.y.data(), s.yp.data(), s.in.data()};
+  kron_batch pb{sizeof(kron_batch), n, b.params, s.y.data(), s.yp.data(), s.in.data(), b.host};
   auto eval = [&](double* r) { return m.residual(m.model_data, &pb, t, r); };
   // Block 0: y, 1: y', 2: inputs.
   struct Block {
@@ -60,7 +60,7 @@ int EdgeJacobianByDifferences(const kron_model& m, const kron_batch& b, size_t n
   s.y.assign(b.y, b.y + n * w);
   s.res_plus.resize(n * w);
   s.res_minus.resize(n * w);
-  kron_batch pb{sizeof(kron_batch), n, b.params, s.y.data(), nullptr, nullptr};
+  kron_batch pb{sizeof(kron_batch), n, b.params, s.y.data(), nullptr, nullptr, b.host};
   auto eval = [&](double* r) { return m.residual(m.model_data, &pb, t, r); };
   for (size_t j = 0; j < w; ++j) {
     if (int rc = Differences(s.y, n, w, j, s, eval)) return rc;

@@ -459,6 +459,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
   // command (steady, analyze, dispatch, simulate) sees what they set.
   s.supervisors = std::make_unique<assembly::Supervisors>(*s.initial);
   s.initial->StartSupervisors();
+  s.bind_warnings = s.plugin_log.Warnings();
   return study;
 }
 
@@ -466,6 +467,7 @@ const Scenario& Study::scenario() const { return impl_->scenario; }
 const Network& Study::network() const { return impl_->network; }
 const ImportReport& Study::import_report() const { return impl_->import_report; }
 const PluginLog& Study::plugin_log() const { return impl_->plugin_log; }
+const std::vector<std::string>& Study::bind_warnings() const { return impl_->bind_warnings; }
 const Context& Study::initial() const { return *impl_->initial; }
 const Topology& Study::topology() const { return initial().topology(); }
 bool Study::HasNode(size_t bus, const std::string& layer) const {

@@ -46,6 +46,7 @@ struct Study::Impl {
   // The bound model types, which own the arrays their layouts point into.
   std::list<BoundModel> layouts;
   PluginLog plugin_log;  // what the plugins report through the host table
+  std::vector<std::string> bind_warnings;  // ... of it, while the study was bound
   std::unique_ptr<assembly::Junction> junction;  // the model of the buses with no device
   std::unique_ptr<Context> initial;
   std::unique_ptr<assembly::Supervisors> supervisors;

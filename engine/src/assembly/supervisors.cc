@@ -78,15 +78,13 @@ bool Supervisors::Run(Context& context, double t, const double* y, const double*
     if (!Due(t, s.period)) continue;
     NodeBlock& b = sys.nodes()[s.index];
     const size_t nt = b.layout.n_targets;
-    sys.GatherInputs(b, y, yp);
     // Current values: the first other node at the bus with the parameter.
     std::vector<double> targets(b.count * nt, std::nan(""));
     for (size_t k = 0; k < b.count; ++k)
       for (size_t j = 0; j < nt; ++j)
         TargetValue(context, b.bus[k], b.layout.targets[j], b.layer, &targets[k * nt + j]);
     const std::vector<double> before = targets;
-    kron_batch batch{sizeof(kron_batch), b.count,     b.params.data(),
-                     y + b.var0,         yp + b.var0, b.inputs.data()};
+    const kron_batch batch = sys.Batch(b, y, yp);
     char err[512] = {0};
     if (b.layout.event(b.model->model_data, &batch, t, targets.data(), err, sizeof err) != 0)
       throw Error(std::string(b.model->id) + " (layer '" + b.layer + "') at t = " + io::Num(t) +

@@ -175,8 +175,8 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     e.in_service.assign(e.count, 1);
     e.out.clear();
     // Linearization at the nominal potentials, for the DC network.
-    kron_batch batch{sizeof(kron_batch), e.count, e.params.data(),
-                     e.nominal.data(),   nullptr, nullptr};
+    kron_batch batch{sizeof(kron_batch), e.count,  e.params.data(), e.nominal.data(),
+                     nullptr,            nullptr,  e.layout.host};
     std::vector<double>& flow0 = e.flow0.mut();
     std::vector<double>& d0 = e.d0.mut();
     flow0.assign(e.count * w, 0.0);
@@ -411,7 +411,8 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian
       }
     if (jacobian) std::copy(e.d0.begin(), e.d0.end(), e.d.begin());
   } else {
-    kron_batch batch{sizeof(kron_batch), e.count, e.params.data(), e.pots.data(), nullptr, nullptr};
+    kron_batch batch{sizeof(kron_batch), e.count, e.params.data(), e.pots.data(),
+                     nullptr,            nullptr, e.layout.host};
     const int rc = jacobian ? EdgeJacobian(e, batch, t, e.d.data())
                             : e.model->residual(e.model->model_data, &batch, t, e.flows.data());
     if (rc) return rc;
@@ -425,16 +426,20 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian
   return 0;
 }
 
-std::pair<const double*, const double*> System::BatchState(NodeBlock& b, const double* y,
-                                                           const double* yp) {
-  if (b.aliases.empty()) return {y + b.var0, yp + b.var0};
+kron_batch System::Batch(NodeBlock& b, const double* y, const double* yp) {
+  GatherInputs(b, y, yp);
+  kron_batch batch{sizeof(kron_batch), b.count,     b.params.data(), y + b.var0,
+                   yp + b.var0,        b.inputs.data(), b.layout.host};
+  if (b.aliases.empty()) return batch;
   std::copy_n(y + b.var0, b.count * b.nv, b.y_local.begin());
   std::copy_n(yp + b.var0, b.count * b.nv, b.yp_local.begin());
   for (const NodeBlock::Alias& a : b.aliases) {
     b.y_local[a.k * b.nv + a.var] = y[a.owner];
     b.yp_local[a.k * b.nv + a.var] = yp[a.owner];
   }
-  return {b.y_local.data(), b.yp_local.data()};
+  batch.y = b.y_local.data();
+  batch.yp = b.yp_local.data();
+  return batch;
 }
 
 void System::HeldResidual(const NodeBlock& b, const double* y, double* res) const {
@@ -531,15 +536,13 @@ void System::UpdateService() {
 int System::Residual(double t, const double* y, const double* yp, double* res) {
   EnsureScratch();
   for (NodeBlock& b : nodes_) {
-    GatherInputs(b, y, yp);
-    const auto [yb, ypb] = BatchState(b, y, yp);
-    kron_batch batch{sizeof(kron_batch), b.count, b.params.data(), yb, ypb, b.inputs.data()};
+    const kron_batch batch = Batch(b, y, yp);
     if (int rc = b.model->residual(b.model->model_data, &batch, t, res + b.var0)) return rc;
     HeldResidual(b, y, res);
     for (size_t i = 0; i < b.aliases.size(); ++i) {
       const NodeBlock::Alias& a = b.aliases[i];
       const size_t g = b.var0 + a.k * b.nv;
-      b.alias_res[i] = res[g + a.flow];
+      b.alias_res[i] = b.in_service[a.k] ? res[g + a.flow] : 0.0;  // out: it adds nothing
       res[g + a.flow] = y[g + a.var] - y[a.owner];
     }
   }
@@ -557,9 +560,7 @@ int System::Residual(double t, const double* y, const double* yp, double* res) {
 int System::Jacobian(double t, const double* y, const double* yp) {
   EnsureScratch();
   for (NodeBlock& b : nodes_) {
-    GatherInputs(b, y, yp);
-    const auto [yb, ypb] = BatchState(b, y, yp);
-    kron_batch batch{sizeof(kron_batch), b.count, b.params.data(), yb, ypb, b.inputs.data()};
+    const kron_batch batch = Batch(b, y, yp);
     // The local blocks land in place; the input block goes to dy or dyp by source.
     if (int rc = NodeJacobian(b, batch, t, dy_.data() + b.contrib0, dyp_.data() + b.contrib0,
                               b.d_in.data()))
@@ -575,13 +576,15 @@ int System::Jacobian(double t, const double* y, const double* yp) {
           dyp_[c] = dot ? d : 0.0;
         }
     HeldJacobian(b);
-    // An alias's row enters its balance row scaled (the ratio of flow coefficients).
+    // An alias's row enters its balance row scaled (the ratio of flow coefficients), and
+    // not at all while its device is out of service.
     for (const NodeBlock::Alias& a : b.aliases) {
-      if (a.scale == 1.0) continue;
+      const double f = b.in_service[a.k] ? a.scale : 0.0;
+      if (f == 1.0) continue;
       const size_t local = b.contrib0 + (a.k * b.nv + a.flow) * b.nv;
-      for (size_t j = 0; j < b.nv; ++j) dy_[local + j] *= a.scale, dyp_[local + j] *= a.scale;
+      for (size_t j = 0; j < b.nv; ++j) dy_[local + j] *= f, dyp_[local + j] *= f;
       const size_t in = in0 + (a.k * b.nv + a.flow) * b.ni;
-      for (size_t j = 0; j < b.ni; ++j) dy_[in + j] *= a.scale, dyp_[in + j] *= a.scale;
+      for (size_t j = 0; j < b.ni; ++j) dy_[in + j] *= f, dyp_[in + j] *= f;
     }
   }
   for (EdgeBlock& e : edges_) {
@@ -632,7 +635,8 @@ void System::BusInjections(const double* y, const std::vector<size_t>& buses, do
       const size_t k = line_instance_[line], w = 2 * e.nq;
       if (!e.in_service[k] || quantity >= e.nq) continue;
       for (size_t j = 0; j < w; ++j) pots[j] = y[e.pot[k * w + j]];
-      kron_batch batch{sizeof(kron_batch), 1, e.params.data() + k * e.np, pots, nullptr, nullptr};
+      kron_batch batch{sizeof(kron_batch), 1, e.params.data() + k * e.np, pots, nullptr, nullptr,
+                       e.layout.host};
       e.model->residual(e.model->model_data, &batch, 0.0, flows);
       p_e[i] += flows[(e.from_bus[k] == bus ? 0 : e.nq) + quantity];
     }

@@ -218,6 +218,9 @@ class System {
 
   /// Fill b.inputs from the outputs wired to them.
   void GatherInputs(NodeBlock& b, const double* y, const double* yp);
+  /// The batch of node block b at (y, y'): its inputs gathered, its state read in place,
+  /// or from a local copy with the owners' values at its aliases (see above).
+  kron_batch Batch(NodeBlock& b, const double* y, const double* yp);
 
  private:
   // Wires each node input to the output of the same name of another node at its bus.
@@ -228,10 +231,6 @@ class System {
   // Overwrite the rows and local Jacobian blocks of the instances out of service.
   void HeldResidual(const NodeBlock& b, const double* y, double* res) const;
   void HeldJacobian(const NodeBlock& b);
-  // Where node b's batch reads y and y': in place, or its local copy with the owners'
-  // values at the aliases.
-  std::pair<const double*, const double*> BatchState(NodeBlock& b, const double* y,
-                                                     const double* yp);
   // The factor an input sees its source with (the output's gain).
   double InputGain(const NodeBlock& b, size_t i) const {
     const auto [block, p] = b.input_gain_param[i];

@@ -62,6 +62,7 @@ std::string CheckExtensions(const kron_model& m) {
   }
   if (const auto* r = Table<kron_roles_ext>(m, KRON_EXT_ROLES)) {
     if (r->struct_size < sizeof(kron_roles_ext)) return "kron.roles/1 table too short";
+    if (r->n_params > 0 && r->params == nullptr) return "kron.roles/1 has no parameter table";
     int seen[KRON_ROLE_COUNT] = {0};
     for (uint32_t i = 0; i < r->n_params; ++i) {
       const kron_param_role& pr = r->params[i];
@@ -78,6 +79,8 @@ std::string CheckExtensions(const kron_model& m) {
   if (const auto* ev = Table<kron_events_ext>(m, KRON_EXT_EVENTS)) {
     if (ev->struct_size < sizeof(kron_events_ext) || !ev->event)
       return "kron.events/1 table too short or without its callback";
+    if (ev->n_targets > 0 && ev->targets == nullptr)
+      return "kron.events/1 has no target table";
     if (ev->period_param >= int32_t(m.n_params))
       return "kron.events/1 names period parameter " + std::to_string(ev->period_param) +
              ", out of range";

@@ -172,19 +172,34 @@ void PluginLog::Add(const std::string& model, int level, const std::string& mess
   entries_.push_back({level, text, 1});
 }
 
+std::vector<size_t> PluginLog::Counts() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<size_t> out;
+  for (const Entry& e : entries_) out.push_back(e.count);
+  return out;
+}
+
+namespace {
+std::string Counted(const std::string& text, size_t n) {
+  return n > 1 ? text + " (×" + std::to_string(n) + ")" : text;
+}
+}  // namespace
+
 std::vector<std::string> PluginLog::Messages() const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<std::string> out;
   for (const Entry& e : entries_)
-    out.push_back((e.level == KRON_LOG_WARNING ? "" : "info: ") + e.text +
-                  (e.count > 1 ? " (×" + std::to_string(e.count) + ")" : ""));
+    out.push_back((e.level == KRON_LOG_WARNING ? "" : "info: ") + Counted(e.text, e.count));
   return out;
 }
 
-std::vector<std::string> PluginLog::Warnings() const {
+std::vector<std::string> PluginLog::Warnings(const std::vector<size_t>& since) const {
+  std::lock_guard<std::mutex> lock(mutex_);
   std::vector<std::string> out;
-  for (std::string& m : Messages())
-    if (m.rfind("info: ", 0) != 0) out.push_back(std::move(m));
+  for (size_t i = 0; i < entries_.size(); ++i) {
+    const size_t n = entries_[i].count - (i < since.size() ? since[i] : 0);
+    if (entries_[i].level == KRON_LOG_WARNING && n > 0) out.push_back(Counted(entries_[i].text, n));
+  }
   return out;
 }
 
@@ -239,6 +254,13 @@ BoundModel::BoundModel(const kron_model& m, const std::string& where, PluginLog*
     a.ports[p].quantities =
         copy(a.ports[p].quantities, a.ports[p].n_quantities, &a.quantities[p], "port quantity");
   layout_.targets = copy(layout_.targets, layout_.n_targets, &a.targets, "target");
+  for (const kron_target_spec& t : a.targets) {
+    if (t.role < KRON_ROLE_NONE || t.role >= KRON_ROLE_COUNT)
+      throw Error(where + ": " + m.id + ": a target has the unknown role " +
+                  std::to_string(t.role));
+    if (t.role == KRON_ROLE_NONE && (t.param == nullptr || *t.param == '\0'))
+      throw Error(where + ": " + m.id + ": a target names neither a parameter nor a role");
+  }
 }
 
 BoundModel::~BoundModel() = default;

@@ -29,7 +29,8 @@ struct Problem {
   std::vector<size_t> units;   // bus of each unit
   std::vector<double> alpha;   // per unit
   std::vector<long> unit_of;   // per bus: unit index or −1
-  std::vector<double> p_star;  // per bus (0 when out of service)
+  std::vector<double> p_star;  // per bus (0 when out of service): every device's
+  std::vector<double> p_unit;  // per bus: the unit's own (devices with a droop coefficient)
   std::vector<double> u_lo, u_hi;
   std::vector<size_t> lines;  // in service
   std::vector<size_t> from, to;
@@ -38,6 +39,19 @@ struct Problem {
   std::vector<bool> reference;  // per bus: fixed angle 0
   bool ac = false;
 };
+
+// The power setpoint of the unit at bus b: of its devices with a droop coefficient, so
+// that a load beside the unit counts as demand, not as the unit's generation.
+double UnitSetpoint(const Context& context, size_t b) {
+  double p = 0;
+  for (const auto& [bi, k] : context.Devices(b, "electrical")) {
+    const assembly::NodeBlock& blk = context.system().nodes()[bi];
+    const long d = blk.role_param[size_t(Role::kDroop)];
+    const long s = blk.role_param[size_t(Role::kPowerSetpoint)];
+    if (d >= 0 && s >= 0) p += blk.params[k * blk.np + size_t(s)];
+  }
+  return p;
+}
 
 // The rating P̄ of the unit at bus b: its devices' (role rating) when they give one,
 // else the bus's.
@@ -61,9 +75,12 @@ Problem Gather(const Context& context, bool ac) {
     p.alpha.push_back(alpha);
   }
   p.p_star.assign(p.n, 0.0);
+  p.p_unit.assign(p.n, 0.0);
   for (size_t b = 0; b < p.n; ++b) {
     double v = 0;
-    if (sys.BusInService(b) && context.BusRole(b, Role::kPowerSetpoint, &v)) p.p_star[b] = v;
+    if (!sys.BusInService(b)) continue;
+    if (context.BusRole(b, Role::kPowerSetpoint, &v)) p.p_star[b] = v;
+    if (p.unit_of[b] >= 0) p.p_unit[b] = UnitSetpoint(context, b);
   }
   // Each island must be able to balance: 0 ≤ Σ P_e over its units ≤ Σ P̄ (limits), and
   // it needs a unit at all.
@@ -73,11 +90,8 @@ Problem Gather(const Context& context, bool ac) {
   for (size_t b = 0; b < p.n; ++b) {
     const int i = topo.island[b];
     if (example[i].empty()) example[i] = net.buses[b].id;
-    if (p.unit_of[b] >= 0) {
-      capacity[i] += UnitRating(context, b), ++n_units[i];
-    } else {
-      demand[i] -= p.p_star[b];
-    }
+    demand[i] -= p.p_star[b] - p.p_unit[b];  // what the other devices inject
+    if (p.unit_of[b] >= 0) capacity[i] += UnitRating(context, b), ++n_units[i];
   }
   for (size_t i = 0; i < topo.n_islands; ++i) {
     const std::string island = "the island of bus " + example[i];
@@ -95,8 +109,9 @@ Problem Gather(const Context& context, bool ac) {
       throw Error(spec.where + ": [dispatch] bus " + net.buses[b].id +
                   " has rating 0, so 0 ≤ P_e ≤ P̄ leaves it nothing to dispatch; give the bus a "
                   "rating or set generation_limits = false");
-    p.u_lo.push_back(spec.generation_limits ? -p.p_star[b] : -kInf);
-    p.u_hi.push_back(spec.generation_limits ? UnitRating(context, b) - p.p_star[b] : kInf);
+    // 0 ≤ P*_unit + u ≤ P̄: the unit's generation, whatever else its bus carries.
+    p.u_lo.push_back(spec.generation_limits ? -p.p_unit[b] : -kInf);
+    p.u_hi.push_back(spec.generation_limits ? UnitRating(context, b) - p.p_unit[b] : kInf);
   }
   if (ac && context.scenario().lines.model != "kron.line.inductive")
     throw Error(

@@ -9,30 +9,60 @@
 namespace kron::solver {
 namespace {
 
-// Where `name` (a variable, else an output) of the node on (bus, layer) is; false when
-// that node has neither.
+// Where `name` (a variable, else an output) of the devices on (bus, layer) is, of model
+// `model` only when it is not empty; false when none has it. The devices at a bus share
+// their potentials, so two with the same quantity (the bus angle) are one column; two
+// with different quantities of one name are refused, naming both.
 template <class Column>
 bool Resolve(const Context& context, size_t bus, const std::string& layer, const std::string& name,
-             Column* c) {
-  size_t bi = 0, k = 0;
-  if (!context.NodeAt(bus, layer, &bi, &k)) return false;
-  const assembly::NodeBlock& b = context.system().nodes()[bi];
-  const size_t base = b.var0 + k * b.nv;
-  for (size_t v = 0; v < b.nv; ++v)
-    if (name == b.layout.vars[v].name) return c->index = long(base + v), true;
-  for (uint32_t o = 0; o < b.layout.n_outputs; ++o) {
-    const kron_output_spec& out = b.layout.outputs[o];
-    if (name != out.name) continue;
-    c->index = long(base + size_t(out.var));
-    c->derivative = out.derivative != 0;
-    if (out.struct_size >= offsetof(kron_output_spec, gain_param) + sizeof(int32_t)) {
-      c->gain = out.gain;
-      if (out.gain_param >= 0)
-        c->gain_block = long(bi), c->gain_param = k * b.np + size_t(out.gain_param);
+             const std::string& model, Column* c, const std::string& where) {
+  const assembly::System& sys = context.system();
+  std::string found;  // the model it was found in
+  for (const auto& [bi, k] : context.Devices(bus, layer)) {
+    const assembly::NodeBlock& b = sys.nodes()[bi];
+    if (!model.empty() && model != b.model->id) continue;
+    const size_t base = b.var0 + k * b.nv;
+    Column here;
+    bool has = false;
+    for (size_t v = 0; v < b.nv && !has; ++v)
+      if (name == b.layout.vars[v].name) here.index = long(sys.Canonical(base + v)), has = true;
+    for (uint32_t o = 0; o < b.layout.n_outputs && !has; ++o) {
+      const kron_output_spec& out = b.layout.outputs[o];
+      if (name != out.name) continue;
+      has = true;
+      here.index = long(sys.Canonical(base + size_t(out.var)));
+      here.derivative = out.derivative != 0;
+      if (out.struct_size >= offsetof(kron_output_spec, gain_param) + sizeof(int32_t)) {
+        here.gain = out.gain;
+        if (out.gain_param >= 0)
+          here.gain_block = long(bi), here.gain_param = k * b.np + size_t(out.gain_param);
+      }
     }
-    return true;
+    if (!has) continue;
+    if (!found.empty()) {
+      if (here.index == c->index && here.derivative == c->derivative && here.gain == c->gain &&
+          here.gain_block < 0 && c->gain_block < 0)
+        continue;  // the same quantity (a shared potential)
+      throw Error(where + "'" + name + "' names different quantities of two devices at bus " +
+                  context.network().buses[bus].id + " (" + found + " and " + b.model->id +
+                  "); write '" + found + "." + name + "' or '" + b.model->id + "." + name + "'");
+    }
+    found = b.model->id;
+    *c = here;
   }
-  return false;
+  return !found.empty();
+}
+
+// The model id at `bus` that `name` starts with ("kron.load.pq" of "kron.load.pq.q"), or "".
+std::string ModelPrefix(const Context& context, size_t bus, const std::string& name) {
+  for (const std::string& layer : context.NodeLayers(bus))
+    for (const auto& [bi, k] : context.Devices(bus, layer)) {
+      const std::string id = context.system().nodes()[bi].model->id;
+      if (name.size() > id.size() + 1 && name.compare(0, id.size(), id) == 0 &&
+          name[id.size()] == '.')
+        return id;
+    }
+  return "";
 }
 
 // The index of port quantity `potential` of the electrical lines, or −1.
@@ -75,12 +105,19 @@ Recording::Recording(const Context& context, const std::vector<size_t>& buses) :
     for (size_t b : buses) {
       Column c;
       std::string at;  // the layer it was found on
-      if (dot != std::string::npos) {
-        if (!Resolve(context, b, name.substr(0, dot), name.substr(dot + 1), &c)) continue;
+      const std::string model = ModelPrefix(context, b, name);
+      if (!model.empty()) {  // "kron.load.pq.q": that device's, on any layer
+        const std::string var = name.substr(model.size() + 1);
+        for (const std::string& layer : context.NodeLayers(b))
+          if (at.empty() && Resolve(context, b, layer, var, model, &c, where)) at = layer;
+        if (at.empty()) continue;
+      } else if (dot != std::string::npos) {
+        if (!Resolve(context, b, name.substr(0, dot), name.substr(dot + 1), "", &c, where))
+          continue;
       } else {
         for (const std::string& layer : context.NodeLayers(b)) {
           Column here;
-          if (!Resolve(context, b, layer, name, &here)) continue;
+          if (!Resolve(context, b, layer, name, "", &here, where)) continue;
           if (!at.empty())
             throw Error(where + "'" + name + "' names a variable of the nodes on both layer '" +
                         at + "' and layer '" + layer + "' at bus " + net.buses[b].id + "; write '" +
@@ -132,12 +169,16 @@ std::vector<std::pair<std::string, std::vector<std::pair<std::string, double>>>>
     const Context& context, size_t bus, const std::vector<double>& y) {
   std::vector<std::pair<std::string, std::vector<std::pair<std::string, double>>>> out;
   for (const std::string& layer : context.NodeLayers(bus)) {
-    size_t bi = 0, k = 0;
-    context.NodeAt(bus, layer, &bi, &k);
-    const assembly::NodeBlock& b = context.system().nodes()[bi];
+    const auto devices = context.Devices(bus, layer);
     auto& vars = out.emplace_back(layer, std::vector<std::pair<std::string, double>>{}).second;
-    for (size_t v = 0; v < b.nv; ++v)
-      vars.emplace_back(b.layout.vars[v].name, y[b.var0 + k * b.nv + v]);
+    for (const auto& [bi, k] : devices) {
+      const assembly::NodeBlock& b = context.system().nodes()[bi];
+      // Several devices: each variable under "<model>.<name>", as [record] names it.
+      const std::string prefix = devices.size() > 1 ? std::string(b.model->id) + "." : "";
+      for (size_t v = 0; v < b.nv; ++v)
+        vars.emplace_back(prefix + b.layout.vars[v].name,
+                          y[context.system().Canonical(b.var0 + k * b.nv + v)]);
+    }
   }
   return out;
 }

@@ -43,7 +43,8 @@ class Recording {
 std::vector<size_t> RecordedBuses(const Study& study);
 
 /// Every variable of every node at `bus`: (layer, [(name, value)]) in layer order, the
-/// electrical layer first.
+/// electrical layer first; where a layer has several devices at the bus, each variable is
+/// named "<model>.<name>".
 std::vector<std::pair<std::string, std::vector<std::pair<std::string, double>>>> NodeVariables(
     const Context& context, size_t bus, const std::vector<double>& y);
 

@@ -293,6 +293,7 @@ SimulationResult Simulate(const Study& study, Context& context,
   assembly::System& sys = context.system();
   const size_t n = sys.size();
   const auto start = std::chrono::steady_clock::now();
+  const std::vector<size_t> log_mark = study.plugin_log().Counts();
   auto elapsed = [&start] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
@@ -641,7 +642,10 @@ SimulationResult Simulate(const Study& study, Context& context,
   res.p_e.resize(net.buses.size());
   sys.BusInjections(y, res.p_e.data());
   res.layers_final = context.Layers();
-  for (std::string& w : study.plugin_log().Warnings()) res.warnings.push_back(std::move(w));
+  // What the plugins logged: when the study was bound, and in this run (with other runs of
+  // the study at the same time, in theirs too: the log is the study's).
+  for (const std::string& w : study.bind_warnings()) res.warnings.push_back(w);
+  for (std::string& w : study.plugin_log().Warnings(log_mark)) res.warnings.push_back(std::move(w));
   res.island = context.topology().island;
   res.n_islands = context.topology().n_islands;
   // Every observer finishes; the first that throws is reported after the others.

@@ -203,8 +203,9 @@ struct kron_batch;
 typedef int (*kron_event_fn)(void* model_data, const struct kron_batch* batch, double t,
                              double* targets, char* err, size_t err_len);
 
-/** ABI 1.3: what the engine offers a plugin, in the layout at bind. Valid until the
- *  study that bound the model is destroyed. */
+/** ABI 1.3: what the engine offers a plugin, in the layout at bind and in every batch.
+ *  Valid until the study that bound the model is destroyed; each study has its own, so a
+ *  plugin should use the one it is handed rather than keep one. */
 enum kron_log_level { KRON_LOG_INFO = 0, KRON_LOG_WARNING = 1 };
 typedef struct kron_host {
   uint32_t struct_size;
@@ -254,6 +255,8 @@ typedef struct kron_batch {
   const double* y;
   const double* yp;
   const double* inputs;
+  /* ABI 1.3 */
+  const struct kron_host* host; /**< the host table of the study evaluating the batch */
 } kron_batch;
 
 /**

@@ -27,9 +27,12 @@ struct ModelInfo {
 class PluginLog {
  public:
   void Add(const std::string& model, int level, const std::string& message);
-  /// "kron.x.y: message" (" (×3)" when repeated), warnings only, in the order first seen.
-  std::vector<std::string> Warnings() const;
-  /// The same for every level, info included ("info: kron.x.y: ...").
+  /// How often each message has been logged so far (a mark for Warnings).
+  std::vector<size_t> Counts() const;
+  /// "kron.x.y: message" (" (×3)" when repeated), warnings only, in the order first seen:
+  /// those logged since the mark `since` (Counts(); empty: from the start).
+  std::vector<std::string> Warnings(const std::vector<size_t>& since = {}) const;
+  /// Every message so far, info included ("info: kron.x.y: ...").
   std::vector<std::string> Messages() const;
 
  private:

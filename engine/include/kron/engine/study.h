@@ -40,6 +40,8 @@ class Study {
   /// What the plugins reported through the host table (kron_host::log) so far: when the
   /// study was bound, and in every run of it.
   const PluginLog& plugin_log() const;
+  /// The warnings the plugins logged while the study was bound.
+  const std::vector<std::string>& bind_warnings() const;
   /// The state every new Context starts from (parameters as bound, everything in
   /// service), and read-outs of it; a run changes its own Context, never the study.
   const Context& initial() const;

@@ -70,7 +70,6 @@
 #define KRON_SDK_MODEL_H_
 
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
@@ -319,15 +318,26 @@ int Validate(void*, const double* params, size_t count, size_t* bad, char* err, 
   return 0;
 }
 
-// The host table of the study that bound model M last (kron_host), for Log<M>.
-template <class M>
-inline std::atomic<const kron_host*> host_of{nullptr};
+// The host table of the callback running on this thread (kron_host), for sdk::Log: set
+// from the batch (or the layout, at bind) for the duration of each SDK callback.
+inline thread_local const kron_host* current_host = nullptr;
 
-template <class M>
-void KeepHost(const kron_layout* layout) {
-  if (layout->struct_size >= offsetof(kron_layout, host) + sizeof(layout->host))
-    host_of<M>.store(layout->host);
-}
+class HostScope {
+ public:
+  explicit HostScope(const kron_batch* b)
+      : saved_(current_host) {
+    if (b->struct_size >= offsetof(kron_batch, host) + sizeof(b->host)) current_host = b->host;
+  }
+  explicit HostScope(const kron_layout* l) : saved_(current_host) {
+    if (l->struct_size >= offsetof(kron_layout, host) + sizeof(l->host)) current_host = l->host;
+  }
+  ~HostScope() { current_host = saved_; }
+  HostScope(const HostScope&) = delete;
+  HostScope& operator=(const HostScope&) = delete;
+
+ private:
+  const kron_host* saved_;
+};
 
 // Extensions (kron.roles/1, kron.events/1) ---------------------------------------
 
@@ -349,11 +359,12 @@ constexpr std::size_t RoleCount() {
   return n;
 }
 
-// A model offers kron.roles/1 when it declares a role or a layer need; else the engine
+// A model offers kron.roles/1 when it declares a role or kLayerNeeds (0: needs nothing);
+// else the engine
 // reads it by the ABI 1.2 names.
 template <class M>
 constexpr bool OffersRoles() {
-  return RoleCount<M>() > 0 || LayerNeeds<M>() != 0;
+  return RoleCount<M>() > 0 || HasLayerNeeds<M>;
 }
 
 template <class M>
@@ -413,6 +424,7 @@ struct NodeTables {
 
 template <class M>
 int NodeEvent(void*, const kron_batch* b, double t, double* targets, char* err, size_t err_len) {
+  const HostScope host(b);
   using Tb = NodeTables<M>;
   constexpr std::size_t nv = Tb::nv, ni = Tb::ni, np = Tb::np, nt = M::kTargets.size();
   for (size_t k = 0; k < b->count; ++k)
@@ -472,7 +484,6 @@ int BindNode(void*, kron_layout* layout, char*, size_t) {
   layout->outputs = t.outputs.data();
   layout->n_ports = M::kPort.empty() ? 0u : 1u;
   layout->ports = &t.port;
-  KeepHost<M>(layout);
   return 0;
 }
 
@@ -492,6 +503,7 @@ void CallResidual(double t, const double* p, const T* y, const T* yp, const T* i
 
 template <class M>
 int NodeResidual(void*, const kron_batch* b, double t, double* res) {
+  const HostScope host(b);
   using Tb = NodeTables<M>;
   constexpr std::size_t nv = Tb::nv, ni = Tb::ni, np = Tb::np;
   for (size_t k = 0; k < b->count; ++k) {
@@ -503,6 +515,7 @@ int NodeResidual(void*, const kron_batch* b, double t, double* res) {
 
 template <class M>
 int NodeJacobian(void*, const kron_batch* b, double t, double* d_y, double* d_yp, double* d_in) {
+  const HostScope host(b);
   using Tb = NodeTables<M>;
   constexpr int nv = static_cast<int>(Tb::nv), ni = static_cast<int>(Tb::ni);
   constexpr std::size_t np = Tb::np;
@@ -551,12 +564,12 @@ int BindEdge(void*, kron_layout* layout, char*, size_t) {
   auto& t = EdgeTables<M>::Get();
   layout->n_ports = 1;
   layout->ports = &t.port;
-  KeepHost<M>(layout);
   return 0;
 }
 
 template <class M>
 int EdgeResidual(void*, const kron_batch* b, double t, double* res) {
+  const HostScope host(b);
   (void)t;
   constexpr std::size_t nq = EdgeTables<M>::nq, np = EdgeTables<M>::np;
   for (size_t k = 0; k < b->count; ++k) {
@@ -569,6 +582,7 @@ int EdgeResidual(void*, const kron_batch* b, double t, double* res) {
 
 template <class M>
 int EdgeJacobian(void*, const kron_batch* b, double t, double* d_y, double*, double*) {
+  const HostScope host(b);
   (void)t;
   constexpr int nq = static_cast<int>(EdgeTables<M>::nq);
   constexpr std::size_t np = EdgeTables<M>::np;
@@ -622,11 +636,12 @@ kron_model MakeModel() {
 
 }  // namespace detail
 
-/// Report a warning for model M through the host table of the study that bound it last
-/// (kron_host::log: to stderr and the run's summary.json). Any callback, any thread.
-template <class M>
-void Log(const char* message, int32_t level = KRON_LOG_WARNING) {
-  if (const kron_host* h = detail::host_of<M>.load())
+/// From inside a callback of the model (its residual, Jacobian, discrete step): report a
+/// warning through the host table of the study evaluating it (kron_host::log: to stderr
+/// and the run's summary.json, prefixed by the model id). Elsewhere (Validate, a thread
+/// of the plugin's own) there is no host and the message is dropped.
+inline void Log(const char* message, int32_t level = KRON_LOG_WARNING) {
+  if (const kron_host* h = detail::current_host)
     if (h->log) h->log(h, level, message);
 }
 
