@@ -38,9 +38,8 @@ std::string Units(const TempDir& dir, const std::string& file, const std::string
                   const std::string& d, const std::string& p, const std::string& rating) {
   return dir.File(file, "format = \"kron-scenario/1\"\nname = \"roles\"\nnetwork = \"" +
                             test::Ieee37() + "\"\n[[node]]\nmodel = \"" + model +
-                            "\"\nselect = \"sources\"\n" + d +
-                            " = \"rating / 3.7699111843\"\n" + p + " = \"0.6 * rating\"\n" +
-                            rating +
+                            "\"\nselect = \"sources\"\n" + d + " = \"rating / 3.7699111843\"\n" +
+                            p + " = \"0.6 * rating\"\n" + rating +
                             " = \"rating\"\n[[node]]\nmodel = \"kron.load.constant_power\"\n"
                             "select = \"rest\"\nP_star = \"-p_load\"\n"
                             "[dispatch]\nselect = \"sources\"\nalpha = \"1 / rating\"\n");
@@ -77,8 +76,8 @@ TEST(Contract2, OutsideDroopByRoleIsAnalyzedAndDispatchedLikeTheFirstParty) {
   EXPECT_NE(text.str().find("\nKp = { DG701 = "), std::string::npos) << text.str();
   auto written = Study::Build(ReadScenario(dir.Path("written.toml")), r);
   double kp = 0;
-  ASSERT_TRUE(written->initial().BusRole(written->network().BusIndex("DG799", "t"), Role::kDroop,
-                                         &kp));
+  ASSERT_TRUE(
+      written->initial().BusRole(written->network().BusIndex("DG799", "t"), Role::kDroop, &kp));
   EXPECT_DOUBLE_EQ(kp, eb[0].second);
 }
 

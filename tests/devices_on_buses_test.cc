@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kron/engine/dispatch.h"
 #include "kron/engine/simulation.h"
 #include "kron/engine/steady_state.h"
 #include "test_util.h"
@@ -71,16 +72,16 @@ void ExpectSameTransient(Study& a, Study& b, double tol) {
 TEST(DevicesOnBuses, InverterAndLoadAtOneBusAreTheInverterWithNettedSetpoint) {
   TempDir dir;
   // The feeder's loads stay on every bus (0 where p_load = 0), an inverter joins bus 701.
-  auto shared = BuildStudy(Scenario(
-      dir, "shared.toml",
-      Node("kron.load.constant_power", "\"all\"", "P_star = \"-p_load\"\n") +
-          Node("kron.inverter.droop", "[\"701\"]", "D = 0.3\nP_star = 0.2\n"),
-      kTransient));
-  auto netted = BuildStudy(Scenario(
-      dir, "netted.toml",
-      Node("kron.inverter.droop", "[\"701\"]", "D = 0.3\nP_star = \"0.2 - p_load\"\n") +
-          Node("kron.load.constant_power", "\"rest\"", "P_star = \"-p_load\"\n"),
-      kTransient));
+  auto shared =
+      BuildStudy(Scenario(dir, "shared.toml",
+                          Node("kron.load.constant_power", "\"all\"", "P_star = \"-p_load\"\n") +
+                              Node("kron.inverter.droop", "[\"701\"]", "D = 0.3\nP_star = 0.2\n"),
+                          kTransient));
+  auto netted = BuildStudy(
+      Scenario(dir, "netted.toml",
+               Node("kron.inverter.droop", "[\"701\"]", "D = 0.3\nP_star = \"0.2 - p_load\"\n") +
+                   Node("kron.load.constant_power", "\"rest\"", "P_star = \"-p_load\"\n"),
+               kTransient));
   const size_t bus = shared->network().BusIndex("701", "test");
   EXPECT_EQ(shared->NodeModel(bus), "kron.load.constant_power + kron.inverter.droop");
   ExpectSameSteadyState(*shared, *netted);
@@ -122,11 +123,11 @@ TEST(DevicesOnBuses, MachineAndFrequencyDependentLoadAreTheMachineWithSummedDamp
 TEST(DevicesOnBuses, BusWithoutDeviceIsAPassiveJunction) {
   TempDir dir;
   auto junctions = BuildStudy(Scenario(
-      dir, "junctions.toml", Node("kron.load.constant_power", "\"loaded\"", "P_star = \"-p_load\"\n"),
-      kTransient));
-  auto zero_loads = BuildStudy(Scenario(
-      dir, "zero.toml", Node("kron.load.constant_power", "\"rest\"", "P_star = \"-p_load\"\n"),
-      kTransient));
+      dir, "junctions.toml",
+      Node("kron.load.constant_power", "\"loaded\"", "P_star = \"-p_load\"\n"), kTransient));
+  auto zero_loads = BuildStudy(
+      Scenario(dir, "zero.toml",
+               Node("kron.load.constant_power", "\"rest\"", "P_star = \"-p_load\"\n"), kTransient));
   const size_t bus = junctions->network().BusIndex("702", "test");  // p_load = 0
   EXPECT_EQ(junctions->NodeModel(bus), "kron.bus.junction");
   EXPECT_EQ(junctions->size(), zero_loads->size());
@@ -158,16 +159,17 @@ TEST(DevicesOnBuses, ControllerAtASharedBusReadsTheBusFrequency) {
 TEST(DevicesOnBuses, Ieee8500KeepsItsLoadsBesideTwoHundredInverters) {
   TempDir dir;
   const std::string path = dir.File(
-      "s.toml", std::string(kHead) + "network = \"" + KRON_TEST_SOURCE_DIR +
-                    "/networks/opendss/IEEETestCases/8500-Node/Master.dss\"\n"
-                    "[lines]\nmodel = \"kron.line.ac\"\n" +
-                    Node("kron.load.pq", "\"loaded\"", "P_star = \"-p_load\"\nQ_star = \"-q_load\"\n") +
-                    Node("kron.inverter.droop_qv", "{most_loaded = 200}",
-                         "D = \"total_load / 0.4 / 200\"\nP_star = \"total_load / 200\"\n"
-                         "n_Q = 0.05\n") +
-                    "[solver]\nt_end = 5\n[record]\nbuses = {most_loaded = 2}\n"
-                    "[[event]]\nt = 1\nselect = {most_loaded = 10}\nparam = \"P_star\"\n"
-                    "model = \"kron.load.pq\"\nscale = 1.2\n");
+      "s.toml",
+      std::string(kHead) + "network = \"" + KRON_TEST_SOURCE_DIR +
+          "/networks/opendss/IEEETestCases/8500-Node/Master.dss\"\n"
+          "[lines]\nmodel = \"kron.line.ac\"\n" +
+          Node("kron.load.pq", "\"loaded\"", "P_star = \"-p_load\"\nQ_star = \"-q_load\"\n") +
+          Node("kron.inverter.droop_qv", "{most_loaded = 200}",
+               "D = \"total_load / 0.4 / 200\"\nP_star = \"total_load / 200\"\n"
+               "n_Q = 0.05\n") +
+          "[solver]\nt_end = 5\n[record]\nbuses = {most_loaded = 2}\n"
+          "[[event]]\nt = 1\nselect = {most_loaded = 10}\nparam = \"P_star\"\n"
+          "model = \"kron.load.pq\"\nscale = 1.2\n");
   auto study = BuildStudy(path);
   const Network& net = study->network();
   size_t loads = 0, inverters = 0;
@@ -217,25 +219,78 @@ TEST(DevicesOnBuses, Ieee8500KeepsItsLoadsBesideTwoHundredInverters) {
   EXPECT_GT(moved, 1e-3);
 }
 
+// The economic dispatch bounds a unit's own generation, 0 ≤ P*_unit + u ≤ P̄, whatever
+// else its bus carries: a load of 0.6 pu beside the 0.5 pu unit at DG799 (P* = 0.3) is
+// demand, so the unit may still go down to u = −0.3, and the DC optimum is that of the
+// same load one line away, at bus 799 (the DC problem's flows move, its units' u do not).
+TEST(DevicesOnBuses, DispatchBoundsTheUnitNotItsBus) {
+  TempDir dir;
+  auto scenario = [&](const std::string& file, const std::string& bus) {
+    return dir.File(file,
+                    std::string(kHead) + "network = \"" + Ieee37() + "\"\n" +
+                        Node("kron.inverter.droop", "\"sources\"",
+                             "D = \"rating / 3.7699111843\"\nP_star = \"0.6 * rating\"\n"
+                             "rating = \"rating\"\n") +
+                        Node("kron.load.constant_power", "\"rest\"", "P_star = \"-p_load\"\n") +
+                        Node("kron.load.constant_power", "[\"" + bus + "\"]", "P_star = -0.6\n") +
+                        "[dispatch]\nselect = \"sources\"\nalpha = \"1 / rating\"\n");
+  };
+  auto shared = BuildStudy(scenario("shared.toml", "DG799"));
+  auto moved = BuildStudy(scenario("moved.toml", "799"));
+  Context cs(*shared), cm(*moved);
+  const DispatchResult a = SolveDispatch(cs, false), b = SolveDispatch(cm, false);
+  ASSERT_EQ(a.u.size(), b.u.size());
+  for (size_t k = 0; k < a.u.size(); ++k) EXPECT_NEAR(a.u[k], b.u[k], 1e-7) << k;
+  const size_t dg = shared->network().BusIndex("DG799", "t");
+  for (size_t k = 0; k < a.units.size(); ++k)
+    if (a.units[k] == dg) EXPECT_LT(a.u[k], 0.2 + 1e-9);  // within [−0.3, 0.2]
+}
+
+// [record] variables at a bus with a PQ load and a voltage-droop inverter: theta and E are
+// the bus's (one column), q is each device's own, named by model.
+TEST(DevicesOnBuses, RecordingTellsTheDevicesApart) {
+  TempDir dir;
+  const std::string head = std::string(kHead) + "network = \"" + Ieee37() +
+                           "\"\n[lines]\nmodel = \"kron.line.ac\"\nr = 0\n" +
+                           Node("kron.inverter.droop_qv", "\"sources\"",
+                                "D = \"rating / 3.7699111843\"\nP_star = \"0.6 * rating\"\n") +
+                           Node("kron.load.pq", "\"all\"", "P_star = \"-p_load\"\n") +
+                           "[solver]\nt_end = 0.1\n[record]\nbuses = [\"DG799\"]\n";
+  auto ok = BuildStudy(
+      dir.File("ok.toml", head + "variables = [\"theta\", \"E\", \"Q_e\", \"kron.load.pq.q\", "
+                                 "\"kron.inverter.droop_qv.q\"]\n"));
+  test::Rows rows;
+  const SimulationResult r = Simulate(*ok, {&rows});
+  ASSERT_TRUE(r.ok) << r.error;
+  const size_t last = rows.rows.size() - 1;
+  const double q_load = rows.At(last, "kron.load.pq.q:DG799");
+  const double q_inverter = rows.At(last, "kron.inverter.droop_qv.q:DG799");
+  EXPECT_NEAR(q_load, 0.0, 1e-9);  // Q* = 0: a DG bus has no reactive demand
+  EXPECT_GT(std::abs(q_inverter), 1e-4);
+  EXPECT_NEAR(q_inverter + q_load, rows.At(last, "Q_e:DG799"), 1e-8);  // the bus's Q balance
+  auto bad = BuildStudy(dir.File("bad.toml", head + "variables = [\"q\"]\n"));
+  ExpectError([&] { Simulate(*bad); },
+              {"'q' names different quantities of two devices at bus DG799",
+               "kron.inverter.droop_qv.q", "kron.load.pq.q"});
+}
+
 TEST(DevicesOnBusesErrors, TwoAngleOwnersAtABus) {
   TempDir dir;
-  const std::string p = Scenario(
-      dir, "s.toml",
-      Node("kron.machine.sync2", "[\"701\"]", "M = 0.05\nD = 0.2\nP_star = 0.3\n") +
-          Node("kron.machine.sync2", "[\"701\"]", "M = 0.05\nD = 0.2\nP_star = 0.3\n") +
-          Node("kron.load.constant_power", "\"rest\"", "P_star = \"-p_load\"\n"));
-  ExpectError([&] { BuildStudy(p); },
-              {"bus 701", "two devices own the potential 'theta'", "s.toml:9", "s.toml:15",
-               "at most one owner per bus"});
+  const std::string p =
+      Scenario(dir, "s.toml",
+               Node("kron.machine.sync2", "[\"701\"]", "M = 0.05\nD = 0.2\nP_star = 0.3\n") +
+                   Node("kron.machine.sync2", "[\"701\"]", "M = 0.05\nD = 0.2\nP_star = 0.3\n") +
+                   Node("kron.load.constant_power", "\"rest\"", "P_star = \"-p_load\"\n"));
+  ExpectError([&] { BuildStudy(p); }, {"bus 701", "two devices own the potential 'theta'",
+                                       "s.toml:9", "s.toml:15", "at most one owner per bus"});
 }
 
 TEST(DevicesOnBusesErrors, PortQuantityTheLinesDoNotCarry) {
   TempDir dir;
-  const std::string p = Scenario(
-      dir, "s.toml",
-      Node("kron.inverter.droop_qv", "[\"701\"]",
-           "D = 0.2\nP_star = 0.3\n") +
-          Node("kron.load.constant_power", "\"rest\"", "P_star = \"-p_load\"\n"));
+  const std::string p =
+      Scenario(dir, "s.toml",
+               Node("kron.inverter.droop_qv", "[\"701\"]", "D = 0.2\nP_star = 0.3\n") +
+                   Node("kron.load.constant_power", "\"rest\"", "P_star = \"-p_load\"\n"));
   ExpectError([&] { BuildStudy(p); },
               {"s.toml:9", "bus 701", "kron.inverter.droop_qv", "'E'", "do not carry"});
 }

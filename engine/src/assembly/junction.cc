@@ -10,8 +10,8 @@ Junction::Junction(std::vector<std::string> quantities, std::vector<uint32_t> fl
   const size_t n = names_.size();
   for (size_t q = 0; q < n; ++q) {
     vars_.push_back({sizeof(kron_var_spec), names_[q].c_str(), "", KRON_VAR_ALGEBRAIC, flags[q]});
-    quantities_.push_back({sizeof(kron_port_quantity), names_[q].c_str(), int32_t(q), int32_t(q),
-                           1.0, nominal[q]});
+    quantities_.push_back(
+        {sizeof(kron_port_quantity), names_[q].c_str(), int32_t(q), int32_t(q), 1.0, nominal[q]});
   }
   port_ = {sizeof(kron_port_spec), "electrical", uint32_t(n), quantities_.data()};
   model_.struct_size = sizeof(kron_model);

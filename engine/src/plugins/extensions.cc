@@ -30,12 +30,18 @@ const T* Table(const kron_model& m, const char* id) {
 
 const char* RoleName(int role) {
   switch (role) {
-    case KRON_ROLE_DROOP: return "droop";
-    case KRON_ROLE_POWER_SETPOINT: return "power setpoint";
-    case KRON_ROLE_RATING: return "rating";
-    case KRON_ROLE_COST: return "cost";
-    case KRON_ROLE_VOLTAGE_SETPOINT: return "voltage setpoint";
-    default: return "none";
+    case KRON_ROLE_DROOP:
+      return "droop";
+    case KRON_ROLE_POWER_SETPOINT:
+      return "power setpoint";
+    case KRON_ROLE_RATING:
+      return "rating";
+    case KRON_ROLE_COST:
+      return "cost";
+    case KRON_ROLE_VOLTAGE_SETPOINT:
+      return "voltage setpoint";
+    default:
+      return "none";
   }
 }
 
@@ -54,8 +60,8 @@ std::string CheckExtensions(const kron_model& m) {
       std::string read;
       for (const char* k : kKnown)
         if (std::string(k).rfind(name + "/", 0) == 0) read = k;
-      return "offers extension " + id + ", a version this engine does not read (it reads " +
-             read + ")";
+      return "offers extension " + id + ", a version this engine does not read (it reads " + read +
+             ")";
     }
     if (known && (!m.get_extension || !m.get_extension(m.model_data, id.c_str())))
       return "lists extension " + id + " but get_extension returns no table for it";
@@ -79,8 +85,7 @@ std::string CheckExtensions(const kron_model& m) {
   if (const auto* ev = Table<kron_events_ext>(m, KRON_EXT_EVENTS)) {
     if (ev->struct_size < sizeof(kron_events_ext) || !ev->event)
       return "kron.events/1 table too short or without its callback";
-    if (ev->n_targets > 0 && ev->targets == nullptr)
-      return "kron.events/1 has no target table";
+    if (ev->n_targets > 0 && ev->targets == nullptr) return "kron.events/1 has no target table";
     if (ev->period_param >= int32_t(m.n_params))
       return "kron.events/1 names period parameter " + std::to_string(ev->period_param) +
              ", out of range";
