@@ -5,7 +5,8 @@ include(GoogleTest)
 # Deliberately broken plugins for the loader tests (not built with kron_add_plugin,
 # because each breaks one of its rules).
 set(KRON_BAD_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/bad_plugins)
-foreach(bad wrong_abi no_entry no_note duplicate_id ramping_load no_jacobian wrong_jacobian abi10_droop)
+foreach(bad wrong_abi no_entry no_note duplicate_id ramping_load no_jacobian wrong_jacobian abi10_droop
+        nan_residual failing_residual nan_jacobian overrun)
   add_library(bad_${bad} MODULE plugins_bad/${bad}.cc)
   target_link_libraries(bad_${bad} PRIVATE kron::sdk)
   target_include_directories(bad_${bad} PRIVATE ${CMAKE_SOURCE_DIR}/plugins)
@@ -52,6 +53,7 @@ add_executable(kron_tests
   theory_devices_test.cc
   devices_on_buses_test.cc
   contract2_test.cc
+  misbehaving_plugins_test.cc
   theory_lines_test.cc
   theory_ac_test.cc
   matpower_test.cc
@@ -71,7 +73,7 @@ add_dependencies(kron_tests kron kron_inverter_droop kron_load_constant_power kr
   kron_secondary_integral kron_secondary_dapi kron_link_consensus kron_secondary_capi
   kron_machine_sync2 kron_inverter_droop_lag kron_load_frequency_dependent kron_line_uniform_rx
   kron_line_ac kron_inverter_droop_qv kron_load_pq kron_tertiary_economic
-  bad_wrong_abi bad_no_entry bad_no_note bad_duplicate_id bad_ramping_load bad_no_jacobian bad_wrong_jacobian bad_abi10_droop
+  bad_wrong_abi bad_no_entry bad_no_note bad_duplicate_id bad_ramping_load bad_no_jacobian bad_wrong_jacobian bad_abi10_droop bad_nan_residual bad_failing_residual bad_nan_jacobian bad_overrun
   ${KRON_CONTRACT2_PLUGINS})
 gtest_discover_tests(kron_tests DISCOVERY_TIMEOUT 60)
 

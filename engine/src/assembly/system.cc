@@ -537,7 +537,8 @@ int System::Residual(double t, const double* y, const double* yp, double* res) {
   EnsureScratch();
   for (NodeBlock& b : nodes_) {
     const kron_batch batch = Batch(b, y, yp);
-    if (int rc = b.model->residual(b.model->model_data, &batch, t, res + b.var0)) return rc;
+    if (int rc = b.model->residual(b.model->model_data, &batch, t, res + b.var0))
+      return Failed(*b.model, b.where, "residual", rc);
     HeldResidual(b, y, res);
     for (size_t i = 0; i < b.aliases.size(); ++i) {
       const NodeBlock::Alias& a = b.aliases[i];
@@ -551,7 +552,7 @@ int System::Residual(double t, const double* y, const double* yp, double* res) {
     for (size_t i = 0; i < b.aliases.size(); ++i)
       res[b.aliases[i].row] += b.aliases[i].scale * b.alias_res[i];
   for (EdgeBlock& e : edges_) {
-    if (int rc = EvaluateEdges(e, t, y, false)) return rc;
+    if (int rc = EvaluateEdges(e, t, y, false)) return Failed(*e.model, e.layer, "flows", rc);
     for (size_t k = 0; k < e.count * 2 * e.nq; ++k) res[e.row[k]] += e.coef[k] * e.flows[k];
   }
   return 0;
@@ -564,7 +565,7 @@ int System::Jacobian(double t, const double* y, const double* yp) {
     // The local blocks land in place; the input block goes to dy or dyp by source.
     if (int rc = NodeJacobian(b, batch, t, dy_.data() + b.contrib0, dyp_.data() + b.contrib0,
                               b.d_in.data()))
-      return rc;
+      return Failed(*b.model, b.where, "Jacobian", rc);
     const size_t in0 = b.contrib0 + b.count * b.nv * b.nv;
     for (size_t k = 0; k < b.count; ++k)
       for (size_t i = 0; i < b.nv; ++i)
@@ -588,7 +589,7 @@ int System::Jacobian(double t, const double* y, const double* yp) {
     }
   }
   for (EdgeBlock& e : edges_) {
-    if (int rc = EvaluateEdges(e, t, y, true)) return rc;
+    if (int rc = EvaluateEdges(e, t, y, true)) return Failed(*e.model, e.layer, "Jacobian", rc);
     const size_t w = 2 * e.nq;
     for (size_t k = 0; k < e.count; ++k)
       for (size_t i = 0; i < w; ++i)
@@ -653,6 +654,12 @@ std::vector<double> System::LineSlopes() const {
     a[l] = e.d0[(k * w) * w];
   }
   return a;
+}
+
+int System::Failed(const kron_model& m, const std::string& where, const char* what, int rc) {
+  failure_ = std::string(m.id) + " (" + where + ") returned " + std::to_string(rc) + " from its " +
+             what + (rc > 0 ? " (recoverable)" : "");
+  return rc;
 }
 
 size_t System::Canonical(size_t g) const {

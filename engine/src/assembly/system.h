@@ -150,8 +150,11 @@ class System {
  public:
   size_t size() const { return n_; }
 
-  /// F(t, y, y'). Returns 0, or the first non-zero plugin return code.
+  /// F(t, y, y'). Returns 0, or the first non-zero plugin return code (failure() says
+  /// whose).
   int Residual(double t, const double* y, const double* yp, double* res);
+  /// Which model returned the last non-zero code, and the code.
+  const std::string& failure() const { return failure_; }
 
   /// Evaluate every Jacobian contribution at (t, y, y') into dy() and dyp().
   int Jacobian(double t, const double* y, const double* yp);
@@ -245,10 +248,13 @@ class System {
   // contributions) on the first evaluation: a study's own state never evaluates, so it
   // and the contexts copied from it before they run hold none.
   void EnsureScratch();
+  // Note which model returned a non-zero code; returns it.
+  int Failed(const kron_model& m, const std::string& where, const char* what, int rc);
 
   size_t n_ = 0;
   bool linear_edges_ = false;
   bool scratch_ready_ = false;
+  std::string failure_;
   std::vector<NodeBlock> nodes_;
   std::vector<EdgeBlock> edges_;
   Shared<long> contrib_row_, contrib_col_;

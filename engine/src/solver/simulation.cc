@@ -39,6 +39,7 @@ struct Integration {
   assembly::System* sys;
   const assembly::SparsePattern& pattern;  // the study's
   std::string last_ida_message;
+  std::string failure;  // why a residual or Jacobian evaluation stopped the run
   double rtol = 0.0, atol = 0.0;
   std::vector<long> angle_ref;  // per variable: its island's reference angle, −1 if no angle
 };
@@ -100,16 +101,53 @@ double FirstStep(const Integration& c, const std::vector<uint8_t>& differential,
   return norm * h > 0.5 ? 0.5 / norm : h;
 }
 
+// The index of the first value of v[0, n) that is NaN or infinite, or n. One pass that
+// vectorizes (x − x is NaN exactly for those), then a search only when there is one.
+size_t FirstNonFinite(const double* v, size_t n) {
+  double acc = 0;
+  for (size_t i = 0; i < n; ++i) acc += v[i] - v[i];
+  if (acc == 0) return n;
+  for (size_t i = 0; i < n; ++i)
+    if (!std::isfinite(v[i])) return i;
+  return n;
+}
+
+// A plugin's error code, or a NaN or infinite row, stops the run (a negative return is
+// fatal for IDA) with the model, bus and variable named: IDA would take a NaN for a
+// converged iterate and step on with it.
 int ResidualFn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
   auto* c = static_cast<Integration*>(data);
-  return c->sys->Residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), N_VGetArrayPointer(r));
+  double* res = N_VGetArrayPointer(r);
+  const int rc = c->sys->Residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), res);
+  if (rc < 0) {
+    c->failure = c->sys->failure();
+    return rc;
+  }
+  if (rc > 0) return rc;  // recoverable: IDA retries with a smaller step
+  const size_t n = c->sys->size(), k = FirstNonFinite(res, n);
+  if (k == n) return 0;
+  c->failure = "the residual is " + Num(res[k]) + " in the row of " + c->sys->VariableName(k) +
+               " at t = " + Num(t) + " s";
+  return -1;
 }
 
 // J = dF/dy + cj dF/dy', from the contributions through the fixed slot map.
 int JacobianFn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector, SUNMatrix J,
                void* data, N_Vector, N_Vector, N_Vector) {
   auto* c = static_cast<Integration*>(data);
-  if (int rc = c->sys->Jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp))) return rc;
+  if (int rc = c->sys->Jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp))) {
+    if (rc < 0) c->failure = c->sys->failure();
+    return rc;
+  }
+  for (const std::vector<double>* d : {&c->sys->dy(), &c->sys->dyp()}) {
+    const size_t q = FirstNonFinite(d->data(), d->size());
+    if (q == d->size()) continue;
+    const long row = c->sys->contrib_row()[q], col = c->sys->contrib_col()[q];
+    c->failure = "the Jacobian (d/d" + std::string(d == &c->sys->dy() ? "y" : "y'") + ") is " +
+                 Num((*d)[q]) + " in the row of " + c->sys->VariableName(size_t(row)) +
+                 ", column of " + c->sys->VariableName(size_t(col)) + ", at t = " + Num(t) + " s";
+    return -1;
+  }
   const auto& p = c->pattern;
   // IDA zeroes the whole matrix, pattern included, before each call.
   std::memcpy(SUNSparseMatrix_IndexPointers(J), p.colptr.data(), p.colptr.size() * sizeof(int64_t));
@@ -357,8 +395,8 @@ SimulationResult Simulate(const Study& study, Context& context,
   res.recorded_buses = rec;
 
   // SUNDIALS objects.
-  Integration c{&sys,           study.pattern(), {},
-                sc.solver.rtol, sc.solver.atol,  AngleReferences(context)};
+  Integration c{&sys, study.pattern(), {}, {}, sc.solver.rtol, sc.solver.atol,
+                AngleReferences(context)};
   Ida ida;
   if (SUNContext_Create(nullptr, &ida.ctx) != 0) throw Error("SUNContext_Create failed");
   ida.y = N_VNew_Serial(long(n), ida.ctx);
@@ -510,6 +548,9 @@ SimulationResult Simulate(const Study& study, Context& context,
             N_Vector ycur = nullptr, ypcur = nullptr;
             std::vector<double> f(n);
             std::string worst;
+            if (!c.failure.empty())
+              throw Error("solver stopped at t = " + Num(tcur) + " s, step size h = " + Num(h) +
+                          " s: " + c.failure);
             if (IDAGetCurrentY(ida.mem, &ycur) == 0 && IDAGetCurrentYp(ida.mem, &ypcur) == 0 &&
                 sys.Residual(tcur, N_VGetArrayPointer(ycur), N_VGetArrayPointer(ypcur), f.data()) ==
                     0 &&

@@ -7,7 +7,10 @@
 /// bounds, variables, derivatives and inputs in [-1, 1]), and compares the model's
 /// Jacobian blocks with central finite differences of its residual:
 ///     J_fd[i][j] = (F(x + h e_j) − F(x − h e_j)) / 2h,   h = 1e-6 (1 + |x_j|).
-/// The error of an entry is |J − J_fd| / (1 + |J_fd|).
+/// The error of an entry is |J − J_fd| / (1 + |J_fd|). Every output array is followed by
+/// a guard zone: a model that writes past the rows and columns it declared (its residual's
+/// n_vars rows, its Jacobian's blocks) is reported, instead of corrupting the engine's
+/// arrays, which are laid out back to back.
 #ifndef KRON_SDK_TESTKIT_H_
 #define KRON_SDK_TESTKIT_H_
 
@@ -57,6 +60,26 @@ struct Point {
   std::vector<double> params, y, yp, inputs;
 };
 
+/// Output arrays get kGuard extra elements holding kSentinel; any other value there after
+/// a call is a write past the array.
+inline constexpr size_t kGuard = 16;
+inline constexpr double kSentinel = -1.2345678901234567e300;
+
+inline std::vector<double> Guarded(size_t n) {
+  std::vector<double> v(n + kGuard, 0.0);
+  std::fill(v.begin() + long(n), v.end(), kSentinel);
+  return v;
+}
+/// "" when v's guard zone is intact, else where it was written.
+inline std::string Overrun(const std::vector<double>& v, const char* what) {
+  const size_t n = v.size() - kGuard;
+  for (size_t i = n; i < v.size(); ++i)
+    if (!(v[i] == kSentinel))
+      return std::string("writes past its ") + what + " (" + std::to_string(n) + " values): at " +
+             std::to_string(i);
+  return "";
+}
+
 inline int Evaluate(const kron_model& m, const Point& p, size_t n_res, double* res) {
   kron_batch b{sizeof(kron_batch),
                1,
@@ -65,6 +88,7 @@ inline int Evaluate(const kron_model& m, const Point& p, size_t n_res, double* r
                p.yp.empty() ? nullptr : p.yp.data(),
                p.inputs.empty() ? nullptr : p.inputs.data()};
   std::fill(res, res + n_res, 0.0);
+  std::fill(res + n_res, res + n_res + kGuard, kSentinel);
   return m.residual(m.model_data, &b, 0.0, res);
 }
 
@@ -95,7 +119,9 @@ inline JacobianCheckReport CheckJacobian(const kron_model& m,
   const size_t ni = edge ? 0 : layout.n_inputs;
   std::mt19937_64 rng(opt.seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<double> res_p(nv), res_m(nv), d_y(nv * nv), d_yp(nv * nv), d_in(nv * ni);
+  std::vector<double> res_p = detail::Guarded(nv), res_m = detail::Guarded(nv);
+  std::vector<double> d_y = detail::Guarded(nv * nv), d_yp = detail::Guarded(nv * nv),
+                      d_in = detail::Guarded(nv * ni);
 
   for (int point = 0; point < opt.points; ++point) {
     detail::Point p;
@@ -117,6 +143,13 @@ inline JacobianCheckReport CheckJacobian(const kron_model& m,
       rep.error = "jacobian callback failed at point " + std::to_string(point);
       return rep;
     }
+    for (const auto& [v, what] : {std::pair{&d_y, "Jacobian block d res / d y"},
+                                  std::pair{&d_yp, "Jacobian block d res / d yp"},
+                                  std::pair{&d_in, "Jacobian block d res / d inputs"}})
+      if (std::string o = detail::Overrun(*v, what); !o.empty()) {
+        rep.error = o;
+        return rep;
+      }
     // Perturb one independent quantity at a time: block 0 = y, 1 = yp, 2 = inputs.
     struct Block {
       std::vector<double>* x;
@@ -135,6 +168,11 @@ inline JacobianCheckReport CheckJacobian(const kron_model& m,
         (*blk.x)[j] = x0 - h;
         detail::Evaluate(m, p, nv, res_m.data());
         (*blk.x)[j] = x0;
+        for (const std::vector<double>* r : {&res_p, &res_m})
+          if (std::string o = detail::Overrun(*r, "residual rows"); !o.empty()) {
+            rep.error = o;
+            return rep;
+          }
         for (size_t i = 0; i < nv; ++i) {
           const double fd = (res_p[i] - res_m[i]) / (2 * h);
           const double e = std::abs((*blk.jac)[i * blk.cols + j] - fd) / (1.0 + std::abs(fd));
