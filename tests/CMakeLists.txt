@@ -97,6 +97,11 @@ add_test(NAME sdk_not_differentiable_is_a_compile_error
 set_tests_properties(sdk_not_differentiable_is_a_compile_error PROPERTIES
   PASS_REGULAR_EXPRESSION "kron::sdk::floor is not provided for dual numbers")
 
+# Two runs of every shipped scenario, byte for byte.
+add_test(NAME determinism_shipped_scenarios
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/determinism.sh $<TARGET_FILE:kron>)
+set_tests_properties(determinism_shipped_scenarios PROPERTIES TIMEOUT 300)
+
 # The IEEE 37 studies' every output, byte for byte (tests/golden/ieee37_outputs.sha256).
 add_test(NAME golden_outputs_ieee37
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden_outputs.sh $<TARGET_FILE:kron>)

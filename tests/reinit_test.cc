@@ -86,3 +86,35 @@ TEST(Reinit, GammaAfterAnEventNamesTheEvent) {
 
 }  // namespace
 }  // namespace kron
+
+namespace kron {
+namespace {
+
+// After a long rotation the angles are large (θ ≈ ω_sync t ≈ −1760 rad at t = 100 s with
+// ω_sync = −17.6 rad/s): a line's a_ij sin(θ_i − θ_j) is evaluated no closer than
+// ε a_ij |θ|, so the re-initialization's Newton must stop at that round-off, not at a fixed
+// 1e-10 (it refused this load step, ‖F‖∞ stalled at 4.2e-10). After the step the
+// frequency settles at the new ω_sync = (Σ P*_units + 1.01 Σ P*_loads) / Σ D (eq. 6).
+TEST(Reinit, LargeAnglesAfterALongRotation) {
+  TempDir dir;
+  auto study = test::BuildStudy(
+      dir.File("s.toml", "format = \"kron-scenario/1\"\nnetwork = \"" + test::Ieee37() +
+                             "\"\n[[node]]\nmodel = \"kron.inverter.droop\"\nselect = \"sources\"\n"
+                             "D = \"rating / 3.7699111843 / 100\"\nP_star = \"0.6 * rating\"\n"
+                             "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\n"
+                             "P_star = \"-p_load\"\n[solver]\nt_end = 110\n[[event]]\nt = 100\n"
+                             "select = \"loaded\"\nparam = \"P_star\"\nscale = 1.01\n"));
+  const Network& net = study->network();
+  double units = 0, loads = 0, d = 0;
+  for (const Bus& b : net.buses) {
+    if (b.rating > 0) units += 0.6 * b.rating, d += b.rating / 3.7699111843 / 100;
+    loads -= b.p_load;
+  }
+  const SimulationResult r = Simulate(*study);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_LT(r.theta[0], -1000.0);  // the angles did grow
+  for (double w : r.omega) EXPECT_NEAR(w, (units + 1.01 * loads) / d, 1e-6);
+}
+
+}  // namespace
+}  // namespace kron

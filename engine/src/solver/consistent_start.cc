@@ -1,6 +1,7 @@
 #include "consistent_start.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 
 #include "../io/number.h"
@@ -23,19 +24,29 @@ int ConsistentStart::Solve(double t, double* y, double* yp) {
     return std::isfinite(norm) ? norm : HUGE_VAL;
   };
   double norm = residual(y, yp, f_);
-  // Newton down to 1e-10, then on while it still gains (to round-off, where IDA starts
-  // best), at most 50 steps.
-  constexpr double kConverged = 1e-10;
+  // Newton down to 1e-10, or to the residual's round-off where that is larger, then on
+  // while it still gains (to round-off, where IDA starts best), at most 50 steps. The
+  // round-off of a row is about ε Σ_j |∂F_i/∂y_j| |y_j| (and the same for y'): on a long
+  // run the angles grow as ω_sync t, and a line's a_ij sin(θ_i − θ_j) cannot be evaluated
+  // closer than ε a_ij |θ| (measured: ‖F‖∞ stalled at 1.7e-10 at t = 210 s on a 10⁵-bus
+  // feeder, tools/bench/long_run.py).
+  double converged = 1e-10;
   int it = 0;
   for (; it < 50 && norm > 0; ++it) {
     // The unknowns: y of the algebraic variables, y' of the differential ones.
     if (sys_.Jacobian(t, y, yp) != 0) break;
     values_.assign(size_t(pattern_.nnz()), 0.0);
+    const std::vector<long>& row = sys_.contrib_row();
     const std::vector<long>& col = sys_.contrib_col();
     const std::vector<double>& dy = sys_.dy();
     const std::vector<double>& dyp = sys_.dyp();
-    for (size_t q = 0; q < dy.size(); ++q)
-      if (pattern_.slot[q] >= 0) values_[pattern_.slot[q]] += differential[col[q]] ? dyp[q] : dy[q];
+    terms_.assign(n, 0.0);
+    for (size_t q = 0; q < dy.size(); ++q) {
+      if (pattern_.slot[q] < 0) continue;
+      values_[pattern_.slot[q]] += differential[col[q]] ? dyp[q] : dy[q];
+      terms_[size_t(row[q])] += std::abs(dy[q] * y[col[q]]) + std::abs(dyp[q] * yp[col[q]]);
+    }
+    converged = std::max(converged, 64 * DBL_EPSILON * NormInf(terms_));
     if (!klu_.Factor(values_.data())) break;
     dx_ = f_;
     klu_.Solve(dx_.data());
@@ -58,9 +69,9 @@ int ConsistentStart::Solve(double t, double* y, double* yp) {
     f_.swap(ft_);
     const double gain = norm / trial;
     norm = trial;
-    if (norm <= kConverged && gain < 10) break;  // converged, and no longer gaining much
+    if (norm <= converged && gain < 10) break;  // converged, and no longer gaining much
   }
-  if (norm > kConverged) {
+  if (norm > converged) {
     size_t at = 0;
     NormInf(f_, &at);
     throw Error(

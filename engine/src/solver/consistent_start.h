@@ -32,6 +32,7 @@ class ConsistentStart {
   const assembly::SparsePattern& pattern_;
   KluSolver klu_;
   std::vector<double> values_, f_, trial_y_, trial_yp_, ft_, dx_;
+  std::vector<double> terms_;  // per row: Σ |∂F/∂y| |y| + |∂F/∂y'| |y'|, its round-off scale
 };
 
 }  // namespace kron::solver

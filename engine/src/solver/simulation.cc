@@ -10,6 +10,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <mutex>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -321,8 +325,23 @@ std::vector<Event> ResolveEvents(const Context& context) {
 
 }  // namespace
 
+// glibc raises its mmap threshold each time a large block is freed, so that later large
+// blocks (the KLU factors and the checks' vectors of every event) come from the heap,
+// whose top cannot shrink past a live block: a 10⁵-bus run with a load step every 15 s
+// grew its peak memory by 16 % from 60 s to 600 s simulated. Fixing the threshold at
+// glibc's own initial value (128 KB) keeps large blocks in mmap, returned when freed: the
+// same run then holds within 1.5 %, and is no slower (tools/bench/long_run.py). Process-
+// wide, set once, before the first run.
+void FixMmapThreshold() {
+#ifdef __GLIBC__
+  static std::once_flag once;
+  std::call_once(once, [] { mallopt(M_MMAP_THRESHOLD, 128 * 1024); });
+#endif
+}
+
 SimulationResult Simulate(const Study& study, Context& context,
                           const std::vector<Observer*>& observers) {
+  FixMmapThreshold();
   if (&context.study() != &study)
     throw Error("Simulate: the context was made for another study (" + context.scenario().path +
                 ", not " + study.scenario().path + ")");
@@ -661,6 +680,7 @@ SimulationResult Simulate(const Study& study, Context& context,
         Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
         Check(IDASetId(ida.mem, ida.id), "id", c);
         restart = true;
+
       }
     }
     res.ok = true;

@@ -100,6 +100,14 @@ class ShiftedSystem {
     for (size_t i = 0; i < k_; ++i) values_[slot[2 * m + i]] += 1.0;
   }
 
+  // Newton's vectors, kept from one solve to the next (a check after every event of a
+  // long run allocates nothing: fresh vectors of 10⁵–10⁶ values each time fragment the
+  // heap, and the peak memory crept up with the number of events).
+  struct Workspace {
+    std::vector<double> f, dx, trial, ft;
+  };
+  Workspace& workspace() { return work_; }
+
   std::string RowName(size_t r) const {
     return r < n_ ? sys_.VariableName(r) : "reference angle of island " + std::to_string(r - n_);
   }
@@ -113,12 +121,14 @@ class ShiftedSystem {
   std::vector<long> ref_var_;
   assembly::SparsePattern pattern_;
   std::vector<double> values_, yp_;
+  Workspace work_;
 };
 
 // Damped Newton: x ← x − λ J⁻¹F with λ halved until ‖F‖∞ decreases.
 int Newton(ShiftedSystem& s, solver::KluSolver& klu, std::vector<double>& x, const char* what) {
   const size_t n = s.size();
-  std::vector<double> f(n), dx(n), trial(n), ft(n);
+  auto& [f, dx, trial, ft] = s.workspace();
+  f.resize(n), dx.resize(n), trial.resize(n), ft.resize(n);
   s.Residual(x.data(), f.data());
   double norm = NormInf(f);
   for (int it = 0; it < 50; ++it) {
