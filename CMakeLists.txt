@@ -14,6 +14,22 @@ if(CCACHE_PROGRAM)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Sanitizers (tools/sanitize.sh): AddressSanitizer and UndefinedBehaviorSanitizer on every
+# target, every finding fatal; with KRON_FUZZ (clang) also the libFuzzer coverage of the
+# engine and the fuzz harnesses of tests/fuzz.
+option(KRON_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(KRON_FUZZ "Build the libFuzzer harnesses of the readers (clang; implies KRON_SANITIZE)" OFF)
+option(KRON_PYTHON "Build the Python module" ON)
+if(KRON_FUZZ)
+  set(KRON_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(KRON_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # First-party plugins land where the kron program looks: <bin>/../lib/kron/plugins.
@@ -42,6 +58,9 @@ add_subdirectory(tools)
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+if(KRON_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Installed package: find_package(kron) gives kron::sdk and kron_add_plugin() for plugins,

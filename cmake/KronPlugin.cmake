@@ -17,8 +17,12 @@ function(kron_add_plugin name)
     PREFIX "lib"
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
-  target_link_options(${name} PRIVATE "LINKER:--version-script=${_KRON_PLUGIN_MAP}"
-                                      "LINKER:--no-undefined")
+  target_link_options(${name} PRIVATE "LINKER:--version-script=${_KRON_PLUGIN_MAP}")
+  # Every symbol resolved at link time, except under the sanitizers, whose runtime the
+  # program that loads the plugin provides.
+  if(NOT KRON_SANITIZE)
+    target_link_options(${name} PRIVATE "LINKER:--no-undefined")
+  endif()
   if(DEFINED KRON_PLUGIN_OUTPUT_DIR)
     set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${KRON_PLUGIN_OUTPUT_DIR})
   endif()

@@ -79,4 +79,6 @@ set_source_files_properties(src/solver/fast_vector_ops.cc PROPERTIES COMPILE_OPT
 set_source_files_properties(src/solver/rightmost_eigenvalues.cc PROPERTIES COMPILE_OPTIONS "-Wno-use-after-free")
 install(TARGETS kron_engine EXPORT kronTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/kron/engine DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kron)
-add_subdirectory(python)
+if(KRON_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -83,12 +83,14 @@ add_test(NAME install_outside_plugin
                  ${CMAKE_SOURCE_DIR}/docs/examples/outside_plugin ${Python3_EXECUTABLE})
 set_tests_properties(install_outside_plugin PROPERTIES TIMEOUT 600)
 
-# The Python module, with pytest, against the command line and the closed forms.
-add_test(NAME python_module
-         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-set_tests_properties(python_module PROPERTIES
-  ENVIRONMENT "PYTHONPATH=${KRON_PYTHON_DIR};KRON_TEST_SOURCE_DIR=${CMAKE_SOURCE_DIR};KRON_TEST_BINARY=$<TARGET_FILE:kron>"
-  TIMEOUT 600)
+if(KRON_PYTHON)
+  # The Python module, with pytest, against the command line and the closed forms.
+  add_test(NAME python_module
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${KRON_PYTHON_DIR};KRON_TEST_SOURCE_DIR=${CMAKE_SOURCE_DIR};KRON_TEST_BINARY=$<TARGET_FILE:kron>"
+    TIMEOUT 600)
+endif()
 
 # A function without a derivative, called on a dual number, is a compile error that says so.
 add_test(NAME sdk_not_differentiable_is_a_compile_error
