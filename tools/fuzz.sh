@@ -9,6 +9,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds=${1:-60}
 build=${2:-$root/build-sanitize}
 [ -d "$build/tests/fuzz" ] || { echo "fuzz: no fuzz build in $build (run tools/sanitize.sh)"; exit 1; }
+build=$(cd "$build" && pwd)  # the harnesses run from a scratch folder
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
