@@ -108,3 +108,23 @@ TEST(InputHygiene, DeepNestingIsRefusedNotACrash) {
 
 }  // namespace
 }  // namespace kron
+
+namespace kron {
+namespace {
+
+// Found by tests/fuzz/fuzz_network_dss: phases = 3333…3 (3e42) was cast to size_t
+// (undefined behaviour, then an n × n matrix). A count is a whole number from 1 to 64.
+TEST(InputHygiene, OpenDssCountsAreBounded) {
+  test::TempDir dir;
+  const std::string head =
+      "Clear\nNew Circuit.t basekv=4.8 bus1=src\n"
+      "New Line.l1 Bus1=src Bus2=a r1=0.1 x1=0.3 length=1 units=km phases=";
+  for (const char* bad : {"3333333333333333333333333333333333333333333", "0", "2.5", "65"})
+    test::ExpectError([&] { ReadAnyNetwork(dir.File("p.dss", head + bad + "\n")); },
+                      {"p.dss:3", "line.l1: phases = '" + std::string(bad) + "'",
+                       "is not a count (a whole number from 1 to 64)"});
+  EXPECT_EQ(ReadAnyNetwork(dir.File("ok.dss", head + "3\n")).lines.size(), 1u);
+}
+
+}  // namespace
+}  // namespace kron

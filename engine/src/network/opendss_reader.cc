@@ -340,6 +340,20 @@ double Number(const Element& e, const std::string& key, double fallback, bool re
   return v;
 }
 
+// A count (phases, conductors): a whole number from 1 to kMaxCount, which bounds the n × n
+// matrices read for it (the fuzzer found phases=3333…3, 3e42, cast to size_t).
+constexpr size_t kMaxCount = 64;
+size_t Count(const Element& e, const std::string& key, double fallback, bool required = false) {
+  const double v = Number(e, key, fallback, required);
+  if (!(v >= 1 && v <= double(kMaxCount) && v == std::floor(v))) {
+    auto it = e.props.find(key);
+    throw Error(e.where + ": " + e.type + "." + e.name + ": " + key + " = " +
+                (it != e.props.end() ? "'" + it->second + "'" : std::to_string(v)) +
+                " is not a count (a whole number from 1 to " + std::to_string(kMaxCount) + ")");
+  }
+  return size_t(v);
+}
+
 // A matrix property "[a | b c | d e f]" (lower triangle) or full rows; n × n.
 std::vector<double> MatrixProp(const Element& e, const std::string& key, size_t n) {
   std::string text = e.props.at(key);
@@ -681,7 +695,7 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
       }
       // Series z1 and shunt c1 per unit length of `src`'s unit.
       auto sequence = [&](const Element& src, double* r1, double* x1, double* c1) {
-        const size_t n = size_t(Number(src, "nphases", Number(e, "phases", 3)));
+        const size_t n = Count(src, "nphases", double(Count(e, "phases", 3)));
         if (src.props.count("rmatrix")) {
           *r1 = Sequence(MatrixProp(src, "rmatrix", n), n);
           *x1 = src.props.count("xmatrix") ? Sequence(MatrixProp(src, "xmatrix", n), n) : 0;
@@ -701,8 +715,11 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
           throw Error(e.where + ": line." + e.name + " names geometry " + e.props.at("geometry") +
                       ", which is not defined");
         const Element& geo = *g->second;
-        const size_t nconds = size_t(Number(geo, "nconds", 0, true)),
-                     nph = size_t(Number(geo, "nphases", double(nconds)));
+        const size_t nconds = Count(geo, "nconds", 0, true),
+                     nph = Count(geo, "nphases", double(nconds));
+        if (nph > nconds)
+          throw Error(geo.where + ": linegeometry." + geo.name + ": nphases = " +
+                      std::to_string(nph) + " exceeds nconds = " + std::to_string(nconds));
         std::vector<Conductor> conds(nconds);
         for (size_t k = 0; k < nconds; ++k) {
           const std::string n = std::to_string(k + 1);
