@@ -3,11 +3,14 @@
 # tests/fuzz/corpus/<harness> (new inputs go to a scratch copy, not into the repository),
 # and print each one's executions. Stops at the first crash, leak or timeout (10 s), with
 # the reproducer libFuzzer writes (crash-*, leak-*, timeout-* in the scratch folder).
-#   bash tools/fuzz.sh [SECONDS] [BUILD]     (BUILD: a KRON_FUZZ=ON build, tools/sanitize.sh)
+# The mutations follow the seed FUZZ_SEED (default 1); with RUNS, each harness stops after
+# that many inputs, so that a run is the same on every machine fast enough (CI's).
+#   bash tools/fuzz.sh [SECONDS] [BUILD] [RUNS]   (BUILD: a KRON_FUZZ=ON build, tools/sanitize.sh)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds=${1:-60}
 build=${2:-$root/build-sanitize}
+runs=${3:-}
 [ -d "$build/tests/fuzz" ] || { echo "fuzz: no fuzz build in $build (run tools/sanitize.sh)"; exit 1; }
 build=$(cd "$build" && pwd)  # the harnesses run from a scratch folder
 work=$(mktemp -d)
@@ -21,7 +24,8 @@ for corpus in "$root"/tests/fuzz/corpus/*/; do
   cp "$corpus"/* "$work/$name/"
   log="$work/$name.log"
   if ! (cd "$work" && "$build/bin/$name" -max_total_time="$seconds" -timeout=10 \
-          -rss_limit_mb=2048 -print_final_stats=1 "$work/$name" > "$log" 2>&1); then
+          -rss_limit_mb=2048 -print_final_stats=1 -seed="${FUZZ_SEED:-1}" ${runs:+-runs=$runs} \
+          "$work/$name" > "$log" 2>&1); then
     tail -n 40 "$log"
     ls "$work" | grep -E '^(crash|leak|timeout|oom)-' || true
     echo "fuzz: $name found a problem (above)"

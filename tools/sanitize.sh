@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # CI's second job: the test suite built with AddressSanitizer and UndefinedBehaviorSanitizer
-# (clang; every finding fatal), then every fuzz harness of tests/fuzz for SECONDS each
-# (default 30) from its seed corpus. Installs clang when it is missing.
+# (clang; every finding fatal), then every fuzz harness of tests/fuzz from its seed corpus
+# for 20 000 inputs of seed 1 (the same inputs on every machine) or SECONDS (default 30),
+# whichever ends first. Installs clang when it is missing. Longer campaigns: tools/fuzz.sh.
 #   bash tools/sanitize.sh [SECONDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,4 +27,4 @@ export LSAN_OPTIONS=use_tls=0:print_suppressions=0:suppressions=$PWD/tools/lsan.
 # Not here: the install test (an outside project built with the system compiler) and the
 # golden test (the bytes of gcc's Release build; clang's differ in the last digits).
 (cd "$build" && ctest --output-on-failure -j"$(nproc)" -E 'install_outside_plugin|golden_outputs')
-bash tools/fuzz.sh "$seconds" "$build"
+bash tools/fuzz.sh "$seconds" "$build" 20000
