@@ -128,3 +128,28 @@ TEST(InputHygiene, OpenDssCountsAreBounded) {
 
 }  // namespace
 }  // namespace kron
+
+namespace kron {
+namespace {
+
+// Found by tests/fuzz/fuzz_network_json: a numeric bus id 666…6 (6.7e66) was cast to long.
+TEST(InputHygiene, NumericBusIdsAreWholeAndExact) {
+  test::TempDir dir;
+  auto net = [&](const std::string& id) {
+    return dir.File("n.json",
+                    "{\"format\": \"kron-network/1\", \"name\": \"n\", \"base_mva\": 1, "
+                    "\"base_kv\": 4.8, \"buses\": [{\"id\": " +
+                        id + "}, {\"id\": \"b\"}], \"lines\": [{\"from\": " + id +
+                        ", \"to\": \"b\", \"r\": 0.01, \"x\": 0.1}]}");
+  };
+  for (const char* bad :
+       {"6666666666666666666666666666666666666666666666666666666666666666666", "1.5", "1e15"})
+    test::ExpectError([&] { ReadAnyNetwork(net(bad)); },
+                      {"n.json", "'id'",
+                       "is not a bus id (a string, or a whole number of at "
+                       "most 15 digits)"});
+  EXPECT_EQ(ReadAnyNetwork(net("701")).buses[0].id, "701");
+}
+
+}  // namespace
+}  // namespace kron

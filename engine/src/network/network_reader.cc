@@ -139,7 +139,7 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
       else if (key_ == "rating")
         bus_.rating = v;
       else if (key_ == "id")
-        bus_.id = std::to_string(long(v)), has_id_ = true;
+        bus_.id = NumericId(v), has_id_ = true;
       else
         bus_.extra.emplace_back(key_, v);
     } else {
@@ -148,13 +148,22 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
       else if (key_ == "x")
         line_.x = v, has_x_ = true;
       else if (key_ == "from")
-        from_ = std::to_string(long(v));
+        from_ = NumericId(v);
       else if (key_ == "to")
-        to_ = std::to_string(long(v));
+        to_ = NumericId(v);
       else
         line_.extra.emplace_back(key_, v);
     }
     return true;
+  }
+
+  // A bus id written as a number: a whole number of at most 15 digits (exact in a double),
+  // as its digits (the fuzzer found "id": 666…6, 6.7e66, cast to long).
+  std::string NumericId(double v) const {
+    if (!(std::abs(v) < 1e15 && v == std::floor(v)))
+      throw Error(Where() + ": '" + key_ + "' = " + std::to_string(v) +
+                  " is not a bus id (a string, or a whole number of at most 15 digits)");
+    return std::to_string(static_cast<long long>(v));
   }
 
   size_t Index(const std::string& id) const {
