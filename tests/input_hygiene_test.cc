@@ -153,3 +153,21 @@ TEST(InputHygiene, NumericBusIdsAreWholeAndExact) {
 
 }  // namespace
 }  // namespace kron
+
+namespace kron {
+namespace {
+
+// Found by tests/fuzz/fuzz_network_dss: a Redirect to a name the system refuses (longer
+// than NAME_MAX) threw std::filesystem's own exception past the reader.
+TEST(InputHygiene, OpenDssRedirectToAnImpossibleName) {
+  test::TempDir dir;
+  test::ExpectError(
+      [&] {
+        ReadAnyNetwork(dir.File("r.dss", "Clear\nNew Circuit.t basekv=4.8 bus1=src\nRedirect " +
+                                             std::string(5000, 'x') + ".dss\n"));
+      },
+      {"r.dss:3", "Redirect to a missing file", "File name too long"});
+}
+
+}  // namespace
+}  // namespace kron

@@ -122,8 +122,10 @@ class Parser {
           throw Error(where + ": " + tokens[0] + " nested deeper than 64 files");
         const std::filesystem::path target =
             std::filesystem::path(path).parent_path() / Unquote(tokens[1]);
-        if (!std::filesystem::exists(target))
-          throw Error(where + ": " + tokens[0] + " to a missing file: " + target.string());
+        std::error_code ec;  // a name the system refuses (too long, ...) is missing too
+        if (!std::filesystem::exists(target, ec))
+          throw Error(where + ": " + tokens[0] + " to a missing file: " + target.string() +
+                      (ec ? " (" + ec.message() + ")" : ""));
         File(target.string(), where);
       } else if (cmd == "edit") {
         Edit(tokens, where);
