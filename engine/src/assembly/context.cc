@@ -83,20 +83,11 @@ bool Context::NodeAt(size_t bus, const std::string& layer, size_t* block, size_t
   return true;
 }
 
-namespace {
-// The index of parameter `name` of a model, or −1.
-long ParamIndex(const kron_model& m, const std::string& name) {
-  for (uint32_t p = 0; p < m.n_params; ++p)
-    if (name == m.params[p].name) return long(p);
-  return -1;
-}
-}  // namespace
-
 bool Context::NodeParam(size_t bus, const std::string& name, double* value,
                         const std::string& layer) const {
   for (const auto& [bi, k] : study_->impl_->Devices(bus, layer)) {
     const assembly::NodeBlock& b = state_->system.nodes()[bi];
-    if (const long p = ParamIndex(*b.model, name); p >= 0)
+    if (const long p = assembly::ParamIndex(*b.model, name); p >= 0)
       return *value = b.params[k * b.np + size_t(p)], true;
   }
   return false;
@@ -110,7 +101,7 @@ size_t Context::AdjustNodeParam(size_t bus, const std::string& name, bool scale,
   size_t set = 0;
   for (const auto& [bi, k] : devices) {
     assembly::NodeBlock& b = state_->system.nodes()[bi];
-    const long p = ParamIndex(*b.model, name);
+    const long p = assembly::ParamIndex(*b.model, name);
     if (p < 0 || (!model.empty() && model != b.model->id)) continue;
     double& v = b.params[k * b.np + size_t(p)];
     const double next = scale ? v * value : value;

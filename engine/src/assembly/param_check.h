@@ -30,6 +30,13 @@ void CheckParam(const kron_param_spec& s, double v, const Where& context) {
               " " + s.unit);
 }
 
+/// The index of parameter `name` of a model, or −1.
+inline long ParamIndex(const kron_model& m, const std::string& name) {
+  for (uint32_t p = 0; p < m.n_params; ++p)
+    if (name == m.params[p].name) return long(p);
+  return -1;
+}
+
 inline std::string KnownParams(const kron_model& m) {
   std::string s;
   for (uint32_t k = 0; k < m.n_params; ++k) s += (k ? ", " : "") + std::string(m.params[k].name);

@@ -32,9 +32,7 @@ using io::Num;
 // Every rule must name a parameter of the model.
 void CheckRuleNames(const kron_model& m, const std::vector<ParamRule>& rules) {
   for (const ParamRule& r : rules) {
-    bool found = false;
-    for (uint32_t k = 0; k < m.n_params; ++k) found |= r.name == m.params[k].name;
-    if (!found)
+    if (assembly::ParamIndex(m, r.name) < 0)
       throw Error(r.where + ": " + m.id + " has no parameter '" + r.name +
                   "' (parameters: " + KnownParams(m) + ")");
   }

@@ -20,6 +20,7 @@
 #include <map>
 #include <memory>
 
+#include "../assembly/param_check.h"
 #include "../assembly/sparse_pattern.h"
 #include "../assembly/supervisors.h"
 #include "../assembly/system.h"
@@ -242,9 +243,8 @@ std::vector<Event> ResolveEvents(const Context& context) {
         bool found = false;
         for (const auto& [bi, k] : context.Devices(b, e.layer)) {
           const assembly::NodeBlock& blk = sys.nodes()[bi];
-          bool has = false;
-          for (uint32_t p = 0; p < blk.np; ++p) has |= e.param == blk.model->params[p].name;
-          found |= has && (e.model.empty() || e.model == blk.model->id);
+          found |= assembly::ParamIndex(*blk.model, e.param) >= 0 &&
+                   (e.model.empty() || e.model == blk.model->id);
         }
         if (!found)
           throw Error(e.where + ": the node at bus " + net.buses[b].id + " (" +
