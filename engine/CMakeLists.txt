@@ -33,6 +33,7 @@ add_library(kron_engine SHARED
   src/io/scenario_reader.cc
   src/io/scenario_writer.cc
   src/io/setpoint_reader.cc
+  src/io/time_series_reader.cc
   src/io/results.cc
   src/io/progress.cc
   src/assembly/sparse_pattern.cc
@@ -41,6 +42,9 @@ add_library(kron_engine SHARED
   src/assembly/junction.cc
   src/assembly/layer_graph.cc
   src/assembly/layer_links.cc
+  src/assembly/profiles.cc
+  src/assembly/schedule.cc
+  src/assembly/time_series.cc
   src/assembly/supervisors.cc
   src/assembly/study.cc
   src/assembly/context.cc

@@ -18,6 +18,7 @@
 #include "kron/engine/error.h"
 #include "junction.h"
 #include "layer_links.h"
+#include "profiles.h"
 #include "param_check.h"
 #include "study_impl.h"
 
@@ -453,6 +454,10 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
                 l.component_buses[0] + " and " + l.component_buses[1] +
                 "); a consensus such as DAPI (Theorem 4.3) needs one connected graph");
   }
+  // Parameters that follow time: driven while a run integrates (schedule.h).
+  assembly::BindProfiles(
+      sc.profiles, net, [&](size_t b, const std::string& layer) { return s.Devices(b, layer); },
+      s.initial->system());
   // Supervisors take their first step now (t = 0, on the nominal state), so that every
   // command (steady, analyze, dispatch, simulate) sees what they set.
   s.supervisors = std::make_unique<assembly::Supervisors>(*s.initial);

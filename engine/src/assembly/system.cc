@@ -535,6 +535,7 @@ void System::UpdateService() {
 
 int System::Residual(double t, const double* y, const double* yp, double* res) {
   EnsureScratch();
+  schedule_.Apply(nodes_, t);
   for (NodeBlock& b : nodes_) {
     const kron_batch batch = Batch(b, y, yp);
     if (int rc = b.model->residual(b.model->model_data, &batch, t, res + b.var0))
@@ -560,6 +561,7 @@ int System::Residual(double t, const double* y, const double* yp, double* res) {
 
 int System::Jacobian(double t, const double* y, const double* yp) {
   EnsureScratch();
+  schedule_.Apply(nodes_, t);
   for (NodeBlock& b : nodes_) {
     const kron_batch batch = Batch(b, y, yp);
     // The local blocks land in place; the input block goes to dy or dyp by source.

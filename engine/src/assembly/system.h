@@ -52,6 +52,7 @@
 
 #include "finite_difference.h"
 #include "kron/abi/kron_plugin.h"
+#include "schedule.h"
 
 namespace kron::assembly {
 
@@ -100,6 +101,7 @@ struct NodeBlock {
   // count × ni: the output's parameter factor, as (node block, index into its params);
   // block −1: none. Indices, not pointers, so that a copy of the System is self-contained.
   Shared<std::pair<long, size_t>> input_gain_param;
+  std::vector<double> input_scale;  // count × ni factors on the inputs (a ramp); empty: 1
   std::vector<double> inputs;       // count × ni, gathered before each call
   std::vector<double> d_in;         // count × nv × ni, Jacobian scratch
   size_t contrib0 = 0;              // first contribution: count × nv × nv local, then inputs
@@ -153,6 +155,10 @@ class System {
   /// F(t, y, y'). Returns 0, or the first non-zero plugin return code (failure() says
   /// whose).
   int Residual(double t, const double* y, const double* yp, double* res);
+  /// The parameters and inputs that follow time (schedule.h); Residual and Jacobian at t
+  /// write their values of t while it is active.
+  Schedule& schedule() { return schedule_; }
+  const Schedule& schedule() const { return schedule_; }
   /// Which model returned the last non-zero code, and the code.
   const std::string& failure() const { return failure_; }
 
@@ -207,6 +213,7 @@ class System {
   const std::vector<uint8_t>& differential() const { return differential_; }
   const std::vector<uint8_t>& angle() const { return angle_.get(); }
   const std::vector<long>& bus_of_variable() const { return var_bus_.get(); }
+  const std::vector<long>& block_of_variable() const { return var_block_.get(); }
   const std::vector<long>& bus_potential() const { return bus_pot_.get(); }
 
   std::vector<NodeBlock>& nodes() { return nodes_; }
@@ -237,7 +244,8 @@ class System {
   // The factor an input sees its source with (the output's gain).
   double InputGain(const NodeBlock& b, size_t i) const {
     const auto [block, p] = b.input_gain_param[i];
-    return b.input_gain[i] * (block >= 0 ? nodes_[size_t(block)].params[p] : 1.0);
+    return b.input_gain[i] * (block >= 0 ? nodes_[size_t(block)].params[p] : 1.0) *
+           (b.input_scale.empty() ? 1.0 : b.input_scale[i]);
   }
   // The model's Jacobian callback, or finite differences when it has none.
   int NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, double* d_y, double* d_yp,
@@ -272,6 +280,7 @@ class System {
   Shared<size_t> bus_line_start_, bus_line_;  // lines at each bus (CSR)
   Shared<std::string> bus_ids_;
   FiniteDifferenceScratch fd_;
+  Schedule schedule_;
 };
 
 }  // namespace kron::assembly

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <set>
 
 #include "kron/engine/error.h"
@@ -156,6 +157,10 @@ class Reader {
         const toml::array* a = v.as_array();
         if (!a) Fail(v, "'event' must be an array of tables: write [[event]]");
         for (const toml::node& n : *a) sc.events.push_back(ReadEvent(Table(n, "event")));
+      } else if (key == "profile") {
+        const toml::array* a = v.as_array();
+        if (!a) Fail(v, "'profile' must be an array of tables: write [[profile]]");
+        for (const toml::node& n : *a) sc.profiles.push_back(ReadProfile(Table(n, "profile")));
       } else if (key == "initial") {
         const toml::array* a = v.as_array();
         if (!a) Fail(v, "'initial' must be an array of tables: write [[initial]]");
@@ -268,10 +273,17 @@ class Reader {
     using Kind = EventSpec::Kind;
     EventSpec e;
     e.where = Where(t);
-    bool has_t = false, has_value = false, has_layer = false;
+    bool has_t = false, has_value = false, has_layer = false, has_replug_key = false;
     for (auto&& [k, v] : t) {
       const std::string key(k.str());
-      if (key == "t") {
+      if (key == "sync") {
+        const std::optional<bool> b = v.value<bool>();
+        if (!b) Fail(v, "'sync' must be true or false");
+        e.sync = *b, has_replug_key = true;
+      } else if (key == "ramp") {
+        e.ramp = Number(v, key), has_replug_key = true;
+        if (!(e.ramp >= 0)) Fail(v, "'ramp' must be ≥ 0 s, got " + std::to_string(e.ramp));
+      } else if (key == "t") {
         e.t = Number(v, key);
         has_t = true;
       } else if (key == "action") {
@@ -310,6 +322,8 @@ class Reader {
     }
     const std::string head = e.where + ": [[event]] with action = \"" + e.action + "\" ";
     if (!has_t) throw Error(head + "needs t");
+    if (has_replug_key && e.kind != Kind::kReplug)
+      throw Error(head + "takes no 'sync' or 'ramp' (they are for action = \"replug\")");
     switch (e.kind) {
       case Kind::kParam:
         if (e.param.empty() || !has_value || e.select.kind == Selector::Kind::kNone ||
@@ -321,7 +335,8 @@ class Reader {
         if (e.select.kind == Selector::Kind::kNone || !e.param.empty() || has_value ||
             !e.model.empty() ||
             !e.ends.empty() || has_layer)
-          throw Error(head + "takes select (the buses of the units) and nothing else");
+          throw Error(head + "takes select (the buses of the units)" +
+                      (e.kind == Kind::kReplug ? ", sync and ramp" : "") + " and nothing else");
         break;
       case Kind::kTrip:
       case Kind::kReclose:
@@ -338,6 +353,46 @@ class Reader {
         break;
     }
     return e;
+  }
+
+  ProfileSpec ReadProfile(const toml::table& t) const {
+    ProfileSpec p;
+    p.where = Where(t);
+    for (auto&& [k, v] : t) {
+      const std::string key(k.str());
+      if (key == "select") {
+        p.select = ReadSelector(v, key);
+      } else if (key == "layer") {
+        p.layer = Text(v, key);
+      } else if (key == "model") {
+        p.model = Text(v, key);
+      } else if (key == "param") {
+        p.param = Text(v, key);
+      } else if (key == "file") {
+        p.file = Resolve(Text(v, key));
+      } else if (key == "interpolate") {
+        const std::string how = Text(v, key);
+        if (how != "linear" && how != "step")
+          Fail(v, "'interpolate' must be \"linear\" or \"step\", got \"" + how + "\"");
+        p.step = how == "step";
+      } else if (key == "mode") {
+        const std::string mode = Text(v, key);
+        if (mode != "scale" && mode != "set")
+          Fail(v, "'mode' must be \"scale\" (multiply the parameter) or \"set\", got \"" + mode +
+                      "\"");
+        p.scale = mode == "scale";
+      } else if (key == "period") {
+        p.period = Positive(v, key);
+      } else if (key == "offset") {
+        p.offset = Number(v, key);
+      } else {
+        Fail(v, "unknown key '" + key + "' in [[profile]]");
+      }
+    }
+    if (p.param.empty() || p.file.empty())
+      throw Error(p.where + ": [[profile]] needs param and file (and select, unless the file "
+                            "has a column per bus)");
+    return p;
   }
 
   InitialSpec ReadInitial(const toml::table& t) const {

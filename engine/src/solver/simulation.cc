@@ -19,6 +19,7 @@
 #include <exception>
 #include <map>
 #include <memory>
+#include <string_view>
 
 #include "../assembly/param_check.h"
 #include "../assembly/sparse_pattern.h"
@@ -325,6 +326,53 @@ std::vector<Event> ResolveEvents(const Context& context) {
 
 }  // namespace
 
+// A replugged unit synchronized to its bus: the frequency state it publishes as `omega`
+// (a machine's ω; not a droop inverter's θ', which is no state) starts at the network's
+// frequency there, the rate of the bus angle while it was a junction. Its angle is the
+// bus's already (system.h: out of service, the bus is a junction).
+void SyncFrequency(Context& context, size_t bus, double* y, const double* yp) {
+  const assembly::System& sys = context.system();
+  const double omega = yp[sys.bus_potential()[bus]];
+  for (const auto& [bi, k] : context.Devices(bus, "electrical")) {
+    const assembly::NodeBlock& b = sys.nodes()[bi];
+    for (uint32_t o = 0; o < b.layout.n_outputs; ++o) {
+      const kron_output_spec& out = b.layout.outputs[o];
+      if (std::string_view(out.name) != "omega" || out.derivative != 0 || out.gain != 1.0 ||
+          out.gain_param >= 0)
+        continue;
+      const size_t g = b.var0 + k * b.nv + size_t(out.var);
+      if (sys.differential()[g] && g != size_t(sys.bus_potential()[bus])) y[g] = omega;
+    }
+  }
+}
+
+// A soft start over `ramp` seconds from t: the power setpoints (kron.roles/1) of the
+// units' electrical devices and the inputs they take from nodes on other layers (their
+// controllers' u) rise linearly from 0 to their values.
+void SoftStart(Context& context, const std::vector<size_t>& buses, double t, double ramp) {
+  assembly::System& sys = context.system();
+  auto series = std::make_shared<assembly::TimeSeries>();
+  series->columns = {"ramp"};
+  series->t = {t, t + ramp};
+  series->values = {0.0, 1.0};
+  series->lines = {0, 0};
+  for (size_t bus : buses)
+    for (const auto& [bi, k] : context.Devices(bus, "electrical")) {
+      const assembly::NodeBlock& b = sys.nodes()[bi];
+      std::vector<assembly::Schedule::Target> targets;
+      if (const long p = b.role_param[size_t(Role::kPowerSetpoint)]; p >= 0)
+        targets.push_back({bi, k * b.np + size_t(p), false});
+      for (size_t j = 0; j < b.ni; ++j) {
+        const long src = b.input_src[k * b.ni + j];
+        if (src >= 0 && sys.nodes()[size_t(sys.block_of_variable()[size_t(src)])].layer !=
+                            "electrical")
+          targets.push_back({bi, k * b.ni + j, true});
+      }
+      for (const auto& target : targets)
+        sys.schedule().Drive(sys.nodes(), target, series, 0, true, true);
+    }
+}
+
 // glibc raises its mmap threshold each time a large block is freed, so that later large
 // blocks (the KLU factors and the checks' vectors of every event) come from the heap,
 // whose top cannot shrink past a live block: a 10⁵-bus run with a load step every 15 s
@@ -360,6 +408,12 @@ SimulationResult Simulate(const Study& study, Context& context,
   // The supervisors' first step on this context's parameters (a changed cost changes
   // what they set); on the study's own parameters it sets what they already hold.
   context.StartSupervisors();
+  // The parameters that follow time take their values of t = 0, until the run returns.
+  struct ScheduleRun {
+    assembly::System& sys;
+    ~ScheduleRun() { sys.schedule().Stop(sys.nodes()); }
+  } schedule_run{sys};
+  sys.schedule().Start(sys.nodes(), 0.0);
   // Refuse an infeasible start (Theorem 3.2) before writing anything; start from the
   // synchronized state, or from θ = 0 (made consistent below).
   std::vector<double> y0 = sys.nominal_state(), yp0(n, 0.0);
@@ -547,8 +601,13 @@ SimulationResult Simulate(const Study& study, Context& context,
   try {
     record(0.0, y, yp), ++next_row;
     while (t < t_end) {
-      const double t_stop = std::min(
-          {next_event < events.size() ? events[next_event].t : t_end, next_supervisor, t_end});
+      // The next sample of a profile or a ramp: IDA steps onto it, so that no step
+      // straddles a kink; where a series steps, the run re-initializes there.
+      bool profile_steps = false;
+      const double next_sample = sys.schedule().NextBreakpoint(t, &profile_steps);
+      const double t_stop =
+          std::min({next_event < events.size() ? events[next_event].t : t_end, next_supervisor,
+                    next_sample, t_end});
       if (t_stop > t) {
         Check(IDASetStopTime(ida.mem, t_stop), "stop time", c);
         while (t < t_stop) {
@@ -605,6 +664,12 @@ SimulationResult Simulate(const Study& study, Context& context,
       // Apply every event due now, check feasibility, and re-initialize.
       bool changed = false, topology_changed = false;
       std::string applied;  // what changed at t, for messages: "set P_star (s.toml:40)"
+      if (profile_steps && t >= next_sample)
+        changed = true, applied = "a step of a profile";
+      // Events and supervisors change the parameters as set, not the profiles' values.
+      const bool due =
+          (next_event < events.size() && events[next_event].t <= t) || next_supervisor <= t;
+      if (due) sys.schedule().Pause(sys.nodes());
       while (next_event < events.size() && events[next_event].t <= t) {
         const Event& ev = events[next_event++];
         const EventSpec& e = *ev.spec;
@@ -615,8 +680,14 @@ SimulationResult Simulate(const Study& study, Context& context,
               context.AdjustNodeParam(b, e.param, e.scale, e.value, e.layer, e.model);
             break;
           case Kind::kUnplug:
+            for (size_t b : ev.buses) sys.SetBusInService(b, false, y);
+            break;
           case Kind::kReplug:
-            for (size_t b : ev.buses) sys.SetBusInService(b, e.kind == Kind::kReplug, y);
+            for (size_t b : ev.buses) {
+              sys.SetBusInService(b, true, y);
+              if (e.sync) SyncFrequency(context, b, y, yp);
+            }
+            if (e.ramp > 0) SoftStart(context, ev.buses, t, e.ramp);
             break;
           case Kind::kTrip:
           case Kind::kReclose:
@@ -642,6 +713,7 @@ SimulationResult Simulate(const Study& study, Context& context,
         }
         next_supervisor = supervisors.Next(t);
       }
+      if (due) sys.schedule().Resume(sys.nodes(), t);
       if (changed && t < t_end) {
         try {
           timed(&res.stats.steady_s, [&] {

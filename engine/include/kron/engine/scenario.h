@@ -68,7 +68,13 @@ struct LayerBlock {
 ///  - kParam: set or scale parameter `param` of the nodes of `layer` on the selected buses
 ///    (every device there that has it, or those of model `model` only);
 ///  - kUnplug / kReplug: take every node on the selected buses out of service (the unit's
-///    injection goes to zero, it leaves its communication layers) or bring it back;
+///    injection goes to zero, it leaves its communication layers) or bring it back. While
+///    out, the unit's bus is a junction whose angle follows the network, so the unit comes
+///    back at its bus's network angle; a replug with `sync` also starts the frequency state
+///    the unit publishes as `omega` (a machine's ω) at its bus's network frequency (else it
+///    resumes the value it held), and with `ramp` = T > 0 the unit's power setpoints and
+///    the inputs it takes from its controllers rise linearly from 0 to their values over
+///    T seconds (a soft start);
 ///  - kTrip / kReclose: open or close the network line between the two buses `ends`;
 ///  - kLinkDown / kLinkUp: fail or restore the link between `ends` on layer `layer`.
 struct EventSpec {
@@ -83,6 +89,26 @@ struct EventSpec {
   std::string model;  ///< kParam: only the devices of this model ("" : all)
   bool scale = true;  ///< true: multiply by value; false: set to value
   double value = 1.0;
+  bool sync = true;   ///< kReplug: the frequency state starts at the network's
+  double ramp = 0.0;  ///< kReplug: seconds over which setpoints and inputs rise from 0
+  std::string where;
+};
+
+/// A node parameter that follows a time series ([[profile]]) read from a CSV file: a
+/// column `t` (seconds, increasing) and either one column `value` for every selected bus
+/// or one column per bus, named by its id. Between samples the value is interpolated
+/// linearly or held (step); before the first and after the last it stays at the first
+/// and the last, unless the series repeats with `period`.
+struct ProfileSpec {
+  std::string layer = "electrical";
+  Selector select;    ///< kNone: the buses the file has columns for
+  std::string model;  ///< only the devices of this model ("" : every device with param)
+  std::string param;
+  std::string file;   ///< resolved against the scenario's folder
+  bool step = false;  ///< interpolate = "step" (else "linear")
+  bool scale = true;  ///< mode = "scale": multiply the parameter; "set": replace it
+  double period = 0;  ///< > 0: the series repeats with this period (s)
+  double offset = 0;  ///< the series' time at t = 0 (s)
   std::string where;
 };
 
@@ -143,6 +169,7 @@ struct Scenario {
   LineBlock lines;
   std::vector<LayerBlock> layers;
   std::vector<EventSpec> events;
+  std::vector<ProfileSpec> profiles;
   std::vector<InitialSpec> initial;
   SolverOptions solver;
   RecordOptions record;
