@@ -49,6 +49,8 @@ add_executable(kron_tests
   theory_integral_test.cc
   theory_dapi_test.cc
   theory_events_test.cc
+  profiles_test.cc
+  replug_test.cc
   theory_capi_test.cc
   theory_devices_test.cc
   devices_on_buses_test.cc

@@ -43,8 +43,16 @@ bool Schedule::Replaced(const Target& target) const {
   return false;
 }
 
+void Schedule::Arrive(double t) {
+  bool jump = false;
+  const double next = NextBreakpoint(t, &jump);
+  step_at_ = std::isfinite(next) ? t + 0.5 * (next - t) : t + 1.0;
+  dirty_ = true;
+}
+
 void Schedule::Start(std::vector<NodeBlock>& nodes, double t) {
   active_ = true;
+  Arrive(t);
   Resume(nodes, t);
 }
 
@@ -82,7 +90,8 @@ void Schedule::Stop(std::vector<NodeBlock>& nodes) {
 
 void Schedule::Write(std::vector<NodeBlock>& nodes, double t) {
   at_.resize(series_.size());
-  for (size_t s = 0; s < series_.size(); ++s) at_[s] = series_[s]->Locate(t);
+  for (size_t s = 0; s < series_.size(); ++s)
+    at_[s] = series_[s]->Locate(series_[s]->step ? step_at_ : t);
   for (const Slot& sl : slots_) {
     double v = sl.base, f = 1.0;
     for (const Driver& d : sl.drivers) {

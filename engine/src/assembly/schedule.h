@@ -18,6 +18,7 @@
 #define KRON_ENGINE_SRC_ASSEMBLY_SCHEDULE_H_
 
 #include <cstddef>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -45,7 +46,7 @@ class Schedule {
   // Whether a "set" driver replaces this target (an event on it would have no effect).
   bool Replaced(const Target& target) const;
 
-  // The run starts at t: bases read from the targets, values written; active.
+  // The run starts at t: bases read from the targets, values written; active (arrived).
   void Start(std::vector<NodeBlock>& nodes, double t);
   // Values at t (nothing to do when t is the time last applied).
   void Apply(std::vector<NodeBlock>& nodes, double t) {
@@ -58,6 +59,13 @@ class Schedule {
   // The run is over: the bases back, the transient drivers gone; inactive.
   void Stop(std::vector<NodeBlock>& nodes);
 
+  // The integrator is at t, about to go on to the next sample or event. Until the next
+  // arrival, a stepping series is read in the middle of (t, next sample), where it is
+  // constant: IDA ends its step onto a stop time a few round-offs short of it, and the
+  // stop time, computed with the offset and the period, need not be the file's sample to
+  // the last bit, so reading a step at the evaluation's own t could see the next value
+  // too early or the last one too late.
+  void Arrive(double t);
   // The first sample time after t of any series (+inf: none); *jump: a series steps there.
   double NextBreakpoint(double t, bool* jump) const;
 
@@ -80,6 +88,7 @@ class Schedule {
   std::vector<TimeSeries::Point> at_;  // per series, scratch of Write
   bool active_ = false, paused_ = false, dirty_ = true;
   double applied_t_ = 0;
+  double step_at_ = 0;  // where stepping series are read (Arrive)
 };
 
 }  // namespace kron::assembly

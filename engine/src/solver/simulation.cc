@@ -664,6 +664,7 @@ SimulationResult Simulate(const Study& study, Context& context,
       // Apply every event due now, check feasibility, and re-initialize.
       bool changed = false, topology_changed = false;
       std::string applied;  // what changed at t, for messages: "set P_star (s.toml:40)"
+      sys.schedule().Arrive(t);  // from here on, the values after t
       if (profile_steps && t >= next_sample)
         changed = true, applied = "a step of a profile";
       // Events and supervisors change the parameters as set, not the profiles' values.
