@@ -51,6 +51,7 @@ add_executable(kron_tests
   theory_events_test.cc
   profiles_test.cc
   replug_test.cc
+  lv_european_test.cc
   theory_capi_test.cc
   theory_devices_test.cc
   devices_on_buses_test.cc

@@ -38,13 +38,17 @@ TimeSeries::Point TimeSeries::Locate(double time) const {
 double TimeSeries::NextBreakpoint(double time) const {
   double base = 0;
   const double tau = Phase(*this, time, &base);
-  // Strictly after, by more than round-off: the integrator stops exactly on a breakpoint
-  // and asks again from there.
-  const double after = tau + 1e-12 * std::max(1.0, std::abs(tau));
-  const auto it = std::upper_bound(t.begin(), t.end(), after);
-  if (it != t.end()) return base + *it - offset;
-  if (period <= 0) return HUGE_VAL;
-  return base + period + t[0] - offset;  // the first sample of the next period
+  // Strictly after, by more than the round-off of shifting and folding the time (so that
+  // the integrator, stopped exactly on a sample, is sent on to the next one).
+  const double eps =
+      1e-12 * std::max({1.0, std::abs(time), std::abs(tau), std::abs(base), std::abs(offset)});
+  const auto it = std::upper_bound(t.begin(), t.end(), tau + eps);
+  double next = HUGE_VAL;
+  if (it != t.end())
+    next = base + *it - offset;
+  else if (period > 0)
+    next = base + period + t[0] - offset;  // the first sample of the next period
+  return next > time ? next : HUGE_VAL;
 }
 
 }  // namespace kron::assembly

@@ -370,6 +370,10 @@ class Reader {
         p.param = Text(v, key);
       } else if (key == "file") {
         p.file = Resolve(Text(v, key));
+      } else if (key == "load_shapes") {
+        const std::optional<bool> b = v.value<bool>();
+        if (!b) Fail(v, "'load_shapes' must be true or false");
+        p.load_shapes = *b;
       } else if (key == "interpolate") {
         const std::string how = Text(v, key);
         if (how != "linear" && how != "step")
@@ -383,15 +387,20 @@ class Reader {
         p.scale = mode == "scale";
       } else if (key == "period") {
         p.period = Positive(v, key);
+        if (p.period > 1e9) Fail(v, "'period' must be at most 1e9 s (31 years)");
       } else if (key == "offset") {
         p.offset = Number(v, key);
+        if (std::abs(p.offset) > 1e9) Fail(v, "'offset' must be within ±1e9 s (31 years)");
       } else {
         Fail(v, "unknown key '" + key + "' in [[profile]]");
       }
     }
-    if (p.param.empty() || p.file.empty())
-      throw Error(p.where + ": [[profile]] needs param and file (and select, unless the file "
-                            "has a column per bus)");
+    if (p.param.empty() || p.file.empty() == !p.load_shapes)
+      throw Error(p.where + ": [[profile]] needs param and either file or load_shapes = true "
+                            "(and select, unless the file has a column per bus)");
+    if (p.load_shapes && !p.scale)
+      throw Error(p.where + ": [[profile]] with load_shapes scales the parameter (its "
+                            "multipliers): mode = \"set\" does not apply");
     return p;
   }
 

@@ -13,6 +13,8 @@ namespace kron::assembly {
 
 namespace {
 
+constexpr double kLongest = 1e9;  // s: times, offsets and periods stay within 31 years
+
 std::vector<std::string> Fields(const std::string& line) {
   std::vector<std::string> out;
   size_t start = 0;
@@ -67,6 +69,8 @@ TimeSeries ReadTimeSeries(const std::string& path) {
         throw Error(at + ": " + (c == 0 ? std::string("t") : "'" + s.columns[c - 1] + "'") +
                     " is \"" + f[c].substr(0, 40) + "\", not a finite number");
       if (c == 0) {
+        if (std::abs(v) > kLongest)
+          throw Error(at + ": t = " + io::Num(v) + " s is beyond ±1e9 s (31 years)");
         if (!s.t.empty() && !(v > s.t.back()))
           throw Error(at + ": t = " + io::Num(v) + " s does not increase (the row before has " +
                       io::Num(s.t.back()) + " s)");

@@ -62,11 +62,27 @@ void WriteNetwork(const Network& net, const std::string& path) {
   std::fprintf(o, "{\"format\": \"kron-network/1\", \"name\": \"%s\",\n", net.name.c_str());
   std::fprintf(o, " \"base_mva\": %.12g, \"base_kv\": %.12g, \"frequency_hz\": %.12g,\n",
                net.base_mva, net.base_kv, net.frequency_hz);
+  if (!net.load_shapes.empty()) {
+    std::fprintf(o, " \"load_shapes\": [\n");
+    for (size_t i = 0; i < net.load_shapes.size(); ++i) {
+      const LoadShape& s = net.load_shapes[i];
+      std::fprintf(o, "  {\"name\": \"%s\", \"period\": %.12g,\n   \"t\": [", s.name.c_str(),
+                   s.period);
+      for (size_t k = 0; k < s.t.size(); ++k) std::fprintf(o, "%s%.12g", k ? ", " : "", s.t[k]);
+      std::fprintf(o, "],\n   \"mult\": [");
+      for (size_t k = 0; k < s.mult.size(); ++k)
+        std::fprintf(o, "%s%.12g", k ? ", " : "", s.mult[k]);
+      std::fprintf(o, "]}%s\n", i + 1 < net.load_shapes.size() ? "," : "");
+    }
+    std::fprintf(o, " ],\n");
+  }
   std::fprintf(o, " \"buses\": [\n");
   for (size_t i = 0; i < net.buses.size(); ++i) {
     const Bus& b = net.buses[i];
     std::fprintf(o, "  {\"id\": \"%s\", \"p_load\": %.12g, \"q_load\": %.12g, \"rating\": %.12g",
                  b.id.c_str(), b.p_load, b.q_load, b.rating);
+    if (b.load_shape >= 0)
+      std::fprintf(o, ", \"load_shape\": \"%s\"", net.load_shapes[size_t(b.load_shape)].name.c_str());
     for (const auto& [k, v] : b.extra) std::fprintf(o, ", \"%s\": %.12g", k.c_str(), v);
     std::fprintf(o, "}%s\n", i + 1 < net.buses.size() ? "," : "");
   }

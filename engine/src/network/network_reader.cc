@@ -42,6 +42,10 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
     } else if (InElement()) {
       if (key_ == "id" && section_ == kBuses)
         bus_.id = v, has_id_ = true;
+      else if (key_ == "load_shape" && section_ == kBuses)
+        bus_shape_ = v;
+      else if (key_ == "name" && section_ == kShapes)
+        shape_.name = v;
       else if (key_ == "from" && section_ == kLines)
         from_ = v;
       else if (key_ == "to" && section_ == kLines)
@@ -67,7 +71,8 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
   }
   bool start_array(std::size_t) override {
     ++depth_;
-    if (depth_ == 2 && (section_ == kBuses || section_ == kLines)) in_array_ = true;
+    if (depth_ == 2 && (section_ == kBuses || section_ == kLines || section_ == kShapes))
+      in_array_ = true;
     return true;
   }
   bool end_array() override {
@@ -78,7 +83,10 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
   bool key(string_t& k) override {
     if (depth_ == 1) {
       key_ = k;
-      section_ = k == "buses" ? kBuses : k == "lines" ? kLines : kOther;
+      section_ = k == "buses"         ? kBuses
+                 : k == "lines"       ? kLines
+                 : k == "load_shapes" ? kShapes
+                                      : kOther;
     } else if (InElement()) {
       key_ = k;
     }
@@ -95,7 +103,7 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
   const std::string& format() const { return format_; }
 
  private:
-  enum Section { kNone, kBuses, kLines, kOther };
+  enum Section { kNone, kBuses, kLines, kShapes, kOther };
 
   bool InElement() const { return depth_ == 3 && in_array_; }
   bool IsNumericKey() const {
@@ -111,6 +119,9 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
   }
 
   std::string Where() const {
+    if (section_ == kShapes)
+      return path_ + ": load_shapes[" + std::to_string(net_->load_shapes.size()) + "]" +
+             (shape_.name.empty() ? "" : " ('" + shape_.name + "')");
     const size_t i = section_ == kBuses ? net_->buses.size() : net_->lines.size();
     std::string w =
         path_ + ": " + (section_ == kBuses ? "buses[" : "lines[") + std::to_string(i) + "]";
@@ -129,8 +140,19 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
         net_->frequency_hz = v;
       return true;
     }
+    if (section_ == kShapes && depth_ == 4) {  // an element of "t" or "mult"
+      if (!std::isfinite(v)) throw Error(Where() + ": '" + key_ + "' has a value that is not finite");
+      if (key_ == "t") shape_.t.push_back(v);
+      if (key_ == "mult") shape_.mult.push_back(v);
+      return true;
+    }
     if (!InElement()) return true;
     if (!std::isfinite(v)) throw Error(Where() + ": '" + key_ + "' is not a finite number");
+    if (section_ == kShapes) {
+      if (key_ == "period") shape_.period = v;
+      if (key_ == "interval") interval_ = v;
+      return true;
+    }
     if (section_ == kBuses) {
       if (key_ == "p_load")
         bus_.p_load = v;
@@ -175,6 +197,9 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
   void StartElement() {
     bus_ = Bus{};
     line_ = Line{};
+    shape_ = LoadShape{};
+    bus_shape_.clear();
+    interval_ = 0;
     from_.clear();
     to_.clear();
     has_id_ = has_x_ = false;
@@ -182,8 +207,17 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
 
   void EndElement() {
     // Messages are built only on failure: this runs once per bus and line.
-    if (section_ == kBuses) {
+    if (section_ == kShapes) {
+      EndShape();
+    } else if (section_ == kBuses) {
       if (!has_id_) throw Error(Where() + ": bus has no 'id'");
+      if (!bus_shape_.empty()) {
+        auto it = shape_index_.find(bus_shape_);
+        if (it == shape_index_.end())
+          throw Error(Where() + ": load_shape '" + bus_shape_ +
+                      "' is not among the load_shapes (which come before the buses)");
+        bus_.load_shape = long(it->second);
+      }
       if (bus_.rating < 0)
         throw Error(Where() + ": rating must be >= 0, got " + std::to_string(bus_.rating));
       const size_t index = net_->buses.size();
@@ -204,6 +238,31 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
     }
   }
 
+  // A load shape: named, its multipliers at the times "t" or every "interval" seconds,
+  // repeating with "period" (0: held after the last sample).
+  void EndShape() {
+    LoadShape& s = shape_;
+    if (s.name.empty()) throw Error(Where() + ": a load shape needs a 'name'");
+    if (s.mult.empty()) throw Error(Where() + ": 'mult' has no value");
+    if (interval_ != 0) {
+      if (!s.t.empty()) throw Error(Where() + ": give either 't' or 'interval', not both");
+      if (!(interval_ > 0)) throw Error(Where() + ": 'interval' must be > 0 s");
+      for (size_t k = 0; k < s.mult.size(); ++k) s.t.push_back(double(k) * interval_);
+    }
+    if (s.t.size() != s.mult.size())
+      throw Error(Where() + ": 't' has " + std::to_string(s.t.size()) + " values, 'mult' " +
+                  std::to_string(s.mult.size()));
+    for (size_t k = 0; k < s.t.size(); ++k)
+      if (!(s.t[k] >= 0 && s.t[k] <= 1e9) || (k > 0 && !(s.t[k] > s.t[k - 1])))
+        throw Error(Where() + ": 't' must increase from ≥ 0 s to at most 1e9 s (at t[" +
+                    std::to_string(k) + "])");
+    if (!(s.period >= 0 && s.period <= 1e9) || (s.period > 0 && s.period < s.t.back() - s.t[0]))
+      throw Error(Where() + ": 'period' must be 0 (none) or cover the samples, at most 1e9 s");
+    if (!shape_index_.emplace(s.name, net_->load_shapes.size()).second)
+      throw Error(Where() + ": duplicate load shape name '" + s.name + "'");
+    net_->load_shapes.push_back(std::move(s));
+  }
+
   Network* net_;
   std::string path_;
   int depth_ = 0;
@@ -213,6 +272,10 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
   // The element being read.
   Bus bus_;
   Line line_;
+  LoadShape shape_;
+  double interval_ = 0;
+  std::string bus_shape_;
+  std::unordered_map<std::string, size_t> shape_index_;
   std::string from_, to_;
   bool has_id_ = false, has_x_ = false;
 };

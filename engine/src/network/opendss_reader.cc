@@ -31,7 +31,12 @@
 //    differs from the head's;
 //  - Load: kW and kvar (or pf) summed per bus, all phases (delta and wye alike), at the
 //    nominal values whatever the load model;
-//  - Capacitor, CapControl, EnergyMeter, Monitor, LoadShape, Spectrum, GrowthShape,
+//  - LoadShape: the shapes the loads name (daily=, else yearly=) are kept as the
+//    network's load shapes, the bus of each load following its shape: multipliers mult=
+//    (a list or (file=...), one value per line) every interval= h, sinterval= s or
+//    minterval= min, repeating after npts samples, or at the times hour= (not repeating);
+//    a bus whose loads follow different shapes follows the first (with a warning);
+//  - Capacitor, CapControl, EnergyMeter, Monitor, Spectrum, GrowthShape,
 //    XYCurve, TCC_Curve are ignored with a warning; other element types are refused.
 #include <algorithm>
 #include <cctype>
@@ -417,7 +422,7 @@ double UnitMetres(const std::string& u, const std::string& where) {
 // Contracts every branch with |z| < `tiny` pu (busbars, connectors of a few millimetres):
 // such a branch is an ideal connection, and left in it would make the network's
 // equations ill-conditioned (slopes of 10⁸ pu and more). Returns how many.
-size_t ContractTinyBranches(Network* net, double tiny) {
+size_t ContractTinyBranches(Network* net, double tiny, std::vector<std::string>* warnings) {
   std::vector<size_t> parent(net->buses.size());
   for (size_t i = 0; i < parent.size(); ++i) parent[i] = i;
   std::function<size_t(size_t)> root = [&](size_t i) {
@@ -443,8 +448,16 @@ size_t ContractTinyBranches(Network* net, double tiny) {
       out.buses.push_back(b);
     }
     Bus& b = out.buses[index[r]];
-    b.p_load += net->buses[i].p_load;
-    b.q_load += net->buses[i].q_load;
+    const Bus& merged = net->buses[i];
+    if (merged.load_shape != b.load_shape && merged.p_load != 0) {
+      if (b.p_load == 0)
+        b.load_shape = merged.load_shape;
+      else
+        warnings->push_back("bus " + merged.id + " merged into bus " + b.id +
+                            " (an ideal branch): its load follows the load shape of " + b.id);
+    }
+    b.p_load += merged.p_load;
+    b.q_load += merged.q_load;
   }
   for (const Line& l : net->lines) {
     Line m = l;
@@ -477,6 +490,85 @@ std::set<int> Phases(const std::string& spec, const std::string& where) {
 
 }  // namespace
 
+// The numbers of an OpenDSS array "(1 2 3)", "[1, 2, 3]" or of a file "(file=name)" with
+// one per line (or the first field of a CSV line), the name relative to `dir`.
+std::vector<double> Values(const Element& e, const std::string& key, const std::string& dir) {
+  std::string text = e.props.at(key);
+  const std::string head = e.where + ": " + e.type + "." + e.name + ": " + key;
+  for (char& c : text)
+    if (c == '(' || c == ')' || c == '[' || c == ']' || c == '"' || c == '\'' || c == '{' ||
+        c == '}')
+      c = ' ';
+  std::vector<double> out;
+  auto number = [&](const std::string& token, const std::string& at) {
+    double v = 0;
+    if (!WholeNumber(token, &v)) throw Error(at + ": '" + token.substr(0, 40) + "' is not a number");
+    out.push_back(v);
+  };
+  const size_t first = text.find_first_not_of(' ');
+  const std::string body = first == std::string::npos ? "" : text.substr(first);
+  const std::string lower = Lower(body.substr(0, 5));
+  if (lower.rfind("file=", 0) == 0) {
+    const std::string name = body.substr(5, body.find_last_not_of(' ') - 4);
+    const std::string file = (std::filesystem::path(dir) / name).string();
+    if (const std::string why = io::NotARegularFile(file); !why.empty())
+      throw Error(head + ": cannot open " + file + ": " + why);
+    std::ifstream in(file);
+    size_t n = 0;
+    for (std::string line; std::getline(in, line);) {
+      ++n;
+      const std::string field = line.substr(0, line.find(','));
+      const size_t a = field.find_first_not_of(" \t\r"), b = field.find_last_not_of(" \t\r");
+      if (a == std::string::npos) continue;
+      number(field.substr(a, b - a + 1), file + ":" + std::to_string(n));
+      if (out.size() > 10000000) throw Error(file + ": more than 10⁷ values");
+    }
+    return out;
+  }
+  if (lower.rfind("sngfi", 0) == 0 || lower.rfind("dblfi", 0) == 0)
+    throw Error(head + ": binary files (sngfile=, dblfile=) are not read; give file= or a list");
+  for (char& c : text)
+    if (c == ',') c = ' ';
+  std::stringstream in(text);
+  for (std::string token; in >> token;) number(token, head);
+  return out;
+}
+
+LoadShape ReadLoadShape(const Element& e) {
+  const std::string head = e.where + ": loadshape." + e.name;
+  const std::string where = e.where.substr(0, e.where.rfind(':'));
+  const std::string dir = std::filesystem::path(where).parent_path().string();
+  if (!e.props.count("mult"))
+    throw Error(head + ": needs mult= (csvfile=, pmult= and the binary files are not read)");
+  LoadShape s;
+  s.name = e.name;
+  s.mult = Values(e, "mult", dir);
+  const double npts = Number(e, "npts", double(s.mult.size()));
+  if (!(npts >= 1 && npts <= double(s.mult.size()) && npts == std::floor(npts)))
+    throw Error(head + ": npts = " + std::to_string(npts) + " but mult has " +
+                std::to_string(s.mult.size()) + " values");
+  s.mult.resize(size_t(npts));
+  double interval = Number(e, "interval", 1.0) * 3600;  // h
+  if (e.props.count("minterval")) interval = Number(e, "minterval", 0) * 60;
+  if (e.props.count("sinterval")) interval = Number(e, "sinterval", 0);
+  if (interval > 0) {
+    for (size_t k = 0; k < s.mult.size(); ++k) s.t.push_back(double(k) * interval);
+    s.period = double(s.mult.size()) * interval;
+  } else {
+    if (!e.props.count("hour")) throw Error(head + ": interval = 0 needs hour= (the times)");
+    for (double h : Values(e, "hour", dir)) s.t.push_back(h * 3600);
+    if (s.t.size() < s.mult.size())
+      throw Error(head + ": hour has " + std::to_string(s.t.size()) + " values, mult " +
+                  std::to_string(s.mult.size()));
+    s.t.resize(s.mult.size());
+  }
+  for (size_t k = 0; k < s.t.size(); ++k)
+    if (!(s.t[k] >= 0 && s.t[k] <= 1e9) || (k > 0 && !(s.t[k] > s.t[k - 1])))
+      throw Error(head + ": the sample times must increase from 0 to at most 1e9 s");
+  if (!(s.period <= 1e9)) throw Error(head + ": longer than 1e9 s");
+  return s;
+}
+
 Network ReadOpenDss(const std::string& path, ImportReport* report) {
   Parser parser(report);
   parser.File(path, path);
@@ -500,11 +592,11 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
   std::map<std::string, const Element*> codes;
   std::set<std::string> regulated;  // transformers named by a RegControl or in a bank
   static const std::set<std::string> kIgnoredTypes = {"capacitor",   "capcontrol", "energymeter",
-                                                      "monitor",     "loadshape",  "spectrum",
+                                                      "monitor",     "spectrum",
                                                       "growthshape", "xycurve",    "tcc_curve"};
   static const std::set<std::string> kKnownTypes = {
       "circuit",    "linecode", "line",    "load",     "transformer",
-      "regcontrol", "xfmrcode", "reactor", "wiredata", "linegeometry"};
+      "regcontrol", "xfmrcode", "reactor", "wiredata", "linegeometry", "loadshape"};
   std::map<std::string, const Element*> xfmr_codes, wires, geometries;
   for (Element& e : els) {
     if (e.type == "circuit") circuit = &e;
@@ -866,10 +958,32 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
     l.extra.emplace_back("b", o.b * zbase);
     if (kv[l.from] != vbase_kv) l.extra.emplace_back("base_kv", kv[l.from]);
   }
+  std::map<std::string, const Element*> shapes;
+  for (const Element& e : els)
+    if (e.type == "loadshape") shapes[e.name] = &e;
+  std::map<std::string, long> shape_index;
+  size_t shaped = 0;
   for (const Element& e : els) {
     if (e.type != "load") continue;
     if (!e.props.count("bus1")) throw Error(e.where + ": load." + e.name + " needs bus1");
     Bus& b = net.buses[bus(BusName(e.props.at("bus1")))];
+    const char* key = e.props.count("daily") ? "daily" : e.props.count("yearly") ? "yearly" : "";
+    long shape = -1;
+    if (*key) {
+      const std::string name = Lower(e.props.at(key));
+      auto it = shapes.find(name);
+      if (it == shapes.end())
+        throw Error(e.where + ": load." + e.name + ": " + key + " = " + name +
+                    " names no LoadShape defined before");
+      auto [at, added] = shape_index.try_emplace(name, long(net.load_shapes.size()));
+      if (added) net.load_shapes.push_back(ReadLoadShape(*it->second));
+      shape = at->second, ++shaped;
+    }
+    if (b.p_load != 0 && shape != b.load_shape)
+      warn(e.where + ": load." + e.name + " shares bus " + b.id +
+           " with a load of another shape: the bus's load follows the first");
+    else
+      b.load_shape = shape;
     const double p = Number(e, "kw", 0, true);
     double q = Number(e, "kvar", std::nan(""));
     if (std::isnan(q)) {
@@ -894,10 +1008,16 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
   if (kept_transformers > 3 && report)
     report->notes.push_back(path + ": " + std::to_string(kept_transformers) +
                             " transformers kept as branches in all (ideal ratio)");
-  if (const size_t n = ContractTinyBranches(&net, 1e-6); n && report)
+  if (shaped && report)
+    report->notes.push_back(path + ": " + std::to_string(shaped) + " load(s) follow " +
+                            std::to_string(net.load_shapes.size()) +
+                            " load shape(s) (daily=, else yearly=)");
+  std::vector<std::string> merge_warnings;
+  if (const size_t n = ContractTinyBranches(&net, 1e-6, &merge_warnings); n && report)
     report->notes.push_back(path + ": " + std::to_string(n) +
                             " branch(es) with |z| < 1e-6 pu (busbars, connectors) taken as ideal: "
                             "buses merged");
+  for (const std::string& w : merge_warnings) warn(path + ": " + w);
   warn(path +
        ": reduced to a balanced positive-sequence equivalent: phase unbalance, sequence coupling, "
        "load models (Z, I) and regulator taps are not represented");

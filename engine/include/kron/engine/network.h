@@ -24,7 +24,18 @@ struct Bus {
   double p_load = 0.0;  ///< pu, > 0 consumes
   double q_load = 0.0;  ///< pu
   double rating = 0.0;  ///< pu; > 0 can host a source
+  long load_shape = -1;  ///< index into Network::load_shapes; −1: a constant load
   Attributes extra;
+};
+
+/// How a bus's load varies over the day or the year (an OpenDSS LoadShape): multipliers
+/// of its p_load and q_load at sample times, repeating with a period. A scenario's
+/// [[profile]] with load_shapes = true makes the loads follow them.
+struct LoadShape {
+  std::string name;
+  std::vector<double> t;     ///< s from the start of the period, increasing
+  std::vector<double> mult;  ///< one per sample
+  double period = 0;         ///< s; 0: held after the last sample
 };
 
 struct Line {
@@ -43,6 +54,7 @@ struct Network {
   double frequency_hz = 60.0;
   std::vector<Bus> buses;
   std::vector<Line> lines;
+  std::vector<LoadShape> load_shapes;
   std::unordered_map<std::string, size_t> bus_index;
 
   /// Index of the bus with this id; throws Error naming the id and `context`.

@@ -105,6 +105,10 @@ struct ProfileSpec {
   std::string model;  ///< only the devices of this model ("" : every device with param)
   std::string param;
   std::string file;   ///< resolved against the scenario's folder
+  /// Instead of a file: each selected bus follows its own load shape of the network
+  /// (LoadShape of an OpenDSS feeder, "load_shapes" of kron-network/1), as multipliers
+  /// repeating with the shape's period; buses without one stay constant.
+  bool load_shapes = false;
   bool step = false;  ///< interpolate = "step" (else "linear")
   bool scale = true;  ///< mode = "scale": multiply the parameter; "set": replace it
   double period = 0;  ///< > 0: the series repeats with this period (s)
