@@ -167,5 +167,40 @@ TEST(Network, WriterRoundTrips) {
   for (size_t i = 0; i < a.lines.size(); ++i) EXPECT_EQ(b.lines[i].x, a.lines[i].x);
 }
 
+// "load_shapes" of kron-network/1: named multipliers at times "t" or every "interval"
+// seconds, before the buses that name them; anything else refused naming the shape.
+TEST(Network, LoadShapesAreReadAndCheckedByName) {
+  TempDir dir;
+  auto net = [&](const std::string& shapes, const std::string& bus_shape) {
+    return dir.File("n.json", "{\"format\": \"kron-network/1\", \"load_shapes\": [" + shapes +
+                                  "], \"buses\": [{\"id\": \"a\", \"p_load\": 1" + bus_shape +
+                                  "}, {\"id\": \"b\"}], \"lines\": [{\"from\": \"a\", \"to\": \"b\", "
+                                  "\"x\": 0.1}]}");
+  };
+  const Network n = ReadNetwork(
+      net("{\"name\": \"day\", \"interval\": 3600, \"period\": 86400, \"mult\": [1, 2, 3]}",
+          ", \"load_shape\": \"day\""));
+  ASSERT_EQ(n.load_shapes.size(), 1u);
+  EXPECT_EQ(n.load_shapes[0].t, (std::vector<double>{0, 3600, 7200}));
+  EXPECT_EQ(n.buses[0].load_shape, 0);
+  EXPECT_EQ(n.buses[1].load_shape, -1);
+  auto refused = [&](const std::string& shapes, const std::string& bus_shape,
+                     std::initializer_list<std::string> parts) {
+    const std::string p = net(shapes, bus_shape);
+    test::ExpectError([&] { ReadNetwork(p); }, parts);
+  };
+  refused("{\"name\": \"s\", \"t\": [0, 1], \"mult\": [1]}", "",
+          {"load_shapes[0] ('s')", "'t' has 2 values, 'mult' 1"});
+  refused("{\"name\": \"s\", \"t\": [0, 0], \"mult\": [1, 2]}", "",
+          {"load_shapes[0] ('s')", "'t' must increase"});
+  refused("{\"name\": \"s\", \"t\": [0, 5], \"mult\": [1, 2], \"period\": 2}", "",
+          {"load_shapes[0] ('s')", "'period' must"});
+  refused("{\"name\": \"s\", \"interval\": 1, \"mult\": [1]}, {\"name\": \"s\", \"interval\": 1, "
+          "\"mult\": [1]}",
+          "", {"load_shapes[1] ('s')", "duplicate load shape name 's'"});
+  refused("{\"name\": \"s\", \"interval\": 1, \"mult\": [1]}", ", \"load_shape\": \"t\"",
+          {"buses[0] (bus 'a')", "load_shape 't' is not among the load_shapes"});
+}
+
 }  // namespace
 }  // namespace kron

@@ -187,6 +187,32 @@ TEST(OpenDss, EuropeanLvFeeder) {
   const SteadyState s = DroopAtMostLoaded(dss, 10, "0.1");
   EXPECT_LT(s.feasibility.gamma, 1.0);
   EXPECT_LT(s.residual_norm, 1e-9);
+  // Its load shapes: LOADk has Yearly=Shape_k, 1440 samples a minute apart from
+  // Daily_1min_100profiles/load_profile_k.txt (load_profile_1.txt starts 0.036, 0.036).
+  ASSERT_EQ(net.load_shapes.size(), 55u);
+  size_t shaped = 0;
+  for (const Bus& b : net.buses) shaped += b.load_shape >= 0;
+  EXPECT_EQ(shaped, 55u);
+  const LoadShape& first = net.load_shapes[0];
+  EXPECT_EQ(first.name, "shape_1");
+  ASSERT_EQ(first.t.size(), 1440u);
+  EXPECT_EQ(first.t[1], 60.0);
+  EXPECT_EQ(first.period, 86400.0);
+  EXPECT_EQ(first.mult[0], 0.036);
+  EXPECT_EQ(net.buses[net.BusIndex("34", "test")].load_shape, 0);  // LOAD1 at bus 34
+  // Written as kron-network/1 and read back, the same shapes.
+  TempDir dir;
+  WriteNetwork(net, dir.Path("lv.json"));
+  const Network back = ReadNetwork(dir.Path("lv.json"));
+  ASSERT_EQ(back.load_shapes.size(), 55u);
+  for (size_t k = 0; k < 55; ++k) {
+    EXPECT_EQ(back.load_shapes[k].name, net.load_shapes[k].name);
+    EXPECT_EQ(back.load_shapes[k].t, net.load_shapes[k].t);
+    EXPECT_EQ(back.load_shapes[k].mult, net.load_shapes[k].mult);
+    EXPECT_EQ(back.load_shapes[k].period, net.load_shapes[k].period);
+  }
+  for (size_t b = 0; b < net.buses.size(); ++b)
+    EXPECT_EQ(back.buses[b].load_shape, net.buses[b].load_shape);
 }
 
 // IEEE 8500-node: the reactor and substation transformer upstream, 4 regulator banks
@@ -342,6 +368,17 @@ TEST(OpenDss, MalformedInputIsRefusedWithFileAndLine) {
          {"bad.dss:8", "rmatrix entry '1e999' is not a number"});
   refuse("New Line.a Bus1=head.99999999999 Bus2=a LineCode=c Length=1\n",
          {"bad.dss:8", "node '99999999999' is not a node number"});
+  // Load shapes: the one a load names must exist, its samples be numbers, as many as npts.
+  refuse("New Load.l Bus1=head kW=1 daily=nope\n",
+         {"bad.dss:8", "load.l: daily = nope names no LoadShape defined before"});
+  refuse("New Loadshape.s npts=3 interval=1 mult=(1 2)\nNew Load.l Bus1=head kW=1 yearly=s\n",
+         {"bad.dss:8", "loadshape.s: npts = 3", "mult has 2 values"});
+  refuse("New Loadshape.s npts=2 interval=1 mult=(1 x)\nNew Load.l Bus1=head kW=1 daily=s\n",
+         {"bad.dss:8", "loadshape.s: mult", "'x' is not a number"});
+  refuse("New Loadshape.s npts=2 mult=(file=nowhere.txt)\nNew Load.l Bus1=head kW=1 daily=s\n",
+         {"bad.dss:8", "cannot open", "nowhere.txt", "no such file"});
+  refuse("New Loadshape.s npts=2 interval=0 mult=(1 2)\nNew Load.l Bus1=head kW=1 daily=s\n",
+         {"bad.dss:8", "interval = 0 needs hour="});
   for (const char* f : {"abc", "1e999", "-60"})
     test::ExpectError(
         [&] {

@@ -6,7 +6,8 @@
 //    before.
 //  - sync = false, ramp = 0 is the replug as it was, to the last bit.
 //  - A machine held out while the network's frequency moved comes back, with sync, at
-//    the frequency of its bus (the junction's θ'), without it at the ω it left with.
+//    the frequency of its bus (the junction's θ'), without it at the ω it left with; a
+//    droop inverter's synchronized soft start begins at its bus's frequency too.
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -26,9 +27,12 @@ std::string Read(const std::string& path) {
   return s.str();
 }
 
-// networks/ieee37/dapi_pnp.toml with its replug written `replug` and rows every 5 ms.
+// networks/ieee37/dapi_pnp.toml with its replug written `replug` (no ramp unless it says).
 std::unique_ptr<Study> DapiPnp(const TempDir& dir, const std::string& replug) {
   std::string text = Read(std::string(KRON_TEST_SOURCE_DIR) + "/networks/ieee37/dapi_pnp.toml");
+  // The study's own soft start out, `replug` in.
+  const size_t ramp = text.find("ramp = 1.0");
+  text.erase(ramp, text.find('\n', ramp) + 1 - ramp);
   const std::string from = "action = \"replug\"\n";
   text.replace(text.find(from), from.size(), from + replug);
   text.replace(text.find("network = \"ieee37.json\""), 23, "network = \"" + test::Ieee37() + "\"");
@@ -118,6 +122,30 @@ TEST(Replug, ASynchronizedMachineStartsAtItsBussFrequency) {
     EXPECT_NEAR(rows.At(3000, "omega:DG712"), net, 1e-6);  // a junction, following 712
     EXPECT_GT(std::abs(net - left), 0.1);                  // the network moved on
     EXPECT_NEAR(r.omega[bus], sync ? net : left, 1e-3) << (sync ? "sync" : "no sync");
+  }
+}
+
+// Primary droop, DG712 replugged at 3 s with a 1 s soft start: synchronized, its setpoint
+// starts at D ω_net (the droop line through zero power at the network's frequency), so
+// it starts at the frequency of its bus; unsynchronized, at P* = 0 and zero injection,
+// at ω = 0, 0.31 rad/s away.
+TEST(Replug, ASynchronizedSoftStartBeginsAtTheNetworksFrequency) {
+  TempDir dir;
+  for (bool sync : {true, false}) {
+    auto study = test::BuildStudy(test::DroopScenario(
+        dir, test::Ieee37(), "rating / 3.7699111843", "0.6 * rating",
+        "[[event]]\nt = 1\naction = \"unplug\"\nselect = [\"DG712\"]\n"
+        "[[event]]\nt = 3\naction = \"replug\"\nselect = [\"DG712\"]\nramp = 1\nsync = " +
+            std::string(sync ? "true" : "false") +
+            "\n[solver]\nt_end = 3.000001\nrtol = 1e-9\natol = 1e-11\n[record]\ninterval = "
+            "0.001\nbuses = [\"DG712\", \"712\"]\n"));
+    test::Rows rows;
+    const SimulationResult r = Simulate(*study, {&rows});
+    ASSERT_TRUE(r.ok) << r.error;
+    const double net = rows.At(3000, "omega:712");
+    EXPECT_LT(net, -0.3);
+    const size_t bus = study->network().BusIndex("DG712", "test");
+    EXPECT_NEAR(r.omega[bus], sync ? net : 0.0, 1e-3) << (sync ? "sync" : "no sync");
   }
 }
 

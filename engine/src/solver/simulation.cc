@@ -348,29 +348,51 @@ void SyncFrequency(Context& context, size_t bus, double* y, const double* yp) {
 
 // A soft start over `ramp` seconds from t: the power setpoints (kron.roles/1) of the
 // units' electrical devices and the inputs they take from nodes on other layers (their
-// controllers' u) rise linearly from 0 to their values.
-void SoftStart(Context& context, const std::vector<size_t>& buses, double t, double ramp) {
+// controllers' u) go linearly to their values, the inputs from 0, the setpoints from 0
+// or, synchronized, from D_i ω_net: the droop line through zero power at the frequency
+// ω_net its bus had (D_i θ' = P* − P_e + u with P_e = u = 0 at the replug), so that the
+// unit starts at the network's frequency (below nominal, P* starts below 0: an offset of
+// the droop line, not power drawn).
+void SoftStart(Context& context, const std::vector<size_t>& buses, double t, double ramp,
+               bool sync, const double* yp) {
   assembly::System& sys = context.system();
-  auto series = std::make_shared<assembly::TimeSeries>();
-  series->columns = {"ramp"};
-  series->t = {t, t + ramp};
-  series->values = {0.0, 1.0};
-  series->lines = {0, 0};
-  for (size_t bus : buses)
+  struct Ramp {
+    assembly::Schedule::Target target;
+    double from;
+  };
+  std::vector<Ramp> ramps;
+  for (size_t bus : buses) {
+    const double omega = yp[sys.bus_potential()[bus]];
     for (const auto& [bi, k] : context.Devices(bus, "electrical")) {
       const assembly::NodeBlock& b = sys.nodes()[bi];
-      std::vector<assembly::Schedule::Target> targets;
-      if (const long p = b.role_param[size_t(Role::kPowerSetpoint)]; p >= 0)
-        targets.push_back({bi, k * b.np + size_t(p), false});
+      if (const long p = b.role_param[size_t(Role::kPowerSetpoint)]; p >= 0) {
+        const long d = b.role_param[size_t(Role::kDroop)];
+        const double p_star = b.params[k * b.np + size_t(p)];
+        const double from = d >= 0 && sync && p_star != 0
+                                ? b.params[k * b.np + size_t(d)] * omega / p_star
+                                : 0.0;
+        ramps.push_back({{bi, k * b.np + size_t(p), false}, from});
+      }
       for (size_t j = 0; j < b.ni; ++j) {
         const long src = b.input_src[k * b.ni + j];
         if (src >= 0 && sys.nodes()[size_t(sys.block_of_variable()[size_t(src)])].layer !=
                             "electrical")
-          targets.push_back({bi, k * b.ni + j, true});
+          ramps.push_back({{bi, k * b.ni + j, true}, 0.0});
       }
-      for (const auto& target : targets)
-        sys.schedule().Drive(sys.nodes(), target, series, 0, true, true);
     }
+  }
+  // One series, a column per target: from its start to 1.
+  auto series = std::make_shared<assembly::TimeSeries>();
+  series->t = {t, t + ramp};
+  series->lines = {0, 0};
+  series->values.resize(2 * ramps.size());
+  for (size_t r = 0; r < ramps.size(); ++r) {
+    series->columns.push_back("ramp");
+    series->values[r] = ramps[r].from;
+    series->values[ramps.size() + r] = 1.0;
+  }
+  for (size_t r = 0; r < ramps.size(); ++r)
+    sys.schedule().Drive(sys.nodes(), ramps[r].target, series, r, true, true);
 }
 
 // glibc raises its mmap threshold each time a large block is freed, so that later large
@@ -688,7 +710,7 @@ SimulationResult Simulate(const Study& study, Context& context,
               sys.SetBusInService(b, true, y);
               if (e.sync) SyncFrequency(context, b, y, yp);
             }
-            if (e.ramp > 0) SoftStart(context, ev.buses, t, e.ramp);
+            if (e.ramp > 0) SoftStart(context, ev.buses, t, e.ramp, e.sync, yp);
             break;
           case Kind::kTrip:
           case Kind::kReclose:
