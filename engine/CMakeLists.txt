@@ -42,6 +42,7 @@ add_library(kron_engine SHARED
   src/assembly/junction.cc
   src/assembly/layer_graph.cc
   src/assembly/layer_links.cc
+  src/assembly/channel.cc
   src/assembly/profiles.cc
   src/assembly/schedule.cc
   src/assembly/time_series.cc

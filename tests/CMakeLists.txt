@@ -52,6 +52,7 @@ add_executable(kron_tests
   profiles_test.cc
   replug_test.cc
   lv_european_test.cc
+  channels_test.cc
   theory_capi_test.cc
   theory_devices_test.cc
   devices_on_buses_test.cc

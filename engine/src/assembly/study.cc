@@ -189,6 +189,26 @@ assembly::EdgeBlock BuildEdges(const PluginRegistry& registry, const std::string
   return e;
 }
 
+// How the layer's links carry values: the layer's channel, or per link the link file's
+// columns period, delay, loss, burst. Refused naming the link: an impossible channel.
+void SetChannels(const LayerBlock& lb, const std::vector<Line>& links, const Network& net,
+                 const std::string& element, assembly::EdgeBlock* e) {
+  std::vector<LinkChannel> channels(e->count, lb.channel);
+  bool any = !lb.channel.ideal();
+  for (size_t k = 0; k < e->count; ++k) {
+    const Line& l = links[e->line[k]];
+    LinkChannel& c = channels[k];
+    FindAttribute(l, "period", &c.period);
+    FindAttribute(l, "delay", &c.delay);
+    FindAttribute(l, "loss", &c.loss);
+    FindAttribute(l, "burst", &c.burst);
+    if (const std::string why = assembly::ChannelProblem(c); !why.empty())
+      throw Error(element + net.buses[l.from].id + "–" + net.buses[l.to].id + ": " + why);
+    any |= !c.ideal();
+  }
+  if (any) e->channel = std::move(channels);
+}
+
 // The passive junctions (junction.h) on `buses`: one variable per quantity the lines
 // carry, flagged and started like that quantity at the study's devices.
 assembly::NodeBlock JunctionBlock(const assembly::System& system, const std::vector<size_t>& buses,
@@ -415,6 +435,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
     const std::string element = (lb.graph == "file" ? lb.file : lb.where) + ": link ";
     system.edges().push_back(BuildEdges(registry, lb.model, lb.params, lb.where, lb.name, links,
                                         net, element, dfs, &s.layouts, &s.plugin_log));
+    SetChannels(lb, links, net, element, &system.edges().back());
   }
 
   if (!junctions.empty()) blocks.push_back(JunctionBlock(system, junctions, dfs, &s.junction, &s.layouts));

@@ -259,6 +259,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     }
   contrib_row_ = std::move(contrib_row);
   contrib_col_ = std::move(contrib_col);
+  channels_.Bind(edges_);
 }
 
 int System::NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, double* d_y,
@@ -397,7 +398,71 @@ void System::GatherInputs(NodeBlock& b, const double* y, const double* yp) {
     }
 }
 
+int System::EvaluateViews(EdgeBlock& e, double t, const double* y, bool jacobian) {
+  const size_t w = 2 * e.nq, nq = e.nq;
+  // The from ends' views into pots, the to ends' after them: one call each.
+  e.pots.resize(e.count * w);
+  std::vector<double>& to = e.pots_to;
+  to.resize(e.count * w);
+  for (size_t k = 0; k < e.count; ++k) {
+    const bool ideal = e.channel[k].ideal(), own_live = !e.channel[k].own_sent || ideal;
+    for (size_t j = 0; j < w; ++j) {
+      const double live = y[e.pot[k * w + j]];
+      const bool from_own = j < nq;
+      e.pots[k * w + j] = ideal || (from_own && own_live) ? live : e.view[(k * 2) * w + j];
+      to[k * w + j] = ideal || (!from_own && own_live) ? live : e.view[(k * 2 + 1) * w + j];
+    }
+  }
+  kron_batch a{sizeof(kron_batch), e.count, e.params.data(), e.pots.data(), nullptr, nullptr,
+               e.layout.host};
+  kron_batch b = a;
+  b.y = to.data();
+  if (jacobian) {
+    e.d_to.resize(e.d.size());
+    if (int rc = EdgeJacobian(e, a, t, e.d.data())) return rc;
+    if (int rc = EdgeJacobian(e, b, t, e.d_to.data())) return rc;
+  } else {
+    if (int rc = e.model->residual(e.model->model_data, &a, t, e.flows.data())) return rc;
+    e.flows_to.resize(e.count * w);
+    if (int rc = e.model->residual(e.model->model_data, &b, t, e.flows_to.data())) return rc;
+    for (size_t k = 0; k < e.count; ++k)
+      std::copy_n(e.flows_to.begin() + long(k * w + nq), nq, e.flows.begin() + long(k * w + nq));
+  }
+  // Each end keeps the flow into itself, with the derivatives by its live potentials only;
+  // an end that has heard nothing carries no flow.
+  for (size_t k = 0; k < e.count; ++k) {
+    const bool ideal = e.channel[k].ideal(), own_live = !e.channel[k].own_sent || ideal;
+    for (size_t end = 0; end < 2; ++end) {
+      const bool heard = ideal || e.heard[k * 2 + end];
+      for (size_t i = end * nq; i < (end + 1) * nq; ++i) {
+        if (!jacobian) {
+          if (!heard) e.flows[k * w + i] = 0.0;
+          continue;
+        }
+        for (size_t j = 0; j < w; ++j) {
+          const size_t at = (k * w + i) * w + j;
+          const bool live = ideal || ((j < nq) == (end == 0) && own_live);
+          const double v = end == 0 ? e.d[at] : e.d_to[at];
+          e.d[at] = heard && live ? v : 0.0;
+        }
+      }
+    }
+  }
+  return 0;
+}
+
 int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian) {
+  if (channels_.active() && !e.channel.empty() && !linear_edges_) {
+    if (int rc = EvaluateViews(e, t, y, jacobian)) return rc;
+    const size_t w = 2 * e.nq;
+    for (size_t k : e.out) {
+      if (jacobian)
+        std::fill_n(e.d.begin() + long(k * w * w), w * w, 0.0);
+      else
+        std::fill_n(e.flows.begin() + long(k * w), w, 0.0);
+    }
+    return 0;
+  }
   const size_t w = 2 * e.nq;
   for (size_t k = 0; k < e.count * w; ++k) e.pots[k] = y[e.pot[k]];
   if (linear_edges_ && e.layer == "electrical") {
@@ -536,6 +601,7 @@ void System::UpdateService() {
 int System::Residual(double t, const double* y, const double* yp, double* res) {
   EnsureScratch();
   schedule_.Apply(nodes_, t);
+  channels_.Apply(edges_, t);
   for (NodeBlock& b : nodes_) {
     const kron_batch batch = Batch(b, y, yp);
     if (int rc = b.model->residual(b.model->model_data, &batch, t, res + b.var0))
@@ -562,6 +628,7 @@ int System::Residual(double t, const double* y, const double* yp, double* res) {
 int System::Jacobian(double t, const double* y, const double* yp) {
   EnsureScratch();
   schedule_.Apply(nodes_, t);
+  channels_.Apply(edges_, t);
   for (NodeBlock& b : nodes_) {
     const kron_batch batch = Batch(b, y, yp);
     // The local blocks land in place; the input block goes to dy or dyp by source.

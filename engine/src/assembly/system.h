@@ -51,7 +51,9 @@
 #include <vector>
 
 #include "finite_difference.h"
+#include "channel.h"
 #include "kron/abi/kron_plugin.h"
+#include "kron/engine/scenario.h"
 #include "schedule.h"
 
 namespace kron::assembly {
@@ -146,6 +148,13 @@ struct EdgeBlock {
   size_t contrib0 = 0;                 // count × 2nq × 2nq contributions
   std::vector<uint8_t> in_service;     // switched in (a closed line, a link that is up)
   std::vector<size_t> out;             // instances carrying no flow
+  // A communication layer's links as its network carries them (channel.h): per link, its
+  // channel (empty: all ideal); while a run has them active, each end's view of the
+  // link's potentials (count × 2 ends × 2nq) and whether it has heard the other end.
+  Shared<LinkChannel> channel;
+  std::vector<double> view;
+  std::vector<uint8_t> heard;
+  std::vector<double> pots_to, flows_to, d_to;  // scratch: the to ends' views evaluated
 };
 
 class System {
@@ -159,6 +168,8 @@ class System {
   /// write their values of t while it is active.
   Schedule& schedule() { return schedule_; }
   const Schedule& schedule() const { return schedule_; }
+  /// The sampled, delayed, lossy links (channel.h); bound with Finalize.
+  Channels& channels() { return channels_; }
   /// Which model returned the last non-zero code, and the code.
   const std::string& failure() const { return failure_; }
 
@@ -252,6 +263,8 @@ class System {
                    double* d_in);
   int EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, double* d);
   int EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian);
+  // The same through the links' channels: each end with its own view (channel.h).
+  int EvaluateViews(EdgeBlock& e, double t, const double* y, bool jacobian);
   // Allocates the evaluation scratch (inputs, edge potentials and flows, the Jacobian's
   // contributions) on the first evaluation: a study's own state never evaluates, so it
   // and the contexts copied from it before they run hold none.
@@ -281,6 +294,7 @@ class System {
   Shared<std::string> bus_ids_;
   FiniteDifferenceScratch fd_;
   Schedule schedule_;
+  Channels channels_;
 };
 
 }  // namespace kron::assembly

@@ -215,6 +215,31 @@ class Reader {
         b.file = Resolve(Text(v, key));
       } else if (key == "model") {
         b.model = Text(v, key);
+      } else if (key == "period") {
+        b.channel.period = Positive(v, key);
+      } else if (key == "delay") {
+        b.channel.delay = Number(v, key);
+        if (!(b.channel.delay >= 0 && b.channel.delay <= 1e3))
+          Fail(v, "'delay' must be from 0 to 1000 s, got " + std::to_string(b.channel.delay));
+      } else if (key == "loss") {
+        b.channel.loss = Number(v, key);
+        if (!(b.channel.loss >= 0 && b.channel.loss <= 1))
+          Fail(v, "'loss' must be a probability in [0, 1], got " + std::to_string(b.channel.loss));
+      } else if (key == "burst") {
+        b.channel.burst = Number(v, key);
+        if (!(b.channel.burst >= 1))
+          Fail(v, "'burst' (the mean run of lost samples) must be ≥ 1, got " +
+                      std::to_string(b.channel.burst));
+      } else if (key == "seed") {
+        const double seed = Number(v, key);
+        if (!(seed >= 0 && seed < 9.0e15 && seed == std::floor(seed)))
+          Fail(v, "'seed' must be a whole number ≥ 0");
+        b.channel.seed = uint64_t(seed);
+      } else if (key == "own_value") {
+        const std::string own = Text(v, key);
+        if (own != "live" && own != "sent")
+          Fail(v, "'own_value' must be \"live\" or \"sent\", got \"" + own + "\"");
+        b.channel.own_sent = own == "sent";
       } else {
         b.params.push_back(Rule(key, v));
       }
@@ -232,6 +257,8 @@ class Reader {
     if ((b.graph == "star") != !b.hub.empty())
       throw Error(head + (b.hub.empty() ? "graph = \"star\" needs hub = \"<bus id>\""
                                         : "'hub' is for graph = \"star\" only"));
+    if (b.channel.period == 0 && (b.channel.loss > 0 || b.channel.burst > 0))
+      throw Error(head + "'loss' and 'burst' are of samples: they need a 'period'");
     if ((b.graph == "nearest") != (b.neighbours > 0))
       throw Error(head + (b.neighbours == 0 ? "graph = \"nearest\" needs neighbours = <count>"
                                             : "'neighbours' is for graph = \"nearest\" only"));

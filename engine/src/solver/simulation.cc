@@ -518,7 +518,11 @@ SimulationResult Simulate(const Study& study, Context& context,
   // the local error test lets the step size follow the dynamics.
   Check(IDASetSuppressAlg(ida.mem, SUNTRUE), "suppress algebraic", c);
   Check(IDASetMaxNumSteps(ida.mem, 1000000), "max steps", c);
-  if (sc.solver.max_step > 0) Check(IDASetMaxStep(ida.mem, sc.solver.max_step), "max step", c);
+  // A delayed link's value at t must come from accepted steps: steps no longer than the
+  // shortest continuous delay (channel.h).
+  const double max_step = std::min(sc.solver.max_step > 0 ? sc.solver.max_step : HUGE_VAL,
+                                   sys.channels().MaxStep());
+  if (max_step < HUGE_VAL) Check(IDASetMaxStep(ida.mem, max_step), "max step", c);
   ida.A = SUNSparseMatrix(long(n), long(n), std::max<long>(1, c.pattern.nnz()), CSC_MAT, ida.ctx);
   solver::KluSolver klu(c.pattern, solver::EliminationOrder(study));  // analyzed once per run
   ida.ls = solver::MakeKluLinearSolver(&klu, ida.ctx);
@@ -611,6 +615,14 @@ SimulationResult Simulate(const Study& study, Context& context,
     res.stats.factor_nonzeros = klu.FactorNonzeros();
   };
 
+  // The links' channels from the start (history, what each end has heard), until the
+  // run returns.
+  struct ChannelRun {
+    assembly::System& sys;
+    ~ChannelRun() { sys.channels().Stop(); }
+  } channel_run{sys};
+  sys.channels().Start(sys.edges(), 0.0, y, yp);
+
   // Integrate segment by segment between events, writing a row every interval.
   const double dt = sc.record.interval;
   long next_row = 0;
@@ -620,6 +632,22 @@ SimulationResult Simulate(const Study& study, Context& context,
   double next_supervisor = supervisors.Next(0.0);
   bool restart = true;  // the next step is the first after (re)initialization
   std::unique_ptr<solver::ConsistentStart> reinit;  // after events, built at the first
+  // The algebraic variables (and the differential ones' rates) anew after a change at t,
+  // by Newton on the residual: not IDACalcIC, whose test on the user's weights fails at
+  // round-off under tight tolerances (atol 1e-14).
+  auto reinitialize = [&](const std::string& applied) {
+    if (!reinit)
+      reinit = std::make_unique<solver::ConsistentStart>(sys, study.pattern(),
+                                                         solver::EliminationOrder(study));
+    try {
+      reinit->Solve(t, y, yp);
+    } catch (const Error& e) {
+      throw Error("after the event at t = " + Num(t) + " s (" + applied + "): " + e.what());
+    }
+    Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
+    Check(IDASetId(ida.mem, ida.id), "id", c);
+    restart = true;
+  };
   try {
     record(0.0, y, yp), ++next_row;
     while (t < t_end) {
@@ -629,7 +657,7 @@ SimulationResult Simulate(const Study& study, Context& context,
       const double next_sample = sys.schedule().NextBreakpoint(t, &profile_steps);
       const double t_stop =
           std::min({next_event < events.size() ? events[next_event].t : t_end, next_supervisor,
-                    next_sample, t_end});
+                    next_sample, sys.channels().NextEvent(t), t_end});
       if (t_stop > t) {
         Check(IDASetStopTime(ida.mem, t_stop), "stop time", c);
         while (t < t_stop) {
@@ -664,6 +692,7 @@ SimulationResult Simulate(const Study& study, Context& context,
                         " s: " + c.last_ida_message + worst);
           }
           t = tret;
+          sys.channels().Accept(t, y, yp);  // the delayed links' history
           // The rows this step crossed, from IDA's interpolating polynomial.
           for (double t_row = double(next_row) * dt; t >= t_row * (1 - 1e-12);
                t_row = double(++next_row) * dt) {
@@ -737,6 +766,14 @@ SimulationResult Simulate(const Study& study, Context& context,
         next_supervisor = supervisors.Next(t);
       }
       if (due) sys.schedule().Resume(sys.nodes(), t);
+      // The links' samples and arrivals due now (channel.h): a re-initialization, no more.
+      const bool resampled = sys.channels().Advance(sys.edges(), t, y);
+      if (resampled && !changed && t < t_end) {
+        ++res.stats.channel_updates;
+        stats();
+        carried = res.stats;
+        reinitialize("a sample of a communication layer");
+      }
       if (changed && t < t_end) {
         try {
           timed(&res.stats.steady_s, [&] {
@@ -761,21 +798,7 @@ SimulationResult Simulate(const Study& study, Context& context,
         set_id();
         stats();
         carried = res.stats;
-        // The algebraic variables (and the differential ones' rates) anew, by Newton on
-        // the residual: not IDACalcIC, whose test on the user's weights fails at round-off
-        // under tight tolerances (atol 1e-14).
-        if (!reinit)
-          reinit = std::make_unique<solver::ConsistentStart>(sys, study.pattern(),
-                                                             solver::EliminationOrder(study));
-        try {
-          reinit->Solve(t, y, yp);
-        } catch (const Error& e) {
-          throw Error("after the event at t = " + Num(t) + " s (" + applied + "): " + e.what());
-        }
-        Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
-        Check(IDASetId(ida.mem, ida.id), "id", c);
-        restart = true;
-
+        reinitialize(applied);
       }
     }
     res.ok = true;

@@ -6,6 +6,7 @@
 #ifndef KRON_ENGINE_SCENARIO_H_
 #define KRON_ENGINE_SCENARIO_H_
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,6 +50,20 @@ struct LineBlock {
   std::string where;
 };
 
+/// How a layer's links carry values (docs/formats.md): ideal and continuous by default;
+/// per link, the link file's columns of the same names override the layer's values.
+struct LinkChannel {
+  double period = 0;  ///< s, > 0: the sender's potentials sampled every period and held
+  double delay = 0;   ///< s, ≥ 0: the value used at t is the one sent at t − delay
+  double loss = 0;    ///< in [0, 1]: the long-run fraction of samples lost (period > 0)
+  double burst = 0;   ///< ≥ 1: mean run of consecutive losses (Gilbert); 0: independent
+  uint64_t seed = 1;  ///< of the losses: the same scenario, the same run
+  /// false: each end compares its own live value with what it received; true: with its
+  /// own value as it sent it at the same instant (time-stamped: sampled and delayed too).
+  bool own_sent = false;
+  bool ideal() const { return period == 0 && delay == 0; }
+};
+
 /// A communication layer: a graph over the selected buses, whose edges carry an edge
 /// model (for example kron.link.consensus); the graphs are described in
 /// engine/src/assembly/layer_links.h and docs/formats.md.
@@ -61,6 +76,7 @@ struct LayerBlock {
   std::string file;       ///< "file": the edge list, resolved against the scenario's folder
   std::string model;
   std::vector<ParamRule> params;
+  LinkChannel channel;
   std::string where;
 };
 

@@ -26,6 +26,7 @@ struct SolverStats {
   long jacobian_evals = 0;
   long error_test_failures = 0;
   long convergence_failures = 0;
+  long channel_updates = 0;    ///< re-initializations at the samples of communication links
   long unknowns = 0;           ///< variables of the DAE
   long jacobian_nonzeros = 0;  ///< of the Newton matrix's pattern
   long factor_nonzeros = 0;    ///< of KLU's L and U (each with its diagonal), at the end
