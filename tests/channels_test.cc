@@ -197,7 +197,7 @@ TEST(Channels, TotalLossIsTheLinkFailed) {
       same = std::max(same, std::abs(a.rows[i][k] - b.rows[i][k]));
       other = std::max(other, std::abs(a.rows[i][k] - c.rows[i][k]));
     }
-  EXPECT_LT(same, 1e-9);
+  EXPECT_LT(same, 1e-7);  // the integration error at rtol 1e-9 (the patterns differ)
   EXPECT_GT(other, 1e-4);  // with the third link the run differs
 }
 

@@ -2,7 +2,9 @@
 """Benchmark: primary droop on generated feeders of 10^3 ... 10^6 buses.
 
     tools/bench/feeders.py [--kron build/bin/kron] [--sizes 1000,10000,100000,1000000]
-                           [--dapi [--k 1]] [--ordering auto|tree|amd] [--t-end 10] [--steps]
+                           [--dapi [--k 1] [--w 5] [--period T] [--delay TAU]]
+                           [--ordering auto|tree|amd]
+                           [--t-end 10] [--steps]
 
 Per size: `kron generate feeder` (30 % of buses are droop inverters, loads elsewhere),
 then `kron simulate` of 10 s from the synchronized state with a 10 % step of every load
@@ -70,8 +72,8 @@ name = "comm"
 select = "sources"
 graph = "ring"
 model = "kron.link.consensus"
-w = 5.0
-
+w = {w}
+{channel}
 [[node]]
 layer = "comm"
 model = "kron.secondary.dapi"
@@ -91,6 +93,10 @@ def main():
                     help="add DAPI secondary control over a ring of the inverters in feeder order")
     ap.add_argument("--k", type=float, default=1.0,
                     help="DAPI's integral gain k_i: the frequency is restored as exp(-t/k)")
+    ap.add_argument("--w", type=float, default=5.0, help="DAPI's link weight w_ij")
+    ap.add_argument("--period", type=float, default=0.0,
+                    help="DAPI's links sampled every PERIOD s (zero-order hold); 0: continuous")
+    ap.add_argument("--delay", type=float, default=0.0, help="DAPI's links delayed by DELAY s")
     ap.add_argument("--ordering", default="auto", choices=["auto", "tree", "amd"],
                     help="KLU's elimination order ([solver] ordering)")
     ap.add_argument("--steps", action="store_true",
@@ -109,7 +115,10 @@ def main():
                             "--out", os.path.join(d, "feeder.json")], check=True, stdout=subprocess.DEVNULL)
             t_gen = time.perf_counter() - t0
             with open(os.path.join(d, "s.toml"), "w") as f:
-                f.write(SCENARIO.format(dapi=DAPI.format(k=args.k) if args.dapi else "", t_end=args.t_end,
+                channel = (f"period = {args.period}\n" if args.period > 0 else "") + (
+                    f"delay = {args.delay}\n" if args.delay > 0 else "")
+                dapi = DAPI.format(k=args.k, w=args.w, channel=channel) if args.dapi else ""
+                f.write(SCENARIO.format(dapi=dapi, t_end=args.t_end,
                                         ordering=args.ordering, steps="true" if args.steps else "false"))
             t0 = time.perf_counter()
             r = subprocess.run([args.kron, "simulate", os.path.join(d, "s.toml"), "--out", os.path.join(d, "out"),

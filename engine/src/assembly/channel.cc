@@ -83,9 +83,19 @@ bool Channels::Lost(const LinkChannel& c, uint64_t stream, long sample, uint8_t*
   return *bad;
 }
 
-void Channels::Start(std::vector<EdgeBlock>& edges, double t, const double* y, const double* yp) {
+void Channels::Start(std::vector<EdgeBlock>& edges, double t, const double* y, const double* yp,
+                     const std::vector<uint8_t>& differential) {
   if (taps_.empty()) return;
   active_ = true;
+  for (Group& g : groups_) {
+    g.algebraic = false;
+    for (size_t ti : g.taps) {
+      const Tap& tp = taps_[ti];
+      const EdgeBlock& e = edges[tp.block];
+      for (size_t i = 0; i < e.nq; ++i)
+        g.algebraic |= !differential[size_t(e.row[tp.k * 2 * e.nq + tp.end * e.nq + i])];
+    }
+  }
   for (EdgeBlock& e : edges) {
     if (e.channel.empty()) continue;
     const size_t w = 2 * e.nq;
@@ -180,7 +190,9 @@ void Channels::Deliver(std::vector<EdgeBlock>& edges, Group& g, const Group::Bat
   }
 }
 
-bool Channels::Advance(std::vector<EdgeBlock>& edges, double t, const double* y) {
+bool Channels::Advance(std::vector<EdgeBlock>& edges, double t, const double* y,
+                       bool* algebraic) {
+  *algebraic = false;
   if (!active_) return false;
   bool changed = false;
   const double eps = 1e-12 * std::max(1.0, std::abs(t));
@@ -190,7 +202,7 @@ bool Channels::Advance(std::vector<EdgeBlock>& edges, double t, const double* y)
     while (!g.pending.empty() && g.pending.front().arrival <= t + eps) {
       Deliver(edges, g, g.pending.front());
       g.pending.pop_front();
-      changed = true;
+      changed = true, *algebraic |= g.algebraic;
     }
     if (double(g.next_sample) * g.channel.period > t + eps) continue;
     Group::Batch b{t + g.channel.delay, std::vector<double>(g.taps.size()),
@@ -204,7 +216,7 @@ bool Channels::Advance(std::vector<EdgeBlock>& edges, double t, const double* y)
     ++g.next_sample;
     if (g.channel.delay <= 0) {
       Deliver(edges, g, b);
-      changed = true;
+      changed = true, *algebraic |= g.algebraic;
     } else {
       g.pending.push_back(std::move(b));
     }

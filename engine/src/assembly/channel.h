@@ -17,8 +17,10 @@
 //  - period T > 0: every layer clock tick t_k = k T (one clock per period, shared by its
 //    links) the senders' potentials are sampled at the step IDA ends on t_k; a sample
 //    arrives τ later (at once when τ = 0) unless lost, and is held until the next one
-//    arrives. Each arrival changes the residual discontinuously (a controller's ż
-//    jumps): the run re-initializes there as at an event.
+//    arrives. An arrival changes the residual discontinuously: where it enters only
+//    the rows of differential variables (a controller's ż jumps, its z does not) IDA
+//    goes on from the arrival, whose time it stops on; where it enters an algebraic
+//    row, the run re-initializes there as at an event.
 //  - loss: each sample of a direction is lost with probability `loss`, independently, or
 //    in bursts (a two-state Gilbert channel: lost in the bad state; mean run of losses
 //    `burst` samples, long-run loss fraction `loss`), drawn from a counter-based
@@ -64,7 +66,8 @@ class Channels {
 
   // The run starts at t with (y, y'): histories constant before t; every end has heard the
   // other unless its loss is 1.
-  void Start(std::vector<EdgeBlock>& edges, double t, const double* y, const double* yp);
+  void Start(std::vector<EdgeBlock>& edges, double t, const double* y, const double* yp,
+             const std::vector<uint8_t>& differential);
   void Stop() { active_ = false; }
   // Continuous delayed links: their views at t from the history.
   void Apply(std::vector<EdgeBlock>& edges, double t);
@@ -72,8 +75,9 @@ class Channels {
   void Accept(double t, const double* y, const double* yp);
   // The next sample or arrival after t (+inf: none).
   double NextEvent(double t) const;
-  // The samples and arrivals due at t (the integrator is there). True: a view changed.
-  bool Advance(std::vector<EdgeBlock>& edges, double t, const double* y);
+  // The samples and arrivals due at t (the integrator is there). True: a view changed;
+  // *algebraic: a changed view's flow enters the row of an algebraic variable.
+  bool Advance(std::vector<EdgeBlock>& edges, double t, const double* y, bool* algebraic);
 
   // Whether sample `sample` of stream `stream` is lost; *bad: the Gilbert state, updated.
   static bool Lost(const LinkChannel& c, uint64_t stream, long sample, uint8_t* bad);
@@ -98,6 +102,7 @@ class Channels {
     std::deque<Batch> pending;
     std::vector<size_t> taps;    // indices into taps_
     std::vector<uint8_t> bad;    // Gilbert state per tap (its direction's)
+    bool algebraic = false;      // a tap's end has a flow row of an algebraic variable
   };
   void Deliver(std::vector<EdgeBlock>& edges, Group& g, const Group::Batch& b);
   double History(size_t source, double s) const;

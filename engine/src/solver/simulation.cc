@@ -621,7 +621,7 @@ SimulationResult Simulate(const Study& study, Context& context,
     assembly::System& sys;
     ~ChannelRun() { sys.channels().Stop(); }
   } channel_run{sys};
-  sys.channels().Start(sys.edges(), 0.0, y, yp);
+  sys.channels().Start(sys.edges(), 0.0, y, yp, sys.differential());
 
   // Integrate segment by segment between events, writing a row every interval.
   const double dt = sc.record.interval;
@@ -766,13 +766,20 @@ SimulationResult Simulate(const Study& study, Context& context,
         next_supervisor = supervisors.Next(t);
       }
       if (due) sys.schedule().Resume(sys.nodes(), t);
-      // The links' samples and arrivals due now (channel.h): a re-initialization, no more.
-      const bool resampled = sys.channels().Advance(sys.edges(), t, y);
-      if (resampled && !changed && t < t_end) {
+      // The links' samples and arrivals due now (channel.h). Where they enter only the rows
+      // of differential variables (a DAPI controller's ż), the solution stays continuous
+      // and only its slope jumps: IDA goes on, stopped on the sample so that no step
+      // straddles it, and its error test takes the kink (at 10⁴ buses a re-initialization
+      // at every sample cost 7.6 times as much). Where they enter an algebraic row, the
+      // algebraic variables jump: the run re-initializes as at an event.
+      bool algebraic = false;
+      if (sys.channels().Advance(sys.edges(), t, y, &algebraic) && t < t_end) {
         ++res.stats.channel_updates;
-        stats();
-        carried = res.stats;
-        reinitialize("a sample of a communication layer");
+        if (algebraic && !changed) {
+          stats();
+          carried = res.stats;
+          reinitialize("a sample of a communication layer");
+        }
       }
       if (changed && t < t_end) {
         try {
