@@ -93,6 +93,9 @@ TEST(Channels, SamplingConvergesToTheContinuousLinkAtFirstOrder) {
   EXPECT_LT(error.back(), 1e-4 * error.front() / 1e-2 * 2);
 }
 
+// w = 0.5 rather than the case study's 5: sampled every 20 ms a consensus 70 times faster
+// than the sampling rings at half the sampling rate, barely damped (docs/models.md), and
+// does not settle within a test's horizon; a stable design's steady state is the theory's.
 TEST(Channels, DapiSteadyStateDoesNotDependOnTheLinks) {
   TempDir dir;
   auto study = [&](const std::string& channel) {

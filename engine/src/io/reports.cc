@@ -190,6 +190,8 @@ std::string SummaryJson(const Study& study, const SimulationResult& r) {
                  {"steady_s", r.stats.steady_s},
                  {"setup_s", r.stats.setup_s},
                  {"peak_rss_mb", double(r.stats.peak_rss_kb) / 1024.0}};
+  // With sampled links: how many samples changed what a link end holds.
+  if (r.stats.channel_updates) j["solver"]["channel_updates"] = r.stats.channel_updates;
   return j.dump(2);
 }
 
