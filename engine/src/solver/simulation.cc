@@ -218,7 +218,9 @@ long PeakRssKb() {
 struct Event {
   double t;
   const EventSpec* spec;
-  std::vector<size_t> buses;  // kParam, kUnplug, kReplug
+  // kParam, kUnplug, kReplug: shared by the events of one selector (a load step every
+  // 15 s on a 10⁵-bus feeder held 7·10⁴ indices per event).
+  std::shared_ptr<const std::vector<size_t>> buses;
   size_t target = 0;          // kTrip/kReclose: the line; kLinkDown/kLinkUp: the link
   size_t block = 0;           // kLinkDown/kLinkUp: its edge block
 };
@@ -232,12 +234,19 @@ std::vector<Event> ResolveEvents(const Context& context) {
   const Network& net = context.network();
   const assembly::System& sys = context.system();
   std::vector<Event> events;
+  std::map<std::pair<int, std::string>, std::shared_ptr<const std::vector<size_t>>> selected;
   for (const EventSpec& e : sc.events) {
     Event ev{e.t, &e, {}, 0, 0};
-    if (e.kind == Kind::kParam || e.kind == Kind::kUnplug || e.kind == Kind::kReplug)
-      ev.buses = SelectBuses(net, e.select, e.where);
+    if (e.kind == Kind::kParam || e.kind == Kind::kUnplug || e.kind == Kind::kReplug) {
+      std::string key = e.select.text + "|" + std::to_string(e.select.count);
+      for (const std::string& id : e.select.ids) key += "|" + id;
+      auto& buses = selected[{int(e.select.kind), key}];
+      if (!buses)
+        buses = std::make_shared<const std::vector<size_t>>(SelectBuses(net, e.select, e.where));
+      ev.buses = buses;
+    }
     if (e.kind == Kind::kParam) {
-      for (size_t b : ev.buses) {
+      for (size_t b : *ev.buses) {
         if (!context.HasNode(b, e.layer))
           throw Error(e.where + ": bus " + net.buses[b].id + " has no node on layer '" + e.layer +
                       "'");
@@ -296,7 +305,7 @@ std::vector<Event> ResolveEvents(const Context& context) {
         break;
       case Kind::kUnplug:
       case Kind::kReplug:
-        for (size_t b : ev.buses) {
+        for (size_t b : *ev.buses) {
           if (unit[b] == on)
             refuse("the unit at bus " + net.buses[b].id + " is already " +
                    (on ? "in service" : "unplugged"));
@@ -728,18 +737,18 @@ SimulationResult Simulate(const Study& study, Context& context,
         using Kind = EventSpec::Kind;
         switch (e.kind) {
           case Kind::kParam:
-            for (size_t b : ev.buses)
+            for (size_t b : *ev.buses)
               context.AdjustNodeParam(b, e.param, e.scale, e.value, e.layer, e.model);
             break;
           case Kind::kUnplug:
-            for (size_t b : ev.buses) sys.SetBusInService(b, false, y);
+            for (size_t b : *ev.buses) sys.SetBusInService(b, false, y);
             break;
           case Kind::kReplug:
-            for (size_t b : ev.buses) {
+            for (size_t b : *ev.buses) {
               sys.SetBusInService(b, true, y);
               if (e.sync) SyncFrequency(context, b, y, yp);
             }
-            if (e.ramp > 0) SoftStart(context, ev.buses, t, e.ramp, e.sync, yp);
+            if (e.ramp > 0) SoftStart(context, *ev.buses, t, e.ramp, e.sync, yp);
             break;
           case Kind::kTrip:
           case Kind::kReclose:
