@@ -452,21 +452,12 @@ int System::EvaluateViews(EdgeBlock& e, double t, const double* y, bool jacobian
 }
 
 int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian) {
+  const size_t w = 2 * e.nq;
   if (channels_.active() && !e.channel.empty() && !linear_edges_) {
     if (int rc = EvaluateViews(e, t, y, jacobian)) return rc;
-    const size_t w = 2 * e.nq;
-    for (size_t k : e.out) {
-      if (jacobian)
-        std::fill_n(e.d.begin() + long(k * w * w), w * w, 0.0);
-      else
-        std::fill_n(e.flows.begin() + long(k * w), w, 0.0);
-    }
-    return 0;
-  }
-  const size_t w = 2 * e.nq;
-  for (size_t k = 0; k < e.count * w; ++k) e.pots[k] = y[e.pot[k]];
-  if (linear_edges_ && e.layer == "electrical") {
+  } else if (linear_edges_ && e.layer == "electrical") {
     // flow = flow0 + d0 · (potentials − nominal)
+    for (size_t k = 0; k < e.count * w; ++k) e.pots[k] = y[e.pot[k]];
     for (size_t k = 0; k < e.count; ++k)
       for (size_t i = 0; i < w; ++i) {
         double f = e.flow0[k * w + i];
@@ -476,6 +467,7 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian
       }
     if (jacobian) std::copy(e.d0.begin(), e.d0.end(), e.d.begin());
   } else {
+    for (size_t k = 0; k < e.count * w; ++k) e.pots[k] = y[e.pot[k]];
     kron_batch batch{sizeof(kron_batch), e.count, e.params.data(), e.pots.data(),
                      nullptr,            nullptr, e.layout.host};
     const int rc = jacobian ? EdgeJacobian(e, batch, t, e.d.data())
