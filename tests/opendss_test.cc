@@ -341,6 +341,23 @@ TEST(OpenDss, VoltageLevelsFollowTheTransformers) {
   EXPECT_NEAR(kv, 0.48, 1e-15);
 }
 
+// A LoadShape from csvfile=: "hour, mult" lines with interval = 0, or one value per line.
+TEST(OpenDss, LoadShapesFromCsvFiles) {
+  TempDir dir;
+  dir.File("pts.csv", "0, 0.5\n6, 1.0\n18, 0.8\n");
+  dir.File("vals.csv", "0.2\n0.4\n0.6\n");
+  const Network net = ReadOpenDss(dir.File(
+      "s.dss", Circuit("New Loadshape.a interval=0 csvfile=pts.csv\n"
+                       "New Loadshape.b npts=3 minterval=30 csvfile=vals.csv\n"
+                       "New Load.l1 Bus1=head kW=1 daily=a\nNew Load.l2 Bus1=a kW=2 yearly=b\n")));
+  ASSERT_EQ(net.load_shapes.size(), 2u);
+  EXPECT_EQ(net.load_shapes[0].t, (std::vector<double>{0, 6 * 3600, 18 * 3600}));
+  EXPECT_EQ(net.load_shapes[0].mult, (std::vector<double>{0.5, 1.0, 0.8}));
+  EXPECT_EQ(net.load_shapes[0].period, 0.0);
+  EXPECT_EQ(net.load_shapes[1].t, (std::vector<double>{0, 1800, 3600}));
+  EXPECT_EQ(net.load_shapes[1].period, 5400.0);
+}
+
 TEST(OpenDss, MalformedInputIsRefusedWithFileAndLine) {
   TempDir dir;
   auto refuse = [&](const std::string& body, std::initializer_list<std::string> parts) {
@@ -379,6 +396,9 @@ TEST(OpenDss, MalformedInputIsRefusedWithFileAndLine) {
          {"bad.dss:8", "cannot open", "nowhere.txt", "no such file"});
   refuse("New Loadshape.s npts=2 interval=0 mult=(1 2)\nNew Load.l Bus1=head kW=1 daily=s\n",
          {"bad.dss:8", "interval = 0 needs hour="});
+  dir.File("pts.csv", "0, 1.0\n1.5, abc\n");
+  refuse("New Loadshape.s interval=0 csvfile=pts.csv\nNew Load.l Bus1=head kW=1 daily=s\n",
+         {"pts.csv:2", "'abc' is not a number"});
   for (const char* f : {"abc", "1e999", "-60"})
     test::ExpectError(
         [&] {

@@ -33,8 +33,9 @@
 //    nominal values whatever the load model;
 //  - LoadShape: the shapes the loads name (daily=, else yearly=) are kept as the
 //    network's load shapes, the bus of each load following its shape: multipliers mult=
-//    (a list or (file=...), one value per line) every interval= h, sinterval= s or
-//    minterval= min, repeating after npts samples, or at the times hour= (not repeating);
+//    (a list or (file=...), one value per line) or csvfile= (a value per line, or with
+//    interval=0 "hour, mult") every interval= h, sinterval= s or minterval= min,
+//    repeating after npts samples, or at the times hour= (not repeating);
 //    a bus whose loads follow different shapes follows the first (with a warning);
 //  - Capacitor, CapControl, EnergyMeter, Monitor, Spectrum, GrowthShape,
 //    XYCurve, TCC_Curve are ignored with a warning; other element types are refused.
@@ -490,6 +491,35 @@ std::set<int> Phases(const std::string& spec, const std::string& where) {
 
 }  // namespace
 
+// The numeric fields of a text file of samples, a row per non-empty line ("0.5", or CSV
+// "1, 0.5"), each a number, refused with the file and line.
+std::vector<std::vector<double>> Rows(const std::string& file, const std::string& head) {
+  if (const std::string why = io::NotARegularFile(file); !why.empty())
+    throw Error(head + ": cannot open " + file + ": " + why);
+  std::ifstream in(file);
+  std::vector<std::vector<double>> rows;
+  size_t n = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++n;
+    std::vector<double> row;
+    std::stringstream fields(line);
+    for (std::string field; std::getline(fields, field, ',');) {
+      const size_t a = field.find_first_not_of(" \t\r"), b = field.find_last_not_of(" \t\r");
+      if (a == std::string::npos) continue;
+      double v = 0;
+      const std::string token = field.substr(a, b - a + 1);
+      if (!WholeNumber(token, &v))
+        throw Error(file + ":" + std::to_string(n) + ": '" + token.substr(0, 40) +
+                    "' is not a number");
+      row.push_back(v);
+    }
+    if (row.empty()) continue;
+    rows.push_back(std::move(row));
+    if (rows.size() > 10000000) throw Error(file + ": more than 10⁷ samples");
+  }
+  return rows;
+}
+
 // The numbers of an OpenDSS array "(1 2 3)", "[1, 2, 3]" or of a file "(file=name)" with
 // one per line (or the first field of a CSV line), the name relative to `dir`.
 std::vector<double> Values(const Element& e, const std::string& key, const std::string& dir) {
@@ -500,29 +530,13 @@ std::vector<double> Values(const Element& e, const std::string& key, const std::
         c == '}')
       c = ' ';
   std::vector<double> out;
-  auto number = [&](const std::string& token, const std::string& at) {
-    double v = 0;
-    if (!WholeNumber(token, &v)) throw Error(at + ": '" + token.substr(0, 40) + "' is not a number");
-    out.push_back(v);
-  };
   const size_t first = text.find_first_not_of(' ');
   const std::string body = first == std::string::npos ? "" : text.substr(first);
   const std::string lower = Lower(body.substr(0, 5));
   if (lower.rfind("file=", 0) == 0) {
     const std::string name = body.substr(5, body.find_last_not_of(' ') - 4);
-    const std::string file = (std::filesystem::path(dir) / name).string();
-    if (const std::string why = io::NotARegularFile(file); !why.empty())
-      throw Error(head + ": cannot open " + file + ": " + why);
-    std::ifstream in(file);
-    size_t n = 0;
-    for (std::string line; std::getline(in, line);) {
-      ++n;
-      const std::string field = line.substr(0, line.find(','));
-      const size_t a = field.find_first_not_of(" \t\r"), b = field.find_last_not_of(" \t\r");
-      if (a == std::string::npos) continue;
-      number(field.substr(a, b - a + 1), file + ":" + std::to_string(n));
-      if (out.size() > 10000000) throw Error(file + ": more than 10⁷ values");
-    }
+    for (const auto& row : Rows((std::filesystem::path(dir) / name).string(), head))
+      out.push_back(row[0]);
     return out;
   }
   if (lower.rfind("sngfi", 0) == 0 || lower.rfind("dblfi", 0) == 0)
@@ -530,7 +544,12 @@ std::vector<double> Values(const Element& e, const std::string& key, const std::
   for (char& c : text)
     if (c == ',') c = ' ';
   std::stringstream in(text);
-  for (std::string token; in >> token;) number(token, head);
+  for (std::string token; in >> token;) {
+    double v = 0;
+    if (!WholeNumber(token, &v))
+      throw Error(head + ": '" + token.substr(0, 40) + "' is not a number");
+    out.push_back(v);
+  }
   return out;
 }
 
@@ -538,29 +557,45 @@ LoadShape ReadLoadShape(const Element& e) {
   const std::string head = e.where + ": loadshape." + e.name;
   const std::string where = e.where.substr(0, e.where.rfind(':'));
   const std::string dir = std::filesystem::path(where).parent_path().string();
-  if (!e.props.count("mult"))
-    throw Error(head + ": needs mult= (csvfile=, pmult= and the binary files are not read)");
+  double interval = Number(e, "interval", 1.0) * 3600;  // h
+  if (e.props.count("minterval")) interval = Number(e, "minterval", 0) * 60;
+  if (e.props.count("sinterval")) interval = Number(e, "sinterval", 0);
   LoadShape s;
   s.name = e.name;
-  s.mult = Values(e, "mult", dir);
+  std::vector<double> hours;
+  if (e.props.count("csvfile")) {
+    // One value per line at a fixed interval, else "hour, mult" per line.
+    const std::string file = (std::filesystem::path(dir) / e.props.at("csvfile")).string();
+    for (const auto& row : Rows(file, head + ": csvfile")) {
+      if (interval > 0) {
+        s.mult.push_back(row[0]);
+      } else {
+        if (row.size() < 2) throw Error(file + ": with interval = 0, each line is \"hour, mult\"");
+        hours.push_back(row[0]), s.mult.push_back(row[1]);
+      }
+    }
+  } else if (e.props.count("mult")) {
+    s.mult = Values(e, "mult", dir);
+    if (interval <= 0) {
+      if (!e.props.count("hour")) throw Error(head + ": interval = 0 needs hour= (the times)");
+      hours = Values(e, "hour", dir);
+    }
+  } else {
+    throw Error(head + ": needs mult= or csvfile= (pmult= and the binary files are not read)");
+  }
   const double npts = Number(e, "npts", double(s.mult.size()));
   if (!(npts >= 1 && npts <= double(s.mult.size()) && npts == std::floor(npts)))
     throw Error(head + ": npts = " + std::to_string(npts) + " but mult has " +
                 std::to_string(s.mult.size()) + " values");
   s.mult.resize(size_t(npts));
-  double interval = Number(e, "interval", 1.0) * 3600;  // h
-  if (e.props.count("minterval")) interval = Number(e, "minterval", 0) * 60;
-  if (e.props.count("sinterval")) interval = Number(e, "sinterval", 0);
   if (interval > 0) {
     for (size_t k = 0; k < s.mult.size(); ++k) s.t.push_back(double(k) * interval);
     s.period = double(s.mult.size()) * interval;
   } else {
-    if (!e.props.count("hour")) throw Error(head + ": interval = 0 needs hour= (the times)");
-    for (double h : Values(e, "hour", dir)) s.t.push_back(h * 3600);
-    if (s.t.size() < s.mult.size())
-      throw Error(head + ": hour has " + std::to_string(s.t.size()) + " values, mult " +
+    if (hours.size() < s.mult.size())
+      throw Error(head + ": hour has " + std::to_string(hours.size()) + " values, mult " +
                   std::to_string(s.mult.size()));
-    s.t.resize(s.mult.size());
+    for (size_t k = 0; k < s.mult.size(); ++k) s.t.push_back(hours[k] * 3600);
   }
   for (size_t k = 0; k < s.t.size(); ++k)
     if (!(s.t[k] >= 0 && s.t[k] <= 1e9) || (k > 0 && !(s.t[k] > s.t[k - 1])))
