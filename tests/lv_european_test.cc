@@ -53,10 +53,14 @@ double LoadSetpoints(const Network& net, double t, double offset) {
   for (const Bus& b : net.buses) {
     if (b.load_shape < 0) continue;
     const LoadShape& s = net.load_shapes[size_t(b.load_shape)];
-    const double tau = std::fmod(t + offset, s.period);
+    // The samples lie in [t_0, t_0 + period): the time folded there, and between the last
+    // sample and the first of the next period the line between them.
+    double tau = std::fmod(t + offset - s.t[0], s.period);
+    if (tau < 0) tau += s.period;
+    tau += s.t[0];
     size_t k = 0;
     while (k + 1 < s.t.size() && s.t[k + 1] <= tau) ++k;
-    const double t1 = k + 1 < s.t.size() ? s.t[k + 1] : s.period;
+    const double t1 = k + 1 < s.t.size() ? s.t[k + 1] : s.t[0] + s.period;
     const double m1 = k + 1 < s.t.size() ? s.mult[k + 1] : s.mult[0];
     sum -= b.p_load * (s.mult[k] + (m1 - s.mult[k]) * (tau - s.t[k]) / (t1 - s.t[k]));
   }

@@ -196,7 +196,8 @@ TEST(OpenDss, EuropeanLvFeeder) {
   const LoadShape& first = net.load_shapes[0];
   EXPECT_EQ(first.name, "shape_1");
   ASSERT_EQ(first.t.size(), 1440u);
-  EXPECT_EQ(first.t[1], 60.0);
+  EXPECT_EQ(first.t[0], 60.0);  // OpenDSS: sample k (from 1) at k · interval
+  EXPECT_EQ(first.t[1], 120.0);
   EXPECT_EQ(first.period, 86400.0);
   EXPECT_EQ(first.mult[0], 0.036);
   EXPECT_EQ(net.buses[net.BusIndex("34", "test")].load_shape, 0);  // LOAD1 at bus 34
@@ -341,7 +342,8 @@ TEST(OpenDss, VoltageLevelsFollowTheTransformers) {
   EXPECT_NEAR(kv, 0.48, 1e-15);
 }
 
-// A LoadShape from csvfile=: "hour, mult" lines with interval = 0, or one value per line.
+// A LoadShape from csvfile=: "hour, mult" lines with interval = 0, or one value per line
+// (sample k at k · interval, k from 1, as OpenDSS places them).
 TEST(OpenDss, LoadShapesFromCsvFiles) {
   TempDir dir;
   dir.File("pts.csv", "0, 0.5\n6, 1.0\n18, 0.8\n");
@@ -353,8 +355,8 @@ TEST(OpenDss, LoadShapesFromCsvFiles) {
   ASSERT_EQ(net.load_shapes.size(), 2u);
   EXPECT_EQ(net.load_shapes[0].t, (std::vector<double>{0, 6 * 3600, 18 * 3600}));
   EXPECT_EQ(net.load_shapes[0].mult, (std::vector<double>{0.5, 1.0, 0.8}));
-  EXPECT_EQ(net.load_shapes[0].period, 0.0);
-  EXPECT_EQ(net.load_shapes[1].t, (std::vector<double>{0, 1800, 3600}));
+  EXPECT_EQ(net.load_shapes[0].period, 18 * 3600.0);  // repeating after its last hour
+  EXPECT_EQ(net.load_shapes[1].t, (std::vector<double>{1800, 3600, 5400}));
   EXPECT_EQ(net.load_shapes[1].period, 5400.0);
 }
 

@@ -238,6 +238,15 @@ TEST(Profiles, BadFilesAndBlocksAreRefusedWithTheirLine) {
   refused("t,value\n0,1\n", Profile("bad.csv", "interpolate = \"cubic\"\n"),
           {"scenario.toml:", "'interpolate' must be"});
   refused("t,value\n0,1\n", Profile("missing.csv"), {"missing.csv", "no such file"});
+  // An event on a parameter a set-mode profile replaces would do nothing: refused.
+  dir.File("set.csv", "t,value\n0,-0.1\n");
+  auto set = Build(dir, "[[profile]]\nselect = [\"701\"]\nparam = \"P_star\"\nmode = \"set\"\n"
+                        "file = \"set.csv\"\n[[event]]\nt = 1\nselect = [\"701\"]\nparam = "
+                        "\"P_star\"\nscale = 2\n" +
+                            Solver(2));
+  test::ExpectError([&] { Simulate(*set, {}); },
+                    {"scenario.toml:", "P_star of kron.load.constant_power at bus 701",
+                     "mode = \"set\""});
 }
 
 }  // namespace

@@ -62,13 +62,13 @@ def main():
     t = primary["t"]
     shapes = {s["name"]: s for s in net["load_shapes"]}
 
-    def mult(s, tau):  # linear between samples, repeating
-        tau %= s["period"]
+    def mult(s, tau):  # linear between samples, repeating: folded into [t_0, t_0 + period)
         ts, ms = s["t"], s["mult"]
+        tau = ts[0] + (tau - ts[0]) % s["period"]
         for k in range(len(ts) - 1):
             if ts[k] <= tau <= ts[k + 1]:
                 return ms[k] + (ms[k + 1] - ms[k]) * (tau - ts[k]) / (ts[k + 1] - ts[k])
-        w = (tau - ts[-1]) / (s["period"] - ts[-1])
+        w = (tau - ts[-1]) / (ts[0] + s["period"] - ts[-1])
         return ms[-1] + (ms[0] - ms[-1]) * w
 
     load = [sum(b["p_load"] * mult(shapes[b["load_shape"]], x + offset)

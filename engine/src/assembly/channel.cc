@@ -125,12 +125,14 @@ void Channels::Start(std::vector<EdgeBlock>& edges, double t, const double* y, c
   for (const Group& g : groups_)
     if (g.channel.period == 0) max_delay_ = std::max(max_delay_, g.channel.delay);
   hist_t_.clear(), hist_y_.clear(), hist_yp_.clear();
-  if (max_delay_ > 0) {
-    std::vector<double> v(sources_.size()), zero(sources_.size(), 0.0);
-    for (size_t s = 0; s < sources_.size(); ++s) v[s] = y[sources_[s]];
-    hist_t_.push_back(t - 2 * max_delay_), hist_y_.push_back(v), hist_yp_.push_back(zero);
-    Accept(t, y, yp);
-  }
+  t0_ = t;
+  if (max_delay_ > 0) Accept(t, y, yp);
+}
+
+void Channels::Restart(double t, const double* y, const double* yp) {
+  if (!active_ || max_delay_ <= 0 || hist_t_.empty() || hist_t_.back() != t) return;
+  for (size_t s = 0; s < sources_.size(); ++s)
+    hist_y_.back()[s] = y[sources_[s]], hist_yp_.back()[s] = yp[sources_[s]];
 }
 
 void Channels::Accept(double t, const double* y, const double* yp) {
@@ -145,7 +147,8 @@ void Channels::Accept(double t, const double* y, const double* yp) {
 }
 
 double Channels::History(size_t source, double s) const {
-  if (s <= hist_t_.front()) return hist_y_.front()[source];
+  // Before the run, its initial state, constant.
+  if (s <= hist_t_.front() || s <= t0_) return hist_y_.front()[source];
   if (s >= hist_t_.back()) return hist_y_.back()[source];
   const size_t j = size_t(std::upper_bound(hist_t_.begin(), hist_t_.end(), s) - hist_t_.begin());
   const double t0 = hist_t_[j - 1], t1 = hist_t_[j], h = t1 - t0, u = (s - t0) / h;
@@ -172,12 +175,15 @@ void Channels::Apply(std::vector<EdgeBlock>& edges, double t) {
 double Channels::NextEvent(double t) const {
   double next = HUGE_VAL;
   if (!active_) return next;
+  auto take = [&](double c) {
+    if (c > t) next = std::min(next, c);
+  };
   for (const Group& g : groups_) {
     if (g.channel.period <= 0) continue;
-    next = std::min(next, double(g.next_sample) * g.channel.period);
-    if (!g.pending.empty()) next = std::min(next, g.pending.front().arrival);
+    take(double(g.next_sample) * g.channel.period);
+    for (const Group::Batch& b : g.pending) take(b.arrival);
   }
-  return next > t ? next : HUGE_VAL;
+  return next;
 }
 
 void Channels::Deliver(std::vector<EdgeBlock>& edges, Group& g, const Group::Batch& b) {
@@ -211,7 +217,9 @@ bool Channels::Advance(std::vector<EdgeBlock>& edges, double t, const double* y,
       const Tap& tp = taps_[g.taps[i]];
       b.values[i] = y[sources_[tp.source]];
       const uint64_t stream = g.channel.seed * 1000003u + (tp.block << 40) + tp.k * 2 + tp.end;
-      b.lost[i] = !tp.own && Lost(g.channel, stream, g.next_sample, &g.bad[i]);
+      // An end's own value as sent goes with the other end's (one stream per direction):
+      // time-stamped comparisons stay paired when a sample is lost.
+      b.lost[i] = Lost(g.channel, stream, g.next_sample, &g.bad[i]);
     }
     ++g.next_sample;
     if (g.channel.delay <= 0) {

@@ -73,6 +73,8 @@ class Channels {
   void Apply(std::vector<EdgeBlock>& edges, double t);
   // After each accepted step: the senders' values enter the history.
   void Accept(double t, const double* y, const double* yp);
+  // After a re-initialization at t: the history's point at t becomes the state after it.
+  void Restart(double t, const double* y, const double* yp);
   // The next sample or arrival after t (+inf: none).
   double NextEvent(double t) const;
   // The samples and arrivals due at t (the integrator is there). True: a view changed;
@@ -113,7 +115,7 @@ class Channels {
   // The history of the continuous delayed links' senders: per accepted step, y and y'.
   std::deque<double> hist_t_;
   std::deque<std::vector<double>> hist_y_, hist_yp_;
-  double max_delay_ = 0;
+  double max_delay_ = 0, t0_ = 0;  // the longest continuous delay; the run's start
   bool active_ = false;
 };
 

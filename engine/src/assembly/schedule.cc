@@ -50,6 +50,25 @@ void Schedule::Arrive(double t) {
   dirty_ = true;
 }
 
+double Schedule::ValueAt(std::vector<NodeBlock>& nodes, const Target& target, double t) const {
+  for (const Slot& sl : slots_) {
+    if (sl.target.block != target.block || sl.target.index != target.index ||
+        sl.target.input != target.input)
+      continue;
+    double v = paused_ || !active_ ? Value(nodes, target) : sl.base, f = 1.0;
+    for (const Driver& d : sl.drivers) {
+      const TimeSeries& s = *series_[d.series];
+      const double x = s.Value(d.column, s.step ? step_at_ : t);
+      if (d.scale)
+        f *= x;
+      else
+        v = x;
+    }
+    return v * f;
+  }
+  return Value(nodes, target);
+}
+
 void Schedule::Start(std::vector<NodeBlock>& nodes, double t) {
   active_ = true;
   Arrive(t);

@@ -45,6 +45,9 @@ class Schedule {
   bool active() const { return active_; }
   // Whether a "set" driver replaces this target (an event on it would have no effect).
   bool Replaced(const Target& target) const;
+  // The value the schedule gives `target` at t, from its base as the target holds it now
+  // (paused: the base), or the target's own value when nothing drives it.
+  double ValueAt(std::vector<NodeBlock>& nodes, const Target& target, double t) const;
 
   // The run starts at t: bases read from the targets, values written; active (arrived).
   void Start(std::vector<NodeBlock>& nodes, double t);

@@ -13,7 +13,8 @@ double Phase(const TimeSeries& s, double time, double* base) {
   const double tau = time + s.offset;
   *base = 0;
   if (s.period <= 0) return tau;
-  *base = std::floor((tau - s.t[0]) / s.period) * s.period;
+  // A time on a period's boundary to round-off folds into the period it begins.
+  *base = std::floor((tau - s.t[0]) / s.period + 1e-12) * s.period;
   return tau - *base;
 }
 
@@ -36,19 +37,24 @@ TimeSeries::Point TimeSeries::Locate(double time) const {
 }
 
 double TimeSeries::NextBreakpoint(double time) const {
-  double base = 0;
-  const double tau = Phase(*this, time, &base);
-  // Strictly after, by more than the round-off of shifting and folding the time (so that
-  // the integrator, stopped exactly on a sample, is sent on to the next one).
-  const double eps =
-      1e-12 * std::max({1.0, std::abs(time), std::abs(tau), std::abs(base), std::abs(offset)});
-  const auto it = std::upper_bound(t.begin(), t.end(), tau + eps);
-  double next = HUGE_VAL;
-  if (it != t.end())
-    next = base + *it - offset;
-  else if (period > 0)
-    next = base + period + t[0] - offset;  // the first sample of the next period
-  return next > time ? next : HUGE_VAL;
+  // A sample within round-off of `time` is the one the integrator stopped on: the next.
+  double from = time;
+  for (int tries = 0; tries < 3; ++tries) {
+    double base = 0;
+    const double tau = Phase(*this, from, &base);
+    const double eps =
+        1e-12 * std::max({1.0, std::abs(from), std::abs(tau), std::abs(base), std::abs(offset)});
+    const auto it = std::upper_bound(t.begin(), t.end(), tau + eps);
+    double next = HUGE_VAL;
+    if (it != t.end())
+      next = base + *it - offset;
+    else if (period > 0)
+      next = base + period + t[0] - offset;  // the first sample of the next period
+    if (!(next < HUGE_VAL)) return HUGE_VAL;
+    if (next > time + eps) return next;
+    from = next + eps;
+  }
+  return HUGE_VAL;
 }
 
 }  // namespace kron::assembly

@@ -34,8 +34,9 @@
 //  - LoadShape: the shapes the loads name (daily=, else yearly=) are kept as the
 //    network's load shapes, the bus of each load following its shape: multipliers mult=
 //    (a list or (file=...), one value per line) or csvfile= (a value per line, or with
-//    interval=0 "hour, mult") every interval= h, sinterval= s or minterval= min,
-//    repeating after npts samples, or at the times hour= (not repeating);
+//    interval=0 "hour, mult") every interval= h, sinterval= s or minterval= min (sample k
+//    at k · interval, k from 1, as OpenDSS), repeating after npts samples, or at the times
+//    hour= (repeating after the last);
 //    a bus whose loads follow different shapes follows the first (with a warning);
 //  - Capacitor, CapControl, EnergyMeter, Monitor, Spectrum, GrowthShape,
 //    XYCurve, TCC_Curve are ignored with a warning; other element types are refused.
@@ -588,14 +589,18 @@ LoadShape ReadLoadShape(const Element& e) {
     throw Error(head + ": npts = " + std::to_string(npts) + " but mult has " +
                 std::to_string(s.mult.size()) + " values");
   s.mult.resize(size_t(npts));
+  // As OpenDSS reads them: sample k (from 1) of a fixed interval at k · interval, the
+  // last one also at 0 (the shape repeats after npts samples); hour= shapes repeat after
+  // their last hour.
   if (interval > 0) {
-    for (size_t k = 0; k < s.mult.size(); ++k) s.t.push_back(double(k) * interval);
+    for (size_t k = 0; k < s.mult.size(); ++k) s.t.push_back(double(k + 1) * interval);
     s.period = double(s.mult.size()) * interval;
   } else {
     if (hours.size() < s.mult.size())
       throw Error(head + ": hour has " + std::to_string(hours.size()) + " values, mult " +
                   std::to_string(s.mult.size()));
     for (size_t k = 0; k < s.mult.size(); ++k) s.t.push_back(hours[k] * 3600);
+    if (s.t.back() > s.t.front()) s.period = s.t.back();
   }
   for (size_t k = 0; k < s.t.size(); ++k)
     if (!(s.t[k] >= 0 && s.t[k] <= 1e9) || (k > 0 && !(s.t[k] > s.t[k - 1])))

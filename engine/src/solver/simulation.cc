@@ -253,8 +253,14 @@ std::vector<Event> ResolveEvents(const Context& context) {
         bool found = false;
         for (const auto& [bi, k] : context.Devices(b, e.layer)) {
           const assembly::NodeBlock& blk = sys.nodes()[bi];
-          found |= assembly::ParamIndex(*blk.model, e.param) >= 0 &&
-                   (e.model.empty() || e.model == blk.model->id);
+          const long p = assembly::ParamIndex(*blk.model, e.param);
+          if (p < 0 || (!e.model.empty() && e.model != blk.model->id)) continue;
+          found = true;
+          if (sys.schedule().Replaced({bi, k * blk.np + size_t(p), false}))
+            throw Error(e.where + ": " + e.param + " of " + blk.model->id + " at bus " +
+                        net.buses[b].id +
+                        " follows a [[profile]] with mode = \"set\", which would undo the "
+                        "event; scale it with mode = \"scale\" instead");
         }
         if (!found)
           throw Error(e.where + ": the node at bus " + net.buses[b].id + " (" +
@@ -375,12 +381,17 @@ void SoftStart(Context& context, const std::vector<size_t>& buses, double t, dou
     for (const auto& [bi, k] : context.Devices(bus, "electrical")) {
       const assembly::NodeBlock& b = sys.nodes()[bi];
       if (const long p = b.role_param[size_t(Role::kPowerSetpoint)]; p >= 0) {
+        // The values the schedule gives the parameters at t (profiles included): the
+        // events pause it, so the parameters hold their bases now.
         const long d = b.role_param[size_t(Role::kDroop)];
-        const double p_star = b.params[k * b.np + size_t(p)];
-        const double from = d >= 0 && sync && p_star != 0
-                                ? b.params[k * b.np + size_t(d)] * omega / p_star
-                                : 0.0;
-        ramps.push_back({{bi, k * b.np + size_t(p), false}, from});
+        const assembly::Schedule::Target setpoint{bi, k * b.np + size_t(p), false};
+        const double p_star = sys.schedule().ValueAt(sys.nodes(), setpoint, t);
+        const double droop =
+            d >= 0 ? sys.schedule().ValueAt(sys.nodes(), {bi, k * b.np + size_t(d), false}, t)
+                   : 0.0;
+        // A zero setpoint has nothing to scale: it starts from 0, unsynchronized.
+        const double from = d >= 0 && sync && p_star != 0 ? droop * omega / p_star : 0.0;
+        ramps.push_back({setpoint, from});
       }
       for (size_t j = 0; j < b.ni; ++j) {
         const long src = b.input_src[k * b.ni + j];
@@ -655,6 +666,7 @@ SimulationResult Simulate(const Study& study, Context& context,
     }
     Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
     Check(IDASetId(ida.mem, ida.id), "id", c);
+    sys.channels().Restart(t, y, yp);  // delayed links see the state after it
     restart = true;
   };
   try {
