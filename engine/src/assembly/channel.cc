@@ -64,6 +64,11 @@ void Channels::Bind(const std::vector<EdgeBlock>& edges) {
   }
 }
 
+double& Channels::ViewOf(std::vector<EdgeBlock>& edges, const Tap& tp) {
+  EdgeBlock& e = edges[tp.block];
+  return e.view[(tp.k * 2 + tp.end) * 2 * e.nq + tp.j];
+}
+
 double Channels::MaxStep() const {
   double m = HUGE_VAL;
   for (const Group& g : groups_)
@@ -115,9 +120,7 @@ void Channels::Start(std::vector<EdgeBlock>& edges, double t, const double* y, c
     g.next_sample = g.channel.period > 0 ? long(std::floor(t / g.channel.period + 1e-9)) + 1 : 0;
     // The Gilbert states start in their long-run distribution.
     for (size_t i = 0; i < g.taps.size(); ++i) {
-      const Tap& tp = taps_[g.taps[i]];
-      const uint64_t stream = g.channel.seed * 1000003u + (tp.block << 40) + tp.k * 2 + tp.end;
-      g.bad[i] = g.channel.burst > 0 && Uniform(stream, -1) < g.channel.loss;
+      g.bad[i] = g.channel.burst > 0 && Uniform(Stream(g, taps_[g.taps[i]]), -1) < g.channel.loss;
     }
   }
   // Continuous delayed links: a history constant before t.
@@ -164,11 +167,8 @@ void Channels::Apply(std::vector<EdgeBlock>& edges, double t) {
   if (!active_ || max_delay_ <= 0) return;
   for (const Group& g : groups_) {
     if (g.channel.period > 0 || g.channel.delay <= 0) continue;
-    for (size_t ti : g.taps) {
-      const Tap& tp = taps_[ti];
-      EdgeBlock& e = edges[tp.block];
-      e.view[(tp.k * 2 + tp.end) * 2 * e.nq + tp.j] = History(tp.source, t - g.channel.delay);
-    }
+    for (size_t ti : g.taps)
+      ViewOf(edges, taps_[ti]) = History(taps_[ti].source, t - g.channel.delay);
   }
 }
 
@@ -190,9 +190,8 @@ void Channels::Deliver(std::vector<EdgeBlock>& edges, Group& g, const Group::Bat
   for (size_t i = 0; i < g.taps.size(); ++i) {
     if (b.lost[i]) continue;
     const Tap& tp = taps_[g.taps[i]];
-    EdgeBlock& e = edges[tp.block];
-    e.view[(tp.k * 2 + tp.end) * 2 * e.nq + tp.j] = b.values[i];
-    if (!tp.own) e.heard[tp.k * 2 + tp.end] = 1;
+    ViewOf(edges, tp) = b.values[i];
+    if (!tp.own) edges[tp.block].heard[tp.k * 2 + tp.end] = 1;
   }
 }
 
@@ -216,10 +215,9 @@ bool Channels::Advance(std::vector<EdgeBlock>& edges, double t, const double* y,
     for (size_t i = 0; i < g.taps.size(); ++i) {
       const Tap& tp = taps_[g.taps[i]];
       b.values[i] = y[sources_[tp.source]];
-      const uint64_t stream = g.channel.seed * 1000003u + (tp.block << 40) + tp.k * 2 + tp.end;
-      // An end's own value as sent goes with the other end's (one stream per direction):
+      // An end's own value as sent goes with the other end's (one stream per end):
       // time-stamped comparisons stay paired when a sample is lost.
-      b.lost[i] = Lost(g.channel, stream, g.next_sample, &g.bad[i]);
+      b.lost[i] = Lost(g.channel, Stream(g, tp), g.next_sample, &g.bad[i]);
     }
     ++g.next_sample;
     if (g.channel.delay <= 0) {

@@ -107,6 +107,12 @@ class Channels {
     bool algebraic = false;      // a tap's end has a flow row of an algebraic variable
   };
   void Deliver(std::vector<EdgeBlock>& edges, Group& g, const Group::Batch& b);
+  // The loss draws of a tap: one stream per link end (its own and received values alike).
+  static uint64_t Stream(const Group& g, const Tap& tp) {
+    return g.channel.seed * 1000003u + (tp.block << 40) + tp.k * 2 + tp.end;
+  }
+  // The entry of the end's view a tap supplies.
+  static double& ViewOf(std::vector<EdgeBlock>& edges, const Tap& tp);
   double History(size_t source, double s) const;
 
   std::vector<Tap> taps_;

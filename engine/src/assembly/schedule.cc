@@ -14,33 +14,33 @@ double& Schedule::Value(std::vector<NodeBlock>& nodes, const Target& t) {
   return b.input_scale[t.index];
 }
 
+size_t Schedule::Find(const Target& target) const {
+  // A linear search: profiles drive their targets once, when the study is bound; ramps
+  // and the checks of events ask a few at a time.
+  size_t i = 0;
+  while (i < slots_.size() && !(slots_[i].target.block == target.block &&
+                                slots_[i].target.index == target.index &&
+                                slots_[i].target.input == target.input))
+    ++i;
+  return i;
+}
+
 void Schedule::Drive(std::vector<NodeBlock>& nodes, Target target,
                      const std::shared_ptr<const TimeSeries>& series, size_t column, bool scale,
                      bool transient) {
   size_t s = 0;
   while (s < series_.size() && series_[s] != series) ++s;
   if (s == series_.size()) series_.push_back(series), transient_.push_back(transient);
-  // A linear search: profiles are driven once per target when the study is bound, ramps
-  // a few at a time.
-  auto it = std::find_if(slots_.begin(), slots_.end(), [&](const Slot& sl) {
-    return sl.target.block == target.block && sl.target.index == target.index &&
-           sl.target.input == target.input;
-  });
-  if (it == slots_.end()) {
-    slots_.push_back({target, Value(nodes, target), {}});
-    it = slots_.end() - 1;
-  }
-  it->drivers.push_back({s, column, scale});
+  const size_t i = Find(target);
+  if (i == slots_.size()) slots_.push_back({target, Value(nodes, target), {}});
+  slots_[i].drivers.push_back({s, column, scale});
   dirty_ = true;
 }
 
 bool Schedule::Replaced(const Target& target) const {
-  for (const Slot& sl : slots_)
-    if (sl.target.block == target.block && sl.target.index == target.index &&
-        sl.target.input == target.input)
-      for (const Driver& d : sl.drivers)
-        if (!d.scale) return true;
-  return false;
+  const size_t i = Find(target);
+  return i < slots_.size() && std::any_of(slots_[i].drivers.begin(), slots_[i].drivers.end(),
+                                          [](const Driver& d) { return !d.scale; });
 }
 
 void Schedule::Arrive(double t) {
@@ -51,22 +51,13 @@ void Schedule::Arrive(double t) {
 }
 
 double Schedule::ValueAt(std::vector<NodeBlock>& nodes, const Target& target, double t) const {
-  for (const Slot& sl : slots_) {
-    if (sl.target.block != target.block || sl.target.index != target.index ||
-        sl.target.input != target.input)
-      continue;
-    double v = paused_ || !active_ ? Value(nodes, target) : sl.base, f = 1.0;
-    for (const Driver& d : sl.drivers) {
-      const TimeSeries& s = *series_[d.series];
-      const double x = s.Value(d.column, s.step ? step_at_ : t);
-      if (d.scale)
-        f *= x;
-      else
-        v = x;
-    }
-    return v * f;
-  }
-  return Value(nodes, target);
+  const size_t i = Find(target);
+  if (i == slots_.size()) return Value(nodes, target);
+  return Combine(slots_[i], paused_ || !active_ ? Value(nodes, target) : slots_[i].base,
+                 [&](const Driver& d) {
+                   const TimeSeries& s = *series_[d.series];
+                   return s.Value(d.column, s.step ? step_at_ : t);
+                 });
 }
 
 void Schedule::Start(std::vector<NodeBlock>& nodes, double t) {
@@ -111,17 +102,10 @@ void Schedule::Write(std::vector<NodeBlock>& nodes, double t) {
   at_.resize(series_.size());
   for (size_t s = 0; s < series_.size(); ++s)
     at_[s] = series_[s]->Locate(series_[s]->step ? step_at_ : t);
-  for (const Slot& sl : slots_) {
-    double v = sl.base, f = 1.0;
-    for (const Driver& d : sl.drivers) {
-      const double x = series_[d.series]->At(at_[d.series], d.column);
-      if (d.scale)
-        f *= x;
-      else
-        v = x;
-    }
-    Value(nodes, sl.target) = v * f;
-  }
+  for (const Slot& sl : slots_)
+    Value(nodes, sl.target) = Combine(sl, sl.base, [&](const Driver& d) {
+      return series_[d.series]->At(at_[d.series], d.column);
+    });
   applied_t_ = t;
   dirty_ = false;
 }

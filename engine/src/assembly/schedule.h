@@ -83,6 +83,20 @@ class Schedule {
     std::vector<Driver> drivers;
   };
   static double& Value(std::vector<NodeBlock>& nodes, const Target& t);
+  // The slot of `target`, or slots_.size().
+  size_t Find(const Target& target) const;
+  // (set driver ? its value : base) · Π scale drivers, with x(driver) a driver's value.
+  template <class X>
+  static double Combine(const Slot& sl, double base, const X& x) {
+    double v = base, f = 1.0;
+    for (const Driver& d : sl.drivers) {
+      if (d.scale)
+        f *= x(d);
+      else
+        v = x(d);
+    }
+    return v * f;
+  }
   void Write(std::vector<NodeBlock>& nodes, double t);
 
   std::vector<Slot> slots_;

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <optional>
 #include <set>
 
 #include "kron/engine/error.h"
@@ -48,6 +47,11 @@ class Reader {
   std::string Resolve(const std::string& file) const {
     const std::filesystem::path p = file;
     return p.is_absolute() ? p.string() : (base_ / p).string();
+  }
+
+  bool Flag(const toml::node& n, const std::string& key) const {
+    if (auto v = n.value_exact<bool>()) return *v;  // no conversion from a number
+    Fail(n, "'" + key + "' must be true or false");
   }
 
   std::string Text(const toml::node& n, const std::string& key) const {
@@ -304,9 +308,7 @@ class Reader {
     for (auto&& [k, v] : t) {
       const std::string key(k.str());
       if (key == "sync") {
-        const std::optional<bool> b = v.value<bool>();
-        if (!b) Fail(v, "'sync' must be true or false");
-        e.sync = *b, has_replug_key = true;
+        e.sync = Flag(v, key), has_replug_key = true;
       } else if (key == "ramp") {
         e.ramp = Number(v, key), has_replug_key = true;
         if (!(e.ramp >= 0)) Fail(v, "'ramp' must be ≥ 0 s, got " + std::to_string(e.ramp));
@@ -398,9 +400,7 @@ class Reader {
       } else if (key == "file") {
         p.file = Resolve(Text(v, key));
       } else if (key == "load_shapes") {
-        const std::optional<bool> b = v.value<bool>();
-        if (!b) Fail(v, "'load_shapes' must be true or false");
-        p.load_shapes = *b;
+        p.load_shapes = Flag(v, key);
       } else if (key == "interpolate") {
         const std::string how = Text(v, key);
         if (how != "linear" && how != "step")
@@ -484,11 +484,9 @@ class Reader {
         r->interval = Positive(v, key);
       else if (key == "buses")
         r->buses = ReadSelector(v, key);
-      else if (key == "steps") {
-        auto b = v.value_exact<bool>();  // no conversion from a number
-        if (!b) Fail(v, "'steps' must be true or false");
-        r->steps = *b;
-      } else if (key == "variables") {
+      else if (key == "steps")
+        r->steps = Flag(v, key);
+      else if (key == "variables") {
         const toml::array* list = v.as_array();
         if (!list) Fail(v, "'variables' must be a list of variable names, such as [\"E\", \"z\"]");
         std::set<std::string> seen;
@@ -525,9 +523,7 @@ class Reader {
           Fail(v, "'gamma' (the line angle limit, rad) must be in (0, π/2), got " +
                       std::to_string(d->gamma));
       } else if (key == "generation_limits") {
-        auto b = v.value_exact<bool>();  // no conversion from a number
-        if (!b) Fail(v, "'generation_limits' must be true or false");
-        d->generation_limits = *b;
+        d->generation_limits = Flag(v, key);
       } else {
         Fail(v, "unknown key '" + key + "' in [dispatch]");
       }

@@ -339,8 +339,6 @@ std::vector<Event> ResolveEvents(const Context& context) {
   return events;
 }
 
-}  // namespace
-
 // A replugged unit synchronized to its bus: the frequency state it publishes as `omega`
 // (a machine's ω; not a droop inverter's θ', which is no state) starts at the network's
 // frequency there, the rate of the bus angle while it was a junction. Its angle is the
@@ -415,6 +413,8 @@ void SoftStart(Context& context, const std::vector<size_t>& buses, double t, dou
     sys.schedule().Drive(sys.nodes(), ramps[r].target, series, r, true, true);
 }
 
+}  // namespace
+
 // glibc raises its mmap threshold each time a large block is freed, so that later large
 // blocks (the KLU factors and the checks' vectors of every event) come from the heap,
 // whose top cannot shrink past a live block: a 10⁵-bus run with a load step every 15 s
@@ -450,11 +450,15 @@ SimulationResult Simulate(const Study& study, Context& context,
   // The supervisors' first step on this context's parameters (a changed cost changes
   // what they set); on the study's own parameters it sets what they already hold.
   context.StartSupervisors();
-  // The parameters that follow time take their values of t = 0, until the run returns.
-  struct ScheduleRun {
+  // The parameters that follow time take their values of t = 0, and the links their
+  // channels once the start is known (below), until the run returns.
+  struct TimedParts {
     assembly::System& sys;
-    ~ScheduleRun() { sys.schedule().Stop(sys.nodes()); }
-  } schedule_run{sys};
+    ~TimedParts() {
+      sys.schedule().Stop(sys.nodes());
+      sys.channels().Stop();
+    }
+  } timed_parts{sys};
   sys.schedule().Start(sys.nodes(), 0.0);
   // Refuse an infeasible start (Theorem 3.2) before writing anything; start from the
   // synchronized state, or from θ = 0 (made consistent below).
@@ -635,12 +639,7 @@ SimulationResult Simulate(const Study& study, Context& context,
     res.stats.factor_nonzeros = klu.FactorNonzeros();
   };
 
-  // The links' channels from the start (history, what each end has heard), until the
-  // run returns.
-  struct ChannelRun {
-    assembly::System& sys;
-    ~ChannelRun() { sys.channels().Stop(); }
-  } channel_run{sys};
+  // The links' channels from the start (history, what each end has heard).
   sys.channels().Start(sys.edges(), 0.0, y, yp, sys.differential());
 
   // Integrate segment by segment between events, writing a row every interval.
