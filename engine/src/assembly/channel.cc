@@ -30,8 +30,9 @@ std::string ChannelProblem(const LinkChannel& c) {
     return "loss and burst are of samples: they need a period";
   if (c.burst > 0 && c.loss >= 1) return "with loss 1 every sample is lost: burst does not apply";
   if (c.burst > 0 && c.loss > c.burst / (1 + c.burst))
-    return "losses in bursts of " + std::to_string(c.burst) + " samples on average can be at most " +
-           std::to_string(c.burst / (1 + c.burst)) + " of the samples";
+    return "losses in bursts of " + std::to_string(c.burst) +
+           " samples on average can be at most " + std::to_string(c.burst / (1 + c.burst)) +
+           " of the samples";
   return "";
 }
 
@@ -195,8 +196,7 @@ void Channels::Deliver(std::vector<EdgeBlock>& edges, Group& g, const Group::Bat
   }
 }
 
-bool Channels::Advance(std::vector<EdgeBlock>& edges, double t, const double* y,
-                       bool* algebraic) {
+bool Channels::Advance(std::vector<EdgeBlock>& edges, double t, const double* y, bool* algebraic) {
   *algebraic = false;
   if (!active_) return false;
   bool changed = false;

@@ -102,9 +102,9 @@ class Channels {
       std::vector<uint8_t> lost;   // per tap
     };
     std::deque<Batch> pending;
-    std::vector<size_t> taps;    // indices into taps_
-    std::vector<uint8_t> bad;    // Gilbert state per tap (its direction's)
-    bool algebraic = false;      // a tap's end has a flow row of an algebraic variable
+    std::vector<size_t> taps;  // indices into taps_
+    std::vector<uint8_t> bad;  // Gilbert state per tap (its direction's)
+    bool algebraic = false;    // a tap's end has a flow row of an algebraic variable
   };
   void Deliver(std::vector<EdgeBlock>& edges, Group& g, const Group::Batch& b);
   // The loss draws of a tap: one stream per link end (its own and received values alike).

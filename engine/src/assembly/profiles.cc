@@ -41,8 +41,9 @@ void CheckSamples(const ProfileSpec& p, const TimeSeries& series, size_t c, cons
   for (size_t r = 0; r < series.t.size(); ++r) {
     const double x = series.values[r * series.columns.size() + c];
     CheckParam(spec, p.scale ? base * x : x, [&] {
-      return origin + (series.lines.empty() ? " sample " + std::to_string(r + 1)
-                                            : ":" + std::to_string(series.lines[r])) +
+      return origin +
+             (series.lines.empty() ? " sample " + std::to_string(r + 1)
+                                   : ":" + std::to_string(series.lines[r])) +
              ": bus " + bus + " (" + p.where + ", mode = \"" + (p.scale ? "scale" : "set") + "\")";
     });
   }
@@ -99,8 +100,9 @@ void BindProfiles(const std::vector<ProfileSpec>& profiles, const Network& net,
     const std::string header = p.file + ":" + std::to_string(series->header_line);
     const double span = series->t.back() - series->t[0];
     if (p.period > 0 && p.period < span)
-      throw Error(p.where + ": period = " + io::Num(p.period) + " s is shorter than the series in " +
-                  p.file + " (" + io::Num(span) + " s from its first sample to its last)");
+      throw Error(p.where + ": period = " + io::Num(p.period) +
+                  " s is shorter than the series in " + p.file + " (" + io::Num(span) +
+                  " s from its first sample to its last)");
     // One column for all, or one per bus.
     const bool shared = series->columns.size() == 1 && series->columns[0] == "value";
     std::map<std::string, size_t> column;

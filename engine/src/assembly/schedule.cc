@@ -18,9 +18,9 @@ size_t Schedule::Find(const Target& target) const {
   // A linear search: profiles drive their targets once, when the study is bound; ramps
   // and the checks of events ask a few at a time.
   size_t i = 0;
-  while (i < slots_.size() && !(slots_[i].target.block == target.block &&
-                                slots_[i].target.index == target.index &&
-                                slots_[i].target.input == target.input))
+  while (i < slots_.size() &&
+         !(slots_[i].target.block == target.block && slots_[i].target.index == target.index &&
+           slots_[i].target.input == target.input))
     ++i;
   return i;
 }
@@ -115,8 +115,10 @@ double Schedule::NextBreakpoint(double t, bool* jump) const {
   *jump = false;
   for (const auto& s : series_) {
     const double b = s->NextBreakpoint(t);
-    if (b < next) next = b, *jump = s->step;
-    else if (b == next) *jump = *jump || s->step;
+    if (b < next)
+      next = b, *jump = s->step;
+    else if (b == next)
+      *jump = *jump || s->step;
   }
   return next;
 }

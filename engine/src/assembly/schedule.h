@@ -17,8 +17,8 @@
 #ifndef KRON_ENGINE_SRC_ASSEMBLY_SCHEDULE_H_
 #define KRON_ENGINE_SRC_ASSEMBLY_SCHEDULE_H_
 
-#include <cstddef>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -101,7 +101,7 @@ class Schedule {
 
   std::vector<Slot> slots_;
   std::vector<std::shared_ptr<const TimeSeries>> series_;
-  std::vector<uint8_t> transient_;  // per series
+  std::vector<uint8_t> transient_;     // per series
   std::vector<TimeSeries::Point> at_;  // per series, scratch of Write
   bool active_ = false, paused_ = false, dirty_ = true;
   double applied_t_ = 0;

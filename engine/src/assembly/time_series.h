@@ -17,9 +17,9 @@ struct TimeSeries {
   std::vector<double> values;        // t.size() × columns.size(), row-major
   std::vector<size_t> lines;         // the file line of each sample, for messages
   size_t header_line = 0;
-  bool step = false;                 // hold each sample until the next (else linear)
-  double period = 0;                 // > 0: the series repeats (period ≥ t.back() − t[0])
-  double offset = 0;                 // the series' time at simulation time 0
+  bool step = false;  // hold each sample until the next (else linear)
+  double period = 0;  // > 0: the series repeats (period ≥ t.back() − t[0])
+  double offset = 0;  // the series' time at simulation time 0
 
   // Where simulation time `time` falls: between samples i and j with weight w on j.
   struct Point {
