@@ -64,7 +64,11 @@ add_library(kron_engine SHARED
   src/solver/recording.cc
   src/solver/consistent_start.cc
   src/solver/testkit.cc
-  src/io/reports.cc)
+  src/io/reports.cc
+  src/sweep/sweep_reader.cc
+  src/sweep/sweep_axes.cc
+  src/sweep/sweep_metrics.cc
+  src/sweep/sweep.cc)
 add_library(kron::engine ALIAS kron_engine)
 # libkron.so in build/lib (the plugins sit in build/lib/kron/plugins beside it, where
 # the engine looks for them); its dependencies are private, so an embedding program links

@@ -8,9 +8,21 @@ add_executable(kron
   kron/cmd_network.cc
   kron/cmd_plugins.cc
   kron/cmd_generate.cc
+  kron/cmd_sweep.cc
+  kron/sweep_ranks.cc
   kron/plugins_option.cc
   kron/signal_stop.cc)
 target_link_libraries(kron PRIVATE kron::engine CLI11::CLI11 nlohmann_json::nlohmann_json)
+# kron sweep across machines: OpenMPI when it is installed (libopenmpi-dev), else one rank.
+find_package(MPI COMPONENTS C QUIET)
+option(KRON_WITH_MPI "kron sweep over MPI ranks" ${MPI_C_FOUND})
+if(KRON_WITH_MPI)
+  target_link_libraries(kron PRIVATE MPI::MPI_C)
+  target_compile_definitions(kron PRIVATE KRON_WITH_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  message(STATUS "kron sweep: with MPI (MPI ${MPI_C_VERSION})")
+else()
+  message(STATUS "kron sweep: without MPI (install libopenmpi-dev for mpirun -n K kron sweep)")
+endif()
 # Installed, it finds libkron.so in the library folder beside its own.
 file(RELATIVE_PATH _kron_bin_to_lib ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
      ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR})

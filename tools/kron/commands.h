@@ -45,6 +45,16 @@ int NetworkExport(const std::string& file, const std::string& incidence,
 int PluginsList(const Common& c);
 int PluginsCheck(const Common& c, const std::string& id, int points, uint64_t seed, double tol);
 int GenerateFeeder(size_t buses, uint64_t seed, const std::string& out);
+struct SweepCommand {
+  std::string file;
+  std::string out;          // the table's folder (default results/<sweep name>)
+  int jobs = 1;             // threads
+  long case_index = -1;     // ≥ 0: this case alone, into a results folder
+  double case_timeout = 0;  // s; 0: none
+  bool resume = false;      // run only the cases the table in `out` lacks
+  bool quiet = false;
+};
+int SweepCases(const Common& c, const SweepCommand& o);
 
 }  // namespace kron::cli
 

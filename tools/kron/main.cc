@@ -105,6 +105,24 @@ int main(int argc, char** argv) {
   feeder->add_option("--seed", seed, "seed")->capture_default_str();
   feeder->add_option("--out", out, "network file to write")->required();
 
+  kron::cli::SweepCommand sweep_options;
+  auto* sweep = app.add_subcommand(
+      "sweep", "the cases of a kron-sweep/1 file into one table (threads, or MPI ranks)");
+  sweep->add_option("file", sweep_options.file, "sweep file (TOML)")->required();
+  sweep->add_option("--out", sweep_options.out,
+                    "folder of cases.csv and sweep.json (with --case: the case's results folder)");
+  sweep->add_option("--jobs", sweep_options.jobs, "threads, each running one case at a time")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  sweep->add_option("--case", sweep_options.case_index, "run this case alone (its index)")
+      ->check(CLI::NonNegativeNumber);
+  sweep->add_option("--case-timeout", sweep_options.case_timeout,
+                    "seconds of wall time a case may take (recorded as timeout past that)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_flag("--resume", sweep_options.resume,
+                  "run only the cases missing from the table in --out");
+  sweep->add_flag("--quiet", sweep_options.quiet, "no progress lines");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*sim) return kron::cli::Simulate(common, scenario, out, quiet);
@@ -121,6 +139,7 @@ int main(int argc, char** argv) {
     if (*list) return kron::cli::PluginsList(common);
     if (*check) return kron::cli::PluginsCheck(common, model_id, points, seed, tol);
     if (*feeder) return kron::cli::GenerateFeeder(buses, seed, out);
+    if (*sweep) return kron::cli::SweepCases(common, sweep_options);
   } catch (const kron::Error& e) {
     std::fprintf(stderr, "kron: error: %s\n", e.what());
     return 1;

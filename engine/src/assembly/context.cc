@@ -29,6 +29,8 @@ const Scenario& Context::scenario() const { return study_->scenario(); }
 const Network& Context::network() const { return study_->network(); }
 const Topology& Context::topology() const { return *state_->topology; }
 size_t Context::size() const { return state_->system.size(); }
+std::vector<EventSpec>& Context::events() { return state_->events; }
+const std::vector<EventSpec>& Context::events() const { return state_->events; }
 assembly::System& Context::system() { return state_->system; }
 const assembly::System& Context::system() const { return state_->system; }
 

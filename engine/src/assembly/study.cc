@@ -324,6 +324,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
   s.scenario = sc;
   s.network = std::move(network);
   auto state = std::make_unique<Context::State>();
+  state->events = sc.events;
   assembly::System& system = state->system;
   state->topology = std::make_shared<const Topology>(AnalyzeTopology(s.network));
   const Network& net = s.network;

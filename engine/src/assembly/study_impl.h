@@ -23,6 +23,7 @@ struct Context::State {
   assembly::System system;
   // Shared with the study until a line event changes it.
   std::shared_ptr<const Topology> topology;
+  std::vector<EventSpec> events;  // the scenario's, as this context changed them
 };
 
 struct Study::Impl {

@@ -235,7 +235,10 @@ std::vector<Event> ResolveEvents(const Context& context) {
   const assembly::System& sys = context.system();
   std::vector<Event> events;
   std::map<std::pair<int, std::string>, std::shared_ptr<const std::vector<size_t>>> selected;
-  for (const EventSpec& e : sc.events) {
+  for (const EventSpec& e : context.events()) {
+    if (!(e.t >= 0 && e.t <= sc.solver.t_end))
+      throw Error(e.where + ": event time " + Num(e.t) + " is outside [0, t_end = " +
+                  Num(sc.solver.t_end) + "]");
     Event ev{e.t, &e, {}, 0, 0};
     if (e.kind == Kind::kParam || e.kind == Kind::kUnplug || e.kind == Kind::kReplug) {
       std::string key = e.select.text + "|" + std::to_string(e.select.count);
@@ -604,6 +607,7 @@ SimulationResult Simulate(const Study& study, Context& context,
     StepReport step;
     step.t = t;
     step.steps = res.stats.steps;
+    step.y = y;
     IDAGetLastStep(ida.mem, &step.h);
     IDAGetLastOrder(ida.mem, &step.order);
     if (sc.record.steps) {

@@ -124,6 +124,11 @@ class Context {
   std::vector<LayerSummary> Layers(bool algebraic_connectivity = false) const;
   /// Number of DAE variables.
   size_t size() const;
+  /// The events a run of this context applies: the scenario's [[event]] list to start
+  /// with. A changed time or an added event (a sweep's contingency) acts on this context's
+  /// runs only; Simulate checks them as it checks the scenario's (the line in `where`).
+  std::vector<EventSpec>& events();
+  const std::vector<EventSpec>& events() const;
   /// The supervisors' first step (t = 0, on the nominal state) on this context's
   /// parameters, so that what they set (a tertiary's droop from its costs) follows a
   /// changed parameter. The study's initial state had it; Simulate takes it at its start.

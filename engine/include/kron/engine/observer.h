@@ -31,6 +31,9 @@ struct StepReport {
   double h = 0;    ///< its size, s
   int order = 0;   ///< BDF order
   long steps = 0;  ///< steps so far in the run
+  /// The DAE state at t (Study::size() values, Context::VariableIndex), valid during the
+  /// call only.
+  const double* y = nullptr;
   /// With [record] steps = true: the differential variable with the largest weighted
   /// local error estimate, and that estimate (above 1 it alone would fail IDA's test);
   /// otherwise worst_error < 0 and worst_variable is empty.

@@ -1,0 +1,137 @@
+// Cases over MPI ranks (sweep_ranks.h). Only the main thread of a rank calls MPI; on rank 0
+// a worker thread runs cases beside it, and the main thread polls for requests with
+// pauses (OpenMPI's blocking calls spin, which would take the core the worker needs).
+#include "sweep_ranks.h"
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+
+#ifdef KRON_WITH_MPI
+#include <mpi.h>
+#endif
+
+namespace kron::cli {
+namespace {
+
+#ifdef KRON_WITH_MPI
+// Launched by mpirun (OpenMPI or another runtime that says so in the environment)?
+bool Launched() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+enum Tag { kAsk = 1, kCase = 2, kRow = 3 };
+#endif
+
+}  // namespace
+
+Ranks::Ranks() {
+#ifdef KRON_WITH_MPI
+  if (!Launched()) return;
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+#endif
+}
+
+Ranks::~Ranks() {
+#ifdef KRON_WITH_MPI
+  int on = 0;
+  MPI_Initialized(&on);
+  if (on) MPI_Finalize();
+#endif
+}
+
+bool Ranks::BuiltIn() {
+#ifdef KRON_WITH_MPI
+  return true;
+#else
+  return false;
+#endif
+}
+
+void Ranks::Barrier() const {
+#ifdef KRON_WITH_MPI
+  if (size_ > 1) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+}
+
+void Ranks::Abort(int code) const {
+#ifdef KRON_WITH_MPI
+  if (size_ > 1) MPI_Abort(MPI_COMM_WORLD, code);
+#endif
+  std::exit(code);
+}
+
+void Ranks::Run(const kron::Sweep& sweep, const std::vector<size_t>& cases, const SweepOptions& options,
+                const std::function<void(size_t, const std::string&)>& done) const {
+  if (size_ == 1) {
+    sweep.Run(cases, options, [&](const SweepRow& row) { done(row.index, SweepCsvRow(row)); });
+    return;
+  }
+#ifdef KRON_WITH_MPI
+  SweepOptions one = options;
+  one.jobs = 1;
+  if (rank_ != 0) {
+    // Ask for the next case before running this one (the answer's latency hides behind
+    // the run), send the row; rank 0 answers −1 when no case is left.
+    MPI_Send(nullptr, 0, MPI_CHAR, 0, kAsk, MPI_COMM_WORLD);
+    for (;;) {
+      long index = -1;
+      MPI_Recv(&index, 1, MPI_LONG, 0, kCase, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (index < 0) return;
+      MPI_Send(nullptr, 0, MPI_CHAR, 0, kAsk, MPI_COMM_WORLD);
+      const std::string line = SweepCsvRow(sweep.Run(size_t(index), one));
+      MPI_Send(line.data(), int(line.size()), MPI_CHAR, 0, kRow, MPI_COMM_WORLD);
+    }
+  }
+  std::atomic<size_t> next{0};
+  std::mutex done_mutex;
+  // Rank 0's own share, on a thread of its own.
+  std::thread local([&] {
+    for (size_t i; (i = next++) < cases.size();) {
+      const SweepRow row = sweep.Run(cases[i], one);
+      const std::string line = SweepCsvRow(row);
+      std::lock_guard<std::mutex> lock(done_mutex);
+      done(row.index, line);
+    }
+  });
+  int finished = 0;       // ranks told to stop
+  size_t outstanding = 0;  // cases handed to other ranks whose rows have not come
+  while (finished < size_ - 1 || outstanding > 0) {
+    int flag = 0;
+    MPI_Status status;
+    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+    if (!flag) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      continue;
+    }
+    if (status.MPI_TAG == kAsk) {
+      MPI_Recv(nullptr, 0, MPI_CHAR, status.MPI_SOURCE, kAsk, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      const size_t i = next++;
+      const long index = i < cases.size() ? long(cases[i]) : -1;
+      MPI_Send(&index, 1, MPI_LONG, status.MPI_SOURCE, kCase, MPI_COMM_WORLD);
+      if (index < 0)
+        ++finished;
+      else
+        ++outstanding;
+    } else {
+      int n = 0;
+      MPI_Get_count(&status, MPI_CHAR, &n);
+      std::string line(size_t(n), '\0');
+      MPI_Recv(line.data(), n, MPI_CHAR, status.MPI_SOURCE, kRow, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE);
+      --outstanding;
+      std::lock_guard<std::mutex> lock(done_mutex);
+      done(size_t(std::stol(line)), line);
+    }
+  }
+  local.join();
+#endif
+}
+
+}  // namespace kron::cli
