@@ -64,7 +64,8 @@ add_executable(kron_tests
   graphml_test.cc
   opendss_test.cc
   theory_dispatch_test.cc
-  sdk_dual_test.cc)
+  sdk_dual_test.cc
+  sweep_test.cc)
 target_include_directories(kron_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_SOURCE_DIR}/plugins)
 target_link_libraries(kron_tests PRIVATE kron::engine GTest::gtest_main Eigen3::Eigen)
 target_compile_definitions(kron_tests PRIVATE
@@ -107,6 +108,11 @@ set_tests_properties(sdk_not_differentiable_is_a_compile_error PROPERTIES
 add_test(NAME determinism_shipped_scenarios
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/determinism.sh $<TARGET_FILE:kron>)
 set_tests_properties(determinism_shipped_scenarios PROPERTIES TIMEOUT 300)
+
+# kron sweep: one table with 1 and 2 jobs, 2 MPI ranks, --resume and --case.
+add_test(NAME sweep_jobs_ranks_resume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_ranks.sh $<TARGET_FILE:kron>)
+set_tests_properties(sweep_jobs_ranks_resume PROPERTIES TIMEOUT 300)
 
 # The IEEE 37 studies' every output, byte for byte (tests/golden/ieee37_outputs.sha256).
 add_test(NAME golden_outputs_ieee37

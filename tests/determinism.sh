@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every shipped scenario (networks/**/*.toml) run twice gives byte-identical
+# Every shipped scenario (networks/**/*.toml but the sweeps) run twice gives byte-identical
 # timeseries.csv: no uninitialized value, no dependence on addresses or thread timing.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -8,6 +8,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 n=0
 while IFS= read -r scenario; do
+  grep -q '^format = "kron-sweep/1"' "$scenario" && continue  # sweeps: tests/sweep_ranks.sh
   name=$(basename "$scenario" .toml)
   for run in a b; do
     "$kron" simulate "$scenario" --out "$work/$name.$run" --quiet > /dev/null 2>&1

@@ -29,6 +29,7 @@ for k in ("wall_s", "steady_s", "setup_s", "peak_rss_mb"):
 print(json.dumps(j, indent=2))'
 }
 for scenario in "$root"/networks/ieee37/*.toml "$root"/tests/golden/*/scenario.toml; do
+  grep -q '^format = "kron-sweep/1"' "$scenario" && continue  # a sweep, not a scenario
   name=$(basename "$(dirname "$scenario")")_$(basename "$scenario" .toml)
   dir="$out/$name"
   mkdir -p "$dir/run"

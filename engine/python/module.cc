@@ -24,6 +24,7 @@
 #include "kron/engine/simulation.h"
 #include "kron/engine/steady_state.h"
 #include "kron/engine/study.h"
+#include "kron/engine/sweep.h"
 
 namespace py = pybind11;
 
@@ -433,6 +434,32 @@ PYBIND11_MODULE(_kron, m) {
           throw Error(path + ": cannot load the plugin: " + registry.failures().back().reason);
       },
       py::arg("path"), "Load one more plugin library; its models serve the studies built after.");
+
+  m.def(
+      "_sweep",
+      [](const std::string& source, bool is_text, const std::string& base_dir, int jobs,
+         double case_timeout) {
+        std::unique_ptr<Sweep> sweep;
+        {
+          std::lock_guard<std::recursive_mutex> lock(ThePlugins().mutex);
+          const PluginRegistry& registry = ThePlugins().Get();
+          sweep = is_text ? Sweep::Parse(source, base_dir, "<sweep>", registry)
+                          : Sweep::Read(source, registry);
+        }
+        std::vector<std::string> rows(sweep->size());
+        {
+          py::gil_scoped_release release;
+          std::vector<size_t> all(sweep->size());
+          for (size_t k = 0; k < all.size(); ++k) all[k] = k;
+          SweepOptions options;
+          options.jobs = jobs;
+          options.case_timeout = case_timeout;
+          sweep->Run(all, options, [&](const SweepRow& r) { rows[r.index] = SweepCsvRow(r); });
+        }
+        return py::make_tuple(SweepCsvHeader(*sweep), rows);
+      },
+      py::arg("source"), py::arg("is_text"), py::arg("base_dir"), py::arg("jobs"),
+      py::arg("case_timeout"), "Every case of a sweep: (the table's header, its rows).");
 
   py::class_<PyNetwork>(m, "Network")
       .def(py::init(&MakeNetwork), py::arg("buses"), py::arg("lines") = py::none(),

@@ -1,14 +1,14 @@
 // kron sweep: the cases of a kron-sweep/1 file into one table (DIR/cases.csv, with
 // DIR/sweep.json saying which sweep wrote it), or one case's results folder (--case).
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <cerrno>
-#include <cstring>
 
 #include "commands.h"
 #include "kron/engine/error.h"
@@ -80,10 +80,11 @@ std::map<size_t, std::string> ReadTable(const kron::Sweep& sweep, const std::str
   return rows;
 }
 
-void WriteMeta(const kron::Sweep& sweep, const std::string& dir, const std::map<size_t, std::string>& rows,
-               double wall, int ranks, int jobs) {
+void WriteMeta(const kron::Sweep& sweep, const std::string& dir,
+               const std::map<size_t, std::string>& rows, double wall, int ranks, int jobs) {
   std::map<std::string, size_t> status;
-  const size_t at = sweep.Columns().size() - 12;  // case, the axes, then the status
+  const std::vector<std::string> columns = sweep.Columns();
+  const size_t at = size_t(std::find(columns.begin(), columns.end(), "status") - columns.begin());
   for (const auto& [index, line] : rows) ++status[CsvFields(line).at(at)];
   nlohmann::json j = {{"format", "kron-sweep-results/1"},
                       {"sweep", sweep.path()},
@@ -101,9 +102,8 @@ void WriteMeta(const kron::Sweep& sweep, const std::string& dir, const std::map<
 }
 
 int OneCase(const kron::Sweep& sweep, const SweepCommand& o) {
-  const std::string out = o.out.empty() ? "results/" + sweep.name() + "-case-" +
-                                              std::to_string(o.case_index)
-                                        : o.out;
+  const std::string out =
+      o.out.empty() ? "results/" + sweep.name() + "-case-" + std::to_string(o.case_index) : o.out;
   ResultFiles files(out);
   SweepOptions options;
   options.case_timeout = o.case_timeout;
@@ -119,8 +119,8 @@ int OneCase(const kron::Sweep& sweep, const SweepCommand& o) {
               row.error.c_str());
   if (row.status == "ok") {
     const SweepMetrics& m = row.metrics;
-    const double values[] = {m.f_final_hz,      m.f_nadir_hz,        m.t_nadir_s,
-                             m.rocof_max_hz_s,  m.settling_time_s,   m.line_loading_max,
+    const double values[] = {m.f_final_hz,        m.f_nadir_hz,      m.t_nadir_s,
+                             m.rocof_max_hz_s,    m.settling_time_s, m.line_loading_max,
                              m.sharing_error_max, m.gamma_initial};
     for (size_t k = 0; k < 8; ++k)
       std::printf("  %-18s %.10g\n", columns[3 + row.params.size() + k].c_str(), values[k]);
@@ -159,11 +159,13 @@ int SweepCases(const Common& c, const SweepCommand& o) {
     std::error_code ec;
     fs::create_directories(dir, ec);
     const fs::path table = fs::path(dir) / "cases.csv";
-    // Rows are appended as they come (a killed sweep resumes from them) and the table is
+    // The rows kept (without a line a killed sweep left unfinished), then the new rows
+    // appended as they come, so that a killed sweep resumes from them; the table is
     // rewritten in case order at the end.
-    FILE* f = std::fopen(table.c_str(), rows.empty() ? "wb" : "ab");
+    FILE* f = std::fopen(table.c_str(), "wb");
     if (!f) throw Error(table.string() + ": cannot write: " + std::strerror(errno));
-    if (rows.empty()) std::fprintf(f, "%s\n", SweepCsvHeader(*sweep).c_str());
+    std::fprintf(f, "%s\n", SweepCsvHeader(*sweep).c_str());
+    for (const auto& [index, line] : rows) std::fprintf(f, "%s\n", line.c_str());
     std::fflush(f);
     WriteMeta(*sweep, dir, rows, 0, ranks.size(), o.jobs);
     std::printf("kron sweep: %s, %zu cases (%zu to run) on %d rank%s × %d job%s\n",

@@ -67,7 +67,8 @@ void Ranks::Abort(int code) const {
   std::exit(code);
 }
 
-void Ranks::Run(const kron::Sweep& sweep, const std::vector<size_t>& cases, const SweepOptions& options,
+void Ranks::Run(const kron::Sweep& sweep, const std::vector<size_t>& cases,
+                const SweepOptions& options,
                 const std::function<void(size_t, const std::string&)>& done) const {
   if (size_ == 1) {
     sweep.Run(cases, options, [&](const SweepRow& row) { done(row.index, SweepCsvRow(row)); });
@@ -100,7 +101,7 @@ void Ranks::Run(const kron::Sweep& sweep, const std::vector<size_t>& cases, cons
       done(row.index, line);
     }
   });
-  int finished = 0;       // ranks told to stop
+  int finished = 0;        // ranks told to stop
   size_t outstanding = 0;  // cases handed to other ranks whose rows have not come
   while (finished < size_ - 1 || outstanding > 0) {
     int flag = 0;

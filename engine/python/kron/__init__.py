@@ -15,8 +15,8 @@ import os as _os
 from . import _kron
 from ._kron import Error, Scenario, load_plugin, plugin_failures, plugins
 
-__all__ = ["Error", "Network", "Scenario", "Study", "Result", "plugins", "plugin_failures",
-           "load_plugin"]
+__all__ = ["Error", "Network", "Scenario", "Study", "Result", "sweep", "plugins",
+           "plugin_failures", "load_plugin"]
 
 
 class Network(_kron.Network):
@@ -95,3 +95,56 @@ class Study(_kron.Study):
         with ok False and the reason in error.
         """
         return Result(self._simulate(params, check))
+
+
+def _toml_value(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(float(v)) if isinstance(v, float) else str(v)
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + " }"
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(f"a sweep value must be a number, string, list or dict, not {type(v).__name__}")
+
+
+def _toml(d):
+    """The TOML text of a sweep given as a dict: top-level keys, [metrics], [[vary]]."""
+    lines, tables = [], []
+    for k, v in d.items():
+        if isinstance(v, dict) and k == "metrics":
+            tables.append(f"[{k}]\n" + "".join(f"{a} = {_toml_value(b)}\n" for a, b in v.items()))
+        elif isinstance(v, (list, tuple)) and v and all(isinstance(x, dict) for x in v):
+            for x in v:
+                tables.append(f"[[{k}]]\n" + "".join(f"{a} = {_toml_value(b)}\n"
+                                                     for a, b in x.items()))
+        else:
+            lines.append(f"{k} = {_toml_value(v)}\n")
+    return "".join(lines) + "".join(tables)
+
+
+def sweep(file_or_dict, jobs=1, case_timeout=0.0, base_dir=None):
+    """Every case of a sweep (a kron-sweep/1 file, or the same as a dict) as a pandas
+    DataFrame indexed by case: the axes' values, status, error and the metrics
+    (docs/formats.md). jobs threads run the cases, each in a context of its own; a dict's
+    scenario path resolves against base_dir (default: the working folder).
+
+        kron.sweep({"format": "kron-sweep/1", "scenario": "networks/ieee37/dapi.toml",
+                    "vary": [{"load": "scale", "values": [0.8, 1.0, 1.2]}]})
+    """
+    import io
+    import pandas
+    if isinstance(file_or_dict, dict):
+        header, rows = _kron._sweep(_toml(file_or_dict), True, _os.fspath(base_dir or _os.getcwd()),
+                                    jobs, case_timeout)
+    else:
+        header, rows = _kron._sweep(_os.fspath(file_or_dict), False, "", jobs, case_timeout)
+    columns = header.split(",")
+    axes = columns[1:columns.index("status")]
+    table = pandas.read_csv(io.StringIO("\n".join([header] + rows) + "\n"),
+                            dtype={"status": str, "error": str}, keep_default_na=False,
+                            na_values={c: [""] for c in columns if c not in axes + ["status", "error"]})
+    return table.set_index("case")

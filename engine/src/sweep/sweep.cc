@@ -105,8 +105,9 @@ std::string Field(std::string s) {
 }
 
 const char* const kMetricColumns[] = {
-    "f_final_hz",       "f_nadir_hz",        "t_nadir_s",     "rocof_max_hz_s", "settling_time_s",
-    "line_loading_max", "sharing_error_max", "gamma_initial", "steps",          "wall_s"};
+    "f_final_hz",      "f_nadir_hz",       "t_nadir_s",         "rocof_max_hz_s",
+    "settling_time_s", "line_loading_max", "sharing_error_max", "gamma_initial",
+    "steps",           "wall_s",           "simulate_s"};
 
 }  // namespace
 
@@ -203,10 +204,11 @@ SweepRow Sweep::Run(size_t index, const SweepOptions& options,
     const SimulationResult r = Simulate(*study, context, all);
     row.has_metrics = true;
     row.metrics = metrics.result();
+    row.metrics.simulate_s = r.stats.wall_s;
     row.status = r.ok ? "ok" : metrics.timed_out() ? "timeout" : "failed";
     if (metrics.timed_out())
-      row.error = "exceeded the case timeout of " + Num17(options.case_timeout) + " s at t = " +
-                  Num17(r.t_reached) + " s";
+      row.error = "exceeded the case timeout of " + Num17(options.case_timeout) +
+                  " s at t = " + Num17(r.t_reached) + " s";
     else
       row.error = r.error;
   } catch (const std::exception& e) {
@@ -261,7 +263,7 @@ std::string SweepCsvRow(const SweepRow& row) {
                    m.line_loading_max, m.sharing_error_max, m.gamma_initial})
     line += "," + (ok ? Num17(v) : std::string());
   line += "," + (row.has_metrics ? std::to_string(m.steps) : std::string());
-  line += "," + Num17(m.wall_s);
+  line += "," + Num17(m.wall_s) + "," + (row.has_metrics ? Num17(m.simulate_s) : std::string());
   return line;
 }
 

@@ -28,14 +28,16 @@ std::vector<std::pair<size_t, size_t>> ParamsAt(const Context& c, size_t bus,
   for (const auto& [bi, k] : c.Devices(bus, layer)) {
     const assembly::NodeBlock& b = c.system().nodes()[bi];
     const long p = assembly::ParamIndex(*b.model, name);
-    if (p >= 0 && (model.empty() || model == b.model->id)) out.emplace_back(bi, k * b.np + size_t(p));
+    if (p >= 0 && (model.empty() || model == b.model->id))
+      out.emplace_back(bi, k * b.np + size_t(p));
   }
   return out;
 }
 
 // The same on the links of `layer` ("electrical": the lines) with both ends in `selected`
 // (a flag per bus): (edge block, parameter index) pairs.
-std::vector<std::pair<size_t, size_t>> EdgeParams(const Context& c, const std::vector<uint8_t>& selected,
+std::vector<std::pair<size_t, size_t>> EdgeParams(const Context& c,
+                                                  const std::vector<uint8_t>& selected,
                                                   const std::string& layer, const std::string& name,
                                                   const std::string& model) {
   std::vector<std::pair<size_t, size_t>> out;
@@ -45,7 +47,8 @@ std::vector<std::pair<size_t, size_t>> EdgeParams(const Context& c, const std::v
     const long p = assembly::ParamIndex(*e.model, name);
     if (e.layer != layer || p < 0 || (!model.empty() && model != e.model->id)) continue;
     for (size_t k = 0; k < e.count; ++k)
-      if (selected[e.from_bus[k]] && selected[e.to_bus[k]]) out.emplace_back(bi, k * e.np + size_t(p));
+      if (selected[e.from_bus[k]] && selected[e.to_bus[k]])
+        out.emplace_back(bi, k * e.np + size_t(p));
   }
   return out;
 }
@@ -81,11 +84,12 @@ ResolvedAxis::ResolvedAxis(const Axis& axis, size_t index, uint64_t seed, const 
           if (models.empty() && c.HasNode(b, layer)) models = c.NodeModel(b, layer);
         }
       for (const std::string& layer : axis_.layers)
-        links_ += EdgeParams(c, Flags(net.buses.size(), buses), layer, axis_.param, axis_.model)
-                      .size();
+        links_ +=
+            EdgeParams(c, Flags(net.buses.size(), buses), layer, axis_.param, axis_.model).size();
       if (found > 0 && links_ > 0)
-        throw Error(at + ": parameter '" + axis_.param + "' belongs to both nodes and links of "
-                         "the layers named: name one layer, or one model");
+        throw Error(at + ": parameter '" + axis_.param +
+                    "' belongs to both nodes and links of "
+                    "the layers named: name one layer, or one model");
       if (links_ > 0 && axis_.per_bus)
         throw Error(at + ": per_bus draws are for node parameters; '" + axis_.param +
                     "' is a link's");
@@ -101,8 +105,9 @@ ResolvedAxis::ResolvedAxis(const Axis& axis, size_t index, uint64_t seed, const 
       bool any = false;
       for (const assembly::NodeBlock& b : c.system().nodes()) any = any || IsLoad(b);
       if (!any)
-        throw Error(at + ": the base scenario has no load (a device with a power setpoint and "
-                         "no droop) to scale");
+        throw Error(at +
+                    ": the base scenario has no load (a device with a power setpoint and "
+                    "no droop) to scale");
       break;
     }
     case Kind::kPlace: {
@@ -112,7 +117,8 @@ ResolvedAxis::ResolvedAxis(const Axis& axis, size_t index, uint64_t seed, const 
                     std::to_string(buses_.size()) + " candidate buses ('" + axis_.among.text +
                     "')");
       bool used = false;
-      for (const NodeBlock& nb : base.scenario().nodes) used = used || nb.select.text == axis_.replace;
+      for (const NodeBlock& nb : base.scenario().nodes)
+        used = used || nb.select.text == axis_.replace;
       for (const LayerBlock& lb : base.scenario().layers)
         used = used || lb.select.text == axis_.replace;
       if (!used)
@@ -137,14 +143,14 @@ ResolvedAxis::ResolvedAxis(const Axis& axis, size_t index, uint64_t seed, const 
                     " [[event]] blocks, not " + std::to_string(axis_.event));
       for (double v : axis_.values)
         if (!(v >= 0 && v <= t_end))
-          throw Error(at + ": event time " + io::Num(v) + " is outside [0, t_end = " +
-                      io::Num(t_end) + "]");
+          throw Error(at + ": event time " + io::Num(v) +
+                      " is outside [0, t_end = " + io::Num(t_end) + "]");
       break;
     }
     case Kind::kContingency: {
       if (axis_.t > t_end || axis_.restore > t_end)
-        throw Error(at + ": the contingency's times must be within [0, t_end = " +
-                    io::Num(t_end) + "]");
+        throw Error(at + ": the contingency's times must be within [0, t_end = " + io::Num(t_end) +
+                    "]");
       if (axis_.element == "unit") {
         for (size_t b : SelectBuses(net, axis_.among, at))
           if (c.HasNode(b)) buses_.push_back(b);
@@ -274,9 +280,8 @@ void ResolvedAxis::Apply(size_t k, Context* context, double* last_event) const {
       if (links_ > 0) {  // one value for every link (a link has no bus of its own)
         const double v = Value(k, 0);
         for (const std::string& layer : axis_.layers)
-          for (const auto& [bi, p] :
-               EdgeParams(*context, Flags(net.buses.size(), buses), layer, axis_.param,
-                          axis_.model)) {
+          for (const auto& [bi, p] : EdgeParams(*context, Flags(net.buses.size(), buses), layer,
+                                                axis_.param, axis_.model)) {
             assembly::EdgeBlock& e = sys.edges()[bi];
             const double next = axis_.scale ? e.params[p] * v : v;
             assembly::CheckParam(e.model->params[p % e.np], next,

@@ -39,7 +39,7 @@ class ResolvedAxis {
   size_t index_;
   uint64_t seed_;
   size_t size_ = 0;
-  size_t links_ = 0;  // kParam: of the links (an edge parameter, such as a link's w)
+  size_t links_ = 0;              // kParam: of the links (an edge parameter, such as a link's w)
   std::vector<size_t> buses_;     // kPlace: the candidates; kContingency: the units
   std::vector<std::string> ids_;  // ... their ids
   std::vector<std::pair<std::string, std::string>> ends_;  // lines and links

@@ -11,8 +11,7 @@
 
 namespace kron::sweep {
 
-Metrics::Metrics(const Context& context, const MetricsSpec& spec, double last_event,
-                 double timeout)
+Metrics::Metrics(const Context& context, const MetricsSpec& spec, double last_event, double timeout)
     : context_(context),
       spec_(spec),
       last_event_(last_event),

@@ -89,8 +89,10 @@ class Reader : public io::TomlReader {
       const double f = Number(*from, "from"), e = Number(*to, "to");
       const double n = Number(*steps, "steps");
       if (!(n >= 1 && n <= 1e7 && n == std::floor(n)))
-        Fail(*steps, "'steps' (the intervals between from and to) must be a whole number ≥ 1, "
-                     "got " + io::Num(n));
+        Fail(*steps,
+             "'steps' (the intervals between from and to) must be a whole number ≥ 1, "
+             "got " +
+                 io::Num(n));
       for (size_t k = 0; k <= size_t(n); ++k)
         a->values.push_back(k == size_t(n) ? e : f + (e - f) * double(k) / n);
     }
@@ -121,8 +123,8 @@ class Reader : public io::TomlReader {
     } else if (name == "lognormal") {
       d.kind = Distribution::Kind::kLognormal, keys = {"mu", "sigma"};
     } else {
-      Fail(*kind, "'distribution' must be \"uniform\", \"normal\" or \"lognormal\", got \"" +
-                      name + "\"");
+      Fail(*kind,
+           "'distribution' must be \"uniform\", \"normal\" or \"lognormal\", got \"" + name + "\"");
     }
     bool has_a = false, has_b = false;
     for (auto&& [k, v] : t) {
@@ -159,8 +161,9 @@ class Reader : public io::TomlReader {
     int kinds = 0;
     for (const std::string& k : kKinds) kinds += t.contains(k);
     if (kinds != 1)
-      Fail(t, "[[vary]] needs exactly one of param = \"<name>\", load = \"scale\", place = <K>, "
-              "event = <index> or contingency = \"unit\" | \"line\" | \"link\"");
+      Fail(t,
+           "[[vary]] needs exactly one of param = \"<name>\", load = \"scale\", place = <K>, "
+           "event = <index> or contingency = \"unit\" | \"line\" | \"link\"");
     std::set<std::string> allowed = {"name"};
     if (const toml::node* v = t.get("param")) {
       a.kind = Axis::Kind::kParam;
@@ -202,16 +205,18 @@ class Reader : public io::TomlReader {
       const toml::node* among = t.get("among");
       const toml::node* replace = t.get("replace");
       if (!among || !replace)
-        Fail(t, "a placement needs among = <candidate buses> and replace = \"<selector>\" (the "
-                "selector of the base scenario's blocks that the placed buses take over)");
+        Fail(t,
+             "a placement needs among = <candidate buses> and replace = \"<selector>\" (the "
+             "selector of the base scenario's blocks that the placed buses take over)");
       a.among = ReadSelector(*among, "among");
       a.replace = Text(*replace, "replace");
       const toml::node* draws = t.get("draws");
       const toml::node* all = t.get("combinations");
       if (all) a.combinations = Flag(*all, "combinations");
       if (a.combinations == bool(draws))
-        Fail(t, "a placement needs either draws = <N> (random placements) or combinations = "
-                "true (every one)");
+        Fail(t,
+             "a placement needs either draws = <N> (random placements) or combinations = "
+             "true (every one)");
       if (draws) a.draws = Count(*draws, "draws");
     } else if (const toml::node* v = t.get("event")) {
       a.kind = Axis::Kind::kEventTime;
@@ -251,8 +256,9 @@ class Reader : public io::TomlReader {
         } else {
           const toml::array* list = among->as_array();
           if (!list || list->empty())
-            Fail(*among, "'among' of a " + a.element + " contingency is a list of bus pairs, "
-                         "such as [[\"701\", \"702\"]]");
+            Fail(*among, "'among' of a " + a.element +
+                             " contingency is a list of bus pairs, "
+                             "such as [[\"701\", \"702\"]]");
           for (const toml::node& p : *list) {
             const toml::array* pair = p.as_array();
             if (!pair || pair->size() != 2) Fail(p, "each entry of 'among' is a pair of bus ids");

@@ -27,10 +27,10 @@ namespace kron {
 /// What one case measured, from its recorded frequencies (the [record] buses' ω, as
 /// deviations from nominal, in Hz: f = ω / 2π) and from the state at every step.
 struct SweepMetrics {
-  double f_final_hz = 0;       ///< the mean recorded frequency at t_end
-  double f_nadir_hz = 0;       ///< the lowest recorded frequency ...
-  double t_nadir_s = 0;        ///< ... and when
-  double rocof_max_hz_s = 0;   ///< max |f(t) − f(t − W)| / W over the buses (W: rocof_window)
+  double f_final_hz = 0;      ///< the mean recorded frequency at t_end
+  double f_nadir_hz = 0;      ///< the lowest recorded frequency ...
+  double t_nadir_s = 0;       ///< ... and when
+  double rocof_max_hz_s = 0;  ///< max |f(t) − f(t − W)| / W over the buses (W: rocof_window)
   /// From the case's last event (or 0): how long until every recorded frequency stays
   /// within band_hz of its final value.
   double settling_time_s = 0;
@@ -38,7 +38,10 @@ struct SweepMetrics {
   double sharing_error_max = 0;  ///< max |u_i/D_i − u_j/D_j| at t_end, within each island
   double gamma_initial = 0;      ///< Γ at t = 0 (the feasibility test)
   long steps = 0;
-  double wall_s = 0;  ///< the case's wall time: the only column that differs between runs
+  /// Wall times, the only columns that differ between runs: the whole case (its context,
+  /// its changes, its run and its metrics), and of that the integration (Simulate's).
+  double wall_s = 0;
+  double simulate_s = 0;
 };
 
 /// A case's row: its index, its parameters (as the table writes them), its status
@@ -53,8 +56,8 @@ struct SweepRow {
 };
 
 struct SweepOptions {
-  int jobs = 1;               ///< threads, each running one case at a time in its own Context
-  double case_timeout = 0;    ///< s of wall time per case; 0: none
+  int jobs = 1;             ///< threads, each running one case at a time in its own Context
+  double case_timeout = 0;  ///< s of wall time per case; 0: none
 };
 
 class Sweep {
