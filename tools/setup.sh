@@ -9,7 +9,7 @@ packages=(
   coinor-libipopt-dev pkg-config
   python3 python3-matplotlib
   python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest
-  libopenmpi-dev openmpi-bin libhdf5-dev
+  libopenmpi-dev openmpi-bin libhdf5-dev python3-h5py
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -50,7 +50,8 @@ def test_the_table_is_the_command_lines_and_threads_change_nothing(tmp_path):
     sweep = os.path.join(IEEE37, "sweep.toml")
     subprocess.run([KRON, "sweep", sweep, "--out", str(tmp_path), "--quiet"], check=True,
                    capture_output=True)
-    cli = pandas.read_csv(tmp_path / "cases.csv", keep_default_na=False).set_index("case")
+    cli = pandas.read_csv(tmp_path / "cases.csv", keep_default_na=False,
+                          float_precision="round_trip").set_index("case")
     one = kron.sweep(sweep)
     two = kron.sweep(sweep, jobs=2)
     assert len(one) == 432 and (one["status"] == "ok").all()
@@ -64,3 +65,38 @@ def test_a_bad_sweep_is_a_kron_error_naming_its_line(tmp_path):
         kron.sweep({"format": "kron-sweep/1",
                     "scenario": os.path.join(IEEE37, "dapi.toml"),
                     "vary": [{"load": "scale", "values": []}]})
+
+
+def test_hdf5_holds_the_table_and_every_cases_rows(tmp_path):
+    h5py = pytest.importorskip("h5py")
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text(f"""format = "kron-sweep/1"
+scenario = "{os.path.join(IEEE37, 'dapi.toml')}"
+[[vary]]
+load = "scale"
+values = [0.8, 1.2]
+[[vary]]
+contingency = "unit"
+among = ["DG712", "DG799"]
+t = 1.0
+""")
+    run = subprocess.run([KRON, "sweep", str(sweep), "--out", str(tmp_path / "out"), "--jobs", "2",
+                          "--timeseries", "--quiet"], capture_output=True, text=True)
+    meta = json.load(open(tmp_path / "out" / "sweep.json"))
+    if not meta["hdf5_built_in"]:
+        assert run.returncode != 0 and "built without HDF5" in run.stderr
+        pytest.skip("kron built without HDF5")
+    assert run.returncode == 0, run.stderr
+    table = pandas.read_csv(tmp_path / "out" / "cases.csv", keep_default_na=False,
+                            float_precision="round_trip")
+    with h5py.File(tmp_path / "out" / "cases.h5") as f:
+        for column in ("case", "load", "f_nadir_hz", "steps"):
+            np.testing.assert_array_equal(f["table"][column][:], table[column].to_numpy(float))
+        assert [s.decode() for s in f["table"]["unit"][:]] == list(table["unit"])
+        subprocess.run([KRON, "sweep", str(sweep), "--case", "3", "--out", str(tmp_path / "c3")],
+                       check=True, capture_output=True)
+        alone = pandas.read_csv(tmp_path / "c3" / "timeseries.csv")
+        values = f["cases"]["3"]["values"]
+        assert list(values.attrs["columns"]) == list(alone.columns[1:])
+        np.testing.assert_allclose(f["cases"]["3"]["t"][:], alone["t"], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(values[:], alone.to_numpy()[:, 1:], rtol=1e-9, atol=1e-12)

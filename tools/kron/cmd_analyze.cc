@@ -43,12 +43,11 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
                 net.LineName(l).c_str(), a.dc.flows[l], a.dc.capacities[l], a.Loading(l),
                 s.theta[net.lines[l].from] - s.theta[net.lines[l].to]);
   }
-  std::printf("loading margin: every load × %.6f reaches Γ = 1 (binding line %s)\n",
-              a.margin.scale,
+  std::printf("loading margin: every load × %.6f reaches Γ = 1 (binding line %s)\n", a.margin.scale,
               a.margin.binding_line >= 0 ? net.LineName(a.margin.binding_line).c_str() : "-");
   if (a.share_min <= a.share_max)
-    std::printf("sharing P_e,i / P̄_i over the sources: %.6f … %.6f%s\n", a.share_min,
-                a.share_max, a.share_max - a.share_min < 1e-9 ? " (equal: Theorem 3.3)" : "");
+    std::printf("sharing P_e,i / P̄_i over the sources: %.6f … %.6f%s\n", a.share_min, a.share_max,
+                a.share_max - a.share_min < 1e-9 ? " (equal: Theorem 3.3)" : "");
   if (a.outside_limits.empty())
     std::printf("injection limits 0 ≤ P_e,i ≤ P̄_i: met at every source\n");
   else
@@ -62,11 +61,10 @@ int Analyze(const Common& c, const std::string& scenario, bool json) {
   if (ev.empty()) {
     std::printf("small-signal eigenvalues: not computed (%s)\n", a.eigenvalues_note.c_str());
   } else {
-    std::printf("small-signal eigenvalues (%s %zu, after %zu rotation zero%s): %s; rightmost",
-                a.eigenvalues_complete ? "Kron-reduced, all"
-                                       : "sparse shift-invert Arnoldi, the rightmost",
-                ev.size(), zeros, zeros == 1 ? "" : "s",
-                a.small_signal_stable ? "stable" : "NOT stable");
+    std::printf(
+        "small-signal eigenvalues (%s %zu, after %zu rotation zero%s): %s; rightmost",
+        a.eigenvalues_complete ? "Kron-reduced, all" : "sparse shift-invert Arnoldi, the rightmost",
+        ev.size(), zeros, zeros == 1 ? "" : "s", a.small_signal_stable ? "stable" : "NOT stable");
     for (size_t i = zeros; i < std::min(ev.size(), zeros + 5); ++i)
       std::printf(" %.6g%+.6gi", ev[i].real(), ev[i].imag());
     std::printf("\n");

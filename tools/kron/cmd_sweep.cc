@@ -14,30 +14,13 @@
 #include "kron/engine/error.h"
 #include "kron/engine/results.h"
 #include "kron/engine/sweep.h"
+#include "sweep_hdf5.h"
 #include "sweep_ranks.h"
 
 namespace kron::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The fields of a CSV line (SweepCsvRow's quoting).
-std::vector<std::string> CsvFields(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (size_t i = 0; i < line.size(); ++i) {
-    const char ch = line[i];
-    if (ch == '"' && quoted && i + 1 < line.size() && line[i + 1] == '"')
-      out.back() += '"', ++i;
-    else if (ch == '"')
-      quoted = !quoted;
-    else if (ch == ',' && !quoted)
-      out.emplace_back();
-    else
-      out.back() += ch;
-  }
-  return out;
-}
 
 // The rows of an earlier run of the same sweep in `dir`, by case index (complete lines
 // only: a sweep killed mid-row left its last line unfinished). Refuses a table that
@@ -69,7 +52,7 @@ std::map<size_t, std::string> ReadTable(const kron::Sweep& sweep, const std::str
         throw Error(table.string() + ":1: the header is not this sweep's columns");
       continue;
     }
-    const std::vector<std::string> fields = CsvFields(line);
+    const std::vector<std::string> fields = SweepCsvFields(line);
     char* end_of_index = nullptr;
     const unsigned long long index = std::strtoull(fields[0].c_str(), &end_of_index, 10);
     if (fields.size() != sweep.Columns().size() || fields[0].empty() || *end_of_index != '\0' ||
@@ -85,7 +68,7 @@ void WriteMeta(const kron::Sweep& sweep, const std::string& dir,
   std::map<std::string, size_t> status;
   const std::vector<std::string> columns = sweep.Columns();
   const size_t at = size_t(std::find(columns.begin(), columns.end(), "status") - columns.begin());
-  for (const auto& [index, line] : rows) ++status[CsvFields(line).at(at)];
+  for (const auto& [index, line] : rows) ++status[SweepCsvFields(line).at(at)];
   nlohmann::json j = {{"format", "kron-sweep-results/1"},
                       {"sweep", sweep.path()},
                       {"name", sweep.name()},
@@ -97,7 +80,8 @@ void WriteMeta(const kron::Sweep& sweep, const std::string& dir,
                       {"wall_s", wall},
                       {"ranks", ranks},
                       {"jobs", jobs},
-                      {"mpi_built_in", Ranks::BuiltIn()}};
+                      {"mpi_built_in", Ranks::BuiltIn()},
+                      {"hdf5_built_in", SweepHdf5::BuiltIn()}};
   std::ofstream(fs::path(dir) / "sweep.json") << j.dump(2) << "\n";
 }
 
@@ -145,9 +129,13 @@ int SweepCases(const Common& c, const SweepCommand& o) {
     }
     if (ranks.size() > 1 && o.jobs > 1)
       throw Error("--jobs is for one process; under mpirun, start one rank per core instead");
+    SweepOptions options;
+    options.jobs = o.jobs;
+    options.case_timeout = o.case_timeout;
+    options.series = o.timeseries;
     ranks.Barrier();
     if (ranks.rank() != 0) {
-      ranks.Run(*sweep, {}, {}, {});
+      ranks.Run(*sweep, {}, options, {});
       return 0;
     }
     const std::string dir = o.out.empty() ? "results/" + sweep->name() : o.out;
@@ -174,22 +162,24 @@ int SweepCases(const Common& c, const SweepCommand& o) {
     const auto start = std::chrono::steady_clock::now();
     auto last_note = start;
     size_t failed = 0, ran = 0;
-    SweepOptions options;
-    options.jobs = o.jobs;
-    options.case_timeout = o.case_timeout;
-    ranks.Run(*sweep, todo, options, [&](size_t index, const std::string& line) {
-      std::fprintf(f, "%s\n", line.c_str());
-      std::fflush(f);
-      rows[index] = line;
-      ++ran;
-      if (line.find(",ok,") == std::string::npos) ++failed;
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last_note > std::chrono::seconds(2) && !o.quiet) {
-        std::fprintf(stderr, "kron sweep: %zu of %zu cases, %zu not ok\n", ran, todo.size(),
-                     failed);
-        last_note = now;
-      }
-    });
+    std::unique_ptr<SweepHdf5> h5;
+    if (o.hdf5 || o.timeseries)
+      h5 = std::make_unique<SweepHdf5>((fs::path(dir) / "cases.h5").string(), *sweep, o.resume);
+    ranks.Run(*sweep, todo, options,
+              [&](size_t index, const std::string& line, const SweepSeries* series) {
+                if (h5 && series) h5->Series(index, *series);
+                std::fprintf(f, "%s\n", line.c_str());
+                std::fflush(f);
+                rows[index] = line;
+                ++ran;
+                if (line.find(",ok,") == std::string::npos) ++failed;
+                const auto now = std::chrono::steady_clock::now();
+                if (now - last_note > std::chrono::seconds(2) && !o.quiet) {
+                  std::fprintf(stderr, "kron sweep: %zu of %zu cases, %zu not ok\n", ran,
+                               todo.size(), failed);
+                  last_note = now;
+                }
+              });
     std::fclose(f);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -199,8 +189,10 @@ int SweepCases(const Common& c, const SweepCommand& o) {
     for (const auto& [index, line] : rows) std::fprintf(sorted, "%s\n", line.c_str());
     std::fclose(sorted);
     WriteMeta(*sweep, dir, rows, wall, ranks.size(), o.jobs);
-    std::printf("ran %zu cases in %.3f s (%.2f cases/s), %zu not ok; wrote %s and sweep.json\n",
-                ran, wall, wall > 0 ? double(ran) / wall : 0.0, failed, table.c_str());
+    if (h5) h5->Table(rows);
+    std::printf("ran %zu cases in %.3f s (%.2f cases/s), %zu not ok; wrote %s%s and sweep.json\n",
+                ran, wall, wall > 0 ? double(ran) / wall : 0.0, failed, table.c_str(),
+                h5 ? ", cases.h5" : "");
     return 0;
   } catch (const Error& e) {
     std::fprintf(stderr, "kron: error: %s\n", e.what());

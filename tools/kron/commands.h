@@ -52,6 +52,8 @@ struct SweepCommand {
   long case_index = -1;     // ≥ 0: this case alone, into a results folder
   double case_timeout = 0;  // s; 0: none
   bool resume = false;      // run only the cases the table in `out` lacks
+  bool hdf5 = false;        // also DIR/cases.h5: the table
+  bool timeseries = false;  // ... and every case's rows (implies hdf5)
   bool quiet = false;
 };
 int SweepCases(const Common& c, const SweepCommand& o);

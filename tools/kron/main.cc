@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
   steady->add_option("scenario", scenario, "scenario file (TOML)")->required();
   steady->add_flag("--json", json, "print JSON");
 
-  auto* analyze = app.add_subcommand("analyze", "Γ, loading margin, sharing, limits, eigenvalues, layer λ2");
+  auto* analyze =
+      app.add_subcommand("analyze", "Γ, loading margin, sharing, limits, eigenvalues, layer λ2");
   analyze->add_option("scenario", scenario, "scenario file (TOML)")->required();
   analyze->add_flag("--json", json, "print JSON");
 
@@ -61,8 +62,9 @@ int main(int argc, char** argv) {
   dispatch->add_flag("--json", dispatch_options.json, "print JSON");
   dispatch->add_option("--write", dispatch_options.write,
                        "write the scenario with D_i = β/α_i (or the setpoint design) here");
-  dispatch->add_option("--beta", dispatch_options.beta,
-                       "β of D_i = β/α_i (> 0; default: keep the sum of the units' D)")
+  dispatch
+      ->add_option("--beta", dispatch_options.beta,
+                   "β of D_i = β/α_i (> 0; default: keep the sum of the units' D)")
       ->check(CLI::PositiveNumber);
   dispatch->add_option("--setpoint", dispatch_options.setpoint,
                        "CSV bus,P_set: design D_i = β(P*_i − P_set,i) instead (Theorem 3.4)");
@@ -116,11 +118,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   sweep->add_option("--case", sweep_options.case_index, "run this case alone (its index)")
       ->check(CLI::NonNegativeNumber);
-  sweep->add_option("--case-timeout", sweep_options.case_timeout,
-                    "seconds of wall time a case may take (recorded as timeout past that)")
+  sweep
+      ->add_option("--case-timeout", sweep_options.case_timeout,
+                   "seconds of wall time a case may take (recorded as timeout past that)")
       ->check(CLI::PositiveNumber);
   sweep->add_flag("--resume", sweep_options.resume,
                   "run only the cases missing from the table in --out");
+  sweep->add_flag("--hdf5", sweep_options.hdf5, "also write the table to DIR/cases.h5");
+  sweep->add_flag("--timeseries", sweep_options.timeseries,
+                  "and every case's recorded rows, as /cases/<index> in DIR/cases.h5");
   sweep->add_flag("--quiet", sweep_options.quiet, "no progress lines");
 
   CLI11_PARSE(app, argc, argv);

@@ -23,7 +23,37 @@ bool Launched() {
     if (std::getenv(v)) return true;
   return false;
 }
-enum Tag { kAsk = 1, kCase = 2, kRow = 3 };
+enum Tag { kAsk = 1, kCase = 2, kRow = 3, kColumns = 4, kValues = 5 };
+
+// A row's series follows it: its column names (one per line), then t and the values.
+void SendSeries(const SweepSeries& s) {
+  std::string names;
+  for (const std::string& c : s.columns) names += c + "\n";
+  std::vector<double> data = s.t;
+  data.insert(data.end(), s.values.begin(), s.values.end());
+  MPI_Send(names.data(), int(names.size()), MPI_CHAR, 0, kColumns, MPI_COMM_WORLD);
+  MPI_Send(data.data(), int(data.size()), MPI_DOUBLE, 0, kValues, MPI_COMM_WORLD);
+}
+
+SweepSeries ReceiveSeries(int source) {
+  SweepSeries s;
+  MPI_Status status;
+  int n = 0;
+  MPI_Probe(source, kColumns, MPI_COMM_WORLD, &status);
+  MPI_Get_count(&status, MPI_CHAR, &n);
+  std::string names(size_t(n), '\0');
+  MPI_Recv(names.data(), n, MPI_CHAR, source, kColumns, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  for (size_t at = 0, end; (end = names.find('\n', at)) != std::string::npos; at = end + 1)
+    s.columns.push_back(names.substr(at, end - at));
+  MPI_Probe(source, kValues, MPI_COMM_WORLD, &status);
+  MPI_Get_count(&status, MPI_DOUBLE, &n);
+  std::vector<double> data(static_cast<size_t>(n));
+  MPI_Recv(data.data(), n, MPI_DOUBLE, source, kValues, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  const size_t rows = s.columns.empty() ? 0 : size_t(n) / (1 + s.columns.size());
+  s.t.assign(data.begin(), data.begin() + long(rows));
+  s.values.assign(data.begin() + long(rows), data.end());
+  return s;
+}
 #endif
 
 }  // namespace
@@ -68,10 +98,10 @@ void Ranks::Abort(int code) const {
 }
 
 void Ranks::Run(const kron::Sweep& sweep, const std::vector<size_t>& cases,
-                const SweepOptions& options,
-                const std::function<void(size_t, const std::string&)>& done) const {
+                const SweepOptions& options, const Done& done) const {
   if (size_ == 1) {
-    sweep.Run(cases, options, [&](const SweepRow& row) { done(row.index, SweepCsvRow(row)); });
+    sweep.Run(cases, options,
+              [&](const SweepRow& row) { done(row.index, SweepCsvRow(row), row.series.get()); });
     return;
   }
 #ifdef KRON_WITH_MPI
@@ -86,8 +116,10 @@ void Ranks::Run(const kron::Sweep& sweep, const std::vector<size_t>& cases,
       MPI_Recv(&index, 1, MPI_LONG, 0, kCase, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       if (index < 0) return;
       MPI_Send(nullptr, 0, MPI_CHAR, 0, kAsk, MPI_COMM_WORLD);
-      const std::string line = SweepCsvRow(sweep.Run(size_t(index), one));
+      const SweepRow row = sweep.Run(size_t(index), one);
+      const std::string line = SweepCsvRow(row);
       MPI_Send(line.data(), int(line.size()), MPI_CHAR, 0, kRow, MPI_COMM_WORLD);
+      if (one.series) SendSeries(row.series ? *row.series : SweepSeries());
     }
   }
   std::atomic<size_t> next{0};
@@ -98,7 +130,7 @@ void Ranks::Run(const kron::Sweep& sweep, const std::vector<size_t>& cases,
       const SweepRow row = sweep.Run(cases[i], one);
       const std::string line = SweepCsvRow(row);
       std::lock_guard<std::mutex> lock(done_mutex);
-      done(row.index, line);
+      done(row.index, line, row.series.get());
     }
   });
   int finished = 0;        // ranks told to stop
@@ -127,8 +159,10 @@ void Ranks::Run(const kron::Sweep& sweep, const std::vector<size_t>& cases,
       MPI_Recv(line.data(), n, MPI_CHAR, status.MPI_SOURCE, kRow, MPI_COMM_WORLD,
                MPI_STATUS_IGNORE);
       --outstanding;
+      SweepSeries series;
+      if (one.series) series = ReceiveSeries(status.MPI_SOURCE);
       std::lock_guard<std::mutex> lock(done_mutex);
-      done(size_t(std::stol(line)), line);
+      done(size_t(std::stol(line)), line, one.series ? &series : nullptr);
     }
   }
   local.join();

@@ -30,10 +30,12 @@ class Ranks {
   [[noreturn]] void Abort(int code) const;
 
   /// Rank 0: runs `cases` over every rank (and `options.jobs` threads on one rank) and
-  /// calls `done` with each row's index and CSV line, one call at a time. The other ranks:
-  /// run what rank 0 hands them, and return when it has no more.
+  /// calls `done` with each row's index, CSV line and (with options.series) recorded rows,
+  /// one call at a time. The other ranks: run what rank 0 hands them, and return when it
+  /// has no more.
+  using Done = std::function<void(size_t, const std::string&, const SweepSeries*)>;
   void Run(const kron::Sweep& sweep, const std::vector<size_t>& cases, const SweepOptions& options,
-           const std::function<void(size_t, const std::string&)>& done) const;
+           const Done& done) const;
 
  private:
   int rank_ = 0, size_ = 1;

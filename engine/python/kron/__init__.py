@@ -146,5 +146,6 @@ def sweep(file_or_dict, jobs=1, case_timeout=0.0, base_dir=None):
     axes = columns[1:columns.index("status")]
     table = pandas.read_csv(io.StringIO("\n".join([header] + rows) + "\n"),
                             dtype={"status": str, "error": str}, keep_default_na=False,
+                            float_precision="round_trip",
                             na_values={c: [""] for c in columns if c not in axes + ["status", "error"]})
     return table.set_index("case")

@@ -72,6 +72,20 @@ struct Sweep::Impl {
 
 namespace {
 
+// A case's recorded rows (SweepOptions::series).
+class SeriesRecorder : public Observer {
+ public:
+  void Start(const Study&, const RecordLayout& layout) override { s_->columns = layout.columns; }
+  void Row(double t, const std::vector<double>& values) override {
+    s_->t.push_back(t);
+    s_->values.insert(s_->values.end(), values.begin(), values.end());
+  }
+  std::shared_ptr<const SweepSeries> series() const { return s_; }
+
+ private:
+  std::shared_ptr<SweepSeries> s_ = std::make_shared<SweepSeries>();
+};
+
 std::string ReadText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream all;
@@ -199,7 +213,9 @@ SweepRow Sweep::Run(size_t index, const SweepOptions& options,
     for (size_t a = 0; a < m.axes.size(); ++a) m.axes[a].Apply(k[a], &context, &last_event);
     context.StartSupervisors();
     sweep::Metrics metrics(context, m.spec.metrics, last_event, options.case_timeout);
+    SeriesRecorder recorder;
     std::vector<Observer*> all = {&metrics};
+    if (options.series) all.push_back(&recorder), row.series = recorder.series();
     all.insert(all.end(), observers.begin(), observers.end());
     const SimulationResult r = Simulate(*study, context, all);
     row.has_metrics = true;
@@ -265,6 +281,23 @@ std::string SweepCsvRow(const SweepRow& row) {
   line += "," + (row.has_metrics ? std::to_string(m.steps) : std::string());
   line += "," + Num17(m.wall_s) + "," + (row.has_metrics ? Num17(m.simulate_s) : std::string());
   return line;
+}
+
+std::vector<std::string> SweepCsvFields(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (ch == '"' && quoted && i + 1 < line.size() && line[i + 1] == '"')
+      out.back() += '"', ++i;
+    else if (ch == '"')
+      quoted = !quoted;
+    else if (ch == ',' && !quoted)
+      out.emplace_back();
+    else
+      out.back() += ch;
+  }
+  return out;
 }
 
 }  // namespace kron

@@ -44,6 +44,13 @@ struct SweepMetrics {
   double simulate_s = 0;
 };
 
+/// A case's recorded rows, when SweepOptions::series asks for them: t, and values
+/// (t.size() × columns.size(), row-major) in the columns of its timeseries.csv.
+struct SweepSeries {
+  std::vector<std::string> columns;
+  std::vector<double> t, values;
+};
+
 /// A case's row: its index, its parameters (as the table writes them), its status
 /// ("ok", "failed" or "timeout") with the reason, and its metrics (when it ran).
 struct SweepRow {
@@ -53,11 +60,13 @@ struct SweepRow {
   std::string error;
   bool has_metrics = false;  ///< false when the case failed before its run started
   SweepMetrics metrics;
+  std::shared_ptr<const SweepSeries> series;  ///< with SweepOptions::series
 };
 
 struct SweepOptions {
   int jobs = 1;             ///< threads, each running one case at a time in its own Context
   double case_timeout = 0;  ///< s of wall time per case; 0: none
+  bool series = false;      ///< keep each case's recorded rows (SweepRow::series)
 };
 
 class Sweep {
@@ -106,6 +115,8 @@ class Sweep {
 /// that a table read back is bit-identical), without the newline.
 std::string SweepCsvHeader(const Sweep& sweep);
 std::string SweepCsvRow(const SweepRow& row);
+/// The fields of such a line, unquoted.
+std::vector<std::string> SweepCsvFields(const std::string& line);
 
 }  // namespace kron
 
