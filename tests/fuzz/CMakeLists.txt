@@ -1,7 +1,7 @@
 # libFuzzer harnesses of the readers (KRON_FUZZ=ON, clang): tools/fuzz.sh builds and runs
 # them from the seed corpus in tests/fuzz/corpus/<harness>.
 set(KRON_FUZZERS fuzz_network_json fuzz_network_m fuzz_network_dss fuzz_network_graphml
-                 fuzz_scenario fuzz_expression fuzz_setpoint fuzz_links fuzz_profile)
+                 fuzz_scenario fuzz_expression fuzz_setpoint fuzz_links fuzz_profile fuzz_sweep)
 foreach(f ${KRON_FUZZERS})
   add_executable(${f} ${f}.cc)
   target_link_libraries(${f} PRIVATE kron::engine)

@@ -88,10 +88,10 @@ class Reader : public io::TomlReader {
         Fail(*v, "'range' must be {from = <number>, to = <number>, steps = <intervals ≥ 1>}");
       const double f = Number(*from, "from"), e = Number(*to, "to");
       const double n = Number(*steps, "steps");
-      if (!(n >= 1 && n <= 1e7 && n == std::floor(n)))
+      if (!(n >= 1 && n <= 1e6 && n == std::floor(n)))
         Fail(*steps,
-             "'steps' (the intervals between from and to) must be a whole number ≥ 1, "
-             "got " +
+             "'steps' (the intervals between from and to) must be a whole number from 1 to "
+             "10^6, got " +
                  io::Num(n));
       for (size_t k = 0; k <= size_t(n); ++k)
         a->values.push_back(k == size_t(n) ? e : f + (e - f) * double(k) / n);
