@@ -20,8 +20,12 @@ fi
 cmp <(strip "$work/one") <(strip "$work/two") || { echo "sweep: --jobs 2 differs"; exit 1; }
 ranks="no MPI"
 if grep -q '"mpi_built_in": true' "$work/one/sweep.json"; then
-  # OpenMPI refuses root unless told; CI runs as root.
+  # OpenMPI refuses root unless told; CI runs as root. Under LeakSanitizer
+  # (tools/sanitize.sh) the ranks check memory errors but not leaks: OpenMPI keeps what its
+  # dlopened components allocate to the end, where LSan can no longer name them (the runs
+  # above check kron's own code for leaks, on the same cases).
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
+    ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" \
     mpirun --oversubscribe -n 2 "$kron" sweep "$sweep" --out "$work/mpi" --quiet > /dev/null
   cmp <(strip "$work/one") <(strip "$work/mpi") || { echo "sweep: 2 MPI ranks differ"; exit 1; }
   ranks="2 MPI ranks"

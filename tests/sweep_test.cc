@@ -177,7 +177,7 @@ TEST(Sweep, PlacementsMoveTheFrequencyWithTheirSetpoints) {
   EXPECT_EQ(s->CaseParams(5)[0], "727 730");
   const Totals tot = IeeeTotals(s->base());
   const Network& net = s->base().network();
-  for (const auto& [k, row] : RunAll(*s)) {
+  for (const auto& [k, row] : RunAll(*s, 2)) {  // two threads bind placements at once
     ASSERT_EQ(row.status, "ok") << row.error;
     double supplied = 0;
     for (const std::string& id : {row.params[0].substr(0, 3), row.params[0].substr(4)})

@@ -33,7 +33,7 @@ struct Sweep::Impl {
   size_t cases = 0;
   std::string fingerprint;
   // The studies of the placements met lately (bound once per distinct placement).
-  std::mutex studies_mutex;
+  std::mutex studies_mutex, build_mutex;
   std::list<std::pair<size_t, std::shared_ptr<const Study>>> studies;
 
   // The element of every axis in case `index`: the first axis varies slowest.
@@ -62,7 +62,11 @@ struct Sweep::Impl {
     }
     Scenario sc = base_scenario;
     axes[size_t(place_axis)].Place(placement, &sc);
-    std::shared_ptr<const Study> study = Study::Build(network, sc, *registry);
+    std::shared_ptr<const Study> study;
+    {
+      std::lock_guard<std::mutex> lock(build_mutex);  // plugins bind one study at a time
+      study = Study::Build(network, sc, *registry);
+    }
     std::lock_guard<std::mutex> lock(studies_mutex);
     studies.emplace_front(placement, study);
     if (studies.size() > 16) studies.pop_back();
