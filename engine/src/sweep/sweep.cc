@@ -3,6 +3,7 @@
 #include "kron/engine/sweep.h"
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -281,7 +282,7 @@ std::string SweepCsvRow(const SweepRow& row) {
   const bool ok = row.status == "ok";
   for (double v : {m.f_final_hz, m.f_nadir_hz, m.t_nadir_s, m.rocof_max_hz_s, m.settling_time_s,
                    m.line_loading_max, m.sharing_error_max, m.gamma_initial})
-    line += "," + (ok ? Num17(v) : std::string());
+    line += "," + (ok && std::isfinite(v) ? Num17(v) : std::string());  // NaN: empty
   line += "," + (row.has_metrics ? std::to_string(m.steps) : std::string());
   line += "," + Num17(m.wall_s) + "," + (row.has_metrics ? Num17(m.simulate_s) : std::string());
   return line;

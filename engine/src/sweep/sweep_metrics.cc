@@ -51,7 +51,11 @@ bool Metrics::Interrupted() const {
 void Metrics::FromRows(const std::vector<double>& t, const std::vector<std::vector<double>>& omega,
                        const MetricsSpec& spec, double last_event, SweepMetrics* out) {
   const double to_hz = 1.0 / (2.0 * M_PI);
-  if (t.empty() || omega[0].empty()) return;
+  if (t.empty() || omega[0].empty()) {  // nothing recorded: no frequency to measure
+    out->f_final_hz = out->f_nadir_hz = out->t_nadir_s = out->rocof_max_hz_s =
+        out->settling_time_s = std::nan("");
+    return;
+  }
   const size_t n = omega[0].size(), rows = t.size();
   const std::vector<double>& last = omega.back();
   double mean = 0;

@@ -25,7 +25,8 @@
 namespace kron {
 
 /// What one case measured, from its recorded frequencies (the [record] buses' ω, as
-/// deviations from nominal, in Hz: f = ω / 2π) and from the state at every step.
+/// deviations from nominal, in Hz: f = ω / 2π; NaN when it records no bus) and from the
+/// state at every step.
 struct SweepMetrics {
   double f_final_hz = 0;      ///< the mean recorded frequency at t_end
   double f_nadir_hz = 0;      ///< the lowest recorded frequency ...
