@@ -2,6 +2,7 @@ find_package(Boost 1.74 REQUIRED COMPONENTS graph)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(simdjson 3 REQUIRED)
 find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(KLU_LIBRARY klu REQUIRED)
 foreach(lib ida nvecserial sunmatrixsparse)
@@ -81,6 +82,7 @@ target_include_directories(kron_engine
 target_link_libraries(kron_engine
   PUBLIC kron::sdk
   PRIVATE Boost::headers Boost::graph Eigen3::Eigen nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
+          simdjson::simdjson
           PkgConfig::IPOPT ${SUNDIALS_LIBRARIES} ${KLU_LIBRARY} ${CMAKE_DL_LIBS})
 set_source_files_properties(src/solver/fast_vector_ops.cc PROPERTIES COMPILE_OPTIONS "-O3")
 # GCC 12 reports a use-after-free inside Eigen's aligned_free as Spectra inlines it (a

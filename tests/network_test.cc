@@ -1,6 +1,7 @@
 // Network reader, topology (Boost.Graph) and matrices (Eigen) against hand-computed
 // values on small examples.
 #include "kron/engine/network.h"
+#include "network/network_json.h"
 
 #include <Eigen/SparseCore>
 #include <unsupported/Eigen/SparseExtra>
@@ -204,3 +205,48 @@ TEST(Network, LoadShapesAreReadAndCheckedByName) {
 
 }  // namespace
 }  // namespace kron
+
+// simdjson is the reader's fast path only: on edge cases of numbers, ids, escapes,
+// duplicate keys, nesting, a BOM and trailing text it gives the reference parser's network
+// bit for bit, or its refusal word for word (tests/fuzz/fuzz_network_json.cc does the
+// same on the fuzzer's inputs).
+TEST(NetworkJson, SimdjsonReadsWhatTheReferenceParserReads) {
+  kron::test::TempDir dir;
+  const std::string head = R"({"format": "kron-network/1", "buses": [)";
+  const std::vector<std::string> bodies = {
+      R"({"id": "a", "p_load": -0, "q_load": -0.0, "rating": 0}]})",
+      R"({"id": "a", "p_load": 1e-400, "q_load": 4.9e-324, "rating": 1E400}]})",
+      R"({"id": 18446744073709551616, "p_load": 1}]})",
+      R"({"id": 123456789012345, "p_load": 99999999999999999999999}]})",
+      R"({"id": "a", "id": "b", "p_load": 0.1, "p_load": 0.2}]})",
+      R"({"id": "\u0061\u00e9", "x": {"deep": [1, [2, {"a": null}]]}}]})",
+      R"({"id": "a"}]} x)",
+      R"({"id": "a", "p_load": 0.30000000000000004441, "q_load": 2.2250738585072011e-308}]})",
+      R"({"id": "a", "p_load": true}]})",
+      R"({"id": "a", "E": 1.05}, {"id": "b"}], "lines": [{"from": "a", "to": "b", "x": 0.1, "z": 2}]})"};
+  for (const std::string& body : bodies) {
+    for (const std::string& text : {head + body, "\xEF\xBB\xBF" + head + body}) {
+      const std::string path = dir.File("n.json", text);
+      std::string fast, reference;
+      for (bool ref : {false, true}) {
+        std::string& out = ref ? reference : fast;
+        try {
+          const kron::Network n = kron::ReadNetworkJson(path, ref);
+          for (const kron::Bus& b : n.buses) {
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "%s %a %a %a;", b.id.c_str(), b.p_load, b.q_load,
+                          b.rating);
+            out += buf;
+            for (const auto& [k, v] : b.extra) out += k + "=" + std::to_string(v) + ";";
+          }
+          for (const kron::Line& l : n.lines)
+            out += std::to_string(l.from) + "-" + std::to_string(l.to) + std::to_string(l.x) +
+                   std::to_string(l.extra.size());
+        } catch (const kron::Error& e) {
+          out = std::string("refused: ") + e.what();
+        }
+      }
+      EXPECT_EQ(fast, reference) << text;
+    }
+  }
+}

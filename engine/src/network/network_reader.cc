@@ -1,10 +1,25 @@
-// Reads kron-network/1 JSON with nlohmann's SAX interface: a million-bus feeder is
-// streamed into the Network without building a JSON document in memory.
+// Reads kron-network/1 JSON. One class turns the document's events (keys, numbers,
+// strings, the starts and ends of objects and arrays) into the Network and makes every
+// check of the format; simdjson parses the document (with the SIMD kernels of the
+// machine it runs on) and a walk of it feeds the class, at several hundred MB/s. When
+// simdjson refuses the text, nlohmann's SAX parser feeds the same class from the start,
+// and its message (with the line) is the refusal: every input gets the answer of the
+// reference parser, only faster (tests/fuzz/fuzz_network_json.cc compares the two).
+#include "network_json.h"
+
+#include <fcntl.h>
+#include <simdjson.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
+#include <cstring>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 #include "../io/regular_file.h"
 #include "kron/engine/error.h"
@@ -14,42 +29,30 @@
 namespace kron {
 namespace {
 
-// Line number of a byte offset, for syntax errors.
-size_t LineOf(const std::string& path, size_t offset) {
-  std::ifstream in(path, std::ios::binary);
-  size_t line = 1;
-  char c;
-  for (size_t i = 0; i < offset && in.get(c); ++i)
-    if (c == '\n') ++line;
-  return line;
-}
-
-class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
+// The events of a kron-network/1 document into a Network, with every check of the format.
+class NetworkEvents {
  public:
-  NetworkSax(Network* net, const std::string& path) : net_(net), path_(path) {}
+  NetworkEvents(Network* net, const std::string& path) : net_(net), path_(path) {}
 
-  bool null() override { return Fail("null"); }
-  bool boolean(bool) override { return Fail("true/false"); }
-  bool number_integer(number_integer_t v) override { return Number(double(v)); }
-  bool number_unsigned(number_unsigned_t v) override { return Number(double(v)); }
-  bool number_float(number_float_t v, const string_t&) override { return Number(v); }
-  bool string(string_t& v) override {
+  bool Null() { return Fail("null"); }
+  bool Boolean() { return Fail("true/false"); }
+  bool String(std::string_view v) {
     if (depth_ == 1) {
       if (key_ == "format")
-        format_ = v;
+        format_.assign(v);
       else if (key_ == "name")
-        net_->name = v;
+        net_->name.assign(v);
     } else if (InElement()) {
       if (key_ == "id" && section_ == kBuses)
-        bus_.id = v, has_id_ = true;
+        bus_.id.assign(v), has_id_ = true;
       else if (key_ == "load_shape" && section_ == kBuses)
-        bus_shape_ = v;
+        bus_shape_.assign(v);
       else if (key_ == "name" && section_ == kShapes)
-        shape_.name = v;
+        shape_.name.assign(v);
       else if (key_ == "from" && section_ == kLines)
-        from_ = v;
+        from_.assign(v);
       else if (key_ == "to" && section_ == kLines)
-        to_ = v;
+        to_.assign(v);
       else if (key_ == "id" || key_ == "from" || key_ == "to" || !IsNumericKey())
         return true;
       else
@@ -57,78 +60,45 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
     }
     return true;
   }
-  bool binary(binary_t&) override { return Fail("binary"); }
-
-  bool start_object(std::size_t) override {
+  bool StartObject() {
     ++depth_;
     if (InElement()) StartElement();
     return true;  // nested objects deeper down are skipped
   }
-  bool end_object() override {
+  bool EndObject() {
     if (InElement()) EndElement();
     --depth_;
     return true;
   }
-  bool start_array(std::size_t) override {
+  // `count`: the array's length when the parser knows it (simdjson does), to size the
+  // network's arrays once.
+  bool StartArray(size_t count = 0) {
     ++depth_;
     if (depth_ == 2 && (section_ == kBuses || section_ == kLines || section_ == kShapes))
       in_array_ = true;
+    if (depth_ == 2 && section_ == kBuses) net_->buses.reserve(count), net_->bus_index.reserve(count);
+    if (depth_ == 2 && section_ == kLines) net_->lines.reserve(count);
     return true;
   }
-  bool end_array() override {
+  bool EndArray() {
     if (depth_ == 2) in_array_ = false;
     --depth_;
     return true;
   }
-  bool key(string_t& k) override {
+  bool Key(std::string_view k) {
     if (depth_ == 1) {
-      key_ = k;
+      key_.assign(k);
       section_ = k == "buses"         ? kBuses
                  : k == "lines"       ? kLines
                  : k == "load_shapes" ? kShapes
                                       : kOther;
     } else if (InElement()) {
-      key_ = k;
+      key_.assign(k);
     }
     return true;
   }
-  bool parse_error(std::size_t position, const std::string& token,
-                   const nlohmann::detail::exception& ex) override {
-    std::string what = ex.what();
-    if (auto p = what.find("]: "); p != std::string::npos) what = what.substr(p + 3);
-    throw Error(path_ + ":" + std::to_string(LineOf(path_, position)) +
-                ": JSON syntax error near '" + token + "': " + what);
-  }
 
   const std::string& format() const { return format_; }
-
- private:
-  enum Section { kNone, kBuses, kLines, kShapes, kOther };
-
-  bool InElement() const { return depth_ == 3 && in_array_; }
-  bool IsNumericKey() const {
-    return key_ == "p_load" || key_ == "q_load" || key_ == "rating" || key_ == "r" || key_ == "x";
-  }
-  // A value the format does not allow where it matters.
-  bool Fail(const char* what) {
-    if (depth_ == 1 && (key_ == "base_mva" || key_ == "base_kv" || key_ == "frequency_hz"))
-      throw Error(path_ + ": top level: '" + key_ + "' must be a number, got " + what);
-    if (InElement() && (IsNumericKey() || key_ == "id" || key_ == "from" || key_ == "to"))
-      throw Error(Where() + ": '" + key_ + "' must not be " + what);
-    return true;
-  }
-
-  std::string Where() const {
-    if (section_ == kShapes)
-      return path_ + ": load_shapes[" + std::to_string(net_->load_shapes.size()) + "]" +
-             (shape_.name.empty() ? "" : " ('" + shape_.name + "')");
-    const size_t i = section_ == kBuses ? net_->buses.size() : net_->lines.size();
-    std::string w =
-        path_ + ": " + (section_ == kBuses ? "buses[" : "lines[") + std::to_string(i) + "]";
-    if (section_ == kBuses && has_id_) w += " (bus '" + bus_.id + "')";
-    if (section_ == kLines && !from_.empty() && !to_.empty()) w += " (" + from_ + "–" + to_ + ")";
-    return w;
-  }
 
   bool Number(double v) {
     if (depth_ == 1) {
@@ -177,6 +147,34 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
         line_.extra.emplace_back(key_, v);
     }
     return true;
+  }
+
+ private:
+  enum Section { kNone, kBuses, kLines, kShapes, kOther };
+
+  bool InElement() const { return depth_ == 3 && in_array_; }
+  bool IsNumericKey() const {
+    return key_ == "p_load" || key_ == "q_load" || key_ == "rating" || key_ == "r" || key_ == "x";
+  }
+  // A value the format does not allow where it matters.
+  bool Fail(const char* what) {
+    if (depth_ == 1 && (key_ == "base_mva" || key_ == "base_kv" || key_ == "frequency_hz"))
+      throw Error(path_ + ": top level: '" + key_ + "' must be a number, got " + what);
+    if (InElement() && (IsNumericKey() || key_ == "id" || key_ == "from" || key_ == "to"))
+      throw Error(Where() + ": '" + key_ + "' must not be " + what);
+    return true;
+  }
+
+  std::string Where() const {
+    if (section_ == kShapes)
+      return path_ + ": load_shapes[" + std::to_string(net_->load_shapes.size()) + "]" +
+             (shape_.name.empty() ? "" : " ('" + shape_.name + "')");
+    const size_t i = section_ == kBuses ? net_->buses.size() : net_->lines.size();
+    std::string w =
+        path_ + ": " + (section_ == kBuses ? "buses[" : "lines[") + std::to_string(i) + "]";
+    if (section_ == kBuses && has_id_) w += " (bus '" + bus_.id + "')";
+    if (section_ == kLines && !from_.empty() && !to_.empty()) w += " (" + from_ + "–" + to_ + ")";
+    return w;
   }
 
   // A bus id written as a number: a whole number of at most 15 digits (exact in a double),
@@ -280,34 +278,173 @@ class NetworkSax : public nlohmann::json_sax<nlohmann::json> {
   bool has_id_ = false, has_x_ = false;
 };
 
+// nlohmann's SAX parser feeding the events: the reference, whose syntax errors name
+// their line.
+class ReferenceSax : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  ReferenceSax(NetworkEvents* events, const std::string& path, std::string_view text)
+      : e_(events), path_(path), text_(text) {}
+  bool null() override { return e_->Null(); }
+  bool boolean(bool) override { return e_->Boolean(); }
+  bool number_integer(number_integer_t v) override { return e_->Number(double(v)); }
+  bool number_unsigned(number_unsigned_t v) override { return e_->Number(double(v)); }
+  bool number_float(number_float_t v, const string_t&) override { return e_->Number(v); }
+  bool string(string_t& v) override { return e_->String(v); }
+  bool binary(binary_t&) override { return e_->Null(); }
+  bool start_object(std::size_t) override { return e_->StartObject(); }
+  bool end_object() override { return e_->EndObject(); }
+  bool start_array(std::size_t) override { return e_->StartArray(); }
+  bool end_array() override { return e_->EndArray(); }
+  bool key(string_t& k) override { return e_->Key(k); }
+  bool parse_error(std::size_t position, const std::string& token,
+                   const nlohmann::detail::exception& ex) override {
+    std::string what = ex.what();
+    if (auto p = what.find("]: "); p != std::string::npos) what = what.substr(p + 3);
+    const size_t line =
+        1 + size_t(std::count(text_.begin(), text_.begin() + long(std::min(position, text_.size())),
+                              '\n'));
+    throw Error(path_ + ":" + std::to_string(line) + ": JSON syntax error near '" + token +
+                "': " + what);
+  }
+
+ private:
+  NetworkEvents* e_;
+  const std::string& path_;
+  std::string_view text_;
+};
+
+// simdjson's document walked depth first, in document order.
+void Walk(simdjson::dom::element v, NetworkEvents& e) {
+  using simdjson::dom::element_type;
+  switch (v.type()) {
+    case element_type::OBJECT:
+      e.StartObject();
+      for (simdjson::dom::key_value_pair field : simdjson::dom::object(v)) {
+        e.Key(field.key);
+        Walk(field.value, e);
+      }
+      e.EndObject();
+      break;
+    case element_type::ARRAY: {
+      const simdjson::dom::array a(v);
+      e.StartArray(a.size());
+      for (simdjson::dom::element x : a) Walk(x, e);
+      e.EndArray();
+      break;
+    }
+    case element_type::STRING:
+      e.String(std::string_view(v));
+      break;
+    case element_type::INT64:
+      e.Number(double(int64_t(v)));
+      break;
+    case element_type::UINT64:
+      e.Number(double(uint64_t(v)));
+      break;
+    case element_type::DOUBLE:
+      e.Number(double(v));
+      break;
+    case element_type::BOOL:
+      e.Boolean();
+      break;
+    case element_type::NULL_VALUE:
+      e.Null();
+      break;
+  }
+}
+
+// A file's bytes, mapped (the page cache's pages, neither copied nor zeroed) when the
+// last page leaves simdjson the padding it reads past the end, else copied into a padded
+// buffer.
+class FileText {
+ public:
+  explicit FileText(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw Error(path + ": cannot open network file: " + std::strerror(errno));
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) {
+      ::close(fd);
+      throw Error(path + ": cannot open network file: " + std::strerror(errno));
+    }
+    size_ = size_t(st.st_size);
+    const size_t page = size_t(::sysconf(_SC_PAGESIZE));
+    const size_t mapped = (size_ + page - 1) / page * page;
+    if (size_ > 0 && mapped - size_ >= simdjson::SIMDJSON_PADDING) {
+      void* p = ::mmap(nullptr, mapped, PROT_READ, MAP_PRIVATE, fd, 0);
+      if (p != MAP_FAILED) map_ = p, mapped_ = mapped;
+    }
+    if (!map_) {
+      copy_ = simdjson::padded_string(size_);
+      size_t got = 0;
+      for (ssize_t n; got < size_ && (n = ::read(fd, copy_.data() + got, size_ - got)) > 0;)
+        got += size_t(n);
+      size_ = got;
+    }
+    ::close(fd);
+  }
+  ~FileText() {
+    if (map_) ::munmap(map_, mapped_);
+  }
+  FileText(const FileText&) = delete;
+  FileText& operator=(const FileText&) = delete;
+  const char* data() const { return map_ ? static_cast<const char*>(map_) : copy_.data(); }
+  size_t size() const { return size_; }
+
+ private:
+  void* map_ = nullptr;
+  size_t mapped_ = 0, size_ = 0;
+  simdjson::padded_string copy_;
+};
+
+// The events of `text` into `net`, by simdjson or by the reference parser.
+void Parse(const FileText& text, const std::string& path, bool reference, Network* net,
+           std::string* format) {
+  if (!reference) {
+    try {
+      NetworkEvents events(net, path);
+      simdjson::dom::parser parser;
+      Walk(parser.parse(reinterpret_cast<const uint8_t*>(text.data()), text.size(), false),
+           events);
+      *format = events.format();
+      return;
+    } catch (const simdjson::simdjson_error&) {
+      // Not JSON as simdjson reads it: the reference parser, from the start, says where.
+      const std::string source = net->source;
+      *net = Network{};
+      net->source = source;
+    }
+  }
+  // About 90 bytes per bus and per line in files written by kron.
+  net->buses.reserve(text.size() / 180);
+  net->lines.reserve(text.size() / 180);
+  net->bus_index.reserve(text.size() / 180);
+  NetworkEvents events(net, path);
+  ReferenceSax sax(&events, path, std::string_view(text.data(), text.size()));
+  nlohmann::json::sax_parse(text.data(), text.data() + text.size(), &sax);
+  *format = events.format();
+}
+
 }  // namespace
 
-Network ReadNetwork(const std::string& path) {
+Network ReadNetworkJson(const std::string& path, bool reference) {
   io::RequireRegularFile(path, "network file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open network file");
+  const FileText text(path);
   Network net;
   net.source = path;
-  NetworkSax sax(&net, path);
-  // Parse from memory (nlohmann's stream adapter reads one character at a time), read
-  // in one piece.
-  std::string text(static_cast<size_t>(std::filesystem::file_size(path)), '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  // About 90 bytes per bus and per line in files written by kron.
-  net.buses.reserve(text.size() / 180);
-  net.lines.reserve(text.size() / 180);
-  net.bus_index.reserve(text.size() / 180);
   // Buses must come before lines (the writer and docs/formats.md say so); a line
   // naming a bus not yet read is reported as an unknown bus.
-  nlohmann::json::sax_parse(text.begin(), text.end(), &sax);
-  if (sax.format() != "kron-network/1")
-    throw Error(path + ": 'format' must be \"kron-network/1\", got \"" + sax.format() + "\"");
+  std::string format;
+  Parse(text, path, reference, &net, &format);
+  if (format != "kron-network/1")
+    throw Error(path + ": 'format' must be \"kron-network/1\", got \"" + format + "\"");
   if (net.buses.empty()) throw Error(path + ": network has no buses");
   if (!(net.base_mva > 0)) throw Error(path + ": base_mva must be > 0");
   if (!(net.base_kv > 0)) throw Error(path + ": base_kv must be > 0");
   if (!(net.frequency_hz > 0)) throw Error(path + ": frequency_hz must be > 0");
   return net;
 }
+
+Network ReadNetwork(const std::string& path) { return ReadNetworkJson(path, false); }
 
 Network ReadAnyNetwork(const std::string& path, ImportReport* report) {
   io::RequireRegularFile(path, "network file");
