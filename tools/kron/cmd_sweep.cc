@@ -117,7 +117,7 @@ int OneCase(const kron::Sweep& sweep, const SweepCommand& o) {
 }  // namespace
 
 int SweepCases(const Common& c, const SweepCommand& o) {
-  Ranks ranks;
+  const Ranks ranks;  // refuses an mpirun launch when kron has no MPI
   try {
     PluginRegistry registry;
     RequirePlugins(registry, c);

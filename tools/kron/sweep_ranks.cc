@@ -3,6 +3,8 @@
 // pauses (OpenMPI's blocking calls spin, which would take the core the worker needs).
 #include "sweep_ranks.h"
 
+#include "kron/engine/error.h"
+
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -16,13 +18,14 @@
 namespace kron::cli {
 namespace {
 
-#ifdef KRON_WITH_MPI
 // Launched by mpirun (OpenMPI or another runtime that says so in the environment)?
 bool Launched() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
     if (std::getenv(v)) return true;
   return false;
 }
+
+#ifdef KRON_WITH_MPI
 enum Tag { kAsk = 1, kCase = 2, kRow = 3, kColumns = 4, kValues = 5 };
 
 // A row's series follows it: its column names (one per line), then t and the values.
@@ -59,7 +62,12 @@ SweepSeries ReceiveSeries(int source) {
 }  // namespace
 
 Ranks::Ranks() {
-#ifdef KRON_WITH_MPI
+#ifndef KRON_WITH_MPI
+  // Every copy mpirun started would run the whole sweep into the same files.
+  if (Launched())
+    throw Error("this kron was built without MPI (install libopenmpi-dev and build again): "
+                "start kron sweep without mpirun, with --jobs N for the cores of one machine");
+#else
   if (!Launched()) return;
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
