@@ -63,6 +63,16 @@ std::map<size_t, std::string> ReadTable(const kron::Sweep& sweep, const std::str
   return rows;
 }
 
+// The table anew: the header and `rows` in case order; the file stays open for more.
+FILE* WriteTable(const fs::path& table, const kron::Sweep& sweep,
+                 const std::map<size_t, std::string>& rows) {
+  FILE* f = std::fopen(table.c_str(), "wb");
+  if (!f) throw Error(table.string() + ": cannot write: " + std::strerror(errno));
+  std::fprintf(f, "%s\n", SweepCsvHeader(sweep).c_str());
+  for (const auto& [index, line] : rows) std::fprintf(f, "%s\n", line.c_str());
+  return f;
+}
+
 void WriteMeta(const kron::Sweep& sweep, const std::string& dir,
                const std::map<size_t, std::string>& rows, double wall, int ranks, int jobs) {
   std::map<std::string, size_t> status;
@@ -101,15 +111,10 @@ int OneCase(const kron::Sweep& sweep, const SweepCommand& o) {
     std::printf("  %-18s %s\n", columns[1 + k].c_str(), row.params[k].c_str());
   std::printf("  %-18s %s%s%s\n", "status", row.status.c_str(), row.error.empty() ? "" : ": ",
               row.error.c_str());
-  if (row.status == "ok") {
-    const SweepMetrics& m = row.metrics;
-    const double values[] = {m.f_final_hz,        m.f_nadir_hz,      m.t_nadir_s,
-                             m.rocof_max_hz_s,    m.settling_time_s, m.line_loading_max,
-                             m.sharing_error_max, m.gamma_initial};
-    for (size_t k = 0; k < 8; ++k)
-      std::printf("  %-18s %.10g\n", columns[3 + row.params.size() + k].c_str(), values[k]);
-    std::printf("  %-18s %ld\n", "steps", m.steps);
-  }
+  // The metrics as its row in the table has them (after case, the axes, status and error).
+  const std::vector<std::string> fields = SweepCsvFields(SweepCsvRow(row));
+  for (size_t k = 3 + row.params.size(); k < columns.size(); ++k)
+    if (!fields[k].empty()) std::printf("  %-18s %s\n", columns[k].c_str(), fields[k].c_str());
   std::printf("wrote %s (timeseries.csv, summary.json, case.csv)\n", out.c_str());
   return row.status == "ok" ? 0 : 1;
 }
@@ -150,10 +155,7 @@ int SweepCases(const Common& c, const SweepCommand& o) {
     // The rows kept (without a line a killed sweep left unfinished), then the new rows
     // appended as they come, so that a killed sweep resumes from them; the table is
     // rewritten in case order at the end.
-    FILE* f = std::fopen(table.c_str(), "wb");
-    if (!f) throw Error(table.string() + ": cannot write: " + std::strerror(errno));
-    std::fprintf(f, "%s\n", SweepCsvHeader(*sweep).c_str());
-    for (const auto& [index, line] : rows) std::fprintf(f, "%s\n", line.c_str());
+    FILE* f = WriteTable(table, *sweep, rows);
     std::fflush(f);
     WriteMeta(*sweep, dir, rows, 0, ranks.size(), o.jobs);
     std::printf("kron sweep: %s, %zu cases (%zu to run) on %d rank%s × %d job%s\n",
@@ -183,11 +185,7 @@ int SweepCases(const Common& c, const SweepCommand& o) {
     std::fclose(f);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    FILE* sorted = std::fopen(table.c_str(), "wb");
-    if (!sorted) throw Error(table.string() + ": cannot write: " + std::strerror(errno));
-    std::fprintf(sorted, "%s\n", SweepCsvHeader(*sweep).c_str());
-    for (const auto& [index, line] : rows) std::fprintf(sorted, "%s\n", line.c_str());
-    std::fclose(sorted);
+    std::fclose(WriteTable(table, *sweep, rows));
     WriteMeta(*sweep, dir, rows, wall, ranks.size(), o.jobs);
     if (h5) h5->Table(rows);
     std::printf("ran %zu cases in %.3f s (%.2f cases/s), %zu not ok; wrote %s%s and sweep.json\n",

@@ -6,7 +6,6 @@
 #include <toml++/toml.h>
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -107,9 +106,7 @@ class TomlReader {
         r.per_bus.emplace_back(std::string(id.str()), Number(v, key + "." + std::string(id.str())));
       r.expression = "{table of " + std::to_string(r.per_bus.size()) + " bus values}";
     } else if (auto v = n.value<double>()) {
-      char buf[40];
-      std::snprintf(buf, sizeof buf, "%.17g", *v);
-      r.expression = buf;
+      r.expression = Exact(*v);
       if (!std::isfinite(*v)) Fail(n, "parameter '" + key + "' must be finite");
     } else if (auto s = n.value<std::string>()) {
       r.expression = *s;

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../io/number.h"
 #include "../io/regular_file.h"
 #include "kron/engine/error.h"
 #include "kron/engine/simulation.h"
@@ -49,6 +50,13 @@ struct Sweep::Impl {
       if (!spec.zip) index /= axes[a].size();
     }
     return k;
+  }
+
+  // The axes' values at those elements, as the table writes them.
+  std::vector<std::string> Labels(const std::vector<size_t>& k) const {
+    std::vector<std::string> out;
+    for (size_t a = 0; a < k.size(); ++a) out.push_back(axes[a].Label(k[a]));
+    return out;
   }
 
   std::shared_ptr<const Study> StudyOf(size_t placement) {
@@ -104,12 +112,6 @@ std::string Digest(const std::string& text) {
   for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ull;
   char buf[20];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
-std::string Num17(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
 
@@ -196,10 +198,7 @@ std::vector<std::string> Sweep::Columns() const {
 }
 
 std::vector<std::string> Sweep::CaseParams(size_t index) const {
-  const std::vector<size_t> k = impl_->Elements(index);
-  std::vector<std::string> out;
-  for (size_t a = 0; a < k.size(); ++a) out.push_back(impl_->axes[a].Label(k[a]));
-  return out;
+  return impl_->Labels(impl_->Elements(index));
 }
 
 SweepRow Sweep::Run(size_t index, const SweepOptions& options,
@@ -207,8 +206,8 @@ SweepRow Sweep::Run(size_t index, const SweepOptions& options,
   Impl& m = *impl_;
   SweepRow row;
   row.index = index;
-  row.params = CaseParams(index);
   const std::vector<size_t> k = m.Elements(index);
+  row.params = m.Labels(k);
   const auto start = std::chrono::steady_clock::now();
   try {
     std::shared_ptr<const Study> study = m.StudyOf(m.place_axis < 0 ? 0 : k[size_t(m.place_axis)]);
@@ -228,8 +227,8 @@ SweepRow Sweep::Run(size_t index, const SweepOptions& options,
     row.metrics.simulate_s = r.stats.wall_s;
     row.status = r.ok ? "ok" : metrics.timed_out() ? "timeout" : "failed";
     if (metrics.timed_out())
-      row.error = "exceeded the case timeout of " + Num17(options.case_timeout) +
-                  " s at t = " + Num17(r.t_reached) + " s";
+      row.error = "exceeded the case timeout of " + io::Exact(options.case_timeout) +
+                  " s at t = " + io::Exact(r.t_reached) + " s";
     else
       row.error = r.error;
   } catch (const std::exception& e) {
@@ -282,9 +281,9 @@ std::string SweepCsvRow(const SweepRow& row) {
   const bool ok = row.status == "ok";
   for (double v : {m.f_final_hz, m.f_nadir_hz, m.t_nadir_s, m.rocof_max_hz_s, m.settling_time_s,
                    m.line_loading_max, m.sharing_error_max, m.gamma_initial})
-    line += "," + (ok && std::isfinite(v) ? Num17(v) : std::string());  // NaN: empty
+    line += "," + (ok && std::isfinite(v) ? io::Exact(v) : std::string());  // NaN: empty
   line += "," + (row.has_metrics ? std::to_string(m.steps) : std::string());
-  line += "," + Num17(m.wall_s) + "," + (row.has_metrics ? Num17(m.simulate_s) : std::string());
+  line += "," + io::Exact(m.wall_s) + "," + (row.has_metrics ? io::Exact(m.simulate_s) : std::string());
   return line;
 }
 

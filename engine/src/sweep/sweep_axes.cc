@@ -207,9 +207,7 @@ std::string ResolvedAxis::Label(size_t k) const {
     case Kind::kLoad:
     case Kind::kEventTime: {
       if (axis_.per_bus) return "draw " + std::to_string(k);
-      char buf[40];
-      std::snprintf(buf, sizeof buf, "%.17g", Value(k, 0));
-      return buf;
+      return io::Exact(Value(k, 0));
     }
     case Kind::kPlace: {
       std::string ids;
