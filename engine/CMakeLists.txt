@@ -51,13 +51,15 @@ add_library(kron_engine SHARED
   src/assembly/study.cc
   src/assembly/context.cc
   src/solver/klu_solver.cc
-  src/solver/klu_linear_solver.cc
+  src/solver/linear_solver.cc
+  src/solver/sparse_lu.cc
   src/solver/fast_vector_ops.cc
   src/solver/steady_state.cc
   src/solver/small_signal.cc
   src/solver/rightmost_eigenvalues.cc
   src/solver/dispatch.cc
   src/solver/droop_design.cc
+  src/solver/tree_elimination.cc
   src/solver/tree_ordering.cc
   src/solver/reference_angles.cc
   src/solver/simulation.cc

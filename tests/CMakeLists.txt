@@ -65,7 +65,8 @@ add_executable(kron_tests
   opendss_test.cc
   theory_dispatch_test.cc
   sdk_dual_test.cc
-  sweep_test.cc)
+  sweep_test.cc
+  tree_elimination_test.cc)
 target_include_directories(kron_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_SOURCE_DIR}/plugins)
 target_link_libraries(kron_tests PRIVATE kron::engine GTest::gtest_main Eigen3::Eigen)
 target_compile_definitions(kron_tests PRIVATE

@@ -69,6 +69,11 @@ TEST(ScenarioErrors, UnknownOrderingHasLine) {
       "format = \"kron-scenario/1\"\nnetwork = \"x.json\"\n[solver]\nordering = \"metis\"\n");
   ExpectError([&] { ReadScenario(p); },
               {"s.toml:4:", "'ordering' must be \"auto\", \"tree\" or \"amd\""});
+  const std::string q = dir.File(
+      "t.toml",
+      "format = \"kron-scenario/1\"\nnetwork = \"x.json\"\n[solver]\nlinear_solver = \"umfpack\"\n");
+  ExpectError([&] { ReadScenario(q); },
+              {"t.toml:4:", "'linear_solver' must be \"auto\" or \"klu\""});
 }
 
 TEST(ScenarioErrors, StepLogFlagMustBeABoolean) {

@@ -126,7 +126,10 @@ TEST(Simulation, OrderingChangesTheCostNotTheResult) {
   EXPECT_GT(std::abs(m.omega[0]), 1e-6);  // still restoring: the comparison is not of zeros
 }
 
-TEST(Simulation, TreeOrderingOnAMeshIsRefused) {
+// On a meshed network the tree order cuts one end of each line outside the spanning
+// forest and orders it last (tree_ordering.h): the cost changes, not the result. Cycles
+// that need more cut variables than the tree elimination takes are refused for "tree".
+TEST(Simulation, TreeOrderingOnAMeshCutsItsCycles) {
   TempDir dir;
   const std::string net = dir.File(
       "mesh.json",
@@ -135,14 +138,46 @@ TEST(Simulation, TreeOrderingOnAMeshIsRefused) {
   {"id": "C", "p_load": 1.2, "rating": 0}],
  "lines": [{"from": "A", "to": "C", "r": 0, "x": 0.5}, {"from": "B", "to": "C", "r": 0, "x": 0.5},
   {"from": "A", "to": "B", "r": 0, "x": 1.0}]})");
+  auto run = [&](const std::string& ordering) {
+    auto study = test::BuildStudy(test::DroopScenario(
+        dir, net, "rating", "0.5 * rating",
+        "[solver]\nt_end = 2\nordering = \"" + ordering +
+            "\"\n[[event]]\nt = 1\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.1\n"));
+    SimulationResult r = Simulate(*study);
+    EXPECT_TRUE(r.ok) << r.error;
+    return r;
+  };
+  const SimulationResult t = run("tree"), a = run("amd");
+  EXPECT_EQ(t.stats.linear_solver, "tree");
+  EXPECT_EQ(a.stats.linear_solver, "klu");
+  ASSERT_EQ(t.y.size(), a.y.size());
+  for (size_t k = 0; k < t.y.size(); ++k) EXPECT_NEAR(t.y[k], a.y[k], 1e-9);
+
+  // A ladder of 80 rungs: 79 independent cycles, 79 cut buses.
+  std::string buses, lines;
+  for (int i = 0; i < 80; ++i) {
+    const std::string a_id = "a" + std::to_string(i), b_id = "b" + std::to_string(i);
+    buses += std::string(i ? ", " : "") + "{\"id\": \"" + a_id +
+             "\", \"p_load\": 0, \"rating\": 1.0}, {\"id\": \"" + b_id +
+             "\", \"p_load\": 0.5, \"rating\": 0}";
+    lines += std::string(i ? ", " : "") + "{\"from\": \"" + a_id + "\", \"to\": \"" + b_id +
+             "\", \"r\": 0, \"x\": 0.1}";
+    if (i > 0)
+      for (const char* side : {"a", "b"})
+        lines += ", {\"from\": \"" + std::string(side) + std::to_string(i - 1) + "\", \"to\": \"" +
+                 side + std::to_string(i) + "\", \"r\": 0, \"x\": 0.1}";
+  }
+  const std::string ladder = dir.File("ladder.json", R"({"format": "kron-network/1", "buses": [)" +
+                                                         buses + "], \"lines\": [" + lines + "]}");
   const std::string p =
-      test::DroopScenario(dir, net, "rating", "0.5 * rating", "[solver]\nordering = \"tree\"\n");
+      test::DroopScenario(dir, ladder, "rating", "0.5 * rating", "[solver]\nordering = \"tree\"\n");
   test::ExpectError(
       [&] {
         auto study = test::BuildStudy(p);
         Simulate(*study);
       },
-      {"scenario.toml", "ordering = \"tree\" needs a radial network", "has a cycle"});
+      {"scenario.toml", "ordering = \"tree\" cuts the 79 independent cycles", "at 79 variables",
+       "more than the 64"});
 }
 
 // steps.csv has a row per integration step, and summary.json counts the same steps:

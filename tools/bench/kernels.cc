@@ -1,6 +1,7 @@
 // Benchmark of the engine's hot kernels on generated feeders: residual, Jacobian
-// (batched plugin calls plus scatter), one KLU refactorization and one solve, per
-// evaluation and per bus. Shows that each is linear in the number of buses.
+// (batched plugin calls plus scatter), one refactorization and one solve of the Newton
+// matrix by KLU and by the tree elimination, per evaluation and per bus. Shows that each
+// is linear in the number of buses.
 //
 //   build/bin/kron_bench_kernels [sizes...]      (default 10000 100000 1000000)
 #include <chrono>
@@ -15,7 +16,7 @@
 #include "kron/engine/plugin_registry.h"
 #include "kron/engine/scenario.h"
 #include "kron/engine/study.h"
-#include "solver/klu_solver.h"
+#include "solver/sparse_lu.h"
 #include "solver/tree_ordering.h"
 
 namespace {
@@ -39,8 +40,9 @@ int main(int argc, char** argv) {
   registry.LoadDefault();
   const auto dir = std::filesystem::temp_directory_path() / "kron_bench_kernels";
   std::filesystem::create_directories(dir);
-  std::printf("%9s %10s %10s %10s %10s %10s %10s   (ms per call; ns per bus in brackets)\n",
-              "buses", "build", "residual", "jacobian", "pattern", "refactor", "solve");
+  std::printf("%9s %10s %10s %10s %10s %12s %12s %12s %12s   (ms per call; ns per bus)\n", "buses",
+              "build", "residual", "jacobian", "pattern", "KLU refactor", "KLU solve",
+              "tree factor", "tree solve");
   for (size_t n : sizes) {
     kron::FeederSpec spec;
     spec.buses = n;
@@ -73,23 +75,27 @@ int main(int argc, char** argv) {
     std::vector<double> v(p.nnz(), 0.0);
     for (size_t q = 0; q < sys.dy().size(); ++q)
       if (p.slot[q] >= 0) v[p.slot[q]] += sys.dy()[q] + 100.0 * sys.dyp()[q];
-    kron::solver::KluSolver klu(p, kron::solver::EliminationOrder(*study));
-    klu.Factor(v.data());
-    const double refac = PerCall([&] { klu.Factor(v.data()); }, reps);
-    std::vector<double> b(r);
-    const double solve = PerCall(
-        [&] {
-          b = r;
-          klu.Solve(b.data());
-        },
-        reps);
+    std::vector<double> times;
+    for (const char* method : {"klu", "auto"}) {
+      kron::solver::SparseLu lu(p, kron::solver::EliminationOrder(*study), method);
+      lu.Factor(v.data());
+      times.push_back(PerCall([&] { lu.Factor(v.data()); }, reps));
+      std::vector<double> b(r);
+      times.push_back(PerCall(
+          [&] {
+            b = r;
+            lu.Solve(b.data());
+          },
+          reps));
+    }
     auto col = [&](double s) {
       char buf[40];
       std::snprintf(buf, sizeof buf, "%.2f [%.0f]", 1e3 * s, 1e9 * s / double(n));
       return std::string(buf);
     };
-    std::printf("%9zu %10s %10s %10s %10s %10s %10s\n", n, col(build).c_str(), col(res).c_str(),
-                col(jac).c_str(), col(pat).c_str(), col(refac).c_str(), col(solve).c_str());
+    std::printf("%9zu %10s %10s %10s %10s %12s %12s %12s %12s\n", n, col(build).c_str(),
+                col(res).c_str(), col(jac).c_str(), col(pat).c_str(), col(times[0]).c_str(),
+                col(times[1]).c_str(), col(times[2]).c_str(), col(times[3]).c_str());
   }
   std::filesystem::remove_all(dir);
   return 0;

@@ -186,6 +186,7 @@ std::string SummaryJson(const Study& study, const SimulationResult& r) {
                  {"unknowns", r.stats.unknowns},
                  {"jacobian_nonzeros", r.stats.jacobian_nonzeros},
                  {"factor_nonzeros", r.stats.factor_nonzeros},
+                 {"linear_solver", r.stats.linear_solver},
                  {"wall_s", r.stats.wall_s},
                  {"steady_s", r.stats.steady_s},
                  {"setup_s", r.stats.setup_s},

@@ -362,6 +362,10 @@ class Reader : public io::TomlReader {
         s->ordering = Text(v, key);
         if (s->ordering != "auto" && s->ordering != "tree" && s->ordering != "amd")
           Fail(v, "'ordering' must be \"auto\", \"tree\" or \"amd\"");
+      } else if (key == "linear_solver") {
+        s->linear_solver = Text(v, key);
+        if (s->linear_solver != "auto" && s->linear_solver != "klu")
+          Fail(v, "'linear_solver' must be \"auto\" or \"klu\"");
       } else
         Fail(v, "unknown key '" + key + "' in [solver]");
     }

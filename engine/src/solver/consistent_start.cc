@@ -10,8 +10,8 @@
 
 namespace kron::solver {
 ConsistentStart::ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern,
-                                 std::vector<int64_t> order)
-    : sys_(sys), pattern_(pattern), klu_(pattern, std::move(order)) {}
+                                 Elimination elimination, const std::string& method)
+    : sys_(sys), pattern_(pattern), lu_(pattern, std::move(elimination), method) {}
 
 int ConsistentStart::Solve(double t, double* y, double* yp) {
   const size_t n = sys_.size();
@@ -47,9 +47,9 @@ int ConsistentStart::Solve(double t, double* y, double* yp) {
       terms_[size_t(row[q])] += std::abs(dy[q] * y[col[q]]) + std::abs(dyp[q] * yp[col[q]]);
     }
     converged = std::max(converged, 64 * DBL_EPSILON * NormInf(terms_));
-    if (!klu_.Factor(values_.data())) break;
+    if (!lu_.Factor(values_.data())) break;
     dx_ = f_;
-    klu_.Solve(dx_.data());
+    lu_.Solve(dx_.data());
     // Damped: the step halved until the residual decreases.
     double lambda = 1.0, trial = HUGE_VAL;
     trial_y_.assign(y, y + n);

@@ -1,5 +1,5 @@
 // Consistent values after an event: with the differential variables held, Newton's
-// method (KLU, on the study's Jacobian pattern) solves F(t, y, y') = 0 for the algebraic
+// method (the sparse LU, on the study's Jacobian pattern) solves F(t, y, y') = 0 for the algebraic
 // variables and the derivatives of the differential ones, the problem IDACalcIC solves
 // with IDA_YA_YDP_INIT. Its convergence test is on the residual itself, independent of
 // the user's tolerances: IDACalcIC's weighted test sits at round-off when atol is tiny
@@ -13,15 +13,16 @@
 
 #include "../assembly/sparse_pattern.h"
 #include "../assembly/system.h"
-#include "klu_solver.h"
+#include "sparse_lu.h"
 
 namespace kron::solver {
 
 class ConsistentStart {
  public:
-  /// `order`: KLU's elimination order for `pattern` (empty: AMD).
+  /// `elimination` and `method`: the elimination order for `pattern` and the LU
+  /// (sparse_lu.h).
   ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern,
-                  std::vector<int64_t> order);
+                  Elimination elimination, const std::string& method);
   /// Updates the algebraic components of y and the differential components of y' in
   /// place. Throws Error naming the worst residual row when Newton does not reach
   /// ‖F‖∞ ≤ 1e-10 (the Jacobian singular, or no convergence in 50 damped steps).
@@ -30,7 +31,7 @@ class ConsistentStart {
  private:
   assembly::System& sys_;
   const assembly::SparsePattern& pattern_;
-  KluSolver klu_;
+  SparseLu lu_;
   std::vector<double> values_, f_, trial_y_, trial_yp_, ft_, dx_;
   std::vector<double> terms_;  // per row: Σ |∂F/∂y| |y| + |∂F/∂y'| |y'|, its round-off scale
 };

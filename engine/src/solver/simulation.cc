@@ -1,4 +1,5 @@
-// IDA (SUNDIALS) with KLU, through kron's linear-solver adapter, on the study's fixed pattern.
+// IDA (SUNDIALS) with kron's sparse LU (the tree elimination or KLU) on the study's fixed
+// pattern, through kron's linear-solver adapter.
 #include "kron/engine/simulation.h"
 
 #include <ida/ida.h>
@@ -29,9 +30,8 @@
 #include "../io/number.h"
 #include "consistent_start.h"
 #include "fast_vector_ops.h"
-#include "klu_linear_solver.h"
-#include "klu_solver.h"
 #include "kron/engine/error.h"
+#include "linear_solver.h"
 #include "recording.h"
 #include "reference_angles.h"
 #include "tree_ordering.h"
@@ -551,9 +551,10 @@ SimulationResult Simulate(const Study& study, Context& context,
                                    sys.channels().MaxStep());
   if (max_step < HUGE_VAL) Check(IDASetMaxStep(ida.mem, max_step), "max step", c);
   ida.A = SUNSparseMatrix(long(n), long(n), std::max<long>(1, c.pattern.nnz()), CSC_MAT, ida.ctx);
-  solver::KluSolver klu(c.pattern, solver::EliminationOrder(study));  // analyzed once per run
-  ida.ls = solver::MakeKluLinearSolver(&klu, ida.ctx);
-  if (!ida.A || !ida.ls) throw Error("could not create the KLU linear solver");
+  solver::SparseLu lu(c.pattern, solver::EliminationOrder(study),
+                      sc.solver.linear_solver);  // planned once per run
+  ida.ls = solver::MakeLinearSolver(&lu, ida.ctx);
+  if (!ida.A || !ida.ls) throw Error("could not create the linear solver");
   Check(IDASetLinearSolver(ida.mem, ida.ls, ida.A), "linear solver", c);
   Check(IDASetJacFn(ida.mem, &JacobianFn), "Jacobian", c);
 
@@ -640,7 +641,8 @@ SimulationResult Simulate(const Study& study, Context& context,
         res.stats.convergence_failures = carried.convergence_failures + v;
     res.stats.unknowns = long(n);
     res.stats.jacobian_nonzeros = c.pattern.nnz();
-    res.stats.factor_nonzeros = klu.FactorNonzeros();
+    res.stats.factor_nonzeros = lu.FactorNonzeros();
+    res.stats.linear_solver = lu.method();
   };
 
   // The links' channels from the start (history, what each end has heard).
@@ -660,8 +662,8 @@ SimulationResult Simulate(const Study& study, Context& context,
   // round-off under tight tolerances (atol 1e-14).
   auto reinitialize = [&](const std::string& applied) {
     if (!reinit)
-      reinit = std::make_unique<solver::ConsistentStart>(sys, study.pattern(),
-                                                         solver::EliminationOrder(study));
+      reinit = std::make_unique<solver::ConsistentStart>(
+          sys, study.pattern(), solver::EliminationOrder(study), sc.solver.linear_solver);
     try {
       reinit->Solve(t, y, yp);
     } catch (const Error& e) {

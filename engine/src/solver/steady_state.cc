@@ -7,10 +7,10 @@
 #include "../assembly/sparse_pattern.h"
 #include "../assembly/system.h"
 #include "../io/number.h"
-#include "klu_solver.h"
 #include "kron/engine/error.h"
 #include "norm.h"
 #include "reference_angles.h"
+#include "sparse_lu.h"
 #include "tree_ordering.h"
 
 namespace kron {
@@ -73,6 +73,10 @@ class ShiftedSystem {
   void set_time(double t) { t_ = t; }
   const assembly::SparsePattern& pattern() const { return pattern_; }
   const std::vector<double>& values() const { return values_; }
+  /// Each island's reference angle. With ω_sync in the tree elimination's border they
+  /// go there too: without its reference row an island's angles are defined only up to
+  /// a rotation, and the tree's last pivot would be zero.
+  const std::vector<long>& reference_angles() const { return ref_var_; }
 
   const std::vector<double>& Derivatives(const double* x) {
     for (size_t v = 0; v < n_; ++v) yp_[v] = sys_.angle()[v] ? x[n_ + island_of_var_[v]] : 0.0;
@@ -125,7 +129,7 @@ class ShiftedSystem {
 };
 
 // Damped Newton: x ← x − λ J⁻¹F with λ halved until ‖F‖∞ decreases.
-int Newton(ShiftedSystem& s, solver::KluSolver& klu, std::vector<double>& x, const char* what) {
+int Newton(ShiftedSystem& s, solver::SparseLu& lu, std::vector<double>& x, const char* what) {
   const size_t n = s.size();
   auto& [f, dx, trial, ft] = s.workspace();
   f.resize(n), dx.resize(n), trial.resize(n), ft.resize(n);
@@ -134,13 +138,13 @@ int Newton(ShiftedSystem& s, solver::KluSolver& klu, std::vector<double>& x, con
   for (int it = 0; it < 50; ++it) {
     if (norm < 1e-11) return it;
     s.Jacobian(x.data());
-    if (!klu.Factor(s.values().data()))
+    if (!lu.Factor(s.values().data()))
       throw NonUniqueSteadyState(std::string(what) +
                                  ": the shifted system is singular, so the synchronized state is "
                                  "not unique (a family of equilibria, as under integral control "
                                  "without leak, Lemma 4.1)");
     dx = f;
-    klu.Solve(dx.data());
+    lu.Solve(dx.data());
     double lambda = 1.0, tnorm = HUGE_VAL;
     for (int half = 0; half < 30; ++half, lambda *= 0.5) {
       for (size_t i = 0; i < n; ++i) trial[i] = x[i] - lambda * dx[i];
@@ -177,8 +181,8 @@ namespace {
 
 // Step 1: solve the DC network from the nominal state; leaves the DC solution in x and
 // the DC line flows in *flow.
-void DcSolve(Context& context, ShiftedSystem& shifted, solver::KluSolver& klu,
-             std::vector<double>& x, std::vector<double>* flow, int* iterations) {
+void DcSolve(Context& context, ShiftedSystem& shifted, solver::SparseLu& lu, std::vector<double>& x,
+             std::vector<double>* flow, int* iterations) {
   assembly::System& sys = context.system();
   const Network& net = context.network();
   shifted.RequireDroop();
@@ -186,7 +190,7 @@ void DcSolve(Context& context, ShiftedSystem& shifted, solver::KluSolver& klu,
   std::copy(sys.nominal_state().begin(), sys.nominal_state().end(), x.begin());
   sys.set_linear_edges(true);
   try {
-    *iterations += Newton(shifted, klu, x, "steady state (DC network)");
+    *iterations += Newton(shifted, lu, x, "steady state (DC network)");
   } catch (...) {
     sys.set_linear_edges(false);
     throw;
@@ -197,9 +201,9 @@ void DcSolve(Context& context, ShiftedSystem& shifted, solver::KluSolver& klu,
 }
 
 // Steps 1 and 2: the DC solve, then the test Γ < 1.
-Feasibility DcFeasibility(Context& context, ShiftedSystem& shifted, solver::KluSolver& klu,
+Feasibility DcFeasibility(Context& context, ShiftedSystem& shifted, solver::SparseLu& lu,
                           std::vector<double>& x, std::vector<double>* flow, int* iterations) {
-  DcSolve(context, shifted, klu, x, flow, iterations);
+  DcSolve(context, shifted, lu, x, flow, iterations);
   const assembly::System& sys = context.system();
 
   // Γ = max |ξ_ij| / a_ij (Theorem 3.2).
@@ -228,12 +232,15 @@ Feasibility DcFeasibility(Context& context, ShiftedSystem& shifted, solver::KluS
 struct SteadySolver::Impl {
   Context& context;
   ShiftedSystem shifted;
-  solver::KluSolver klu;  // one symbolic analysis for every solve
+  solver::SparseLu lu;  // planned once for every solve
   std::vector<double> x, flow;
   explicit Impl(Context& s)
       : context(s),
         shifted(s),
-        klu(shifted.pattern(), solver::EliminationOrder(s.study(), shifted.size() - s.size())),
+        lu(shifted.pattern(),
+           solver::EliminationOrder(s.study(), shifted.size() - s.size(),
+                                    shifted.reference_angles()),
+           s.study().scenario().solver.linear_solver),
         x(shifted.size()) {}
 };
 
@@ -244,14 +251,14 @@ Feasibility SteadySolver::Check(double t) {
   Impl& m = *impl_;
   m.shifted.set_time(t);
   int iterations = 0;
-  return DcFeasibility(m.context, m.shifted, m.klu, m.x, &m.flow, &iterations);
+  return DcFeasibility(m.context, m.shifted, m.lu, m.x, &m.flow, &iterations);
 }
 
 SteadySolver::DcNetwork SteadySolver::Dc(double t) {
   Impl& m = *impl_;
   m.shifted.set_time(t);
   int iterations = 0;
-  DcSolve(m.context, m.shifted, m.klu, m.x, &m.flow, &iterations);
+  DcSolve(m.context, m.shifted, m.lu, m.x, &m.flow, &iterations);
   const Network& net = m.context.network();
   DcNetwork dc;
   dc.flows = m.flow;
@@ -316,9 +323,9 @@ SteadyState SteadySolver::Solve(double t) {
   const size_t n = sys.size();
   std::vector<double>& x = m.x;
   const std::vector<double>& flow = m.flow;
-  solver::KluSolver& klu = m.klu;
+  solver::SparseLu& lu = m.lu;
   SteadyState out;
-  out.feasibility = DcFeasibility(context, shifted, klu, x, &m.flow, &out.newton_iterations);
+  out.feasibility = DcFeasibility(context, shifted, lu, x, &m.flow, &out.newton_iterations);
   const std::vector<double> a = sys.LineSlopes();
 
   // 3. On a tree, the angles in closed form: θ_i − θ_j = arcsin(ξ_ij / a_ij).
@@ -332,7 +339,7 @@ SteadyState SteadySolver::Solve(double t) {
       x[pot[b]] = line.to == b ? x[pot[line.from]] - d : x[pot[line.to]] + d;
     }
   }
-  out.newton_iterations += Newton(shifted, klu, x, "steady state");
+  out.newton_iterations += Newton(shifted, lu, x, "steady state");
 
   // Results.
   std::vector<double> f(shifted.size());

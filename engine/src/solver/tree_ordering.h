@@ -1,17 +1,22 @@
-// The elimination order KLU factors the Jacobian in, from [solver] ordering.
+// The elimination order the sparse LU factors the Jacobian in, from [solver] ordering.
 //
 // On a tree, eliminating every bus after all of its descendants creates no fill: when a
 // bus is eliminated its only remaining neighbour is its parent. kron uses the depth-first
-// postorder, which also eliminates each subtree whole before the next sibling's, in the
-// order the variables are laid out in memory. Handing this order to KLU saves its AMD
-// ordering (the largest part of the symbolic analysis on big feeders), and the factors
-// keep the feeder's locality.
+// postorder of the feeder's spanning forest, which also eliminates each subtree whole
+// before the next sibling's, close to the order the variables are laid out in memory
+// (depth-first preorder). The tree elimination (tree_elimination.h) factors in this order
+// directly, and KLU, given it, saves its AMD ordering and keeps the feeder's locality.
 //
-// A communication layer adds cycles: a ring or path over the inverters in depth-first
-// order, added to the tree, closes a cycle through the feeder between each two
-// consecutive inverters, and no order is fill-free any more. There the tree order fills
-// 1.4x what AMD does (10^5 buses: 0.99 against 0.87 million factor entries), so
-// "auto" keeps AMD for studies with a layer and for meshed networks.
+// A meshed network with few cycles keeps most of this: one end of each line outside the
+// spanning forest (the breadth-first one of the topology) is cut out and ordered last,
+// with its variables in the border, and what is left is a forest again. With more
+// border variables than the tree elimination takes, "auto" leaves the order to AMD.
+//
+// A communication layer adds cycles of another kind: a ring or path over the inverters
+// in depth-first order, added to the tree, closes a cycle through the feeder between each
+// two consecutive inverters, and no order is fill-free any more. There the tree order
+// fills 1.4x what AMD does (10^5 buses: 0.99 against 0.87 million factor entries), so
+// "auto" keeps AMD for studies with a layer.
 #ifndef KRON_ENGINE_SRC_SOLVER_TREE_ORDERING_H_
 #define KRON_ENGINE_SRC_SOLVER_TREE_ORDERING_H_
 
@@ -22,12 +27,20 @@
 
 namespace kron::solver {
 
-/// The variables of `study` in depth-first postorder of their buses (the variables of a
-/// bus together, in their own order), followed by `extra` trailing unknowns (n, n+1, ...),
-/// when the scenario's [solver] ordering asks for it ("tree", or "auto" on a radial
-/// network without communication layers); empty for KLU's AMD. Throws for "tree" on a
-/// meshed network.
-std::vector<int64_t> EliminationOrder(const Study& study, size_t extra = 0);
+struct Elimination {
+  std::vector<int64_t> order;  ///< order[k]: the unknown eliminated k-th; empty: AMD
+  size_t border = 0;           ///< the last `border` of them: cut buses' and trailing ones
+};
+
+/// The variables of `study` in depth-first postorder of their buses in the spanning
+/// forest (the variables of a bus together, in their own order), then in the border those
+/// of the buses cut out of the cycles, the variables `last` and `extra` trailing unknowns
+/// (n, n+1, ...), when the scenario's [solver] ordering asks for it ("tree", or "auto" on
+/// a network without communication layers whose border fits the tree elimination); no
+/// order for AMD. Throws for "tree" on a network whose cycles need more than
+/// TreeElimination::kMaxBorder border variables.
+Elimination EliminationOrder(const Study& study, size_t extra = 0,
+                             const std::vector<long>& last = {});
 
 }  // namespace kron::solver
 

@@ -152,6 +152,9 @@ struct SolverOptions {
   /// KLU's elimination order: "auto" (the fill-free tree order on a radial network
   /// without communication layers, AMD otherwise), "tree" (also with layers) or "amd".
   std::string ordering = "auto";
+  /// The Newton matrix's LU: "auto" (the tree elimination where the pattern is a forest
+  /// in that order, KLU otherwise) or "klu" (always KLU).
+  std::string linear_solver = "auto";
 };
 
 struct RecordOptions {

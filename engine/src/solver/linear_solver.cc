@@ -1,4 +1,4 @@
-#include "klu_linear_solver.h"
+#include "linear_solver.h"
 
 #include <nvector/nvector_serial.h>
 #include <sunmatrix/sunmatrix_sparse.h>
@@ -8,20 +8,20 @@
 namespace kron::solver {
 namespace {
 
-KluSolver* Klu(SUNLinearSolver s) { return static_cast<KluSolver*>(s->content); }
+SparseLu* Lu(SUNLinearSolver s) { return static_cast<SparseLu*>(s->content); }
 
 SUNLinearSolver_Type GetType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
 SUNLinearSolver_ID GetId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
 
 int Setup(SUNLinearSolver s, SUNMatrix a) {
-  return Klu(s)->Factor(SUNSparseMatrix_Data(a)) ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
+  return Lu(s)->Factor(SUNSparseMatrix_Data(a)) ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
 }
 
 int Solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
   const sunindextype n = N_VGetLength(b);
   double* xd = N_VGetArrayPointer(x);
   std::memcpy(xd, N_VGetArrayPointer(b), sizeof(double) * size_t(n));
-  Klu(s)->Solve(xd);
+  Lu(s)->Solve(xd);
   return SUNLS_SUCCESS;
 }
 
@@ -32,10 +32,10 @@ int Free(SUNLinearSolver s) {
 
 }  // namespace
 
-SUNLinearSolver MakeKluLinearSolver(KluSolver* klu, SUNContext ctx) {
+SUNLinearSolver MakeLinearSolver(SparseLu* lu, SUNContext ctx) {
   SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
   if (!s) return nullptr;
-  s->content = klu;
+  s->content = lu;
   s->ops->gettype = &GetType;
   s->ops->getid = &GetId;
   s->ops->setup = &Setup;

@@ -1,0 +1,37 @@
+#include "sparse_lu.h"
+
+#include "klu_solver.h"
+#include "tree_elimination.h"
+
+namespace kron::solver {
+
+SparseLu::SparseLu(const assembly::SparsePattern& pattern, Elimination elimination,
+                   const std::string& method)
+    : pattern_(pattern), order_(std::move(elimination.order)) {
+  if (method != "klu") tree_ = TreeElimination::Plan(pattern_, order_, elimination.border);
+  if (!tree_) klu_ = std::make_unique<KluSolver>(pattern_, order_);
+}
+
+SparseLu::~SparseLu() = default;
+
+bool SparseLu::Factor(const double* values) {
+  if (tree_) {
+    if (tree_->Factor(values)) return true;
+    tree_.reset();
+    klu_ = std::make_unique<KluSolver>(pattern_, order_);
+  }
+  return klu_->Factor(values);
+}
+
+void SparseLu::Solve(double* b) {
+  if (tree_)
+    tree_->Solve(b);
+  else
+    klu_->Solve(b);
+}
+
+long SparseLu::FactorNonzeros() const {
+  return tree_ ? tree_->FactorNonzeros() : klu_->FactorNonzeros();
+}
+
+}  // namespace kron::solver

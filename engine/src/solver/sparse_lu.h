@@ -1,0 +1,54 @@
+// The sparse LU every Newton iteration of kron factors with: the tree elimination
+// (tree_elimination.h) where the pattern is a forest in the given elimination order,
+// KLU otherwise. The pattern and the order are fixed for the solver's life; the values
+// change at each Factor.
+//
+// When the tree elimination meets a pivot KLU would not take, KLU (analyzed for the same
+// order, with its partial pivoting) takes over the matrix for the rest of the solver's
+// life, so a run never depends on an unpivoted factorization it could not trust.
+#ifndef KRON_ENGINE_SRC_SOLVER_SPARSE_LU_H_
+#define KRON_ENGINE_SRC_SOLVER_SPARSE_LU_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "../assembly/sparse_pattern.h"
+#include "tree_ordering.h"
+
+namespace kron::solver {
+
+class KluSolver;
+class TreeElimination;
+
+class SparseLu {
+ public:
+  /// `elimination`: the order (rows and columns alike; empty: KLU's AMD) and its border.
+  /// `method`: "auto" (the tree elimination where it applies) or "klu" ([solver]
+  /// linear_solver).
+  SparseLu(const assembly::SparsePattern& pattern, Elimination elimination,
+           const std::string& method = "auto");
+  ~SparseLu();
+  SparseLu(const SparseLu&) = delete;
+  SparseLu& operator=(const SparseLu&) = delete;
+
+  /// Factor the matrix with these values (in pattern order). False when singular.
+  bool Factor(const double* values);
+  /// Overwrite b with A⁻¹ b, by the last successful Factor.
+  void Solve(double* b);
+  /// Entries of L and U, each with its diagonal (KLU's: 0 before its first Factor).
+  long FactorNonzeros() const;
+  /// "tree" or "klu": which one factors now.
+  const char* method() const { return tree_ ? "tree" : "klu"; }
+
+ private:
+  const assembly::SparsePattern& pattern_;
+  std::vector<int64_t> order_;  // kept for KLU, should it take over
+  std::unique_ptr<TreeElimination> tree_;
+  std::unique_ptr<KluSolver> klu_;
+};
+
+}  // namespace kron::solver
+
+#endif  // KRON_ENGINE_SRC_SOLVER_SPARSE_LU_H_

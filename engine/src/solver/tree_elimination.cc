@@ -1,0 +1,182 @@
+#include "tree_elimination.h"
+
+#include <Eigen/Dense>
+#include <bit>
+#include <cmath>
+#include <limits>
+
+namespace kron::solver {
+
+struct TreeElimination::Border {
+  struct Entry {
+    int32_t row, col, slot;  // border indices and the slot of a(B_row, B_col)
+  };
+  std::vector<int32_t> var;  // the unknown of each border index
+  std::vector<Entry> block;
+  Eigen::MatrixXd s;  // the Schur complement as the elimination leaves it
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  mutable Eigen::VectorXd y;
+};
+
+TreeElimination::~TreeElimination() = default;
+
+std::unique_ptr<TreeElimination> TreeElimination::Plan(const assembly::SparsePattern& pattern,
+                                                       const std::vector<int64_t>& order,
+                                                       size_t border) {
+  const int64_t n = pattern.n;
+  constexpr int64_t kMax = std::numeric_limits<int32_t>::max();
+  if (order.empty() || int64_t(order.size()) != n || n >= kMax || pattern.nnz() >= kMax ||
+      border > kMaxBorder || int64_t(border) > n)
+    return nullptr;
+  const int32_t nt = int32_t(n - int64_t(border));  // the tree unknowns come first
+  std::vector<int32_t> position(size_t(n), -1);
+  for (int64_t k = 0; k < n; ++k) {
+    const int64_t v = order[size_t(k)];
+    if (v < 0 || v >= n || position[size_t(v)] >= 0) return nullptr;  // not a permutation
+    position[size_t(v)] = int32_t(k);
+  }
+  std::unique_ptr<TreeElimination> t(new TreeElimination);
+  t->slots_.resize(size_t(nt));
+  std::vector<uint64_t> mask(border ? size_t(nt) : 0);  // border indices per tree unknown
+  struct Direct {
+    int32_t tree, index, slot;
+    bool lower;
+  };
+  std::vector<Direct> direct;  // entries between a tree unknown and a border one
+  if (border) {
+    t->border_ = std::make_unique<Border>();
+    t->border_->var.assign(order.end() - long(border), order.end());
+  }
+  for (int64_t col = 0; col < n; ++col) {
+    const int32_t jc = position[size_t(col)];
+    for (int64_t s = pattern.colptr[size_t(col)]; s < pattern.colptr[size_t(col) + 1]; ++s) {
+      const int32_t jr = position[size_t(pattern.rowind[size_t(s)])];
+      const int32_t first = std::min(jr, jc), later = std::max(jr, jc);
+      if (first >= nt) {  // in the border block
+        t->border_->block.push_back({jr - nt, jc - nt, int32_t(s)});
+      } else if (jr == jc) {
+        t->slots_[size_t(jc)].diag = int32_t(s);
+      } else if (later >= nt) {  // a tree unknown's entry in a border row or column
+        mask[size_t(first)] |= uint64_t(1) << (later - nt);
+        direct.push_back({first, later - nt, int32_t(s), first == jc});
+      } else {
+        // The entry couples the earlier of two tree unknowns to the later: its parent.
+        Slots& f = t->slots_[size_t(first)];
+        if (f.parent >= 0 && f.parent != later) return nullptr;  // a second neighbour left
+        f.parent = later;
+        (first == jc ? f.lower : f.upper) = int32_t(s);  // a_pj below, a_jp above
+      }
+    }
+  }
+  t->pivots_.resize(size_t(nt));  // a border unknown's pivot is in the dense LU
+  t->factor_nonzeros_ = 2 * n;
+  for (int32_t k = 0; k < nt; ++k) {
+    Pivot& p = t->pivots_[size_t(k)];
+    p.var = int32_t(order[size_t(k)]);
+    const Slots& s = t->slots_[size_t(k)];
+    p.parent_var = s.parent >= 0 ? int32_t(order[size_t(s.parent)]) : -1;
+    t->factor_nonzeros_ += (s.lower >= 0) + (s.upper >= 0);
+  }
+  if (!border) return t;
+
+  // The fill: a tree unknown's border entries are those of its whole subtree.
+  for (int32_t k = 0; k < nt; ++k)
+    if (t->slots_[size_t(k)].parent >= 0)
+      mask[size_t(t->slots_[size_t(k)].parent)] |= mask[size_t(k)];
+  t->first_.assign(size_t(nt) + 1, 0);
+  for (int32_t k = 0; k < nt; ++k)
+    t->first_[size_t(k) + 1] = t->first_[size_t(k)] + std::popcount(mask[size_t(k)]);
+  t->entries_.resize(size_t(t->first_[size_t(nt)]));
+  auto entry_of = [&](int32_t k, int index) {
+    const uint64_t below = mask[size_t(k)] & ((uint64_t(1) << index) - 1);
+    return t->first_[size_t(k)] + std::popcount(below);
+  };
+  for (int32_t k = 0; k < nt; ++k) {
+    const int32_t parent = t->slots_[size_t(k)].parent;
+    for (uint64_t m = mask[size_t(k)]; m; m &= m - 1) {
+      const int index = std::countr_zero(m);
+      BorderEntry& e = t->entries_[size_t(entry_of(k, index))];
+      e.index = uint8_t(index);
+      if (parent >= 0) e.in_parent = entry_of(parent, index);
+    }
+  }
+  for (const Direct& d : direct)
+    (d.lower ? t->entries_[size_t(entry_of(d.tree, d.index))].lower
+             : t->entries_[size_t(entry_of(d.tree, d.index))].upper) = d.slot;
+  const long b = long(border);
+  t->factor_nonzeros_ += 2 * long(t->entries_.size()) + b * b - b;
+  t->border_->s.resize(b, b);
+  t->border_->y.resize(b);
+  return t;
+}
+
+bool TreeElimination::Factor(const double* values) {
+  const size_t nt = slots_.size();
+  auto value = [&](int32_t slot) { return slot >= 0 ? values[slot] : 0.0; };
+  // inv_d holds the pivot d_j while it accumulates, then 1 / d_j.
+  for (size_t k = 0; k < nt; ++k) pivots_[k].inv_d = value(slots_[k].diag);
+  if (border_) {
+    for (BorderEntry& e : entries_) e.l = value(e.lower), e.u = value(e.upper);
+    border_->s.setZero();
+    for (const Border::Entry& e : border_->block) border_->s(e.row, e.col) += values[e.slot];
+  }
+  for (size_t k = 0; k < nt; ++k) {
+    const Slots& s = slots_[k];
+    Pivot& p = pivots_[k];
+    const double d = p.inv_d;
+    if (!std::isfinite(d) || d == 0.0) return false;
+    const double a_pj = value(s.lower), a_jp = value(s.upper);
+    double below = std::abs(a_pj);  // the largest entry below the pivot
+    BorderEntry* e0 = border_ ? entries_.data() + first_[k] : nullptr;
+    BorderEntry* e1 = border_ ? entries_.data() + first_[k + 1] : nullptr;
+    for (BorderEntry* e = e0; e != e1; ++e) below = std::max(below, std::abs(e->l));
+    if (!(std::abs(d) >= 1e-3 * below)) return false;  // KLU would exchange rows
+    p.l = a_pj / d;
+    p.u = a_jp;
+    p.inv_d = 1.0 / d;
+    for (BorderEntry* e = e0; e != e1; ++e) e->l *= p.inv_d;
+    if (s.parent >= 0) {
+      pivots_[size_t(s.parent)].inv_d -= p.l * a_jp;
+      for (BorderEntry* e = e0; e != e1; ++e) {
+        BorderEntry& q = entries_[size_t(e->in_parent)];
+        q.l -= e->l * a_jp;  // a(B_i, p) −= L(B_i, j) U(j, p)
+        q.u -= p.l * e->u;   // a(p, B_i) −= L(p, j) U(j, B_i)
+      }
+    }
+    for (BorderEntry* e = e0; e != e1; ++e)
+      for (BorderEntry* f = e0; f != e1; ++f) border_->s(e->index, f->index) -= e->l * f->u;
+  }
+  if (!border_) return true;
+  border_->lu.compute(border_->s);
+  const Eigen::VectorXd diag = border_->lu.matrixLU().diagonal();
+  return diag.allFinite() && (diag.array() != 0.0).all();
+}
+
+void TreeElimination::Solve(double* b) const {
+  const size_t nt = slots_.size();
+  for (size_t k = 0; k < nt; ++k) {  // L y = b, leaves to roots, then into the border
+    const Pivot& p = pivots_[k];
+    const double y = b[p.var];
+    if (p.parent_var >= 0) b[p.parent_var] -= p.l * y;
+    if (border_)
+      for (int32_t e = first_[k]; e < first_[k + 1]; ++e)
+        b[border_->var[entries_[size_t(e)].index]] -= entries_[size_t(e)].l * y;
+  }
+  if (border_) {
+    Eigen::VectorXd& y = border_->y;
+    for (size_t i = 0; i < border_->var.size(); ++i) y[long(i)] = b[border_->var[i]];
+    y = border_->lu.solve(y);
+    for (size_t i = 0; i < border_->var.size(); ++i) b[border_->var[i]] = y[long(i)];
+  }
+  for (size_t k = nt; k-- > 0;) {  // U x = y, roots to leaves
+    const Pivot& p = pivots_[k];
+    double x = b[p.var];
+    if (p.parent_var >= 0) x -= p.u * b[p.parent_var];
+    if (border_)
+      for (int32_t e = first_[k]; e < first_[k + 1]; ++e)
+        x -= entries_[size_t(e)].u * b[border_->var[entries_[size_t(e)].index]];
+    b[p.var] = x * p.inv_d;
+  }
+}
+
+}  // namespace kron::solver

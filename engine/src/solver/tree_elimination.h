@@ -1,0 +1,90 @@
+// Direct LU of a matrix whose graph is a forest plus a few separator unknowns, in a
+// fill-free elimination order.
+//
+// On a radial network without communication layers each unknown of the Newton matrix
+// J = ∂F/∂y + c_j ∂F/∂y' is coupled to its own bus and to the buses next to it in the
+// feeder. Eliminated in depth-first postorder (tree_ordering.h), an unknown j has, when
+// its turn comes, at most one neighbour left: its parent p. Gaussian elimination is then
+//
+//   d_j = a_jj − Σ_children c  l_c u_c          (the pivot, once j's children are out)
+//   l_j = a_pj / d_j,   u_j = a_jp              (L unit lower, U with d on its diagonal)
+//
+// and the solve of J x = b is one pass up the tree (y_p −= l_j y_j) and one down
+// (x_j = (y_j − u_j x_p) / d_j): O(n) each, no symbolic analysis, no pivot search, no
+// fill, 48 bytes per unknown, the factors rewritten in place at every refactorization.
+//
+// A border of at most 64 unknowns, ordered last, may be coupled to anything: the buses
+// that break the cycles of a meshed network, the synchronous frequency of each island in
+// the steady-state system. Each tree unknown then also carries the entries of its
+// column and row in the border rows and columns (those of its subtree: the fill of the
+// elimination climbs from a coupled bus to its root), each elimination updates the
+// border block S by the outer product of them, and S, the Schur complement, is factored
+// densely with partial pivoting at the end. Without a border none of this costs anything.
+//
+// Without row exchanges in the tree the elimination is only as stable as its pivots: a
+// pivot below KLU's partial-pivoting threshold (|d_j| < 10⁻³ times the largest entry
+// below it, where KLU would exchange rows), zero or not finite makes Factor return false,
+// and the caller (sparse_lu.h) hands the matrix to KLU from then on.
+#ifndef KRON_ENGINE_SRC_SOLVER_TREE_ELIMINATION_H_
+#define KRON_ENGINE_SRC_SOLVER_TREE_ELIMINATION_H_
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "../assembly/sparse_pattern.h"
+
+namespace kron::solver {
+
+class TreeElimination {
+ public:
+  static constexpr size_t kMaxBorder = 64;
+
+  /// The elimination of `pattern` in `order` (order[k]: the unknown eliminated k-th),
+  /// the last `border` of them (at most kMaxBorder) the dense border; null when a tree
+  /// unknown has more than one tree neighbour left at its turn (the pattern is no forest
+  /// in this order: a cycle outside the border, an order that is no postorder), the
+  /// border is too large, or the order is empty.
+  static std::unique_ptr<TreeElimination> Plan(const assembly::SparsePattern& pattern,
+                                               const std::vector<int64_t>& order,
+                                               size_t border = 0);
+  ~TreeElimination();
+
+  /// Factor the matrix with these values (in pattern order). False, with the factors
+  /// left unusable, on a pivot KLU would not have taken (above) or a singular border.
+  bool Factor(const double* values);
+  /// Overwrite b with A⁻¹ b.
+  void Solve(double* b) const;
+  /// Entries of L and U, each with its diagonal, as KLU counts them (fill included).
+  long FactorNonzeros() const { return factor_nonzeros_; }
+
+ private:
+  TreeElimination() = default;
+  struct Pivot {  // what the solve reads, in elimination order
+    double l = 0, u = 0, inv_d = 0;
+    int32_t var = 0, parent_var = -1;  // the unknown and its parent (−1: a root)
+  };
+  struct Slots {          // where the factorization reads its values (−1: structurally zero)
+    int32_t parent = -1;  // the parent's elimination position
+    int32_t diag = -1, lower = -1, upper = -1;  // a_jj, a_pj, a_jp
+  };
+  struct BorderEntry {               // a tree unknown's entry in border row and column `index`
+    double l = 0, u = 0;             // L(B_i, j) and U(j, B_i)
+    int32_t lower = -1, upper = -1;  // the slots of a(B_i, j) and a(j, B_i); −1: fill
+    int32_t in_parent = -1;          // the same border index's entry of the parent
+    uint8_t index = 0;
+  };
+  struct Border;  // the dense block and its LU
+
+  std::vector<Pivot> pivots_;
+  std::vector<Slots> slots_;
+  // With a border: tree position k's entries are entries_[first_[k], first_[k + 1]).
+  std::vector<int32_t> first_;
+  std::vector<BorderEntry> entries_;
+  std::unique_ptr<Border> border_;
+  long factor_nonzeros_ = 0;
+};
+
+}  // namespace kron::solver
+
+#endif  // KRON_ENGINE_SRC_SOLVER_TREE_ELIMINATION_H_
