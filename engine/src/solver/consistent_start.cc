@@ -10,8 +10,8 @@
 
 namespace kron::solver {
 ConsistentStart::ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern,
-                                 Elimination elimination, const std::string& method)
-    : sys_(sys), pattern_(pattern), lu_(pattern, std::move(elimination), method) {}
+                                 SparseLu& lu)
+    : sys_(sys), pattern_(pattern), lu_(lu) {}
 
 int ConsistentStart::Solve(double t, double* y, double* yp) {
   const size_t n = sys_.size();

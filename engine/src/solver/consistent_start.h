@@ -19,10 +19,10 @@ namespace kron::solver {
 
 class ConsistentStart {
  public:
-  /// `elimination` and `method`: the elimination order for `pattern` and the LU
-  /// (sparse_lu.h).
-  ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern,
-                  Elimination elimination, const std::string& method);
+  /// `lu`: a sparse LU planned for `pattern`, not owned. The integrator's own serves:
+  /// every consistent start is followed by IDAReInit, whose first step factors anew
+  /// (48 bytes per unknown not held twice).
+  ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern, SparseLu& lu);
   /// Updates the algebraic components of y and the differential components of y' in
   /// place. Throws Error naming the worst residual row when Newton does not reach
   /// ‖F‖∞ ≤ 1e-10 (the Jacobian singular, or no convergence in 50 damped steps).
@@ -31,7 +31,7 @@ class ConsistentStart {
  private:
   assembly::System& sys_;
   const assembly::SparsePattern& pattern_;
-  SparseLu lu_;
+  SparseLu& lu_;
   std::vector<double> values_, f_, trial_y_, trial_yp_, ft_, dx_;
   std::vector<double> terms_;  // per row: Σ |∂F/∂y| |y| + |∂F/∂y'| |y'|, its round-off scale
 };

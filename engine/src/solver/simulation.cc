@@ -662,8 +662,7 @@ SimulationResult Simulate(const Study& study, Context& context,
   // round-off under tight tolerances (atol 1e-14).
   auto reinitialize = [&](const std::string& applied) {
     if (!reinit)
-      reinit = std::make_unique<solver::ConsistentStart>(
-          sys, study.pattern(), solver::EliminationOrder(study), sc.solver.linear_solver);
+      reinit = std::make_unique<solver::ConsistentStart>(sys, study.pattern(), lu);
     try {
       reinit->Solve(t, y, yp);
     } catch (const Error& e) {
