@@ -3,6 +3,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(simdjson 3 REQUIRED)
+find_package(absl REQUIRED)
 find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(KLU_LIBRARY klu REQUIRED)
 foreach(lib ida nvecserial sunmatrixsparse)
@@ -16,6 +17,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_library(kron_engine SHARED
   src/network/network.cc
+  src/network/id_index.cc
   src/network/network_reader.cc
   src/network/network_check.cc
   src/network/matlab_subset.cc
@@ -84,7 +86,7 @@ target_include_directories(kron_engine
 target_link_libraries(kron_engine
   PUBLIC kron::sdk
   PRIVATE Boost::headers Boost::graph Eigen3::Eigen nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
-          simdjson::simdjson
+          simdjson::simdjson absl::flat_hash_map absl::hash
           PkgConfig::IPOPT ${SUNDIALS_LIBRARIES} ${KLU_LIBRARY} ${CMAKE_DL_LIBS})
 set_source_files_properties(src/solver/fast_vector_ops.cc PROPERTIES COMPILE_OPTIONS "-O3")
 # GCC 12 reports a use-after-free inside Eigen's aligned_free as Spectra inlines it (a

@@ -11,6 +11,43 @@
 namespace kron {
 namespace {
 
+// The bus-id index: the k-th id added is index k, a repeated id is refused with the index
+// it has, and copies, moves and clears leave valid tables (the copy's slots hash through
+// its own ids).
+TEST(IdIndex, NumbersIdsInTheOrderTheyCome) {
+  IdIndex index;
+  EXPECT_EQ(index.Find("a"), IdIndex::npos);
+  const std::vector<std::string> ids = {"a", "b", "a long bus id beyond a slot", std::string("n\0ul", 4),
+                                        "", "799"};
+  for (size_t k = 0; k < ids.size(); ++k) {
+    const auto [at, added] = index.Insert(ids[k]);
+    EXPECT_TRUE(added);
+    EXPECT_EQ(at, k);
+  }
+  EXPECT_EQ(index.Insert("b"), std::make_pair(size_t(1), false));
+  EXPECT_EQ(index.Insert("a long bus id beyond a slot"), std::make_pair(size_t(2), false));
+  EXPECT_EQ(index.size(), ids.size());
+  EXPECT_EQ(index.Find(std::string("n\0u", 3)), IdIndex::npos);
+  EXPECT_EQ(index.Find("a long bus id beyond a slo"), IdIndex::npos);
+  IdIndex copy = index;
+  index.Insert("late");
+  for (size_t k = 0; k < ids.size(); ++k) EXPECT_EQ(copy.Find(ids[k]), k);
+  EXPECT_EQ(copy.Find("late"), IdIndex::npos);
+  EXPECT_EQ(index.Find("late"), ids.size());
+  IdIndex moved = std::move(copy);
+  EXPECT_EQ(moved.Find("799"), 5u);
+  EXPECT_EQ(copy.size(), 0u);  // NOLINT(bugprone-use-after-move): a moved-from index is empty
+  EXPECT_EQ(copy.Find("799"), IdIndex::npos);
+  moved.Clear();
+  EXPECT_EQ(moved.Find("a"), IdIndex::npos);
+  EXPECT_EQ(moved.Insert("z"), std::make_pair(size_t(0), true));
+  // Many ids: the table grows and keeps every one.
+  IdIndex many;
+  for (size_t k = 0; k < 100000; ++k) ASSERT_TRUE(many.Insert(std::to_string(k * 7919)).second);
+  for (size_t k = 0; k < 100000; k += 997) EXPECT_EQ(many.Find(std::to_string(k * 7919)), k);
+  EXPECT_EQ(many.Find("7920"), IdIndex::npos);
+}
+
 using test::ExpectError;
 using test::TempDir;
 

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   cmake g++ make ccache binutils
   libboost-graph-dev libeigen3-dev libsuitesparse-dev libsundials-dev
-  libgtest-dev libtomlplusplus-dev nlohmann-json3-dev libsimdjson-dev libcli11-dev libspectra-dev
+  libgtest-dev libtomlplusplus-dev nlohmann-json3-dev libsimdjson-dev libabsl-dev libcli11-dev libspectra-dev
   coinor-libipopt-dev pkg-config
   python3 python3-matplotlib
   python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest

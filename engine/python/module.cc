@@ -201,13 +201,13 @@ PyNetwork MakeNetwork(const py::object& buses, const py::object& lines, const st
   }
   const size_t n = net.buses.size();
   for (size_t i = 0; i < n; ++i)
-    if (!net.bus_index.emplace(net.buses[i].id, i).second)
+    if (!net.bus_index.Insert(net.buses[i].id).second)
       throw Error(net.source + ": duplicate bus id '" + net.buses[i].id + "'");
   auto end_bus = [&](const std::string& id, const std::string& arg) {
-    auto it = net.bus_index.find(id);
-    if (it == net.bus_index.end())
+    const size_t i = net.bus_index.Find(id);
+    if (i == IdIndex::npos)
       throw py::value_error("Network: " + arg + " = '" + id + "' is not a bus id");
-    return it->second;
+    return i;
   };
   if (!lines.is_none() && IsRows(lines)) {
     ForEachRow(lines, "lines", [&](const py::dict& row, const std::string& at, size_t) {

@@ -102,7 +102,8 @@ Network GenerateFeeder(const FeederSpec& spec) {
       b.rating *= s;
     }
   }
-  for (size_t i = 0; i < n; ++i) net.bus_index.emplace(net.buses[i].id, i);
+  net.bus_index.Reserve(n);
+  for (size_t i = 0; i < n; ++i) net.bus_index.Insert(net.buses[i].id);
   return net;
 }
 

@@ -169,7 +169,7 @@ Network ReadGraphml(const std::string& path, ImportReport* report) {
       if (!(d.E > 0)) throw Error(where + ": E must be > 0");
       b.extra.emplace_back("E", d.E);
     }
-    if (!net.bus_index.emplace(b.id, net.buses.size()).second)
+    if (!net.bus_index.Insert(b.id).second)
       throw Error(where + " is declared twice");
     net.buses.push_back(std::move(b));
   }

@@ -68,16 +68,16 @@ Network ReadMatpower(const std::string& path, ImportReport* report) {
     b.p_load = bus.at(i, 2) / mva;
     b.q_load = bus.at(i, 3) / mva;
     shunts += bus.at(i, 4) != 0 || bus.at(i, 5) != 0;
-    if (!net.bus_index.emplace(b.id, net.buses.size()).second)
+    if (!net.bus_index.Insert(b.id).second)
       throw Error(path + ": mpc.bus row " + std::to_string(i + 1) + ": bus " + b.id +
                   " is listed twice");
     net.buses.push_back(std::move(b));
   }
   auto bus_of = [&](double id, const std::string& where) {
-    auto it = net.bus_index.find(Id(id));
-    if (it == net.bus_index.end())
+    const size_t i = net.bus_index.Find(Id(id));
+    if (i == IdIndex::npos)
       throw Error(path + ": " + where + " names bus " + Id(id) + ", which mpc.bus does not have");
-    return it->second;
+    return i;
   };
   // Generators in service mark their bus as a source, rated at Pmax.
   if (auto it = mpc.fields.find("gen"); it != mpc.fields.end() && it->second.cols >= 10) {

@@ -9,9 +9,9 @@
 namespace kron {
 
 size_t Network::BusIndex(const std::string& id, const std::string& context) const {
-  auto it = bus_index.find(id);
-  if (it == bus_index.end()) throw Error(context + ": unknown bus '" + id + "'");
-  return it->second;
+  const size_t i = bus_index.Find(id);
+  if (i == IdIndex::npos) throw Error(context + ": unknown bus '" + id + "'");
+  return i;
 }
 
 std::string Network::LineName(size_t line) const {

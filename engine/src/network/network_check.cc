@@ -33,13 +33,13 @@ void CheckNetwork(Network& net) {
   // A reader's index is kept when it is the index of these ids (checked by lookups,
   // cheaper than building it again); otherwise it is built here.
   const bool indexed = net.bus_index.size() == net.buses.size();
-  if (!indexed) net.bus_index.clear();
+  if (!indexed) net.bus_index.Clear();
   for (size_t i = 0; i < net.buses.size(); ++i) {
     const Bus& b = net.buses[i];
     if (b.id.empty()) throw Error(src + ": bus " + std::to_string(i) + " has an empty id");
     const std::string where = src + ": bus '" + b.id + "'";
     const bool unique =
-        indexed ? net.bus_index.at(b.id) == i : net.bus_index.emplace(b.id, i).second;
+        indexed ? net.bus_index.Find(b.id) == i : net.bus_index.Insert(b.id).second;
     if (!unique) throw Error(src + ": duplicate bus id '" + b.id + "'");
     Finite(b.p_load, where, "p_load");
     Finite(b.q_load, where, "q_load");

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 
 #include "../io/regular_file.h"
 #include "kron/engine/error.h"
@@ -76,7 +77,7 @@ class NetworkEvents {
     ++depth_;
     if (depth_ == 2 && (section_ == kBuses || section_ == kLines || section_ == kShapes))
       in_array_ = true;
-    if (depth_ == 2 && section_ == kBuses) net_->buses.reserve(count), net_->bus_index.reserve(count);
+    if (depth_ == 2 && section_ == kBuses) net_->buses.reserve(count), net_->bus_index.Reserve(count);
     if (depth_ == 2 && section_ == kLines) net_->lines.reserve(count);
     return true;
   }
@@ -187,9 +188,9 @@ class NetworkEvents {
   }
 
   size_t Index(const std::string& id) const {
-    auto it = net_->bus_index.find(id);
-    if (it == net_->bus_index.end()) throw Error(Where() + ": unknown bus '" + id + "'");
-    return it->second;
+    const size_t i = net_->bus_index.Find(id);
+    if (i == IdIndex::npos) throw Error(Where() + ": unknown bus '" + id + "'");
+    return i;
   }
 
   void StartElement() {
@@ -218,8 +219,7 @@ class NetworkEvents {
       }
       if (bus_.rating < 0)
         throw Error(Where() + ": rating must be >= 0, got " + std::to_string(bus_.rating));
-      const size_t index = net_->buses.size();
-      if (!net_->bus_index.emplace(bus_.id, index).second)
+      if (!net_->bus_index.Insert(bus_.id).second)
         throw Error(Where() + ": duplicate bus id '" + bus_.id + "'");
       net_->buses.push_back(std::move(bus_));
     } else if (section_ == kLines) {
@@ -417,7 +417,7 @@ void Parse(const FileText& text, const std::string& path, bool reference, Networ
   // About 90 bytes per bus and per line in files written by kron.
   net->buses.reserve(text.size() / 180);
   net->lines.reserve(text.size() / 180);
-  net->bus_index.reserve(text.size() / 180);
+  net->bus_index.Reserve(text.size() / 180);
   NetworkEvents events(net, path);
   ReferenceSax sax(&events, path, std::string_view(text.data(), text.size()));
   nlohmann::json::sax_parse(text.data(), text.data() + text.size(), &sax);

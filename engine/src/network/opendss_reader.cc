@@ -438,13 +438,13 @@ size_t ContractTinyBranches(Network* net, double tiny, std::vector<std::string>*
   Network out = *net;
   out.buses.clear();
   out.lines.clear();
-  out.bus_index.clear();
+  out.bus_index.Clear();
   std::vector<size_t> index(net->buses.size(), SIZE_MAX);
   for (size_t i = 0; i < net->buses.size(); ++i) {
     const size_t r = root(i);
     if (index[r] == SIZE_MAX) {
       index[r] = out.buses.size();
-      out.bus_index[net->buses[r].id] = out.buses.size();
+      out.bus_index.Insert(net->buses[r].id);
       Bus b = net->buses[r];
       b.p_load = b.q_load = 0;
       out.buses.push_back(b);
@@ -787,13 +787,13 @@ Network ReadOpenDss(const std::string& path, ImportReport* report) {
   net.frequency_hz = omega / (2 * M_PI);
   auto bus = [&](const std::string& raw) {
     const std::string b = find(raw);
-    auto [it, added] = net.bus_index.emplace(b, net.buses.size());
+    const auto [index, added] = net.bus_index.Insert(b);
     if (added) {
       Bus nb;
       nb.id = b;
       net.buses.push_back(nb);
     }
-    return it->second;
+    return index;
   };
   if (!head.empty()) bus(head);
   size_t dropped_self = 0;

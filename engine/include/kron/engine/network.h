@@ -9,12 +9,39 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
-#include <unordered_map>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 namespace kron {
+
+/// Bus ids to bus indices, the k-th id added having index k: a flat hash table of bus
+/// numbers over its own copy of the ids, packed one after the other (about 20 bytes
+/// per bus with ids of a few characters).
+class IdIndex {
+ public:
+  static constexpr size_t npos = size_t(-1);
+  IdIndex();
+  ~IdIndex();
+  IdIndex(const IdIndex& other);
+  IdIndex& operator=(const IdIndex& other);
+  IdIndex(IdIndex&&) noexcept;
+  IdIndex& operator=(IdIndex&&) noexcept;  // the moved-from index is empty
+
+  /// The index of `id`, or npos.
+  size_t Find(std::string_view id) const;
+  /// Adds `id` as index size() unless it is there already: (its index, whether added).
+  std::pair<size_t, bool> Insert(std::string_view id);
+  void Reserve(size_t n);
+  void Clear();
+  size_t size() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;  // null while empty
+};
 
 /// Extra numeric keys of a bus or line beyond the fixed ones (for example "E").
 using Attributes = std::vector<std::pair<std::string, double>>;
@@ -55,7 +82,7 @@ struct Network {
   std::vector<Bus> buses;
   std::vector<Line> lines;
   std::vector<LoadShape> load_shapes;
-  std::unordered_map<std::string, size_t> bus_index;
+  IdIndex bus_index;
 
   /// Index of the bus with this id; throws Error naming the id and `context`.
   size_t BusIndex(const std::string& id, const std::string& context) const;

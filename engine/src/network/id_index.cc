@@ -1,0 +1,83 @@
+// IdIndex over Abseil's flat hash set: the set holds bus numbers, hashed and compared
+// through the packed ids they name (heterogeneous lookup by string_view), so that no id
+// is a node of its own and the table stays valid however the network is copied.
+#include <absl/container/flat_hash_set.h>
+#include <absl/hash/hash.h>
+
+#include <limits>
+
+#include "kron/engine/error.h"
+#include "kron/engine/network.h"
+
+namespace kron {
+
+struct IdIndex::Impl {
+  // Bus k's id is ids[start[k], start[k + 1]); the table holds the numbers k. Small
+  // slots keep the table and the ids (20 bytes per bus in all) in the caches as long as
+  // they can be: at 10⁶ buses every lookup of a line's end is a random one.
+  std::string ids;
+  std::vector<size_t> start{0};
+
+  std::string_view Id(uint32_t k) const { return {ids.data() + start[k], start[k + 1] - start[k]}; }
+  struct Hash {
+    using is_transparent = void;
+    const Impl* m;
+    size_t operator()(std::string_view id) const { return absl::Hash<std::string_view>{}(id); }
+    size_t operator()(uint32_t k) const { return (*this)(m->Id(k)); }
+  };
+  struct Eq {
+    using is_transparent = void;
+    const Impl* m;
+    bool operator()(uint32_t a, uint32_t b) const { return m->Id(a) == m->Id(b); }
+    bool operator()(uint32_t a, std::string_view b) const { return m->Id(a) == b; }
+    bool operator()(std::string_view a, uint32_t b) const { return a == m->Id(b); }
+  };
+  absl::flat_hash_set<uint32_t, Hash, Eq> set{0, Hash{this}, Eq{this}};
+
+  Impl() = default;
+  Impl(const Impl& o) : ids(o.ids), start(o.start) {
+    set.reserve(start.size() - 1);
+    for (uint32_t k = 0; k + 1 < start.size(); ++k) set.insert(k);
+  }
+};
+
+IdIndex::IdIndex() = default;
+IdIndex::~IdIndex() = default;
+IdIndex::IdIndex(const IdIndex& other)
+    : impl_(other.impl_ ? std::make_unique<Impl>(*other.impl_) : nullptr) {}
+IdIndex& IdIndex::operator=(const IdIndex& other) {
+  if (this != &other) impl_ = other.impl_ ? std::make_unique<Impl>(*other.impl_) : nullptr;
+  return *this;
+}
+IdIndex::IdIndex(IdIndex&&) noexcept = default;
+IdIndex& IdIndex::operator=(IdIndex&&) noexcept = default;
+
+size_t IdIndex::Find(std::string_view id) const {
+  if (!impl_) return npos;
+  const auto it = impl_->set.find(id);
+  return it == impl_->set.end() ? npos : *it;
+}
+
+std::pair<size_t, bool> IdIndex::Insert(std::string_view id) {
+  if (!impl_) impl_ = std::make_unique<Impl>();
+  Impl& m = *impl_;
+  const size_t k = m.start.size() - 1;
+  if (k >= std::numeric_limits<uint32_t>::max()) throw Error("more than 2^32 - 1 bus ids");
+  m.ids.append(id);  // first: the new number is hashed through it
+  m.start.push_back(m.ids.size());
+  const auto [it, added] = m.set.insert(uint32_t(k));
+  if (!added) m.start.pop_back(), m.ids.resize(m.start.back());
+  return {*it, added};
+}
+
+void IdIndex::Reserve(size_t n) {
+  if (!impl_) impl_ = std::make_unique<Impl>();
+  impl_->set.reserve(n);
+  impl_->start.reserve(n + 1);
+}
+
+void IdIndex::Clear() { impl_.reset(); }
+
+size_t IdIndex::size() const { return impl_ ? impl_->start.size() - 1 : 0; }
+
+}  // namespace kron
