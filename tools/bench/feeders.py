@@ -3,13 +3,14 @@
 
     tools/bench/feeders.py [--kron build/bin/kron] [--sizes 1000,10000,100000,1000000]
                            [--dapi [--k 1] [--w 5] [--period T] [--delay TAU]]
-                           [--ordering auto|tree|amd]
+                           [--ordering auto|tree|amd] [--linear-solver auto|klu]
                            [--t-end 10] [--steps]
 
 Per size: `kron generate feeder` (30 % of buses are droop inverters, loads elsewhere),
 then `kron simulate` of 10 s from the synchronized state with a 10 % step of every load
-at t = 1 s, rtol 1e-6, atol 1e-8. Prints the wall time of the whole command (run s:
-reading the network and binding the study included) and of the simulation (solve s),
+at t = 1 s, rtol 1e-6, atol 1e-8, 1000 buses recorded every 0.5 s. Prints the wall time
+of the whole command (run s: reading the network and binding the study included) and of
+the simulation (solve s),
 split into the steady-state solve and feasibility checks, the setup (pattern, KLU
 analysis, IDA) and the integration proper; steps, Newton iterations, Jacobian
 evaluations, integration time per step per 1000 buses, the entries of KLU's factors per
@@ -55,13 +56,13 @@ scale = 1.1
 [solver]
 t_end = {t_end}
 ordering = "{ordering}"
-rtol = 1e-6
-atol = 1e-8
+{linear_solver}rtol = {rtol}
+atol = {atol}
 init = "steady"
 
 [record]
-interval = 0.1
-buses = ["1"]
+interval = {interval}
+buses = [{buses}]
 steps = {steps}
 """
 
@@ -83,6 +84,19 @@ D = "rating / 3.7699111843"
 """
 
 
+def scenario_text(n, dapi="", t_end=10.0, ordering="auto", linear_solver="auto", steps=False,
+                  rtol=1e-6, atol=1e-8, record=1000, interval=0.5):
+    """The benchmark's scenario on the generated n-bus feeder (bus ids 1 ... n): `record`
+    buses spread evenly over the ids recorded every `interval` s (the issue's shape:
+    about 1000 buses every 0.5 s)."""
+    ids = sorted({1 + k * n // record for k in range(min(record, n))})
+    # The default goes unsaid, so that the builds of older commits read the scenario too.
+    lu = "" if linear_solver == "auto" else f'linear_solver = "{linear_solver}"\n'
+    return SCENARIO.format(dapi=dapi, t_end=t_end, ordering=ordering, linear_solver=lu,
+                           steps="true" if steps else "false", rtol=rtol, atol=atol,
+                           interval=interval, buses=", ".join(f'"{i}"' for i in ids))
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -99,6 +113,8 @@ def main():
     ap.add_argument("--delay", type=float, default=0.0, help="DAPI's links delayed by DELAY s")
     ap.add_argument("--ordering", default="auto", choices=["auto", "tree", "amd"],
                     help="KLU's elimination order ([solver] ordering)")
+    ap.add_argument("--linear-solver", default="auto", choices=["auto", "klu"],
+                    help="the Newton matrix's LU ([solver] linear_solver)")
     ap.add_argument("--steps", action="store_true",
                     help="keep each run's steps.csv (every step's t, h, order and worst variable) "
                          "as steps-N.csv or steps-N-dapi.csv in this folder")
@@ -118,8 +134,8 @@ def main():
                 channel = (f"period = {args.period}\n" if args.period > 0 else "") + (
                     f"delay = {args.delay}\n" if args.delay > 0 else "")
                 dapi = DAPI.format(k=args.k, w=args.w, channel=channel) if args.dapi else ""
-                f.write(SCENARIO.format(dapi=dapi, t_end=args.t_end,
-                                        ordering=args.ordering, steps="true" if args.steps else "false"))
+                f.write(scenario_text(n, dapi, t_end=args.t_end, ordering=args.ordering,
+                                      linear_solver=args.linear_solver, steps=args.steps))
             t0 = time.perf_counter()
             r = subprocess.run([args.kron, "simulate", os.path.join(d, "s.toml"), "--out", os.path.join(d, "out"),
                                 "--quiet"])

@@ -24,7 +24,7 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from feeders import SCENARIO  # noqa: E402  (the same study as the feeder benchmark)
+from feeders import scenario_text  # noqa: E402  (the same study as the feeder benchmark)
 
 
 def timed(f):
@@ -69,7 +69,7 @@ def main():
                        check=True, stdout=subprocess.DEVNULL)
         scenario = os.path.join(d, "s.toml")
         with open(scenario, "w") as f:
-            f.write(SCENARIO.format(dapi="", t_end=10.0, ordering="auto", steps="false"))
+            f.write(scenario_text(args.buses))
         cli, py, again = compare(kron, args.kron, scenario, args.repeat, os.path.join(d, "out"))
         print(f"{f'{args.buses}-bus feeder':>22} {cli:>8.3f} {py:>9.3f} {py / cli:>6.2f} {again:>8.3f}")
         # The same feeder's network from numpy arrays.

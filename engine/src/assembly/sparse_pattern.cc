@@ -1,6 +1,10 @@
 #include "sparse_pattern.h"
 
 #include <algorithm>
+#include <limits>
+#include <string>
+
+#include "kron/engine/error.h"
 
 namespace kron::assembly {
 
@@ -14,6 +18,9 @@ SparsePattern BuildPattern(int64_t n, const std::vector<long>& rows,
   for (size_t c = 0; c < m; ++c)
     if (rows[c] >= 0 && cols[c] >= 0) ++start[cols[c] + 1];
   for (int64_t j = 0; j < n; ++j) start[j + 1] += start[j];
+  if (start[n] >= std::numeric_limits<int32_t>::max())
+    throw Error("the Jacobian has " + std::to_string(start[n]) +
+                " contributions, more than the 2^31 - 1 its pattern can number");
   std::vector<int64_t> order(start[n]);
   std::vector<int64_t> fill(start.begin(), start.end() - 1);
   for (size_t c = 0; c < m; ++c)
@@ -30,7 +37,7 @@ SparsePattern BuildPattern(int64_t n, const std::vector<long>& rows,
     for (auto it = first; it != last; ++it) {
       if (p.rowind.size() == static_cast<size_t>(p.colptr[j]) || p.rowind.back() != rows[*it])
         p.rowind.push_back(rows[*it]);
-      p.slot[*it] = static_cast<int64_t>(p.rowind.size()) - 1;
+      p.slot[*it] = static_cast<int32_t>(p.rowind.size() - 1);
     }
     p.colptr[j + 1] = static_cast<int64_t>(p.rowind.size());
   }

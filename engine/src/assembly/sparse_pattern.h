@@ -12,11 +12,12 @@ struct SparsePattern {
   int64_t n = 0;                // square: n × n
   std::vector<int64_t> colptr;  // n + 1
   std::vector<int64_t> rowind;  // nnz, sorted within each column
-  std::vector<int64_t> slot;    // per contribution: nonzero index, or -1 if skipped
+  std::vector<int32_t> slot;    // per contribution: nonzero index, or -1 if skipped
   int64_t nnz() const { return static_cast<int64_t>(rowind.size()); }
 };
 
-/// Contributions with a negative row or column are skipped (slot -1).
+/// Contributions with a negative row or column are skipped (slot -1). Throws for 2³¹
+/// nonzeros or more (about 7·10⁸ buses), which 32-bit slots cannot number.
 SparsePattern BuildPattern(int64_t n, const std::vector<long>& rows, const std::vector<long>& cols);
 
 }  // namespace kron::assembly
