@@ -1,9 +1,9 @@
 #include "linear_solver.h"
 
 #include <nvector/nvector_serial.h>
-#include <sunmatrix/sunmatrix_sparse.h>
 
 #include <cstring>
+#include <vector>
 
 namespace kron::solver {
 namespace {
@@ -14,7 +14,7 @@ SUNLinearSolver_Type GetType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
 SUNLinearSolver_ID GetId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
 
 int Setup(SUNLinearSolver s, SUNMatrix a) {
-  return Lu(s)->Factor(SUNSparseMatrix_Data(a)) ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
+  return Lu(s)->Factor(NewtonMatrixValues(a)) ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
 }
 
 int Solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
@@ -30,7 +30,32 @@ int Free(SUNLinearSolver s) {
   return SUNLS_SUCCESS;
 }
 
+std::vector<double>* Values(SUNMatrix a) { return static_cast<std::vector<double>*>(a->content); }
+SUNMatrix_ID MatrixId(SUNMatrix) { return SUNMATRIX_CUSTOM; }
+int Zero(SUNMatrix) { return 0; }
+void Destroy(SUNMatrix a) {
+  delete Values(a);
+  SUNMatFreeEmpty(a);
+}
+int Space(SUNMatrix a, long* real, long* integer) {
+  *real = long(Values(a)->size()), *integer = 0;
+  return 0;
+}
+
 }  // namespace
+
+SUNMatrix MakeNewtonMatrix(size_t nnz, SUNContext ctx) {
+  SUNMatrix a = SUNMatNewEmpty(ctx);
+  if (!a) return nullptr;
+  a->content = new std::vector<double>(nnz, 0.0);
+  a->ops->getid = &MatrixId;
+  a->ops->zero = &Zero;
+  a->ops->destroy = &Destroy;
+  a->ops->space = &Space;
+  return a;
+}
+
+double* NewtonMatrixValues(SUNMatrix a) { return Values(a)->data(); }
 
 SUNLinearSolver MakeLinearSolver(SparseLu* lu, SUNContext ctx) {
   SUNLinearSolver s = SUNLinSolNewEmpty(ctx);

@@ -4,18 +4,30 @@
 // every event), although the pattern never changes. This adapter keeps one SparseLu,
 // planned once for the study's pattern, for the whole run: events refactor numerically
 // only, and on a radial network the tree elimination replaces KLU (sparse_lu.h).
+//
+// Its matrix is only the values in the study's pattern order: the pattern itself is the
+// study's, and SUNSparseMatrix would hold a copy of it that IDA zeroes, and the Jacobian
+// would copy back, at every Jacobian evaluation.
 #ifndef KRON_ENGINE_SRC_SOLVER_LINEAR_SOLVER_H_
 #define KRON_ENGINE_SRC_SOLVER_LINEAR_SOLVER_H_
 
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
 
 #include "sparse_lu.h"
 
 namespace kron::solver {
 
-/// A SUNLinearSolver that factors with `lu` (not owned). Free it with SUNLinSolFree.
+/// A SUNLinearSolver that factors with `lu` (not owned) the values of a matrix made by
+/// MakeNewtonMatrix. Free it with SUNLinSolFree.
 SUNLinearSolver MakeLinearSolver(SparseLu* lu, SUNContext ctx);
+
+/// A SUNMatrix of `nnz` values in pattern order (SUNMATRIX_CUSTOM; its zero operation
+/// does nothing: the Jacobian function writes every value). Free it with SUNMatDestroy.
+SUNMatrix MakeNewtonMatrix(size_t nnz, SUNContext ctx);
+/// The values of a matrix made by MakeNewtonMatrix.
+double* NewtonMatrixValues(SUNMatrix a);
 
 }  // namespace kron::solver
 

@@ -5,7 +5,6 @@
 #include <ida/ida.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunmatrix/sunmatrix_sparse.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -155,10 +154,7 @@ int JacobianFn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector,
     return -1;
   }
   const auto& p = c->pattern;
-  // IDA zeroes the whole matrix, pattern included, before each call.
-  std::memcpy(SUNSparseMatrix_IndexPointers(J), p.colptr.data(), p.colptr.size() * sizeof(int64_t));
-  std::memcpy(SUNSparseMatrix_IndexValues(J), p.rowind.data(), p.rowind.size() * sizeof(int64_t));
-  double* v = SUNSparseMatrix_Data(J);
+  double* v = solver::NewtonMatrixValues(J);
   std::fill(v, v + p.nnz(), 0.0);
   const auto& dy = c->sys->dy();
   const auto& dyp = c->sys->dyp();
@@ -550,7 +546,7 @@ SimulationResult Simulate(const Study& study, Context& context,
   const double max_step = std::min(sc.solver.max_step > 0 ? sc.solver.max_step : HUGE_VAL,
                                    sys.channels().MaxStep());
   if (max_step < HUGE_VAL) Check(IDASetMaxStep(ida.mem, max_step), "max step", c);
-  ida.A = SUNSparseMatrix(long(n), long(n), std::max<long>(1, c.pattern.nnz()), CSC_MAT, ida.ctx);
+  ida.A = solver::MakeNewtonMatrix(size_t(c.pattern.nnz()), ida.ctx);
   solver::SparseLu lu(c.pattern, solver::EliminationOrder(study),
                       sc.solver.linear_solver);  // planned once per run
   ida.ls = solver::MakeLinearSolver(&lu, ida.ctx);
