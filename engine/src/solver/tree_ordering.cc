@@ -11,7 +11,7 @@ namespace {
 
 // Each bus's rank in the depth-first postorder of the topology's breadth-first spanning
 // forest, children taken in depth-first discovery order (on a radial network: exactly
-// the topology's dfs_finish).
+// the topology's dfs_finish, which is used there).
 std::vector<size_t> ForestPostorder(const Network& net, const Topology& topo) {
   const size_t nb = net.buses.size();
   auto parent = [&](size_t v) -> long {
@@ -84,7 +84,8 @@ Elimination EliminationOrder(const Study& study, size_t extra, const std::vector
   }
   // The tree's variables bus by bus in postorder, each bus's in their own order (a
   // counting sort on the bus's rank), then the border's.
-  const std::vector<size_t> rank = ForestPostorder(net, topo);
+  const std::vector<size_t> computed = topo.radial ? std::vector<size_t>() : ForestPostorder(net, topo);
+  const std::vector<size_t>& rank = topo.radial ? topo.dfs_finish : computed;
   std::vector<size_t> first(net.buses.size() + 1, 0);
   for (size_t v = 0; v < n; ++v)
     if (!in_border[v]) ++first[rank[size_t(bus[v])] + 1];
