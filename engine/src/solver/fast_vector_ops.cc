@@ -2,6 +2,7 @@
 
 #include <nvector/nvector_serial.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace kron::solver {
@@ -58,6 +59,31 @@ void Scale(sunrealtype c, N_Vector xv, N_Vector zv) {
   for (sunindextype i = 0; i < n; ++i) z[i] = c * x[i];
 }
 
+// z_i = c (IDA zeroes its Newton correction before every step's iteration).
+void Const(sunrealtype c, N_Vector zv) { std::fill_n(NV_DATA_S(zv), NV_LENGTH_S(zv), c); }
+
+// z = Σ_j c_j X_j, in one pass over memory: chunk by chunk (in the first-level cache),
+// z = c_0 X_0, then z = c_j X_j + z for j = 1, 2, ..., the very operations and order of
+// SUNDIALS' fallback (a scale, then linear sums), so the result is the same to the bit,
+// but each vector is read once instead of z being read and written nvec times. IDA's
+// predictor combines k + 1 of its history vectors this way at every step. z may be X_0.
+int LinearCombination(int nvec, sunrealtype* c, N_Vector* xv, N_Vector zv) {
+  constexpr sunindextype kChunk = 512;
+  const sunindextype n = NV_LENGTH_S(zv);
+  double* z = NV_DATA_S(zv);
+  for (sunindextype i0 = 0; i0 < n; i0 += kChunk) {
+    const sunindextype i1 = std::min(n, i0 + kChunk);
+    const double* x0 = NV_DATA_S(xv[0]);
+    for (sunindextype i = i0; i < i1; ++i) z[i] = c[0] * x0[i];
+    for (int j = 1; j < nvec; ++j) {
+      const double* x = NV_DATA_S(xv[j]);
+      const double a = c[j];
+      for (sunindextype i = i0; i < i1; ++i) z[i] = a * x[i] + 1.0 * z[i];
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 void UseFastVectorOps(N_Vector v) {
@@ -67,6 +93,8 @@ void UseFastVectorOps(N_Vector v) {
   v->ops->nvwsqrsummasklocal = &WSqrSumMaskLocal;
   v->ops->nvlinearsum = &LinearSum;
   v->ops->nvscale = &Scale;
+  v->ops->nvlinearcombination = &LinearCombination;
+  v->ops->nvconst = &Const;
 }
 
 }  // namespace kron::solver

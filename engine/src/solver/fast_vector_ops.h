@@ -2,9 +2,12 @@
 // into the operation table of a serial N_Vector (SUNDIALS supports replacing any of
 // them). Measured on Debian's SUNDIALS 6.4 build (docs/performance.md): its weighted
 // RMS norm runs one long chain of dependent additions, 7 ns per entry; its linear sum and
-// scale are about twice as slow as a plain loop. The replacements compute the same
+// scale are about twice as slow as a plain loop, and without its fused operations a
+// linear combination of k vectors (IDA's predictor, every step) is a scale and k − 1
+// linear sums, each reading and writing the result again. The replacements compute the same
 // quantities (the norms with four partial sums instead of one, so the last bits of
-// rounding differ) and are deterministic.
+// rounding differ; the linear combination in the fallback's own order, to the bit) and
+// are deterministic.
 #ifndef KRON_ENGINE_SRC_SOLVER_FAST_VECTOR_OPS_H_
 #define KRON_ENGINE_SRC_SOLVER_FAST_VECTOR_OPS_H_
 
