@@ -34,10 +34,10 @@ struct TestMatrix {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     const size_t m = n + border;
-    std::vector<long> rows, cols;
+    std::vector<int32_t> rows, cols;
     std::vector<double> v;
     auto add = [&](size_t r, size_t c, double x) {
-      rows.push_back(long(r)), cols.push_back(long(c)), v.push_back(x);
+      rows.push_back(int32_t(r)), cols.push_back(int32_t(c)), v.push_back(x);
     };
     std::vector<double> diag(m, 0.0);
     for (size_t i = 1; i < n; ++i) {

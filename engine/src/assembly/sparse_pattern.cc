@@ -8,8 +8,8 @@
 
 namespace kron::assembly {
 
-SparsePattern BuildPattern(int64_t n, const std::vector<long>& rows,
-                           const std::vector<long>& cols) {
+SparsePattern BuildPattern(int64_t n, const std::vector<int32_t>& rows,
+                           const std::vector<int32_t>& cols) {
   SparsePattern p;
   p.n = n;
   const size_t m = rows.size();

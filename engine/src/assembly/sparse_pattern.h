@@ -18,7 +18,8 @@ struct SparsePattern {
 
 /// Contributions with a negative row or column are skipped (slot -1). Throws for 2³¹
 /// nonzeros or more (about 7·10⁸ buses), which 32-bit slots cannot number.
-SparsePattern BuildPattern(int64_t n, const std::vector<long>& rows, const std::vector<long>& cols);
+SparsePattern BuildPattern(int64_t n, const std::vector<int32_t>& rows,
+                           const std::vector<int32_t>& cols);
 
 }  // namespace kron::assembly
 

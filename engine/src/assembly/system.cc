@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 
 #include "kron/engine/error.h"
@@ -220,7 +221,10 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
 
   // Contributions: node local blocks and input blocks, then edge blocks, then the alias
   // rows. An alias's row lands in the balance row, its column on the owner's.
-  std::vector<long> contrib_row, contrib_col;
+  if (n_ >= size_t(std::numeric_limits<int32_t>::max()))
+    throw Error("the study has " + std::to_string(n_) + " variables, more than the 2^31 - 1 " +
+                "its Jacobian can number");
+  std::vector<int32_t> contrib_row, contrib_col;
   for (NodeBlock& b : nodes_) {
     b.contrib0 = contrib_row.size();
     std::vector<long> row(b.count * b.nv), col(b.count * b.nv);
@@ -230,14 +234,14 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     for (size_t k = 0; k < b.count; ++k)
       for (size_t i = 0; i < b.nv; ++i)
         for (size_t j = 0; j < b.nv; ++j) {
-          contrib_row.push_back(row[k * b.nv + i]);
-          contrib_col.push_back(col[k * b.nv + j]);
+          contrib_row.push_back(int32_t(row[k * b.nv + i]));
+          contrib_col.push_back(int32_t(col[k * b.nv + j]));
         }
     for (size_t k = 0; k < b.count; ++k)
       for (size_t i = 0; i < b.nv; ++i)
         for (size_t j = 0; j < b.ni; ++j) {
-          contrib_row.push_back(row[k * b.nv + i]);
-          contrib_col.push_back(b.input_src[k * b.ni + j]);  // -1: not in the pattern
+          contrib_row.push_back(int32_t(row[k * b.nv + i]));
+          contrib_col.push_back(int32_t(b.input_src[k * b.ni + j]));  // -1: not in the pattern
         }
   }
   for (EdgeBlock& e : edges_) {
@@ -246,16 +250,16 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     for (size_t k = 0; k < e.count; ++k)
       for (size_t i = 0; i < w; ++i)
         for (size_t j = 0; j < w; ++j) {
-          contrib_row.push_back(e.row[k * w + i]);
-          contrib_col.push_back(e.pot[k * w + j]);
+          contrib_row.push_back(int32_t(e.row[k * w + i]));
+          contrib_col.push_back(int32_t(e.pot[k * w + j]));
         }
   }
   alias_contrib0_ = contrib_row.size();
   for (const NodeBlock& b : nodes_)
     for (const NodeBlock::Alias& a : b.aliases) {
-      const long g = long(b.var0 + a.k * b.nv);
-      contrib_row.insert(contrib_row.end(), {g + long(a.flow), g + long(a.flow)});
-      contrib_col.insert(contrib_col.end(), {g + long(a.var), a.owner});
+      const auto g = int32_t(b.var0 + a.k * b.nv);
+      contrib_row.insert(contrib_row.end(), {int32_t(g + a.flow), int32_t(g + a.flow)});
+      contrib_col.insert(contrib_col.end(), {int32_t(g + a.var), int32_t(a.owner)});
     }
   contrib_row_ = std::move(contrib_row);
   contrib_col_ = std::move(contrib_col);

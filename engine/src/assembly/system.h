@@ -217,8 +217,10 @@ class System {
   size_t Canonical(size_t g) const;
 
   // Fixed structure.
-  const std::vector<long>& contrib_row() const { return contrib_row_.get(); }
-  const std::vector<long>& contrib_col() const { return contrib_col_.get(); }
+  /// Each Jacobian contribution's row and column (−1: not in the pattern); 32-bit, as the
+  /// variables are fewer than 2³¹ (Finalize refuses more).
+  const std::vector<int32_t>& contrib_row() const { return contrib_row_.get(); }
+  const std::vector<int32_t>& contrib_col() const { return contrib_col_.get(); }
   const std::vector<double>& dy() const { return dy_; }
   const std::vector<double>& dyp() const { return dyp_; }
   const std::vector<uint8_t>& differential() const { return differential_; }
@@ -278,7 +280,7 @@ class System {
   std::string failure_;
   std::vector<NodeBlock> nodes_;
   std::vector<EdgeBlock> edges_;
-  Shared<long> contrib_row_, contrib_col_;
+  Shared<int32_t> contrib_row_, contrib_col_;
   std::vector<double> dy_, dyp_;
   std::vector<uint8_t> differential_;
   Shared<uint8_t> angle_;

@@ -36,8 +36,8 @@ int ConsistentStart::Solve(double t, double* y, double* yp) {
     // The unknowns: y of the algebraic variables, y' of the differential ones.
     if (sys_.Jacobian(t, y, yp) != 0) break;
     values_.assign(size_t(pattern_.nnz()), 0.0);
-    const std::vector<long>& row = sys_.contrib_row();
-    const std::vector<long>& col = sys_.contrib_col();
+    const std::vector<int32_t>& row = sys_.contrib_row();
+    const std::vector<int32_t>& col = sys_.contrib_col();
     const std::vector<double>& dy = sys_.dy();
     const std::vector<double>& dyp = sys_.dyp();
     terms_.assign(n, 0.0);

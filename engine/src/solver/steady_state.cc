@@ -38,17 +38,19 @@ class ShiftedSystem {
     const auto& rows = sys_.contrib_row();
     const auto& cols = sys_.contrib_col();
     const size_t m = rows.size();
-    std::vector<long> r(rows), c(cols);
+    std::vector<int32_t> r, c;
     r.reserve(2 * m + k_);
     c.reserve(2 * m + k_);
+    r.assign(rows.begin(), rows.end());
+    c.assign(cols.begin(), cols.end());
     for (size_t q = 0; q < m; ++q) {
-      const bool shifted = cols[q] >= 0 && sys_.angle()[cols[q]];
+      const bool shifted = cols[q] >= 0 && sys_.angle()[size_t(cols[q])];
       r.push_back(shifted ? rows[q] : -1);
-      c.push_back(shifted ? long(n_ + island_of_var_[cols[q]]) : -1);
+      c.push_back(shifted ? int32_t(n_ + size_t(island_of_var_[size_t(cols[q])])) : -1);
     }
     for (size_t i = 0; i < k_; ++i) {
-      r.push_back(long(n_ + i));
-      c.push_back(ref_var_[i]);
+      r.push_back(int32_t(n_ + i));
+      c.push_back(int32_t(ref_var_[i]));
     }
     pattern_ = assembly::BuildPattern(long(n_ + k_), r, c);
     values_.resize(pattern_.nnz());
