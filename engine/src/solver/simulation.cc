@@ -15,7 +15,6 @@
 #include <malloc.h>
 #endif
 #include <cstdio>
-#include <cstring>
 #include <exception>
 #include <map>
 #include <memory>

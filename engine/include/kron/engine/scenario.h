@@ -149,8 +149,9 @@ struct SolverOptions {
   double atol = 1e-8;
   double max_step = 0.0;        ///< 0: no limit
   std::string init = "steady";  ///< "steady" (synchronized state) or "flat" (θ = 0)
-  /// KLU's elimination order: "auto" (the fill-free tree order on a radial network
-  /// without communication layers, AMD otherwise), "tree" (also with layers) or "amd".
+  /// The Newton matrix's elimination order: "auto" (the fill-free tree order without
+  /// communication layers, a meshed network's cycles cut at up to 64 variables ordered
+  /// last; AMD otherwise), "tree" (also with layers) or "amd".
   std::string ordering = "auto";
   /// The Newton matrix's LU: "auto" (the tree elimination where the pattern is a forest
   /// in that order, KLU otherwise) or "klu" (always KLU).
