@@ -18,6 +18,14 @@ function(kron_add_plugin name)
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
   target_link_options(${name} PRIVATE "LINKER:--version-script=${_KRON_PLUGIN_MAP}")
+  # GCC on x86-64 Linux: the SDK's batch loops in SIMD lanes, sin and cos from glibc's
+  # libmvec (kron/sdk/dual.h). Other compilers keep plain loops and libm.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64"
+     AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+    target_compile_definitions(${name} PRIVATE KRON_SDK_LIBMVEC)
+    target_compile_options(${name} PRIVATE -fopenmp-simd)
+    target_link_libraries(${name} PRIVATE mvec)
+  endif()
   # Every symbol resolved at link time, except under the sanitizers, whose runtime the
   # program that loads the plugin provides.
   if(NOT KRON_SANITIZE)

@@ -20,6 +20,25 @@
 
 namespace kron::sdk {
 
+namespace detail {
+#if defined(KRON_SDK_LIBMVEC)
+// glibc's libmvec holds SIMD variants of sin and cos under the x86-64 vector function
+// ABI (_ZGVbN2v_sin for SSE2, _ZGVdN4v_sin for AVX2, ...). Declared so, libm's own
+// sin and cos under another name, a loop under `#pragma omp simd` (the SDK's batch
+// loops, model.h) calls them 2 or 4 lanes at a time; anywhere else they are libm's.
+// kron_add_plugin() defines KRON_SDK_LIBMVEC for GCC on x86-64 and links libmvec.
+extern "C" double kron_sdk_vector_sin(double) noexcept __asm__("sin")
+    __attribute__((simd("notinbranch"), const));
+extern "C" double kron_sdk_vector_cos(double) noexcept __asm__("cos")
+    __attribute__((simd("notinbranch"), const));
+inline double Sin(double a) { return kron_sdk_vector_sin(a); }
+inline double Cos(double a) { return kron_sdk_vector_cos(a); }
+#else
+inline double Sin(double a) { return std::sin(a); }
+inline double Cos(double a) { return std::cos(a); }
+#endif
+}  // namespace detail
+
 /// A value and its gradient with respect to N seeded directions.
 template <int N>
 struct Dual {
@@ -128,11 +147,11 @@ Dual<N> Chain(const Dual<N>& a, double f, double df) {
 }
 template <int N>
 Dual<N> sin(const Dual<N>& a) {
-  return Chain(a, std::sin(a.v), std::cos(a.v));
+  return Chain(a, detail::Sin(a.v), detail::Cos(a.v));
 }
 template <int N>
 Dual<N> cos(const Dual<N>& a) {
-  return Chain(a, std::cos(a.v), -std::sin(a.v));
+  return Chain(a, detail::Cos(a.v), -detail::Sin(a.v));
 }
 template <int N>
 Dual<N> exp(const Dual<N>& a) {
@@ -255,8 +274,8 @@ KRON_SDK_NOT_DIFFERENTIABLE(lgamma)
 
 // The same names for plain doubles, so that templated code can call kron::sdk::sin
 // (or `using namespace kron::sdk`) whatever its scalar type.
-inline double sin(double a) { return std::sin(a); }
-inline double cos(double a) { return std::cos(a); }
+inline double sin(double a) { return detail::Sin(a); }
+inline double cos(double a) { return detail::Cos(a); }
 inline double tan(double a) { return std::tan(a); }
 inline double asin(double a) { return std::asin(a); }
 inline double acos(double a) { return std::acos(a); }

@@ -567,15 +567,30 @@ int BindEdge(void*, kron_layout* layout, char*, size_t) {
   return 0;
 }
 
+// The edges of a batch are independent (each writes its own flows): with libmvec
+// (dual.h) their loop runs in SIMD lanes, compiled for the baseline and for x86-64-v3
+// (AVX2, FMA), chosen when the plugin is loaded.
+#if defined(KRON_SDK_LIBMVEC)
+#define KRON_SDK_LANES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#define KRON_SDK_SIMD_LOOP _Pragma("omp simd")
+#else
+#define KRON_SDK_LANES
+#define KRON_SDK_SIMD_LOOP
+#endif
+
 template <class M>
-int EdgeResidual(void*, const kron_batch* b, double t, double* res) {
+KRON_SDK_LANES int EdgeResidual(void*, const kron_batch* b, double t, double* res) {
   const HostScope host(b);
   (void)t;
   constexpr std::size_t nq = EdgeTables<M>::nq, np = EdgeTables<M>::np;
-  for (size_t k = 0; k < b->count; ++k) {
-    const double* pot = b->y + k * 2 * nq;
+  const double* const y = b->y;
+  const double* const params = b->params;
+  const size_t count = b->count;
+  KRON_SDK_SIMD_LOOP
+  for (size_t k = 0; k < count; ++k) {
+    const double* pot = y + k * 2 * nq;
     double* flow = res + k * 2 * nq;
-    M::template Flows<double>(b->params + k * np, pot, pot + nq, flow, flow + nq);
+    M::template Flows<double>(params + k * np, pot, pot + nq, flow, flow + nq);
   }
   return 0;
 }
