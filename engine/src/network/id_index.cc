@@ -80,4 +80,6 @@ void IdIndex::Clear() { impl_.reset(); }
 
 size_t IdIndex::size() const { return impl_ ? impl_->start.size() - 1 : 0; }
 
+std::string_view IdIndex::Id(size_t k) const { return impl_->Id(uint32_t(k)); }
+
 }  // namespace kron

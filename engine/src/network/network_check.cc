@@ -13,6 +13,12 @@ void Finite(double v, const std::string& where, const std::string& key) {
   if (!std::isfinite(v)) throw Error(where + ": " + key + " = " + io::Num(v) + " is not finite");
 }
 
+bool ExtrasFinite(const Attributes& extra) {
+  for (const auto& [key, v] : extra)
+    if (key.empty() || !std::isfinite(v)) return false;
+  return true;
+}
+
 void FiniteExtras(const Attributes& extra, const std::string& where) {
   for (const auto& [key, v] : extra) {
     if (key.empty()) throw Error(where + ": an attribute has an empty name");
@@ -30,28 +36,39 @@ void CheckNetwork(Network& net) {
                                {"frequency_hz", net.frequency_hz}})
     if (!(v > 0) || !std::isfinite(v))
       throw Error(src + ": " + key + " must be a finite number > 0, got " + io::Num(v));
-  // A reader's index is kept when it is the index of these ids (checked by lookups,
-  // cheaper than building it again); otherwise it is built here.
-  const bool indexed = net.bus_index.size() == net.buses.size();
-  if (!indexed) net.bus_index.Clear();
+  // A reader's index is kept when it is the index of these ids, bus k's id its k-th
+  // (one pass over both in order, no lookups); otherwise it is built here.
+  bool indexed = net.bus_index.size() == net.buses.size();
+  for (size_t i = 0; indexed && i < net.buses.size(); ++i)
+    indexed = net.bus_index.Id(i) == net.buses[i].id;
+  if (!indexed) {
+    net.bus_index.Clear();
+    net.bus_index.Reserve(net.buses.size());
+  }
+  // The messages' element names are built only for an element found wrong.
   for (size_t i = 0; i < net.buses.size(); ++i) {
     const Bus& b = net.buses[i];
     if (b.id.empty()) throw Error(src + ": bus " + std::to_string(i) + " has an empty id");
-    const std::string where = src + ": bus '" + b.id + "'";
-    const bool unique =
-        indexed ? net.bus_index.Find(b.id) == i : net.bus_index.Insert(b.id).second;
-    if (!unique) throw Error(src + ": duplicate bus id '" + b.id + "'");
-    Finite(b.p_load, where, "p_load");
-    Finite(b.q_load, where, "q_load");
-    Finite(b.rating, where, "rating");
-    if (b.rating < 0) throw Error(where + ": rating must be >= 0, got " + io::Num(b.rating));
-    FiniteExtras(b.extra, where);
+    if (!indexed && !net.bus_index.Insert(b.id).second)
+      throw Error(src + ": duplicate bus id '" + b.id + "'");
+    if (!(std::isfinite(b.p_load) && std::isfinite(b.q_load) && std::isfinite(b.rating) &&
+          b.rating >= 0 && ExtrasFinite(b.extra))) {
+      const std::string where = src + ": bus '" + b.id + "'";
+      Finite(b.p_load, where, "p_load");
+      Finite(b.q_load, where, "q_load");
+      Finite(b.rating, where, "rating");
+      if (b.rating < 0) throw Error(where + ": rating must be >= 0, got " + io::Num(b.rating));
+      FiniteExtras(b.extra, where);
+    }
   }
   for (size_t i = 0; i < net.lines.size(); ++i) {
     const Line& l = net.lines[i];
     if (l.from >= net.buses.size() || l.to >= net.buses.size())
       throw Error(src + ": line " + std::to_string(i) + " names a bus index out of range (" +
                   std::to_string(net.buses.size()) + " buses)");
+    if (l.from != l.to && std::isfinite(l.x) && std::isfinite(l.r) && l.x > 0 && l.r >= 0 &&
+        ExtrasFinite(l.extra))
+      continue;
     const std::string where = src + ": line " + net.LineName(i);
     if (l.from == l.to)
       throw Error(where + ": connects bus '" + net.buses[l.from].id + "' to itself");

@@ -37,6 +37,8 @@ class IdIndex {
   void Reserve(size_t n);
   void Clear();
   size_t size() const;
+  /// The id of index k < size().
+  std::string_view Id(size_t k) const;
 
  private:
   struct Impl;
