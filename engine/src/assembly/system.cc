@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <string_view>
 
 #include "kron/engine/error.h"
 
@@ -142,34 +143,40 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
   for (size_t ei = 0; ei < edges_.size(); ++ei) {
     EdgeBlock& e = edges_[ei];
     const size_t w = 2 * e.nq;
-    std::vector<long>& pot = e.pot.mut();
-    std::vector<long>& row = e.row.mut();
+    std::vector<int32_t>& pot = e.pot.mut();
+    std::vector<int32_t>& row = e.row.mut();
     std::vector<double>& coef = e.coef.mut();
     std::vector<double>& nominal = e.nominal.mut();
     pot.assign(e.count * w, -1);
     row.assign(e.count * w, -1);
     coef.assign(e.count * w, 0.0);
     nominal.assign(e.count * w, 0.0);
+    std::vector<Port*> port_of(e.nq, nullptr);  // per quantity; null: no device has it
+    for (size_t q = 0; q < e.nq; ++q) {
+      const auto it = ports.find(e.layer + "/" + e.layout.ports[0].quantities[q].potential);
+      if (it != ports.end()) port_of[q] = &it->second;
+    }
+    std::vector<uint8_t>& touched_here = touched.try_emplace(e.layer, n_buses, 0).first->second;
     for (size_t k = 0; k < e.count; ++k) {
       if (e.layer == "electrical") {
         line_block_w[e.line[k]] = static_cast<long>(ei);
         line_instance_w[e.line[k]] = static_cast<long>(k);
       }
       for (size_t q = 0; q < e.nq; ++q) {
-        const std::string name = e.layout.ports[0].quantities[q].potential;
-        auto it = ports.find(e.layer + "/" + name);
+        Port* port = port_of[q];
         for (int end = 0; end < 2; ++end) {
           const size_t bus = end == 0 ? e.from_bus[k] : e.to_bus[k];
-          if (it == ports.end() || it->second.pot[bus] < 0)
+          if (port == nullptr || port->pot[bus] < 0)
             throw Error(std::string(e.model->id) + " on line " + bus_ids_w[e.from_bus[k]] + "–" +
                         bus_ids_w[e.to_bus[k]] + ": no device at bus " + bus_ids_w[bus] +
-                        " has the port quantity '" + name + "'");
-          it->second.carried[bus] = 1;
-          touched.try_emplace(e.layer, n_buses, 0).first->second[bus] = 1;
-          pot[k * w + end * e.nq + q] = it->second.pot[bus];
-          row[k * w + end * e.nq + q] = it->second.row[bus];
-          coef[k * w + end * e.nq + q] = it->second.coef[bus];
-          nominal[k * w + end * e.nq + q] = it->second.nominal[bus];
+                        " has the port quantity '" +
+                        e.layout.ports[0].quantities[q].potential + "'");
+          port->carried[bus] = 1;
+          touched_here[bus] = 1;
+          pot[k * w + end * e.nq + q] = int32_t(port->pot[bus]);
+          row[k * w + end * e.nq + q] = int32_t(port->row[bus]);
+          coef[k * w + end * e.nq + q] = port->coef[bus];
+          nominal[k * w + end * e.nq + q] = port->nominal[bus];
         }
       }
     }
@@ -197,13 +204,11 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
       port_of.push_back(&ports[b.layer + "/" + b.layout.ports[0].quantities[q].potential]);
     for (size_t k = 0; k < b.count; ++k) {
       if (!it->second[b.bus[k]]) continue;  // no edge there: nothing to carry
-      for (uint32_t q = 0; q < port_of.size(); ++q) {
-        const std::string name = b.layout.ports[0].quantities[q].potential;
+      for (uint32_t q = 0; q < port_of.size(); ++q)
         if (!port_of[q]->carried[b.bus[k]])
           throw Error(b.where + ": bus " + bus_ids_w[b.bus[k]] + ": the port of " + b.model->id +
-                      " names the quantity '" + name + "', which the edges of layer '" + b.layer +
-                      "' at this bus do not carry");
-      }
+                      " names the quantity '" + b.layout.ports[0].quantities[q].potential +
+                      "', which the edges of layer '" + b.layer + "' at this bus do not carry");
     }
   }
 
@@ -311,8 +316,8 @@ void System::WireInputs(size_t n_buses) {
     input_gain_param.assign(b.count * b.ni, {-1, 0});
     for (size_t k = 0; k < b.count; ++k) {
       for (size_t j = 0; j < b.ni; ++j) {
-        const std::string name = b.layout.inputs[j].name;
-        std::string found;  // the node already wired to this input, for messages
+        const std::string_view name = b.layout.inputs[j].name;
+        const NodeBlock* found = nullptr;  // the node already wired to this input
         for (const auto& [oi, ok] : at(b.bus[k])) {
           if (oi == bi && ok == k) continue;
           const NodeBlock& o = nodes_[oi];
@@ -322,7 +327,7 @@ void System::WireInputs(size_t n_buses) {
             // Through aliases, the devices at a bus may offer the same quantity (the
             // frequency θ' of the bus): one source, not two.
             const long src = long(Canonical(o.var0 + ok * o.nv + size_t(out.var)));
-            const bool same = !found.empty() && src == input_src[k * b.ni + j] &&
+            const bool same = found != nullptr && src == input_src[k * b.ni + j] &&
                               out.derivative == input_dot[k * b.ni + j] &&
                               (out.struct_size < offsetof(kron_output_spec, gain_param) +
                                                      sizeof(int32_t) ||
@@ -333,11 +338,15 @@ void System::WireInputs(size_t n_buses) {
               consumed[oi][ok * o.layout.n_outputs + q] = 1;
               continue;
             }
-            const std::string here = std::string(o.model->id) + " on layer '" + o.layer + "'";
-            if (!found.empty())
-              throw Error("bus " + bus_ids_w[b.bus[k]] + ": input '" + name + "' of " +
-                          b.model->id + " matches the outputs of both " + found + " and " + here);
-            found = here;
+            if (found != nullptr) {
+              auto describe = [](const NodeBlock& d) {
+                return std::string(d.model->id) + " on layer '" + d.layer + "'";
+              };
+              throw Error("bus " + bus_ids_w[b.bus[k]] + ": input '" + std::string(name) +
+                          "' of " + b.model->id + " matches the outputs of both " +
+                          describe(*found) + " and " + describe(o));
+            }
+            found = &o;
             input_src[k * b.ni + j] = src;
             input_dot[k * b.ni + j] = out.derivative != 0;
             // ABI 1.1 gains; the parameter is read at each evaluation (events change it).

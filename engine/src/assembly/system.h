@@ -139,8 +139,8 @@ struct EdgeBlock {
   Shared<size_t> line;  // network line of each instance
   Shared<size_t> from_bus, to_bus;
   std::vector<double> params;          // count × np
-  Shared<long> pot;                    // count × 2nq: global potential variables
-  Shared<long> row;                    // count × 2nq: global rows receiving the flows
+  Shared<int32_t> pot;                 // count × 2nq: global potential variables
+  Shared<int32_t> row;                 // count × 2nq: global rows receiving the flows
   Shared<double> coef;                 // count × 2nq: flow coefficients of those rows
   std::vector<double> pots, flows, d;  // scratch
   Shared<double> nominal;              // count × 2nq: the nominal potentials at the ends
