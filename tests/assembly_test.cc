@@ -32,8 +32,7 @@ TEST(Assembly, JacobianMatchesFiniteDifferences) {
   const double cj = 37.5;
   ASSERT_EQ(sys.Jacobian(0.0, y.data(), yp.data()), 0);
   std::vector<double> values(p.nnz(), 0.0);
-  for (size_t q = 0; q < sys.dy().size(); ++q)
-    if (p.slot[q] >= 0) values[p.slot[q]] += sys.dy()[q] + cj * sys.dyp()[q];
+  sys.AddJacobian(p.slot, cj, values.data());
   double worst = 0;
   for (size_t j = 0; j < n; ++j) {
     const double h = 1e-6;
@@ -83,7 +82,7 @@ TEST(Assembly, FiniteDifferenceDefaultMatchesTheModelJacobian) {
   ASSERT_EQ(a.dy().size(), b.dy().size());
   for (size_t q = 0; q < a.dy().size(); ++q) {
     EXPECT_NEAR(a.dy()[q], b.dy()[q], 1e-7 * (1 + std::abs(a.dy()[q]))) << q;
-    EXPECT_NEAR(a.dyp()[q], b.dyp()[q], 1e-7 * (1 + std::abs(a.dyp()[q]))) << q;
+    EXPECT_NEAR(a.dyp_at(q), b.dyp_at(q), 1e-7 * (1 + std::abs(a.dyp_at(q)))) << q;
   }
 }
 

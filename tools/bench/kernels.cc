@@ -73,8 +73,7 @@ int main(int argc, char** argv) {
         [&] { p = kron::assembly::BuildPattern(long(m), sys.contrib_row(), sys.contrib_col()); },
         1);
     std::vector<double> v(p.nnz(), 0.0);
-    for (size_t q = 0; q < sys.dy().size(); ++q)
-      if (p.slot[q] >= 0) v[p.slot[q]] += sys.dy()[q] + 100.0 * sys.dyp()[q];
+    sys.AddJacobian(p.slot, 100.0, v.data());
     std::vector<double> times;
     for (const char* method : {"klu", "auto"}) {
       kron::solver::SparseLu lu(p, kron::solver::EliminationOrder(*study), method);

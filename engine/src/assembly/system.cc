@@ -230,6 +230,11 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     throw Error("the study has " + std::to_string(n_) + " variables, more than the 2^31 - 1 " +
                 "its Jacobian can number");
   std::vector<int32_t> contrib_row, contrib_col;
+  size_t contributions = 0;  // reserved at once: no copy while the lists grow
+  for (const NodeBlock& b : nodes_) contributions += b.count * b.nv * (b.nv + b.ni) + 2 * b.aliases.size();
+  for (const EdgeBlock& e : edges_) contributions += e.count * 4 * e.nq * e.nq;
+  contrib_row.reserve(contributions);
+  contrib_col.reserve(contributions);
   for (NodeBlock& b : nodes_) {
     b.contrib0 = contrib_row.size();
     std::vector<long> row(b.count * b.nv), col(b.count * b.nv);
@@ -249,6 +254,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
           contrib_col.push_back(int32_t(b.input_src[k * b.ni + j]));  // -1: not in the pattern
         }
   }
+  edge_contrib0_ = contrib_row.size();
   for (EdgeBlock& e : edges_) {
     e.contrib0 = contrib_row.size();
     const size_t w = 2 * e.nq;
@@ -382,14 +388,12 @@ void System::EnsureScratch() {
     b.inputs.assign(b.count * b.ni, 0.0);
     b.d_in.assign(b.count * b.nv * b.ni, 0.0);
   }
-  for (EdgeBlock& e : edges_) {
-    const size_t w = 2 * e.nq;
-    e.pots.assign(e.count * w, 0.0);
-    e.flows.assign(e.count * w, 0.0);
-    e.d.assign(e.count * w * w, 0.0);
-  }
+  size_t chunk = 0;  // the widest edge block's chunk of potentials
+  for (const EdgeBlock& e : edges_) chunk = std::max(chunk, kEdgeChunk * 2 * e.nq);
+  chunk_pots_.assign(chunk, 0.0);
+  chunk_flows_.assign(chunk, 0.0);
   dy_.assign(contrib_row_.size(), 0.0);
-  dyp_.assign(contrib_row_.size(), 0.0);
+  dyp_.assign(edge_contrib0_, 0.0);  // the edges' contributions have no y' part
   for (size_t c = alias_contrib0_; c < dy_.size(); c += 2) dy_[c] = 1.0, dy_[c + 1] = -1.0;
   for (NodeBlock& b : nodes_) {
     if (b.aliases.empty()) continue;
@@ -411,8 +415,9 @@ void System::GatherInputs(NodeBlock& b, const double* y, const double* yp) {
     }
 }
 
-int System::EvaluateViews(EdgeBlock& e, double t, const double* y, bool jacobian) {
+int System::EvaluateViews(EdgeBlock& e, double t, const double* y, double* d) {
   const size_t w = 2 * e.nq, nq = e.nq;
+  const bool jacobian = d != nullptr;
   // The from ends' views into pots, the to ends' after them: one call each.
   e.pots.resize(e.count * w);
   std::vector<double>& to = e.pots_to;
@@ -431,10 +436,11 @@ int System::EvaluateViews(EdgeBlock& e, double t, const double* y, bool jacobian
   kron_batch b = a;
   b.y = to.data();
   if (jacobian) {
-    e.d_to.resize(e.d.size());
-    if (int rc = EdgeJacobian(e, a, t, e.d.data())) return rc;
+    e.d_to.resize(e.count * w * w);
+    if (int rc = EdgeJacobian(e, a, t, d)) return rc;
     if (int rc = EdgeJacobian(e, b, t, e.d_to.data())) return rc;
   } else {
+    e.flows.resize(e.count * w);
     if (int rc = e.model->residual(e.model->model_data, &a, t, e.flows.data())) return rc;
     e.flows_to.resize(e.count * w);
     if (int rc = e.model->residual(e.model->model_data, &b, t, e.flows_to.data())) return rc;
@@ -455,8 +461,8 @@ int System::EvaluateViews(EdgeBlock& e, double t, const double* y, bool jacobian
         for (size_t j = 0; j < w; ++j) {
           const size_t at = (k * w + i) * w + j;
           const bool live = ideal || ((j < nq) == (end == 0) && own_live);
-          const double v = end == 0 ? e.d[at] : e.d_to[at];
-          e.d[at] = heard && live ? v : 0.0;
+          const double v = end == 0 ? d[at] : e.d_to[at];
+          d[at] = heard && live ? v : 0.0;
         }
       }
     }
@@ -464,34 +470,52 @@ int System::EvaluateViews(EdgeBlock& e, double t, const double* y, bool jacobian
   return 0;
 }
 
-int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian) {
+template <class Sink>
+int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, double* d, Sink&& sink) {
   const size_t w = 2 * e.nq;
   if (channels_.active() && !e.channel.empty() && !linear_edges_) {
-    if (int rc = EvaluateViews(e, t, y, jacobian)) return rc;
-  } else if (linear_edges_ && e.layer == "electrical") {
-    // flow = flow0 + d0 · (potentials − nominal)
-    for (size_t k = 0; k < e.count * w; ++k) e.pots[k] = y[e.pot[k]];
-    for (size_t k = 0; k < e.count; ++k)
-      for (size_t i = 0; i < w; ++i) {
-        double f = e.flow0[k * w + i];
-        for (size_t j = 0; j < w; ++j)
-          f += e.d0[(k * w + i) * w + j] * (e.pots[k * w + j] - e.nominal[k * w + j]);
-        e.flows[k * w + i] = f;
-      }
-    if (jacobian) std::copy(e.d0.begin(), e.d0.end(), e.d.begin());
-  } else {
-    for (size_t k = 0; k < e.count * w; ++k) e.pots[k] = y[e.pot[k]];
-    kron_batch batch{sizeof(kron_batch), e.count, e.params.data(), e.pots.data(),
-                     nullptr,            nullptr, e.layout.host};
-    const int rc = jacobian ? EdgeJacobian(e, batch, t, e.d.data())
-                            : e.model->residual(e.model->model_data, &batch, t, e.flows.data());
-    if (rc) return rc;
+    // The ends' views of a communication layer: the whole block at once.
+    if (int rc = EvaluateViews(e, t, y, d)) return rc;
+    for (size_t k : e.out)
+      std::fill_n(d ? d + k * w * w : e.flows.data() + k * w, d ? w * w : w, 0.0);
+    if (!d) sink(size_t(0), e.count, e.flows.data());
+    return 0;
   }
-  for (size_t k : e.out) {
-    if (jacobian)
-      std::fill_n(e.d.begin() + long(k * w * w), w * w, 0.0);
-    else
-      std::fill_n(e.flows.begin() + long(k * w), w, 0.0);
+  // Chunk by chunk: its potentials and flows stay in the first-level caches between the
+  // gather, the plugin's batch and the scatter.
+  auto out = std::lower_bound(e.out.begin(), e.out.end(), size_t(0));
+  for (size_t k0 = 0; k0 < e.count; k0 += kEdgeChunk) {
+    const size_t k1 = std::min(e.count, k0 + kEdgeChunk), m = (k1 - k0) * w;
+    double* pots = chunk_pots_.data();
+    double* flows = chunk_flows_.data();
+    double* dk = d ? d + k0 * w * w : nullptr;
+    const int32_t* pot = e.pot.data() + k0 * w;
+    for (size_t j = 0; j < m; ++j) pots[j] = y[pot[j]];
+    if (linear_edges_ && e.layer == "electrical") {
+      // flow = flow0 + d0 · (potentials − nominal)
+      const double* d0 = e.d0.data() + k0 * w * w;
+      const double* nominal = e.nominal.data() + k0 * w;
+      if (dk) {
+        std::copy_n(d0, m * w, dk);
+      } else {
+        for (size_t i = 0; i < m; ++i) {
+          double f = e.flow0[k0 * w + i];
+          const size_t k = i / w;
+          for (size_t j = 0; j < w; ++j)
+            f += d0[i * w + j] * (pots[k * w + j] - nominal[k * w + j]);
+          flows[i] = f;
+        }
+      }
+    } else {
+      kron_batch batch{sizeof(kron_batch), k1 - k0, e.params.data() + k0 * e.np, pots,
+                       nullptr,            nullptr, e.layout.host};
+      const int rc = dk ? EdgeJacobian(e, batch, t, dk)
+                        : e.model->residual(e.model->model_data, &batch, t, flows);
+      if (rc) return rc;
+    }
+    for (; out != e.out.end() && *out < k1; ++out)
+      std::fill_n(dk ? dk + (*out - k0) * w * w : flows + (*out - k0) * w, dk ? w * w : w, 0.0);
+    if (!dk) sink(k0, k1, flows);
   }
   return 0;
 }
@@ -624,8 +648,14 @@ int System::Residual(double t, const double* y, const double* yp, double* res) {
     for (size_t i = 0; i < b.aliases.size(); ++i)
       res[b.aliases[i].row] += b.aliases[i].scale * b.alias_res[i];
   for (EdgeBlock& e : edges_) {
-    if (int rc = EvaluateEdges(e, t, y, false)) return Failed(*e.model, e.layer, "flows", rc);
-    for (size_t k = 0; k < e.count * 2 * e.nq; ++k) res[e.row[k]] += e.coef[k] * e.flows[k];
+    const size_t w = 2 * e.nq;
+    auto scatter = [&](size_t k0, size_t k1, const double* flows) {
+      const int32_t* row = e.row.data() + k0 * w;
+      const double* coef = e.coef.data() + k0 * w;
+      for (size_t j = 0; j < (k1 - k0) * w; ++j) res[row[j]] += coef[j] * flows[j];
+    };
+    if (int rc = EvaluateEdges(e, t, y, nullptr, scatter))
+      return Failed(*e.model, e.layer, "flows", rc);
   }
   return 0;
 }
@@ -663,25 +693,33 @@ int System::Jacobian(double t, const double* y, const double* yp) {
     }
   }
   for (EdgeBlock& e : edges_) {
-    if (int rc = EvaluateEdges(e, t, y, true)) return Failed(*e.model, e.layer, "Jacobian", rc);
+    // The derivatives land in place, each row then times its flow coefficient.
+    double* d = dy_.data() + e.contrib0;
+    if (int rc = EvaluateEdges(e, t, y, d, [](size_t, size_t, const double*) {}))
+      return Failed(*e.model, e.layer, "Jacobian", rc);
     const size_t w = 2 * e.nq;
-    for (size_t k = 0; k < e.count; ++k)
-      for (size_t i = 0; i < w; ++i)
-        for (size_t j = 0; j < w; ++j) {
-          const size_t local = (k * w + i) * w + j;
-          dy_[e.contrib0 + local] = e.coef[k * w + i] * e.d[local];
-          dyp_[e.contrib0 + local] = 0.0;
-        }
+    for (size_t r = 0; r < e.count * w; ++r)
+      for (size_t j = 0; j < w; ++j) d[r * w + j] *= e.coef[r];
   }
   return 0;
+}
+
+void System::AddJacobian(const std::vector<int32_t>& slot, double c, double* values) const {
+  const size_t m = dy_.size(), mp = dyp_.size();
+  for (size_t q = 0; q < mp; ++q)
+    if (slot[q] >= 0) values[slot[q]] += dy_[q] + c * dyp_[q];
+  for (size_t q = mp; q < m; ++q)
+    if (slot[q] >= 0) values[slot[q]] += dy_[q];
 }
 
 void System::LineFlows(const double* y, double* flow) {
   EnsureScratch();
   for (EdgeBlock& e : edges_) {
     if (e.layer != "electrical") continue;
-    EvaluateEdges(e, 0.0, y, false);
-    for (size_t k = 0; k < e.count; ++k) flow[e.line[k]] = e.flows[k * 2 * e.nq];
+    const size_t w = 2 * e.nq;
+    EvaluateEdges(e, 0.0, y, nullptr, [&](size_t k0, size_t k1, const double* flows) {
+      for (size_t k = k0; k < k1; ++k) flow[e.line[k]] = flows[(k - k0) * w];
+    });
   }
 }
 
@@ -690,11 +728,13 @@ void System::BusInjections(const double* y, double* p_e) {
   std::fill(p_e, p_e + bus_ids_.size(), 0.0);
   for (EdgeBlock& e : edges_) {
     if (e.layer != "electrical") continue;
-    EvaluateEdges(e, 0.0, y, false);
-    for (size_t k = 0; k < e.count; ++k) {
-      p_e[e.from_bus[k]] += e.flows[k * 2 * e.nq];
-      p_e[e.to_bus[k]] += e.flows[k * 2 * e.nq + e.nq];
-    }
+    const size_t w = 2 * e.nq;
+    EvaluateEdges(e, 0.0, y, nullptr, [&](size_t k0, size_t k1, const double* flows) {
+      for (size_t k = k0; k < k1; ++k) {
+        p_e[e.from_bus[k]] += flows[(k - k0) * w];
+        p_e[e.to_bus[k]] += flows[(k - k0) * w + e.nq];
+      }
+    });
   }
 }
 

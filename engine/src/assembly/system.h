@@ -142,7 +142,7 @@ struct EdgeBlock {
   Shared<int32_t> pot;                 // count × 2nq: global potential variables
   Shared<int32_t> row;                 // count × 2nq: global rows receiving the flows
   Shared<double> coef;                 // count × 2nq: flow coefficients of those rows
-  std::vector<double> pots, flows, d;  // scratch
+  std::vector<double> pots, flows;     // scratch of the communication layers' views
   Shared<double> nominal;              // count × 2nq: the nominal potentials at the ends
   Shared<double> flow0, d0;            // flows and Jacobian at the nominal potentials
   size_t contrib0 = 0;                 // count × 2nq × 2nq contributions
@@ -221,8 +221,16 @@ class System {
   /// variables are fewer than 2³¹ (Finalize refuses more).
   const std::vector<int32_t>& contrib_row() const { return contrib_row_.get(); }
   const std::vector<int32_t>& contrib_col() const { return contrib_col_.get(); }
+  /// ∂F/∂y by contribution; ∂F/∂y' for the first dyp().size() of them (the nodes'),
+  /// none after them (an edge's flows depend on potentials only): use dyp_at.
   const std::vector<double>& dy() const { return dy_; }
   const std::vector<double>& dyp() const { return dyp_; }
+  double dyp_at(size_t q) const { return q < dyp_.size() ? dyp_[q] : 0.0; }
+  /// The contributions that may have a y' part come first: [0, node_contributions()).
+  size_t node_contributions() const { return edge_contrib0_; }
+  /// values[slot[q]] += ∂F/∂y + c ∂F/∂y' of every contribution q with a slot (≥ 0): the
+  /// matrix F_y + c F_y' in the numbering of a pattern of these contributions.
+  void AddJacobian(const std::vector<int32_t>& slot, double c, double* values) const;
   const std::vector<uint8_t>& differential() const { return differential_; }
   const std::vector<uint8_t>& angle() const { return angle_.get(); }
   const std::vector<long>& bus_of_variable() const { return var_bus_.get(); }
@@ -264,9 +272,13 @@ class System {
   int NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, double* d_y, double* d_yp,
                    double* d_in);
   int EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, double* d);
-  int EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian);
+  // Edge block e's flows at y, handed chunk by chunk (instances [k0, k1)) to
+  // sink(k0, k1, flows); with d, their derivatives by the potentials into d instead
+  // (count × 2nq × 2nq), sink not called. Out-of-service instances give zeros.
+  template <class Sink>
+  int EvaluateEdges(EdgeBlock& e, double t, const double* y, double* d, Sink&& sink);
   // The same through the links' channels: each end with its own view (channel.h).
-  int EvaluateViews(EdgeBlock& e, double t, const double* y, bool jacobian);
+  int EvaluateViews(EdgeBlock& e, double t, const double* y, double* d);
   // Allocates the evaluation scratch (inputs, edge potentials and flows, the Jacobian's
   // contributions) on the first evaluation: a study's own state never evaluates, so it
   // and the contexts copied from it before they run hold none.
@@ -277,6 +289,9 @@ class System {
   size_t n_ = 0;
   bool linear_edges_ = false;
   bool scratch_ready_ = false;
+  // Edges are evaluated kEdgeChunk instances at a time (a multiple of the SIMD lanes).
+  static constexpr size_t kEdgeChunk = 2048;
+  std::vector<double> chunk_pots_, chunk_flows_;
   std::string failure_;
   std::vector<NodeBlock> nodes_;
   std::vector<EdgeBlock> edges_;
@@ -290,6 +305,7 @@ class System {
   Shared<std::pair<size_t, size_t>> bus_node_;  // ... as (block, instance)
   Shared<long> var_bus_, var_block_;
   Shared<long> bus_pot_;                      // θ variable of each bus
+  size_t edge_contrib0_ = 0;   // the first edge contribution (the nodes' before it)
   size_t alias_contrib0_ = 0;  // 2 per alias, in its flow row: (alias) 1, (owner) −1
   Shared<long> line_block_, line_instance_;   // edge block and instance of each line
   Shared<size_t> bus_line_start_, bus_line_;  // lines at each bus (CSR)

@@ -39,12 +39,12 @@ int ConsistentStart::Solve(double t, double* y, double* yp) {
     const std::vector<int32_t>& row = sys_.contrib_row();
     const std::vector<int32_t>& col = sys_.contrib_col();
     const std::vector<double>& dy = sys_.dy();
-    const std::vector<double>& dyp = sys_.dyp();
     terms_.assign(n, 0.0);
     for (size_t q = 0; q < dy.size(); ++q) {
       if (pattern_.slot[q] < 0) continue;
-      values_[pattern_.slot[q]] += differential[col[q]] ? dyp[q] : dy[q];
-      terms_[size_t(row[q])] += std::abs(dy[q] * y[col[q]]) + std::abs(dyp[q] * yp[col[q]]);
+      const double dyp = sys_.dyp_at(q);
+      values_[pattern_.slot[q]] += differential[col[q]] ? dyp : dy[q];
+      terms_[size_t(row[q])] += std::abs(dy[q] * y[col[q]]) + std::abs(dyp * yp[col[q]]);
     }
     converged = std::max(converged, 64 * DBL_EPSILON * NormInf(terms_));
     if (!lu_.Factor(values_.data())) break;

@@ -27,8 +27,7 @@ class ShiftInvert {
         klu_(pattern_),
         tmp_(sys.size()) {
     std::vector<double> values(pattern_.nnz(), 0.0);
-    for (size_t q = 0; q < sys.dy().size(); ++q)
-      if (pattern_.slot[q] >= 0) values[pattern_.slot[q]] += sys.dy()[q] + sigma * sys.dyp()[q];
+    sys.AddJacobian(pattern_.slot, sigma, values.data());
     if (!klu_.Factor(values.data()))
       throw Error("small-signal analysis: F_y + σ F_y' is singular at the shift σ = " +
                   std::to_string(sigma) + " (an eigenvalue there)");
@@ -39,7 +38,7 @@ class ShiftInvert {
     std::fill(tmp_.begin(), tmp_.end(), 0.0);
     const auto& row = sys_.contrib_row();
     const auto& col = sys_.contrib_col();
-    for (size_t q = 0; q < row.size(); ++q)
+    for (size_t q = 0; q < sys_.dyp().size(); ++q)
       if (row[q] >= 0 && col[q] >= 0) tmp_[row[q]] += sys_.dyp()[q] * x[col[q]];
     klu_.Solve(tmp_.data());
     std::copy(tmp_.begin(), tmp_.end(), y);

@@ -155,10 +155,7 @@ int JacobianFn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector,
   const auto& p = c->pattern;
   double* v = solver::NewtonMatrixValues(J);
   std::fill(v, v + p.nnz(), 0.0);
-  const auto& dy = c->sys->dy();
-  const auto& dyp = c->sys->dyp();
-  for (size_t q = 0; q < dy.size(); ++q)
-    if (p.slot[q] >= 0) v[p.slot[q]] += dy[q] + cj * dyp[q];
+  c->sys->AddJacobian(p.slot, cj, v);
   return 0;
 }
 

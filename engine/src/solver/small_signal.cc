@@ -34,7 +34,7 @@ std::vector<std::complex<double>> SmallSignalEigenvalues(Context& context, const
   for (size_t q = 0; q < row.size(); ++q) {
     if (row[q] < 0 || col[q] < 0) continue;
     const size_t r = size_t(row[q]), c = size_t(col[q]);
-    const double dy = sys.dy()[q], dyp = sys.dyp()[q];
+    const double dy = sys.dy()[q], dyp = sys.dyp_at(q);
     const bool rd = dof[r] >= 0, cd = dof[c] >= 0;
     if (rd && cd) Jdd(dof[r], dof[c]) += dy, Edd(dof[r], dof[c]) += dyp;
     if (rd && !cd) Jda(dof[r], alg[c]) += dy;

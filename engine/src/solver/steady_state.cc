@@ -37,13 +37,13 @@ class ShiftedSystem {
     // Pattern: dF/dy at (row, col); dF/dy' of angle columns at (row, n + island); refs.
     const auto& rows = sys_.contrib_row();
     const auto& cols = sys_.contrib_col();
-    const size_t m = rows.size();
+    const size_t m = rows.size(), mp = sys_.node_contributions();  // those with a y' part
     std::vector<int32_t> r, c;
-    r.reserve(2 * m + k_);
-    c.reserve(2 * m + k_);
+    r.reserve(m + mp + k_);
+    c.reserve(m + mp + k_);
     r.assign(rows.begin(), rows.end());
     c.assign(cols.begin(), cols.end());
-    for (size_t q = 0; q < m; ++q) {
+    for (size_t q = 0; q < mp; ++q) {
       const bool shifted = cols[q] >= 0 && sys_.angle()[size_t(cols[q])];
       r.push_back(shifted ? rows[q] : -1);
       c.push_back(shifted ? int32_t(n_ + size_t(island_of_var_[size_t(cols[q])])) : -1);
@@ -99,11 +99,12 @@ class ShiftedSystem {
     std::fill(values_.begin(), values_.end(), 0.0);
     const size_t m = sys_.contrib_row().size();
     const auto& slot = pattern_.slot;
-    for (size_t q = 0; q < m; ++q) {
+    for (size_t q = 0; q < m; ++q)
       if (slot[q] >= 0) values_[slot[q]] += sys_.dy()[q];
+    const size_t mp = sys_.node_contributions();
+    for (size_t q = 0; q < mp; ++q)
       if (slot[m + q] >= 0) values_[slot[m + q]] += sys_.dyp()[q];
-    }
-    for (size_t i = 0; i < k_; ++i) values_[slot[2 * m + i]] += 1.0;
+    for (size_t i = 0; i < k_; ++i) values_[slot[m + mp + i]] += 1.0;
   }
 
   // Newton's vectors, kept from one solve to the next (a check after every event of a
