@@ -45,7 +45,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
   // primary device's potential, balance row and flow coefficient (see system.h).
   struct Port {
     std::vector<long> pot, row;
-    std::vector<double> coef, nominal;
+    std::vector<double> coef;
     std::vector<uint8_t> rank;  // 3 owner, 2 differential potential, 1 other
     std::vector<uint8_t> carried;  // an edge at the bus reads the quantity
   };
@@ -79,7 +79,6 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
               port.pot.assign(n_buses, -1);
               port.row.assign(n_buses, -1);
               port.coef.assign(n_buses, 0.0);
-              port.nominal.assign(n_buses, 0.0);
               port.rank.assign(n_buses, 0);
               port.carried.assign(n_buses, 0);
             }
@@ -102,7 +101,6 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
               port.pot[bus] = pot;
               port.row[bus] = long(g) + pq.flow_row;
               port.coef[bus] = pq.flow_coef;
-              port.nominal[bus] = NominalOf(pq);
               port.rank[bus] = rank;
             }
             nominal_w[size_t(pot)] = NominalOf(pq);
@@ -146,11 +144,9 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     std::vector<int32_t>& pot = e.pot.mut();
     std::vector<int32_t>& row = e.row.mut();
     std::vector<double>& coef = e.coef.mut();
-    std::vector<double>& nominal = e.nominal.mut();
     pot.assign(e.count * w, -1);
     row.assign(e.count * w, -1);
     coef.assign(e.count * w, 0.0);
-    nominal.assign(e.count * w, 0.0);
     std::vector<Port*> port_of(e.nq, nullptr);  // per quantity; null: no device has it
     for (size_t q = 0; q < e.nq; ++q) {
       const auto it = ports.find(e.layer + "/" + e.layout.ports[0].quantities[q].potential);
@@ -176,14 +172,15 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
           pot[k * w + end * e.nq + q] = int32_t(port->pot[bus]);
           row[k * w + end * e.nq + q] = int32_t(port->row[bus]);
           coef[k * w + end * e.nq + q] = port->coef[bus];
-          nominal[k * w + end * e.nq + q] = port->nominal[bus];
         }
       }
     }
     e.in_service.assign(e.count, 1);
     e.out.clear();
     // Linearization at the nominal potentials, for the DC network.
-    kron_batch batch{sizeof(kron_batch), e.count,  e.params.data(), e.nominal.data(),
+    std::vector<double> nominal(e.count * w);  // the nominal potentials at the ends
+    for (size_t j = 0; j < nominal.size(); ++j) nominal[j] = nominal_w[size_t(pot[j])];
+    kron_batch batch{sizeof(kron_batch), e.count,  e.params.data(), nominal.data(),
                      nullptr,            nullptr,  e.layout.host};
     std::vector<double>& flow0 = e.flow0.mut();
     std::vector<double>& d0 = e.d0.mut();
@@ -494,7 +491,7 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, double* d, Si
     if (linear_edges_ && e.layer == "electrical") {
       // flow = flow0 + d0 · (potentials − nominal)
       const double* d0 = e.d0.data() + k0 * w * w;
-      const double* nominal = e.nominal.data() + k0 * w;
+      const double* nominal = nominal_.get().data();
       if (dk) {
         std::copy_n(d0, m * w, dk);
       } else {
@@ -502,7 +499,7 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, double* d, Si
           double f = e.flow0[k0 * w + i];
           const size_t k = i / w;
           for (size_t j = 0; j < w; ++j)
-            f += d0[i * w + j] * (pots[k * w + j] - nominal[k * w + j]);
+            f += d0[i * w + j] * (pots[k * w + j] - nominal[pot[k * w + j]]);
           flows[i] = f;
         }
       }

@@ -143,7 +143,6 @@ struct EdgeBlock {
   Shared<int32_t> row;                 // count × 2nq: global rows receiving the flows
   Shared<double> coef;                 // count × 2nq: flow coefficients of those rows
   std::vector<double> pots, flows;     // scratch of the communication layers' views
-  Shared<double> nominal;              // count × 2nq: the nominal potentials at the ends
   Shared<double> flow0, d0;            // flows and Jacobian at the nominal potentials
   size_t contrib0 = 0;                 // count × 2nq × 2nq contributions
   std::vector<uint8_t> in_service;     // switched in (a closed line, a link that is up)
