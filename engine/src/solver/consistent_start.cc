@@ -10,8 +10,8 @@
 
 namespace kron::solver {
 ConsistentStart::ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern,
-                                 SparseLu& lu)
-    : sys_(sys), pattern_(pattern), lu_(lu) {}
+                                 SparseLu& lu, double* values)
+    : sys_(sys), pattern_(pattern), lu_(lu), values_(values) {}
 
 int ConsistentStart::Solve(double t, double* y, double* yp) {
   const size_t n = sys_.size();
@@ -35,7 +35,7 @@ int ConsistentStart::Solve(double t, double* y, double* yp) {
   for (; it < 50 && norm > 0; ++it) {
     // The unknowns: y of the algebraic variables, y' of the differential ones.
     if (sys_.Jacobian(t, y, yp) != 0) break;
-    values_.assign(size_t(pattern_.nnz()), 0.0);
+    std::fill_n(values_, size_t(pattern_.nnz()), 0.0);
     const std::vector<int32_t>& row = sys_.contrib_row();
     const std::vector<int32_t>& col = sys_.contrib_col();
     const std::vector<double>& dy = sys_.dy();
@@ -47,7 +47,7 @@ int ConsistentStart::Solve(double t, double* y, double* yp) {
       terms_[size_t(row[q])] += std::abs(dy[q] * y[col[q]]) + std::abs(dyp * yp[col[q]]);
     }
     converged = std::max(converged, 64 * DBL_EPSILON * NormInf(terms_));
-    if (!lu_.Factor(values_.data())) break;
+    if (!lu_.Factor(values_)) break;
     dx_ = f_;
     lu_.Solve(dx_.data());
     // Damped: the step halved until the residual decreases.

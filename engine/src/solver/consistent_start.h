@@ -19,10 +19,12 @@ namespace kron::solver {
 
 class ConsistentStart {
  public:
-  /// `lu`: a sparse LU planned for `pattern`, not owned. The integrator's own serves:
-  /// every consistent start is followed by IDAReInit, whose first step factors anew
-  /// (48 bytes per unknown not held twice).
-  ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern, SparseLu& lu);
+  /// `lu`: a sparse LU planned for `pattern`, and `values`, room for its nonzeros, not
+  /// owned. The integrator's own serve: every consistent start is followed by IDAReInit,
+  /// whose first step evaluates and factors its Newton matrix anew (72 bytes per unknown
+  /// not held twice).
+  ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern, SparseLu& lu,
+                  double* values);
   /// Updates the algebraic components of y and the differential components of y' in
   /// place. Throws Error naming the worst residual row when Newton does not reach
   /// ‖F‖∞ ≤ 1e-10 (the Jacobian singular, or no convergence in 50 damped steps).
@@ -32,7 +34,8 @@ class ConsistentStart {
   assembly::System& sys_;
   const assembly::SparsePattern& pattern_;
   SparseLu& lu_;
-  std::vector<double> values_, f_, trial_y_, trial_yp_, ft_, dx_;
+  double* values_;
+  std::vector<double> f_, trial_y_, trial_yp_, ft_, dx_;
   std::vector<double> terms_;  // per row: Σ |∂F/∂y| |y| + |∂F/∂y'| |y'|, its round-off scale
 };
 

@@ -654,7 +654,8 @@ SimulationResult Simulate(const Study& study, Context& context,
   // round-off under tight tolerances (atol 1e-14).
   auto reinitialize = [&](const std::string& applied) {
     if (!reinit)
-      reinit = std::make_unique<solver::ConsistentStart>(sys, study.pattern(), lu);
+      reinit = std::make_unique<solver::ConsistentStart>(sys, study.pattern(), lu,
+                                                         solver::NewtonMatrixValues(ida.A));
     try {
       reinit->Solve(t, y, yp);
     } catch (const Error& e) {
