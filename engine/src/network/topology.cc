@@ -37,22 +37,17 @@ class TreeRecorder : public boost::default_bfs_visitor {
   std::vector<size_t>* order_;
 };
 
-// Numbers the vertices in the order a depth-first search discovers them (preorder) and
-// in the order it finishes them (postorder).
+// Numbers the vertices in the order a depth-first search discovers them (preorder).
 class DfsRecorder : public boost::default_dfs_visitor {
  public:
-  DfsRecorder(std::vector<size_t>* preorder, std::vector<size_t>* postorder)
-      : preorder_(preorder), postorder_(postorder) {}
+  explicit DfsRecorder(std::vector<size_t>* preorder) : preorder_(preorder) {}
   void discover_vertex(Graph::vertex_descriptor v, const Graph&) {
     (*preorder_)[v] = discovered_++;
   }
-  void finish_vertex(Graph::vertex_descriptor v, const Graph&) { (*postorder_)[v] = finished_++; }
 
  private:
   std::vector<size_t>* preorder_;
-  std::vector<size_t>* postorder_;
   size_t discovered_ = 0;
-  size_t finished_ = 0;
 };
 
 }  // namespace
@@ -99,10 +94,9 @@ Topology AnalyzeTopology(const Network& net, const std::vector<uint8_t>& in_serv
   for (size_t d : depth) t.max_depth = std::max(t.max_depth, d);
 
   t.dfs_position.assign(n, 0);
-  t.dfs_finish.assign(n, 0);
   std::fill(color.begin(), color.end(), boost::white_color);
   boost::depth_first_search(
-      g, boost::visitor(DfsRecorder(&t.dfs_position, &t.dfs_finish)).color_map(color_map));
+      g, boost::visitor(DfsRecorder(&t.dfs_position)).color_map(color_map));
   return t;
 }
 

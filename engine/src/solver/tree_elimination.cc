@@ -68,13 +68,17 @@ std::unique_ptr<TreeElimination> TreeElimination::Plan(const assembly::SparsePat
       }
     }
   }
-  t->pivots_.resize(size_t(nt));  // a border unknown's pivot is in the dense LU
+  Pivots& p = t->pivots_;  // a border unknown's pivot is in the dense LU
+  p.l.assign(size_t(nt), 0.0);
+  p.u.assign(size_t(nt), 0.0);
+  p.inv_d.assign(size_t(nt), 0.0);
+  p.var.resize(size_t(nt));
+  p.parent_var.resize(size_t(nt));
   t->factor_nonzeros_ = 2 * n;
   for (int32_t k = 0; k < nt; ++k) {
-    Pivot& p = t->pivots_[size_t(k)];
-    p.var = int32_t(order[size_t(k)]);
+    p.var[size_t(k)] = int32_t(order[size_t(k)]);
     const Slots& s = t->slots_[size_t(k)];
-    p.parent_var = s.parent >= 0 ? int32_t(order[size_t(s.parent)]) : -1;
+    p.parent_var[size_t(k)] = s.parent >= 0 ? int32_t(order[size_t(s.parent)]) : -1;
     t->factor_nonzeros_ += (s.lower >= 0) + (s.upper >= 0);
   }
   if (!border) return t;
@@ -114,7 +118,10 @@ bool TreeElimination::Factor(const double* values) {
   const size_t nt = slots_.size();
   auto value = [&](int32_t slot) { return slot >= 0 ? values[slot] : 0.0; };
   // inv_d holds the pivot d_j while it accumulates, then 1 / d_j.
-  for (size_t k = 0; k < nt; ++k) pivots_[k].inv_d = value(slots_[k].diag);
+  double* const l = pivots_.l.data();
+  double* const u = pivots_.u.data();
+  double* const inv_d = pivots_.inv_d.data();
+  for (size_t k = 0; k < nt; ++k) inv_d[k] = value(slots_[k].diag);
   if (border_) {
     for (BorderEntry& e : entries_) e.l = value(e.lower), e.u = value(e.upper);
     border_->s.setZero();
@@ -122,8 +129,7 @@ bool TreeElimination::Factor(const double* values) {
   }
   for (size_t k = 0; k < nt; ++k) {
     const Slots& s = slots_[k];
-    Pivot& p = pivots_[k];
-    const double d = p.inv_d;
+    const double d = inv_d[k];
     if (!std::isfinite(d) || d == 0.0) return false;
     const double a_pj = value(s.lower), a_jp = value(s.upper);
     double below = std::abs(a_pj);  // the largest entry below the pivot
@@ -131,16 +137,16 @@ bool TreeElimination::Factor(const double* values) {
     BorderEntry* e1 = border_ ? entries_.data() + first_[k + 1] : nullptr;
     for (BorderEntry* e = e0; e != e1; ++e) below = std::max(below, std::abs(e->l));
     if (!(std::abs(d) >= 1e-3 * below)) return false;  // KLU would exchange rows
-    p.l = a_pj / d;
-    p.u = a_jp;
-    p.inv_d = 1.0 / d;
-    for (BorderEntry* e = e0; e != e1; ++e) e->l *= p.inv_d;
+    l[k] = a_pj / d;
+    u[k] = a_jp;
+    inv_d[k] = 1.0 / d;
+    for (BorderEntry* e = e0; e != e1; ++e) e->l *= inv_d[k];
     if (s.parent >= 0) {
-      pivots_[size_t(s.parent)].inv_d -= p.l * a_jp;
+      inv_d[size_t(s.parent)] -= l[k] * a_jp;
       for (BorderEntry* e = e0; e != e1; ++e) {
         BorderEntry& q = entries_[size_t(e->in_parent)];
         q.l -= e->l * a_jp;  // a(B_i, p) −= L(B_i, j) U(j, p)
-        q.u -= p.l * e->u;   // a(p, B_i) −= L(p, j) U(j, B_i)
+        q.u -= l[k] * e->u;  // a(p, B_i) −= L(p, j) U(j, B_i)
       }
     }
     for (BorderEntry* e = e0; e != e1; ++e)
@@ -154,10 +160,14 @@ bool TreeElimination::Factor(const double* values) {
 
 void TreeElimination::Solve(double* b) const {
   const size_t nt = slots_.size();
+  const double* const l = pivots_.l.data();
+  const double* const u = pivots_.u.data();
+  const double* const inv_d = pivots_.inv_d.data();
+  const int32_t* const var = pivots_.var.data();
+  const int32_t* const parent = pivots_.parent_var.data();
   for (size_t k = 0; k < nt; ++k) {  // L y = b, leaves to roots, then into the border
-    const Pivot& p = pivots_[k];
-    const double y = b[p.var];
-    if (p.parent_var >= 0) b[p.parent_var] -= p.l * y;
+    const double y = b[var[k]];
+    if (parent[k] >= 0) b[parent[k]] -= l[k] * y;
     if (border_)
       for (int32_t e = first_[k]; e < first_[k + 1]; ++e)
         b[border_->var[entries_[size_t(e)].index]] -= entries_[size_t(e)].l * y;
@@ -169,13 +179,12 @@ void TreeElimination::Solve(double* b) const {
     for (size_t i = 0; i < border_->var.size(); ++i) b[border_->var[i]] = y[long(i)];
   }
   for (size_t k = nt; k-- > 0;) {  // U x = y, roots to leaves
-    const Pivot& p = pivots_[k];
-    double x = b[p.var];
-    if (p.parent_var >= 0) x -= p.u * b[p.parent_var];
+    double x = b[var[k]];
+    if (parent[k] >= 0) x -= u[k] * b[parent[k]];
     if (border_)
       for (int32_t e = first_[k]; e < first_[k + 1]; ++e)
         x -= entries_[size_t(e)].u * b[border_->var[entries_[size_t(e)].index]];
-    b[p.var] = x * p.inv_d;
+    b[var[k]] = x * inv_d[k];
   }
 }
 

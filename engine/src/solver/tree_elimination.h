@@ -3,7 +3,7 @@
 //
 // On a radial network without communication layers each unknown of the Newton matrix
 // J = ∂F/∂y + c_j ∂F/∂y' is coupled to its own bus and to the buses next to it in the
-// feeder. Eliminated in depth-first postorder (tree_ordering.h), an unknown j has, when
+// feeder. Eliminated leaves first (tree_ordering.h), an unknown j has, when
 // its turn comes, at most one neighbour left: its parent p. Gaussian elimination is then
 //
 //   d_j = a_jj − Σ_children c  l_c u_c          (the pivot, once j's children are out)
@@ -43,7 +43,7 @@ class TreeElimination {
   /// The elimination of `pattern` in `order` (order[k]: the unknown eliminated k-th),
   /// the last `border` of them (at most kMaxBorder) the dense border; null when a tree
   /// unknown has more than one tree neighbour left at its turn (the pattern is no forest
-  /// in this order: a cycle outside the border, an order that is no postorder), the
+  /// in this order: a cycle outside the border, an order with a bus before a descendant), the
   /// border is too large, or the order is empty.
   static std::unique_ptr<TreeElimination> Plan(const assembly::SparsePattern& pattern,
                                                const std::vector<int64_t>& order,
@@ -60,9 +60,12 @@ class TreeElimination {
 
  private:
   TreeElimination() = default;
-  struct Pivot {  // what the solve reads, in elimination order
-    double l = 0, u = 0, inv_d = 0;
-    int32_t var = 0, parent_var = -1;  // the unknown and its parent (−1: a root)
+  // What the solve reads, in elimination order, one array each (the pass up the tree
+  // reads l and the unknowns, the pass down u, 1/d and the unknowns: 40 bytes per
+  // unknown and solve, not the 64 of one record read twice).
+  struct Pivots {
+    std::vector<double> l, u, inv_d;
+    std::vector<int32_t> var, parent_var;  // the unknown and its parent's (−1: a root)
   };
   struct Slots {          // where the factorization reads its values (−1: structurally zero)
     int32_t parent = -1;  // the parent's elimination position
@@ -76,7 +79,7 @@ class TreeElimination {
   };
   struct Border;  // the dense block and its LU
 
-  std::vector<Pivot> pivots_;
+  Pivots pivots_;
   std::vector<Slots> slots_;
   // With a border: tree position k's entries are entries_[first_[k], first_[k + 1]).
   std::vector<int32_t> first_;

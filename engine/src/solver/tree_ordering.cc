@@ -10,8 +10,7 @@ namespace kron::solver {
 namespace {
 
 // Each bus's rank in the depth-first postorder of the topology's breadth-first spanning
-// forest, children taken in depth-first discovery order (on a radial network: exactly
-// the topology's dfs_finish, which is used there).
+// forest, children taken in depth-first discovery order.
 std::vector<size_t> ForestPostorder(const Network& net, const Topology& topo) {
   const size_t nb = net.buses.size();
   auto parent = [&](size_t v) -> long {
@@ -82,10 +81,17 @@ Elimination EliminationOrder(const Study& study, size_t extra, const std::vector
                 std::to_string(TreeElimination::kMaxBorder) +
                 " the tree elimination takes (use \"auto\" or \"amd\")");
   }
-  // The tree's variables bus by bus in postorder, each bus's in their own order (a
-  // counting sort on the bus's rank), then the border's.
-  const std::vector<size_t> computed = topo.radial ? std::vector<size_t>() : ForestPostorder(net, topo);
-  const std::vector<size_t>& rank = topo.radial ? topo.dfs_finish : computed;
+  // The tree's variables bus by bus, each bus's in their own order (a counting sort on
+  // the bus's rank), then the border's. A radial network's rank is the reverse of the
+  // depth-first preorder the variables are laid out in, so that both passes of the
+  // solve run through memory in order; a meshed one's, the forest's postorder.
+  std::vector<size_t> rank;
+  if (topo.radial) {
+    rank.resize(net.buses.size());
+    for (size_t b = 0; b < rank.size(); ++b) rank[b] = rank.size() - 1 - topo.dfs_position[b];
+  } else {
+    rank = ForestPostorder(net, topo);
+  }
   std::vector<size_t> first(net.buses.size() + 1, 0);
   for (size_t v = 0; v < n; ++v)
     if (!in_border[v]) ++first[rank[size_t(bus[v])] + 1];

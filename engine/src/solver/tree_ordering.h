@@ -1,11 +1,13 @@
 // The elimination order the sparse LU factors the Jacobian in, from [solver] ordering.
 //
 // On a tree, eliminating every bus after all of its descendants creates no fill: when a
-// bus is eliminated its only remaining neighbour is its parent. kron uses the depth-first
-// postorder of the feeder's spanning forest, which also eliminates each subtree whole
-// before the next sibling's, close to the order the variables are laid out in memory
-// (depth-first preorder). The tree elimination (tree_elimination.h) factors in this order
-// directly, and KLU, given it, saves its AMD ordering and keeps the feeder's locality.
+// bus is eliminated its only remaining neighbour is its parent. On a radial network kron
+// uses the reverse of the depth-first preorder the variables are laid out in (each
+// subtree follows its root there), so that the elimination runs through memory in order
+// (10^6 buses: the tree factorization 17 % faster than in postorder, docs/performance.md);
+// on a meshed one, the depth-first postorder of its spanning forest. The tree elimination
+// (tree_elimination.h) factors in this order directly, and KLU, given it, saves its AMD
+// ordering and keeps the feeder's locality.
 //
 // A meshed network with few cycles keeps most of this: one end of each line outside the
 // spanning forest (the breadth-first one of the topology) is cut out and ordered last,
@@ -32,8 +34,8 @@ struct Elimination {
   size_t border = 0;           ///< the last `border` of them: cut buses' and trailing ones
 };
 
-/// The variables of `study` in depth-first postorder of their buses in the spanning
-/// forest (the variables of a bus together, in their own order), then in the border those
+/// The variables of `study` bus by bus, every bus after all of its descendants in the
+/// spanning forest (the variables of a bus together, in their own order), then in the border those
 /// of the buses cut out of the cycles, the variables `last` and `extra` trailing unknowns
 /// (n, n+1, ...), when the scenario's [solver] ordering asks for it ("tree", or "auto" on
 /// a network without communication layers whose border fits the tree elimination); no

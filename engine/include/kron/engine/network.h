@@ -151,9 +151,6 @@ struct Topology {
   /// Depth-first preorder position of each bus (a subtree is a contiguous range):
   /// the engine lays out variables in this order for memory locality.
   std::vector<size_t> dfs_position;
-  /// Depth-first postorder position of the same search: every bus after all of its
-  /// descendants, and each subtree eliminated whole before its next sibling's.
-  std::vector<size_t> dfs_finish;
 };
 
 /// `in_service` (one flag per line; empty: all) leaves switched-out lines out.
