@@ -70,6 +70,10 @@ std::pair<size_t, bool> IdIndex::Insert(std::string_view id) {
   return {*it, added};
 }
 
+void IdIndex::Prefetch(std::string_view id) const {
+  if (impl_) impl_->set.prefetch(id);
+}
+
 void IdIndex::Reserve(size_t n) {
   if (!impl_) impl_ = std::make_unique<Impl>();
   impl_->set.reserve(n);

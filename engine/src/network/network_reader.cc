@@ -45,7 +45,7 @@ class NetworkEvents {
         net_->name.assign(v);
     } else if (InElement()) {
       if (key_ == "id" && section_ == kBuses)
-        bus_.id.assign(v), has_id_ = true;
+        bus_.id.assign(v), has_id_ = true, net_->bus_index.Prefetch(v);  // inserted at the end
       else if (key_ == "load_shape" && section_ == kBuses)
         bus_shape_.assign(v);
       else if (key_ == "name" && section_ == kShapes)
@@ -132,7 +132,7 @@ class NetworkEvents {
       else if (key_ == "rating")
         bus_.rating = v;
       else if (key_ == "id")
-        bus_.id = NumericId(v), has_id_ = true;
+        bus_.id = NumericId(v), has_id_ = true, net_->bus_index.Prefetch(bus_.id);
       else
         bus_.extra.emplace_back(key_, v);
     } else {
@@ -187,8 +187,8 @@ class NetworkEvents {
     return std::to_string(static_cast<long long>(v));
   }
 
-  size_t Index(const std::string& id) const {
-    const size_t i = net_->bus_index.Find(id);
+  size_t Index(const std::string& id, size_t hint) const {
+    const size_t i = net_->bus_index.Find(id, hint);
     if (i == IdIndex::npos) throw Error(Where() + ": unknown bus '" + id + "'");
     return i;
   }
@@ -230,8 +230,12 @@ class NetworkEvents {
       if (line_.r < 0)
         throw Error(Where() + ": resistance r must be >= 0, got " + std::to_string(line_.r));
       if (from_ == to_) throw Error(Where() + ": line connects bus '" + from_ + "' to itself");
-      line_.from = Index(from_);
-      line_.to = Index(to_);
+      // Files list lines along the feeder as often as not: a line's from bus the last
+      // line's to bus, its to bus the next one after it (a guess checked first, in order
+      // in memory, before the hash table's random probe).
+      const size_t last_to = net_->lines.empty() ? 0 : net_->lines.back().to;
+      line_.from = Index(from_, last_to);
+      line_.to = Index(to_, last_to + 1);
       net_->lines.push_back(std::move(line_));
     }
   }
