@@ -175,6 +175,9 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
         }
       }
     }
+    if (row == pot) std::vector<int32_t>().swap(row);
+    if (std::all_of(coef.begin(), coef.end(), [](double c) { return c == 1.0; }))
+      std::vector<double>().swap(coef);
     e.in_service.assign(e.count, 1);
     e.out.clear();
     // Linearization at the nominal potentials, for the DC network.
@@ -258,7 +261,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
     for (size_t k = 0; k < e.count; ++k)
       for (size_t i = 0; i < w; ++i)
         for (size_t j = 0; j < w; ++j) {
-          contrib_row.push_back(int32_t(e.row[k * w + i]));
+          contrib_row.push_back(e.RowOf(k * w + i));
           contrib_col.push_back(int32_t(e.pot[k * w + j]));
         }
   }
@@ -647,9 +650,14 @@ int System::Residual(double t, const double* y, const double* yp, double* res) {
   for (EdgeBlock& e : edges_) {
     const size_t w = 2 * e.nq;
     auto scatter = [&](size_t k0, size_t k1, const double* flows) {
-      const int32_t* row = e.row.data() + k0 * w;
-      const double* coef = e.coef.data() + k0 * w;
-      for (size_t j = 0; j < (k1 - k0) * w; ++j) res[row[j]] += coef[j] * flows[j];
+      const size_t m = (k1 - k0) * w;
+      const int32_t* row = (e.row.empty() ? e.pot.data() : e.row.data()) + k0 * w;
+      if (e.coef.empty()) {
+        for (size_t j = 0; j < m; ++j) res[row[j]] += flows[j];
+      } else {
+        const double* coef = e.coef.data() + k0 * w;
+        for (size_t j = 0; j < m; ++j) res[row[j]] += coef[j] * flows[j];
+      }
     };
     if (int rc = EvaluateEdges(e, t, y, nullptr, scatter))
       return Failed(*e.model, e.layer, "flows", rc);
@@ -695,7 +703,7 @@ int System::Jacobian(double t, const double* y, const double* yp) {
     if (int rc = EvaluateEdges(e, t, y, d, [](size_t, size_t, const double*) {}))
       return Failed(*e.model, e.layer, "Jacobian", rc);
     const size_t w = 2 * e.nq;
-    for (size_t r = 0; r < e.count * w; ++r)
+    for (size_t r = 0; !e.coef.empty() && r < e.count * w; ++r)
       for (size_t j = 0; j < w; ++j) d[r * w + j] *= e.coef[r];
   }
   return 0;

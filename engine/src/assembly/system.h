@@ -140,8 +140,13 @@ struct EdgeBlock {
   Shared<size_t> from_bus, to_bus;
   std::vector<double> params;          // count × np
   Shared<int32_t> pot;                 // count × 2nq: global potential variables
-  Shared<int32_t> row;                 // count × 2nq: global rows receiving the flows
-  Shared<double> coef;                 // count × 2nq: flow coefficients of those rows
+  // count × 2nq: the global rows receiving the flows and their coefficients; empty when
+  // every flow enters its own potential's row with coefficient 1 (sdk::Port's default),
+  // so that the residual's scatter reads nothing but the potentials' map.
+  Shared<int32_t> row;
+  Shared<double> coef;
+  int32_t RowOf(size_t j) const { return row.empty() ? pot[j] : row[j]; }
+  double CoefOf(size_t j) const { return coef.empty() ? 1.0 : coef[j]; }
   std::vector<double> pots, flows;     // scratch of the communication layers' views
   Shared<double> flow0, d0;            // flows and Jacobian at the nominal potentials
   size_t contrib0 = 0;                 // count × 2nq × 2nq contributions
