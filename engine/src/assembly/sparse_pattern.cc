@@ -13,33 +13,36 @@ SparsePattern BuildPattern(int64_t n, const std::vector<int32_t>& rows,
   SparsePattern p;
   p.n = n;
   const size_t m = rows.size();
-  // Bucket the contributions by column (counting sort), then order rows in a column.
-  std::vector<int64_t> start(n + 1, 0);
-  for (size_t c = 0; c < m; ++c)
-    if (rows[c] >= 0 && cols[c] >= 0) ++start[cols[c] + 1];
-  for (int64_t j = 0; j < n; ++j) start[j + 1] += start[j];
-  if (start[n] >= std::numeric_limits<int32_t>::max())
-    throw Error("the Jacobian has " + std::to_string(start[n]) +
+  if (m >= size_t(std::numeric_limits<int32_t>::max()))
+    throw Error("the Jacobian has " + std::to_string(m) +
                 " contributions, more than the 2^31 - 1 its pattern can number");
-  std::vector<int64_t> order(start[n]);
-  std::vector<int64_t> fill(start.begin(), start.end() - 1);
+  // Bucket the contributions by column (a counting sort: start[j + 1] counts column j,
+  // then serves as its cursor, ending at column j + 1's start), then order rows in a
+  // column. 32-bit throughout: 4 bytes per contribution of scratch, not 16.
+  std::vector<int32_t> start(size_t(n) + 2, 0);
   for (size_t c = 0; c < m; ++c)
-    if (rows[c] >= 0 && cols[c] >= 0) order[fill[cols[c]]++] = static_cast<int64_t>(c);
+    if (rows[c] >= 0 && cols[c] >= 0) ++start[size_t(cols[c]) + 2];
+  for (int64_t j = 0; j < n; ++j) start[size_t(j) + 2] += start[size_t(j) + 1];
+  std::vector<int32_t> order(size_t(start[size_t(n) + 1]));
+  for (size_t c = 0; c < m; ++c)
+    if (rows[c] >= 0 && cols[c] >= 0) order[size_t(start[size_t(cols[c]) + 1]++)] = int32_t(c);
+  // Now start[j] is column j's first contribution and start[j + 1] one past its last.
 
   p.slot.assign(m, -1);
-  p.colptr.assign(n + 1, 0);
+  p.colptr.assign(size_t(n) + 1, 0);
   p.rowind.reserve(order.size());
   for (int64_t j = 0; j < n; ++j) {
-    auto first = order.begin() + start[j], last = order.begin() + start[j + 1];
-    std::sort(first, last, [&](int64_t a, int64_t b) {
-      return rows[a] < rows[b] || (rows[a] == rows[b] && a < b);
+    auto first = order.begin() + start[size_t(j)], last = order.begin() + start[size_t(j) + 1];
+    std::sort(first, last, [&](int32_t a, int32_t b) {
+      return rows[size_t(a)] < rows[size_t(b)] || (rows[size_t(a)] == rows[size_t(b)] && a < b);
     });
     for (auto it = first; it != last; ++it) {
-      if (p.rowind.size() == static_cast<size_t>(p.colptr[j]) || p.rowind.back() != rows[*it])
-        p.rowind.push_back(rows[*it]);
-      p.slot[*it] = static_cast<int32_t>(p.rowind.size() - 1);
+      const int32_t r = rows[size_t(*it)];
+      if (p.rowind.size() == static_cast<size_t>(p.colptr[size_t(j)]) || p.rowind.back() != r)
+        p.rowind.push_back(r);
+      p.slot[size_t(*it)] = static_cast<int32_t>(p.rowind.size() - 1);
     }
-    p.colptr[j + 1] = static_cast<int64_t>(p.rowind.size());
+    p.colptr[size_t(j) + 1] = static_cast<int64_t>(p.rowind.size());
   }
   return p;
 }
