@@ -458,7 +458,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
 
   std::vector<std::string> ids(n_buses);
   for (size_t b = 0; b < n_buses; ++b) ids[b] = net.buses[b].id;
-  system.Finalize(ids, net.lines.size());
+  system.Finalize(std::move(ids), net.lines.size());
   s.initial.reset(new Context(study.get(), std::move(state)));
   // DAPI's steady state is unique and shares power only over a connected layer: a layer
   // with a node whose model needs it (kron.roles/1) must be connected.

@@ -12,7 +12,7 @@
 
 namespace kron::assembly {
 
-void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
+void System::Finalize(std::vector<std::string> bus_ids, size_t n_lines) {
   // The structure is written here and in WireInputs only, through the writable view
   // (name_w) of each Shared vector; every copy of the System shares it after.
   auto& angle_w = angle_.mut();
@@ -25,9 +25,9 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
   auto& line_instance_w = line_instance_.mut();
   auto& bus_line_start_w = bus_line_start_.mut();
   auto& bus_line_w = bus_line_.mut();
-  auto& bus_ids_w = bus_ids_.mut();
-  bus_ids_w = bus_ids;
-  const size_t n_buses = bus_ids.size();
+  bus_ids_ = std::move(bus_ids);
+  const std::vector<std::string>& bus_ids_w = bus_ids_.get();
+  const size_t n_buses = bus_ids_w.size();
 
   // Variables: block after block, instance-major.
   n_ = 0;
@@ -91,7 +91,7 @@ void System::Finalize(const std::vector<std::string>& bus_ids, size_t n_lines) {
                                  : differential                                   ? 2
                                                                                   : 1;
             if (rank == 3 && port.rank[bus] == 3)
-              throw Error("bus " + bus_ids[bus] + ": two devices own the potential '" +
+              throw Error("bus " + bus_ids_w[bus] + ": two devices own the potential '" +
                           pq.potential +
                           "' (each has a differential equation of its own for it, so it would "
                           "be over-determined): " +

@@ -249,7 +249,7 @@ class System {
   /// Called once by the study builder after the blocks are filled: lays out the
   /// variables, wires edges to the node ports, builds the contribution lists and the
   /// edge linearizations. Throws Error when an edge end has no matching port.
-  void Finalize(const std::vector<std::string>& bus_ids, size_t n_lines);
+  void Finalize(std::vector<std::string> bus_ids, size_t n_lines);
 
   /// Fill b.inputs from the outputs wired to them.
   void GatherInputs(NodeBlock& b, const double* y, const double* yp);
