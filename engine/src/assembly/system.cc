@@ -28,6 +28,9 @@ void System::Finalize(std::vector<std::string> bus_ids, size_t n_lines) {
   bus_ids_ = std::move(bus_ids);
   const std::vector<std::string>& bus_ids_w = bus_ids_.get();
   const size_t n_buses = bus_ids_w.size();
+  if (n_lines >= size_t(std::numeric_limits<int32_t>::max()))
+    throw Error("the network has " + std::to_string(n_lines) + " lines, more than the 2^31 - 1 " +
+                "the system can number");
 
   // Variables: block after block, instance-major.
   n_ = 0;
@@ -155,8 +158,8 @@ void System::Finalize(std::vector<std::string> bus_ids, size_t n_lines) {
     std::vector<uint8_t>& touched_here = touched.try_emplace(e.layer, n_buses, 0).first->second;
     for (size_t k = 0; k < e.count; ++k) {
       if (e.layer == "electrical") {
-        line_block_w[e.line[k]] = static_cast<long>(ei);
-        line_instance_w[e.line[k]] = static_cast<long>(k);
+        line_block_w[e.line[k]] = int32_t(ei);
+        line_instance_w[e.line[k]] = int32_t(k);
       }
       for (size_t q = 0; q < e.nq; ++q) {
         Port* port = port_of[q];
@@ -219,10 +222,10 @@ void System::Finalize(std::vector<std::string> bus_ids, size_t n_lines) {
       ++bus_line_start_w[e.from_bus[k] + 1], ++bus_line_start_w[e.to_bus[k] + 1];
   for (size_t b = 0; b < n_buses; ++b) bus_line_start_w[b + 1] += bus_line_start_w[b];
   bus_line_w.assign(bus_line_start_w[n_buses], 0);
-  std::vector<size_t> fill(bus_line_start_w.begin(), bus_line_start_w.end() - 1);
+  std::vector<uint32_t> fill(bus_line_start_w.begin(), bus_line_start_w.end() - 1);
   for (const EdgeBlock& e : edges_)
     for (size_t k = 0; e.layer == "electrical" && k < e.count; ++k)
-      bus_line_w[fill[e.from_bus[k]]++] = bus_line_w[fill[e.to_bus[k]]++] = e.line[k];
+      bus_line_w[fill[e.from_bus[k]]++] = bus_line_w[fill[e.to_bus[k]]++] = uint32_t(e.line[k]);
 
   // Contributions: node local blocks and input blocks, then edge blocks, then the alias
   // rows. An alias's row lands in the balance row, its column on the owner's.
@@ -299,9 +302,10 @@ void System::WireInputs(size_t n_buses) {
     for (size_t k = 0; k < b.count; ++k) ++bus_node_start_w[b.bus[k] + 1];
   for (size_t i = 0; i < n_buses; ++i) bus_node_start_w[i + 1] += bus_node_start_w[i];
   bus_node_w.assign(bus_node_start_w[n_buses], {0, 0});
-  std::vector<size_t> fill(bus_node_start_w.begin(), bus_node_start_w.end() - 1);
+  std::vector<uint32_t> fill(bus_node_start_w.begin(), bus_node_start_w.end() - 1);
   for (size_t bi = 0; bi < nodes_.size(); ++bi)
-    for (size_t k = 0; k < nodes_[bi].count; ++k) bus_node_w[fill[nodes_[bi].bus[k]]++] = {bi, k};
+    for (size_t k = 0; k < nodes_[bi].count; ++k)
+      bus_node_w[fill[nodes_[bi].bus[k]]++] = {uint32_t(bi), uint32_t(k)};
   auto at = [&](size_t bus) {
     return std::vector<std::pair<size_t, size_t>>(
         bus_node_w.begin() + long(bus_node_start_w[bus]),

@@ -305,14 +305,16 @@ class System {
   Shared<uint8_t> angle_;
   Shared<double> nominal_;
   Shared<uint8_t> declared_differential_;       // as the models declare them
-  Shared<size_t> bus_node_start_;               // nodes at each bus (CSR) ...
-  Shared<std::pair<size_t, size_t>> bus_node_;  // ... as (block, instance)
+  // 32-bit: the variables, and so the instances, are fewer than 2³¹ (Finalize refuses
+  // more), and the lines too.
+  Shared<uint32_t> bus_node_start_;                 // nodes at each bus (CSR) ...
+  Shared<std::pair<uint32_t, uint32_t>> bus_node_;  // ... as (block, instance)
   Shared<long> var_bus_, var_block_;
   Shared<long> bus_pot_;                      // θ variable of each bus
   size_t edge_contrib0_ = 0;   // the first edge contribution (the nodes' before it)
   size_t alias_contrib0_ = 0;  // 2 per alias, in its flow row: (alias) 1, (owner) −1
-  Shared<long> line_block_, line_instance_;   // edge block and instance of each line
-  Shared<size_t> bus_line_start_, bus_line_;  // lines at each bus (CSR)
+  Shared<int32_t> line_block_, line_instance_;    // edge block and instance of each line
+  Shared<uint32_t> bus_line_start_, bus_line_;    // lines at each bus (CSR)
   Shared<std::string> bus_ids_;
   FiniteDifferenceScratch fd_;
   Schedule schedule_;
