@@ -248,8 +248,8 @@ assembly::NodeBlock JunctionBlock(const assembly::System& system, const std::vec
   blk.role_param.fill(-1);
   const std::vector<size_t> order =
       SortedOrder(blk.count, [&](size_t k) { return dfs[buses[k]]; });
-  std::vector<size_t> sorted(blk.count);
-  for (size_t k = 0; k < blk.count; ++k) sorted[k] = buses[order[k]];
+  std::vector<uint32_t> sorted(blk.count);
+  for (size_t k = 0; k < blk.count; ++k) sorted[k] = uint32_t(buses[order[k]]);
   blk.bus = std::move(sorted);
   return blk;
 }
@@ -376,7 +376,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
     blk.ni = blk.layout.n_inputs;
     blk.np = m.n_params;
     blk.count = chosen[i].size();
-    blk.bus = chosen[i];
+    blk.bus = std::vector<uint32_t>(chosen[i].begin(), chosen[i].end());
     blk.params.resize(blk.count * blk.np);
     std::vector<io::RuleValue> rules;
     std::vector<std::string> ids;
@@ -410,7 +410,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
     // laid out in depth-first order: neighbours in the feeder are neighbours in memory.
     const std::vector<size_t> order =
         SortedOrder(blk.count, [&](size_t k) { return dfs[blk.bus[k]]; });
-    std::vector<size_t> buses(blk.count);
+    std::vector<uint32_t> buses(blk.count);
     for (size_t k = 0; k < blk.count; ++k) buses[k] = blk.bus[order[k]];
     blk.bus = std::move(buses);
     blk.params = Permuted(blk.params, blk.np, order);

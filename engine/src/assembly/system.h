@@ -94,7 +94,7 @@ struct NodeBlock {
   std::string layer;
   kron_layout layout{};
   size_t nv = 0, ni = 0, np = 0, count = 0;
-  Shared<size_t> bus;          // bus of each instance
+  Shared<uint32_t> bus;        // bus of each instance (fewer than 2³² buses: IdIndex)
   std::vector<double> params;  // count × np
   size_t var0 = 0;             // first global variable
   Shared<long> input_src;      // count × ni: global variable, or -1 if unconnected
@@ -136,8 +136,8 @@ struct EdgeBlock {
   std::string layer;  // "electrical": the network's lines; else a communication layer
   kron_layout layout{};
   size_t nq = 0, np = 0, count = 0;
-  Shared<size_t> line;  // network line of each instance
-  Shared<size_t> from_bus, to_bus;
+  Shared<uint32_t> line;  // network line of each instance (32-bit, as Finalize checks)
+  Shared<uint32_t> from_bus, to_bus;
   std::vector<double> params;          // count × np
   Shared<int32_t> pot;                 // count × 2nq: global potential variables
   // count × 2nq: the global rows receiving the flows and their coefficients; empty when
