@@ -69,8 +69,8 @@ void System::Finalize(std::vector<std::string> bus_ids, size_t n_lines) {
         for (size_t v = 0; pass == 0 && v < b.nv; ++v) {
           differential_[g + v] = b.layout.vars[v].kind == KRON_VAR_DIFFERENTIAL;
           angle_w[g + v] = (b.layout.vars[v].flags & KRON_VAR_ANGLE) != 0;
-          var_bus_w[g + v] = static_cast<long>(b.bus[k]);
-          var_block_w[g + v] = static_cast<long>(bi);
+          var_bus_w[g + v] = int32_t(b.bus[k]);
+          var_block_w[g + v] = int32_t(bi);
         }
         for (uint32_t q = 0; q < port_of.size(); ++q) {
           const kron_port_quantity& pq = b.layout.ports[0].quantities[q];
@@ -133,8 +133,12 @@ void System::Finalize(std::vector<std::string> bus_ids, size_t n_lines) {
         if (pq.potential_var != pq.flow_row) held_var[pq.potential_var] = pq.flow_row;
       }
   }
-  bus_pot_w = ports.count("electrical/theta") ? ports["electrical/theta"].pot
-                                              : std::vector<long>(n_buses, -1);
+  if (ports.count("electrical/theta")) {
+    const std::vector<long>& theta = ports["electrical/theta"].pot;
+    bus_pot_w.assign(theta.begin(), theta.end());
+  } else {
+    bus_pot_w.assign(n_buses, -1);
+  }
   WireInputs(n_buses);
 
   // Edges: gather potentials from, and scatter flows into, the node ports.

@@ -237,9 +237,9 @@ class System {
   void AddJacobian(const std::vector<int32_t>& slot, double c, double* values) const;
   const std::vector<uint8_t>& differential() const { return differential_; }
   const std::vector<uint8_t>& angle() const { return angle_.get(); }
-  const std::vector<long>& bus_of_variable() const { return var_bus_.get(); }
-  const std::vector<long>& block_of_variable() const { return var_block_.get(); }
-  const std::vector<long>& bus_potential() const { return bus_pot_.get(); }
+  const std::vector<int32_t>& bus_of_variable() const { return var_bus_.get(); }
+  const std::vector<int32_t>& block_of_variable() const { return var_block_.get(); }
+  const std::vector<int32_t>& bus_potential() const { return bus_pot_.get(); }
 
   std::vector<NodeBlock>& nodes() { return nodes_; }
   const std::vector<NodeBlock>& nodes() const { return nodes_; }
@@ -309,8 +309,8 @@ class System {
   // more), and the lines too.
   Shared<uint32_t> bus_node_start_;                 // nodes at each bus (CSR) ...
   Shared<std::pair<uint32_t, uint32_t>> bus_node_;  // ... as (block, instance)
-  Shared<long> var_bus_, var_block_;
-  Shared<long> bus_pot_;                      // θ variable of each bus
+  Shared<int32_t> var_bus_, var_block_;
+  Shared<int32_t> bus_pot_;                      // θ variable of each bus
   size_t edge_contrib0_ = 0;   // the first edge contribution (the nodes' before it)
   size_t alias_contrib0_ = 0;  // 2 per alias, in its flow row: (alias) 1, (owner) −1
   Shared<int32_t> line_block_, line_instance_;    // edge block and instance of each line

@@ -14,7 +14,7 @@ std::vector<size_t> IslandReferenceBuses(const Topology& topo) {
 }
 
 std::vector<long> IslandReferenceAngles(const Context& context) {
-  const std::vector<long>& potential = context.system().bus_potential();
+  const std::vector<int32_t>& potential = context.system().bus_potential();
   std::vector<long> ref;
   for (size_t b : IslandReferenceBuses(context.topology())) ref.push_back(potential[b]);
   return ref;

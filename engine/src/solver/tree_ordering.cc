@@ -65,7 +65,7 @@ Elimination EliminationOrder(const Study& study, size_t extra, const std::vector
     if (topo.parent_line[l.from] == long(e) || topo.parent_line[l.to] == long(e)) continue;
     if (!cut[l.from] && !cut[l.to]) cut[l.to] = 1;
   }
-  const std::vector<long>& bus = sys.bus_of_variable();
+  const std::vector<int32_t>& bus = sys.bus_of_variable();
   const size_t n = sys.size();
   std::vector<uint8_t> in_border(n, 0);
   for (size_t v = 0; v < n; ++v) in_border[v] = cut[size_t(bus[v])];

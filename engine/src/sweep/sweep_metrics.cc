@@ -33,7 +33,7 @@ void Metrics::Step(const StepReport& step) {
   if (!step.y) return;
   const assembly::System& sys = context_.system();
   const Network& net = context_.network();
-  const std::vector<long>& pot = sys.bus_potential();
+  const std::vector<int32_t>& pot = sys.bus_potential();
   double worst = out_.line_loading_max;
   for (size_t l = 0; l < net.lines.size(); ++l) {
     if (!sys.LineInService(l)) continue;
