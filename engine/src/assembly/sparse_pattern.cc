@@ -23,7 +23,7 @@ SparsePattern BuildPattern(int64_t n, const std::vector<int32_t>& rows,
   for (size_t c = 0; c < m; ++c)
     if (rows[c] >= 0 && cols[c] >= 0) ++start[size_t(cols[c]) + 2];
   for (int64_t j = 0; j < n; ++j) start[size_t(j) + 2] += start[size_t(j) + 1];
-  std::vector<int32_t> order(size_t(start[size_t(n) + 1]));
+  std::vector<int32_t> order(static_cast<size_t>(start[size_t(n) + 1]));
   for (size_t c = 0; c < m; ++c)
     if (rows[c] >= 0 && cols[c] >= 0) order[size_t(start[size_t(cols[c]) + 1]++)] = int32_t(c);
   // Now start[j] is column j's first contribution and start[j + 1] one past its last.
