@@ -309,31 +309,34 @@ std::vector<std::pair<size_t, double>> DispatchCosts(const Context& context) {
 DispatchResult SolveDispatch(const Context& context, bool ac) {
   const Problem p = Gather(context, ac);
   DispatchResult r;
-  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new DispatchNlp(p, &r);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetIntegerValue("print_level", 0);
-  app->Options()->SetStringValue("sb", "yes");
-  app->Options()->SetNumericValue("tol", 1e-12);
-  app->Options()->SetNumericValue("constr_viol_tol", 1e-12);
-  app->Options()->SetNumericValue("bound_relax_factor", 0.0);  // limits exactly as given
-  // MUMPS with METIS's nested dissection (Debian's MUMPS has it): 8.0 → 5.8 s for the
-  // 10⁵-bus DC problem, against MUMPS's automatic choice (docs/performance.md).
-  app->Options()->SetIntegerValue("mumps_pivot_order", 5);
-  app->Options()->SetIntegerValue("max_iter", 500);
-  if (!ac) {
-    app->Options()->SetStringValue("jac_c_constant", "yes");
-    app->Options()->SetStringValue("jac_d_constant", "yes");
-    app->Options()->SetStringValue("hessian_constant", "yes");
-  }
-  if (app->Initialize() != Ipopt::Solve_Succeeded)
-    throw Error("dispatch: Ipopt could not be initialized");
-  // Debian's Ipopt (3.11) drives MUMPS, which is not thread-safe: dispatch problems of
-  // contexts in several threads are solved one at a time.
+  // Debian's Ipopt (3.11) drives MUMPS, which is not thread-safe, nor is Ipopt's own
+  // start-up: dispatch problems of contexts in several threads are solved one at a time,
+  // each from the application's creation to its destruction (which ends its MUMPS
+  // instance) under the lock.
   static std::mutex ipopt_mutex;
   Ipopt::ApplicationReturnStatus status;
   {
     std::lock_guard<std::mutex> lock(ipopt_mutex);
+    Ipopt::SmartPtr<Ipopt::TNLP> nlp = new DispatchNlp(p, &r);
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+    app->Options()->SetIntegerValue("print_level", 0);
+    app->Options()->SetStringValue("sb", "yes");
+    app->Options()->SetNumericValue("tol", 1e-12);
+    app->Options()->SetNumericValue("constr_viol_tol", 1e-12);
+    app->Options()->SetNumericValue("bound_relax_factor", 0.0);  // limits exactly as given
+    // MUMPS with METIS's nested dissection (Debian's MUMPS has it): 8.0 → 5.8 s for the
+    // 10⁵-bus DC problem, against MUMPS's automatic choice (docs/performance.md).
+    app->Options()->SetIntegerValue("mumps_pivot_order", 5);
+    app->Options()->SetIntegerValue("max_iter", 500);
+    if (!ac) {
+      app->Options()->SetStringValue("jac_c_constant", "yes");
+      app->Options()->SetStringValue("jac_d_constant", "yes");
+      app->Options()->SetStringValue("hessian_constant", "yes");
+    }
+    if (app->Initialize() != Ipopt::Solve_Succeeded)
+      throw Error("dispatch: Ipopt could not be initialized");
     status = app->OptimizeTNLP(nlp);
+    if (Ipopt::IsValid(app->Statistics())) r.iterations = app->Statistics()->IterationCount();
   }
   const char* problem = ac ? "AC dispatch (9)" : "DC dispatch (31)";
   if (status == Ipopt::Infeasible_Problem_Detected)
@@ -343,7 +346,6 @@ DispatchResult SolveDispatch(const Context& context, bool ac) {
   if (status != Ipopt::Solve_Succeeded && status != Ipopt::Solved_To_Acceptable_Level)
     throw Error(std::string(problem) + ": Ipopt failed (status " + std::to_string(int(status)) +
                 ")");
-  if (Ipopt::IsValid(app->Statistics())) r.iterations = app->Statistics()->IterationCount();
   // Derived quantities.
   const Network& net = context.network();
   r.flow.assign(net.lines.size(), 0.0);
