@@ -99,7 +99,7 @@ void Channels::Start(std::vector<EdgeBlock>& edges, double t, const double* y, c
       const Tap& tp = taps_[ti];
       const EdgeBlock& e = edges[tp.block];
       for (size_t i = 0; i < e.nq; ++i)
-        g.algebraic |= !differential[size_t(e.RowOf(tp.k * 2 * e.nq + tp.end * e.nq + i))];
+        g.algebraic |= !differential[size_t(e.rows()[tp.k * 2 * e.nq + tp.end * e.nq + i])];
     }
   }
   for (EdgeBlock& e : edges) {

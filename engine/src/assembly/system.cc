@@ -238,7 +238,8 @@ void System::Finalize(std::vector<std::string> bus_ids, size_t n_lines) {
                 "its Jacobian can number");
   std::vector<int32_t> contrib_row, contrib_col;
   size_t contributions = 0;  // reserved at once: no copy while the lists grow
-  for (const NodeBlock& b : nodes_) contributions += b.count * b.nv * (b.nv + b.ni) + 2 * b.aliases.size();
+  for (const NodeBlock& b : nodes_)
+    contributions += b.count * b.nv * (b.nv + b.ni) + 2 * b.aliases.size();
   for (const EdgeBlock& e : edges_) contributions += e.count * 4 * e.nq * e.nq;
   contrib_row.reserve(contributions);
   contrib_col.reserve(contributions);
@@ -268,7 +269,7 @@ void System::Finalize(std::vector<std::string> bus_ids, size_t n_lines) {
     for (size_t k = 0; k < e.count; ++k)
       for (size_t i = 0; i < w; ++i)
         for (size_t j = 0; j < w; ++j) {
-          contrib_row.push_back(e.RowOf(k * w + i));
+          contrib_row.push_back(e.rows()[k * w + i]);
           contrib_col.push_back(int32_t(e.pot[k * w + j]));
         }
   }
@@ -491,7 +492,7 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, double* d, Si
   }
   // Chunk by chunk: its potentials and flows stay in the first-level caches between the
   // gather, the plugin's batch and the scatter.
-  auto out = std::lower_bound(e.out.begin(), e.out.end(), size_t(0));
+  auto out = e.out.begin();  // in increasing order
   for (size_t k0 = 0; k0 < e.count; k0 += kEdgeChunk) {
     const size_t k1 = std::min(e.count, k0 + kEdgeChunk), m = (k1 - k0) * w;
     double* pots = chunk_pots_.data();
@@ -659,7 +660,7 @@ int System::Residual(double t, const double* y, const double* yp, double* res) {
     const size_t w = 2 * e.nq;
     auto scatter = [&](size_t k0, size_t k1, const double* flows) {
       const size_t m = (k1 - k0) * w;
-      const int32_t* row = (e.row.empty() ? e.pot.data() : e.row.data()) + k0 * w;
+      const int32_t* row = e.rows() + k0 * w;
       if (e.coef.empty()) {
         for (size_t j = 0; j < m; ++j) res[row[j]] += flows[j];
       } else {
@@ -711,8 +712,9 @@ int System::Jacobian(double t, const double* y, const double* yp) {
     if (int rc = EvaluateEdges(e, t, y, d, [](size_t, size_t, const double*) {}))
       return Failed(*e.model, e.layer, "Jacobian", rc);
     const size_t w = 2 * e.nq;
-    for (size_t r = 0; !e.coef.empty() && r < e.count * w; ++r)
-      for (size_t j = 0; j < w; ++j) d[r * w + j] *= e.coef[r];
+    if (!e.coef.empty())
+      for (size_t r = 0; r < e.count * w; ++r)
+        for (size_t j = 0; j < w; ++j) d[r * w + j] *= e.coef[r];
   }
   return 0;
 }

@@ -145,8 +145,7 @@ struct EdgeBlock {
   // so that the residual's scatter reads nothing but the potentials' map.
   Shared<int32_t> row;
   Shared<double> coef;
-  int32_t RowOf(size_t j) const { return row.empty() ? pot[j] : row[j]; }
-  double CoefOf(size_t j) const { return coef.empty() ? 1.0 : coef[j]; }
+  const int32_t* rows() const { return row.empty() ? pot.data() : row.data(); }
   std::vector<double> pots, flows;     // scratch of the communication layers' views
   Shared<double> flow0, d0;            // flows and Jacobian at the nominal potentials
   size_t contrib0 = 0;                 // count × 2nq × 2nq contributions

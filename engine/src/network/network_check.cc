@@ -9,20 +9,18 @@
 namespace kron {
 namespace {
 
-void Finite(double v, const std::string& where, const std::string& key) {
-  if (!std::isfinite(v)) throw Error(where + ": " + key + " = " + io::Num(v) + " is not finite");
+// `where()` names the element: built only for a message, as these run once per bus and
+// line.
+template <class Where>
+void Finite(double v, const Where& where, const char* key) {
+  if (!std::isfinite(v)) throw Error(where() + ": " + key + " = " + io::Num(v) + " is not finite");
 }
 
-bool ExtrasFinite(const Attributes& extra) {
-  for (const auto& [key, v] : extra)
-    if (key.empty() || !std::isfinite(v)) return false;
-  return true;
-}
-
-void FiniteExtras(const Attributes& extra, const std::string& where) {
+template <class Where>
+void FiniteExtras(const Attributes& extra, const Where& where) {
   for (const auto& [key, v] : extra) {
-    if (key.empty()) throw Error(where + ": an attribute has an empty name");
-    Finite(v, where, key);
+    if (key.empty()) throw Error(where() + ": an attribute has an empty name");
+    Finite(v, where, key.c_str());
   }
 }
 
@@ -45,37 +43,30 @@ void CheckNetwork(Network& net) {
     net.bus_index.Clear();
     net.bus_index.Reserve(net.buses.size());
   }
-  // The messages' element names are built only for an element found wrong.
   for (size_t i = 0; i < net.buses.size(); ++i) {
     const Bus& b = net.buses[i];
     if (b.id.empty()) throw Error(src + ": bus " + std::to_string(i) + " has an empty id");
     if (!indexed && !net.bus_index.Insert(b.id).second)
       throw Error(src + ": duplicate bus id '" + b.id + "'");
-    if (!(std::isfinite(b.p_load) && std::isfinite(b.q_load) && std::isfinite(b.rating) &&
-          b.rating >= 0 && ExtrasFinite(b.extra))) {
-      const std::string where = src + ": bus '" + b.id + "'";
-      Finite(b.p_load, where, "p_load");
-      Finite(b.q_load, where, "q_load");
-      Finite(b.rating, where, "rating");
-      if (b.rating < 0) throw Error(where + ": rating must be >= 0, got " + io::Num(b.rating));
-      FiniteExtras(b.extra, where);
-    }
+    auto where = [&] { return src + ": bus '" + b.id + "'"; };
+    Finite(b.p_load, where, "p_load");
+    Finite(b.q_load, where, "q_load");
+    Finite(b.rating, where, "rating");
+    if (b.rating < 0) throw Error(where() + ": rating must be >= 0, got " + io::Num(b.rating));
+    FiniteExtras(b.extra, where);
   }
   for (size_t i = 0; i < net.lines.size(); ++i) {
     const Line& l = net.lines[i];
     if (l.from >= net.buses.size() || l.to >= net.buses.size())
       throw Error(src + ": line " + std::to_string(i) + " names a bus index out of range (" +
                   std::to_string(net.buses.size()) + " buses)");
-    if (l.from != l.to && std::isfinite(l.x) && std::isfinite(l.r) && l.x > 0 && l.r >= 0 &&
-        ExtrasFinite(l.extra))
-      continue;
-    const std::string where = src + ": line " + net.LineName(i);
+    auto where = [&] { return src + ": line " + net.LineName(i); };
     if (l.from == l.to)
-      throw Error(where + ": connects bus '" + net.buses[l.from].id + "' to itself");
+      throw Error(where() + ": connects bus '" + net.buses[l.from].id + "' to itself");
     Finite(l.x, where, "x");
     Finite(l.r, where, "r");
-    if (!(l.x > 0)) throw Error(where + ": reactance x must be > 0, got " + io::Num(l.x));
-    if (l.r < 0) throw Error(where + ": resistance r must be >= 0, got " + io::Num(l.r));
+    if (!(l.x > 0)) throw Error(where() + ": reactance x must be > 0, got " + io::Num(l.x));
+    if (l.r < 0) throw Error(where() + ": resistance r must be >= 0, got " + io::Num(l.r));
     FiniteExtras(l.extra, where);
   }
 }
