@@ -6,6 +6,7 @@ find_package(simdjson 3 REQUIRED)
 find_package(absl REQUIRED)
 find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(KLU_LIBRARY klu REQUIRED)
+find_library(AMD_LIBRARY amd REQUIRED)
 foreach(lib ida nvecserial sunmatrixsparse)
   find_library(SUNDIALS_${lib} sundials_${lib} REQUIRED)
   list(APPEND SUNDIALS_LIBRARIES ${SUNDIALS_${lib}})
@@ -55,6 +56,7 @@ add_library(kron_engine SHARED
   src/solver/klu_solver.cc
   src/solver/linear_solver.cc
   src/solver/sparse_lu.cc
+  src/solver/static_pivot_lu.cc
   src/solver/fast_vector_ops.cc
   src/solver/steady_state.cc
   src/solver/small_signal.cc
@@ -87,7 +89,7 @@ target_link_libraries(kron_engine
   PUBLIC kron::sdk
   PRIVATE Boost::headers Boost::graph Eigen3::Eigen nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
           simdjson::simdjson absl::flat_hash_map absl::hash
-          PkgConfig::IPOPT ${SUNDIALS_LIBRARIES} ${KLU_LIBRARY} ${CMAKE_DL_LIBS})
+          PkgConfig::IPOPT ${SUNDIALS_LIBRARIES} ${KLU_LIBRARY} ${AMD_LIBRARY} ${CMAKE_DL_LIBS})
 set_source_files_properties(src/solver/fast_vector_ops.cc PROPERTIES COMPILE_OPTIONS "-O3")
 # GCC 12 reports a use-after-free inside Eigen's aligned_free as Spectra inlines it (a
 # false positive of -Wuse-after-free=2 on Eigen's own allocator).

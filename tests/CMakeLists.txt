@@ -66,7 +66,9 @@ add_executable(kron_tests
   theory_dispatch_test.cc
   sdk_dual_test.cc
   sweep_test.cc
-  tree_elimination_test.cc)
+  tree_elimination_test.cc
+  static_pivot_lu_test.cc
+  elimination_trajectory_test.cc)
 target_include_directories(kron_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_SOURCE_DIR}/plugins)
 target_link_libraries(kron_tests PRIVATE kron::engine GTest::gtest_main Eigen3::Eigen)
 target_compile_definitions(kron_tests PRIVATE

@@ -149,7 +149,7 @@ TEST(Simulation, TreeOrderingOnAMeshCutsItsCycles) {
   };
   const SimulationResult t = run("tree"), a = run("amd");
   EXPECT_EQ(t.stats.linear_solver, "tree");
-  EXPECT_EQ(a.stats.linear_solver, "klu");
+  EXPECT_EQ(a.stats.linear_solver, "static");
   ASSERT_EQ(t.y.size(), a.y.size());
   for (size_t k = 0; k < t.y.size(); ++k) EXPECT_NEAR(t.y[k], a.y[k], 1e-9);
 

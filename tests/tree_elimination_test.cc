@@ -1,7 +1,6 @@
 // The tree elimination against KLU: on random trees, on trees with a dense border, and
 // where it must refuse (a cycle outside the border) or give the matrix to KLU (a pivot
-// KLU would not take); then whole runs, the same trajectory with either LU on a radial
-// and on a meshed feeder.
+// KLU would not take). Whole runs: elimination_trajectory_test.cc.
 #include "solver/tree_elimination.h"
 
 #include <gtest/gtest.h>
@@ -10,9 +9,7 @@
 #include <random>
 
 #include "assembly/sparse_pattern.h"
-#include "kron/engine/generator.h"
 #include "solver/sparse_lu.h"
-#include "test_util.h"
 
 namespace kron {
 namespace {
@@ -121,7 +118,7 @@ TEST(TreeElimination, RefusesACycleOutsideTheBorderAndTooLargeABorder) {
   EXPECT_EQ(TreeElimination::Plan(big.pattern, big.elimination.order, big.elimination.border),
             nullptr);
   SparseLu lu(a.pattern, Elimination{a.elimination.order, 0});
-  EXPECT_STREQ(lu.method(), "klu");
+  EXPECT_STREQ(lu.method(), "static");  // the general elimination takes the cycle
 }
 
 // [[0, 1], [1, 1]] on the tree 0 − 1: the first pivot is 0, which KLU's partial
@@ -142,66 +139,6 @@ TEST(TreeElimination, HandsAPivotItCannotTakeToKlu) {
   lu.Solve(b.data());
   EXPECT_NEAR(b[0], 1.0, 1e-15);
   EXPECT_NEAR(b[1], 2.0, 1e-15);
-}
-
-// A generated feeder, with `ties` extra lines between random buses (cycles) when asked.
-std::string Feeder(const test::TempDir& dir, size_t buses, size_t ties) {
-  FeederSpec spec;
-  spec.buses = buses;
-  spec.seed = 3;
-  Network net = GenerateFeeder(spec);
-  std::mt19937_64 rng(11);
-  std::uniform_int_distribution<size_t> bus(0, buses - 1);
-  for (size_t k = 0; k < ties; ++k) {
-    Line l = net.lines.front();
-    l.from = bus(rng), l.to = bus(rng);
-    if (l.from == l.to) continue;
-    l.x *= 4.0, l.r *= 4.0;
-    net.lines.push_back(l);
-  }
-  const std::string path = dir.Path("feeder.json");
-  WriteNetwork(net, path);
-  return path;
-}
-
-// The whole run with the tree elimination and with KLU: the same steps to 1e-9.
-void ExpectSameTrajectory(const std::string& network, const test::TempDir& dir,
-                          const char* expected_method) {
-  auto run = [&](const std::string& method, test::Rows* rows) {
-    auto study = test::BuildStudy(test::DroopScenario(
-        dir, network, "rating / 3.7699111843", "0.6 * rating",
-        "[solver]\nt_end = 3\nlinear_solver = \"" + method +
-            "\"\n[record]\ninterval = 0.25\nbuses = \"all\"\n[[event]]\nt = 1\nselect = "
-            "\"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"));
-    SimulationResult r = Simulate(*study, {rows});
-    EXPECT_TRUE(r.ok) << r.error;
-    return r;
-  };
-  test::Rows tree_rows, klu_rows;
-  const SimulationResult t = run("auto", &tree_rows), k = run("klu", &klu_rows);
-  EXPECT_EQ(t.stats.linear_solver, expected_method);
-  EXPECT_EQ(k.stats.linear_solver, "klu");
-  EXPECT_EQ(t.stats.steps, k.stats.steps);
-  ASSERT_EQ(tree_rows.rows.size(), klu_rows.rows.size());
-  ASSERT_GT(tree_rows.rows.size(), 10u);
-  double worst = 0, moved = 0;
-  for (size_t r = 0; r < tree_rows.rows.size(); ++r)
-    for (size_t c = 0; c < tree_rows.columns.size(); ++c) {
-      worst = std::max(worst, std::abs(tree_rows.rows[r][c] - klu_rows.rows[r][c]));
-      moved = std::max(moved, std::abs(tree_rows.rows[r][c] - tree_rows.rows[0][c]));
-    }
-  EXPECT_LT(worst, 1e-9);
-  EXPECT_GT(moved, 1e-3);  // the load step moved the trajectory: not a comparison of constants
-}
-
-TEST(TreeElimination, GivesKlusTrajectoryOnARadialFeeder) {
-  test::TempDir dir;
-  ExpectSameTrajectory(Feeder(dir, 2000, 0), dir, "tree");
-}
-
-TEST(TreeElimination, GivesKlusTrajectoryOnAMeshedFeeder) {
-  test::TempDir dir;
-  ExpectSameTrajectory(Feeder(dir, 2000, 6), dir, "tree");
 }
 
 }  // namespace

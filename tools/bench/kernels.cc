@@ -1,14 +1,17 @@
 // Benchmark of the engine's hot kernels on generated feeders: residual, Jacobian
 // (batched plugin calls plus scatter), one refactorization and one solve of the Newton
-// matrix by KLU and by the tree elimination, per evaluation and per bus. Shows that each
-// is linear in the number of buses.
+// matrix by KLU and by the elimination "auto" picks (the tree elimination; with --dapi,
+// a ring of DAPI controllers over the inverters as tools/bench/feeders.py adds, the
+// static-pivot elimination), per evaluation and per bus. Shows that each is linear in the
+// number of buses.
 //
-//   build/bin/kron_bench_kernels [sizes...]      (default 10000 100000 1000000)
+//   build/bin/kron_bench_kernels [--dapi] [sizes...]      (default 10000 100000 1000000)
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <random>
+#include <string>
 
 #include "assembly/sparse_pattern.h"
 #include "assembly/system.h"
@@ -34,7 +37,13 @@ double PerCall(F&& f, int reps) {
 
 int main(int argc, char** argv) {
   std::vector<size_t> sizes;
-  for (int i = 1; i < argc; ++i) sizes.push_back(std::strtoull(argv[i], nullptr, 10));
+  bool dapi = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--dapi")
+      dapi = true;
+    else
+      sizes.push_back(std::strtoull(argv[i], nullptr, 10));
+  }
   if (sizes.empty()) sizes = {10000, 100000, 1000000};
   kron::PluginRegistry registry;
   registry.LoadDefault();
@@ -42,7 +51,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(dir);
   std::printf("%9s %10s %10s %10s %10s %12s %12s %12s %12s   (ms per call; ns per bus)\n", "buses",
               "build", "residual", "jacobian", "pattern", "KLU refactor", "KLU solve",
-              "tree factor", "tree solve");
+              dapi ? "elim factor" : "tree factor", dapi ? "elim solve" : "tree solve");
   for (size_t n : sizes) {
     kron::FeederSpec spec;
     spec.buses = n;
@@ -54,6 +63,12 @@ int main(int argc, char** argv) {
                  "\"rating\"\nP_star = \"rating\"\n"
                  "[[node]]\nmodel = \"kron.load.constant_power\"\nselect = \"rest\"\nP_star = "
                  "\"-p_load\"\n");
+    if (dapi)
+      std::fprintf(f,
+                   "[[layer]]\nname = \"comm\"\nselect = \"sources\"\ngraph = \"ring\"\n"
+                   "model = \"kron.link.consensus\"\nw = 5.0\n"
+                   "[[node]]\nlayer = \"comm\"\nmodel = \"kron.secondary.dapi\"\n"
+                   "select = \"sources\"\nk = 1.0\nD = \"rating\"\n");
     std::fclose(f);
     const auto t0 = Clock::now();
     auto study = kron::Study::Build(kron::ReadScenario((dir / "s.toml").string()), registry);

@@ -1,6 +1,7 @@
 #include "sparse_lu.h"
 
 #include "klu_solver.h"
+#include "static_pivot_lu.h"
 #include "tree_elimination.h"
 
 namespace kron::solver {
@@ -8,16 +9,21 @@ namespace kron::solver {
 SparseLu::SparseLu(const assembly::SparsePattern& pattern, Elimination elimination,
                    const std::string& method)
     : pattern_(pattern), order_(std::move(elimination.order)) {
-  if (method != "klu") tree_ = TreeElimination::Plan(pattern_, order_, elimination.border);
-  if (!tree_) klu_ = std::make_unique<KluSolver>(pattern_, order_);
+  if (method != "klu") {
+    tree_ = TreeElimination::Plan(pattern_, order_, elimination.border);
+    if (!tree_ && elimination.border == 0) static_ = StaticPivotLu::Plan(pattern_, order_);
+    if (static_) order_ = static_->Order();
+  }
+  if (!tree_ && !static_) klu_ = std::make_unique<KluSolver>(pattern_, order_);
 }
 
 SparseLu::~SparseLu() = default;
 
 bool SparseLu::Factor(const double* values) {
-  if (tree_) {
-    if (tree_->Factor(values)) return true;
-    tree_.reset();
+  if (tree_ && tree_->Factor(values)) return true;
+  if (static_ && static_->Factor(values)) return true;
+  if (!klu_) {
+    tree_.reset(), static_.reset();
     klu_ = std::make_unique<KluSolver>(pattern_, order_);
   }
   return klu_->Factor(values);
@@ -26,12 +32,15 @@ bool SparseLu::Factor(const double* values) {
 void SparseLu::Solve(double* b) {
   if (tree_)
     tree_->Solve(b);
+  else if (static_)
+    static_->Solve(b);
   else
     klu_->Solve(b);
 }
 
 long SparseLu::FactorNonzeros() const {
-  return tree_ ? tree_->FactorNonzeros() : klu_->FactorNonzeros();
+  return tree_ ? tree_->FactorNonzeros()
+               : static_ ? static_->FactorNonzeros() : klu_->FactorNonzeros();
 }
 
 }  // namespace kron::solver

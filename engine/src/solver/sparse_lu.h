@@ -1,9 +1,10 @@
 // The sparse LU every Newton iteration of kron factors with: the tree elimination
-// (tree_elimination.h) where the pattern is a forest in the given elimination order,
-// KLU otherwise. The pattern and the order are fixed for the solver's life; the values
-// change at each Factor.
+// (tree_elimination.h) where the pattern is a forest in the given elimination order, the
+// static-pivot elimination (static_pivot_lu.h, in the given order or AMD's) where its fill
+// stays small, KLU otherwise. The pattern and the order are fixed for the solver's life;
+// the values change at each Factor.
 //
-// When the tree elimination meets a pivot KLU would not take, KLU (analyzed for the same
+// When either elimination meets a pivot KLU would not take, KLU (analyzed for the same
 // order, with its partial pivoting) takes over the matrix for the rest of the solver's
 // life, so a run never depends on an unpivoted factorization it could not trust.
 #ifndef KRON_ENGINE_SRC_SOLVER_SPARSE_LU_H_
@@ -20,12 +21,13 @@
 namespace kron::solver {
 
 class KluSolver;
+class StaticPivotLu;
 class TreeElimination;
 
 class SparseLu {
  public:
   /// `elimination`: the order (rows and columns alike; empty: KLU's AMD) and its border.
-  /// `method`: "auto" (the tree elimination where it applies) or "klu" ([solver]
+  /// `method`: "auto" (an elimination where one applies) or "klu" ([solver]
   /// linear_solver).
   SparseLu(const assembly::SparsePattern& pattern, Elimination elimination,
            const std::string& method = "auto");
@@ -39,13 +41,14 @@ class SparseLu {
   void Solve(double* b);
   /// Entries of L and U, each with its diagonal (KLU's: 0 before its first Factor).
   long FactorNonzeros() const;
-  /// "tree" or "klu": which one factors now.
-  const char* method() const { return tree_ ? "tree" : "klu"; }
+  /// "tree", "static" or "klu": which one factors now.
+  const char* method() const { return tree_ ? "tree" : static_ ? "static" : "klu"; }
 
  private:
   const assembly::SparsePattern& pattern_;
   std::vector<int64_t> order_;  // kept for KLU, should it take over
   std::unique_ptr<TreeElimination> tree_;
+  std::unique_ptr<StaticPivotLu> static_;
   std::unique_ptr<KluSolver> klu_;
 };
 

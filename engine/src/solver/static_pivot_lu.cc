@@ -1,0 +1,207 @@
+#include "static_pivot_lu.h"
+
+#include <amd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <utility>
+
+namespace kron::solver {
+
+namespace {
+
+constexpr int64_t kMax = std::numeric_limits<int32_t>::max();
+
+// The filled graph of an elimination: R_k = later[first[k], first[k + 1]), k's neighbours
+// left at its turn, as elimination positions, sorted.
+struct Fill {
+  std::vector<int32_t> first, later;
+  int64_t updates = 0;  // Σ |R_k|²
+};
+
+// The symbolic factorization of A + Aᵀ in the order `position` gives each unknown: R_k is
+// k's later neighbours and those its children in the elimination tree (the unknowns
+// whose first remaining neighbour is k) have left. False past `max_updates`.
+bool Eliminate(const assembly::SparsePattern& pattern, const std::vector<int32_t>& position,
+               int64_t max_updates, Fill& fill) {
+  const int64_t n = pattern.n;
+  // Each off-diagonal entry as a later neighbour of the earlier unknown (a counting
+  // sort; an entry and its transpose both appear).
+  std::vector<int32_t> adj_first(size_t(n) + 1, 0), adj(size_t(pattern.nnz()));
+  auto for_each_entry = [&](auto&& f) {
+    for (int64_t col = 0; col < n; ++col)
+      for (int64_t s = pattern.colptr[size_t(col)]; s < pattern.colptr[size_t(col) + 1]; ++s)
+        f(position[size_t(pattern.rowind[size_t(s)])], position[size_t(col)]);
+  };
+  for_each_entry([&](int32_t r, int32_t c) {
+    if (r != c) ++adj_first[size_t(std::min(r, c)) + 1];
+  });
+  for (int64_t k = 0; k < n; ++k) adj_first[size_t(k) + 1] += adj_first[size_t(k)];
+  {
+    std::vector<int32_t> cursor(adj_first.begin(), adj_first.end() - 1);
+    for_each_entry([&](int32_t r, int32_t c) {
+      if (r != c) adj[size_t(cursor[size_t(std::min(r, c))]++)] = std::max(r, c);
+    });
+  }
+  std::vector<int32_t>& first = fill.first;
+  std::vector<int32_t>& later = fill.later;
+  first.assign(size_t(n) + 1, 0);
+  later.clear();
+  later.reserve(size_t(adj_first[size_t(n)]));
+  fill.updates = 0;
+  std::vector<int32_t> mark(size_t(n), -1), child(size_t(n), -1), sibling(size_t(n), -1);
+  for (int32_t k = 0; k < int32_t(n); ++k) {
+    auto add = [&](int32_t j) {
+      if (mark[size_t(j)] != k) mark[size_t(j)] = k, later.push_back(j);
+    };
+    for (int32_t e = adj_first[size_t(k)]; e < adj_first[size_t(k) + 1]; ++e) add(adj[size_t(e)]);
+    for (int32_t c = child[size_t(k)]; c >= 0; c = sibling[size_t(c)])
+      for (int32_t e = first[size_t(c)]; e < first[size_t(c) + 1]; ++e)
+        if (later[size_t(e)] != k) add(later[size_t(e)]);
+    const auto r0 = later.begin() + first[size_t(k)];
+    std::sort(r0, later.end());
+    const int64_t r = int64_t(later.end() - r0);
+    fill.updates += r * r;
+    if (fill.updates > max_updates || int64_t(later.size()) > (kMax - n) / 2) return false;
+    first[size_t(k) + 1] = int32_t(later.size());
+    if (r > 0) sibling[size_t(k)] = child[size_t(*r0)], child[size_t(*r0)] = k;
+  }
+  later.shrink_to_fit();
+  return true;
+}
+
+// Another order of the same elimination tree, which fills exactly as `order` does: of the
+// unknowns whose children are all eliminated, the one latest in memory goes first. The
+// variables are laid out bus by bus along the feeder, so this runs through them in
+// reverse, as the tree elimination does, and keeps a solve's accesses near each other
+// (AMD's own order scatters them: at 10⁶ buses its solve took twice as long).
+std::vector<int64_t> FollowLayout(const Fill& fill, const std::vector<int64_t>& order) {
+  const size_t n = order.size();
+  std::vector<int32_t> waiting(n, 0);  // children not yet eliminated
+  for (size_t k = 0; k < n; ++k)
+    if (fill.first[k] < fill.first[k + 1]) ++waiting[size_t(fill.later[size_t(fill.first[k])])];
+  std::priority_queue<std::pair<int64_t, int32_t>> ready;  // (variable, old position)
+  for (size_t k = 0; k < n; ++k)
+    if (waiting[k] == 0) ready.emplace(order[k], int32_t(k));
+  std::vector<int64_t> out;
+  out.reserve(n);
+  while (!ready.empty()) {
+    const auto [var, k] = ready.top();
+    ready.pop();
+    out.push_back(var);
+    if (fill.first[size_t(k)] < fill.first[size_t(k) + 1]) {
+      const int32_t parent = fill.later[size_t(fill.first[size_t(k)])];
+      if (--waiting[size_t(parent)] == 0) ready.emplace(order[size_t(parent)], parent);
+    }
+  }
+  return out;
+}
+
+std::vector<int32_t> Positions(const std::vector<int64_t>& order) {
+  std::vector<int32_t> position(order.size(), -1);
+  for (size_t k = 0; k < order.size(); ++k) {
+    const int64_t v = order[k];
+    if (v < 0 || v >= int64_t(order.size()) || position[size_t(v)] >= 0)
+      return {};  // not a permutation
+    position[size_t(v)] = int32_t(k);
+  }
+  return position;
+}
+
+}  // namespace
+
+std::unique_ptr<StaticPivotLu> StaticPivotLu::Plan(const assembly::SparsePattern& pattern,
+                                                   std::vector<int64_t> order) {
+  const int64_t n = pattern.n;
+  if (n == 0 || n >= kMax || pattern.nnz() >= kMax) return nullptr;
+  const bool amd = order.empty();
+  if (amd) {
+    order.resize(size_t(n));
+    const int status = int(amd_l_order(n, pattern.colptr.data(), pattern.rowind.data(),
+                                       order.data(), nullptr, nullptr));
+    if (status != AMD_OK && status != AMD_OK_BUT_JUMBLED) return nullptr;
+  }
+  if (int64_t(order.size()) != n) return nullptr;
+  std::vector<int32_t> position = Positions(order);
+  Fill fill;
+  if (position.empty() || !Eliminate(pattern, position, kMaxUpdates * n, fill)) return nullptr;
+  if (amd) {
+    order = FollowLayout(fill, order);
+    position = Positions(order);
+    Eliminate(pattern, position, kMax * n, fill);  // the same fill, renumbered
+  }
+
+  // The slots: 1/d_k at k, L(i, k) at n + e and U(k, i) at n + m + e for i = later[e].
+  std::unique_ptr<StaticPivotLu> lu(new StaticPivotLu);
+  lu->first_ = std::move(fill.first);
+  lu->later_ = std::move(fill.later);
+  const std::vector<int32_t>& first = lu->first_;
+  std::vector<int32_t>& later = lu->later_;
+  const int32_t m = int32_t(later.size());
+  auto entry = [&](int32_t k, int32_t i) {  // the index e of i in R_k
+    const auto r0 = later.begin() + first[size_t(k)], r1 = later.begin() + first[size_t(k) + 1];
+    return int32_t(std::lower_bound(r0, r1, i) - later.begin());
+  };
+  auto slot = [&](int32_t row, int32_t col) {
+    if (row == col) return row;
+    return row > col ? int32_t(n) + entry(col, row) : int32_t(n) + m + entry(row, col);
+  };
+  lu->value_.resize(size_t(pattern.nnz()));
+  for (int64_t col = 0; col < n; ++col)
+    for (int64_t s = pattern.colptr[size_t(col)]; s < pattern.colptr[size_t(col) + 1]; ++s)
+      lu->value_[size_t(s)] =
+          slot(position[size_t(pattern.rowind[size_t(s)])], position[size_t(col)]);
+  lu->update_.reserve(size_t(fill.updates));
+  for (int32_t k = 0; k < int32_t(n); ++k)
+    for (int32_t a = first[size_t(k)]; a < first[size_t(k) + 1]; ++a)
+      for (int32_t b = first[size_t(k)]; b < first[size_t(k) + 1]; ++b)
+        lu->update_.push_back(slot(later[size_t(a)], later[size_t(b)]));
+  lu->factor_.assign(size_t(n) + 2 * size_t(m), 0.0);
+  lu->var_.resize(size_t(n));
+  for (int64_t k = 0; k < n; ++k) lu->var_[size_t(k)] = int32_t(order[size_t(k)]);
+  for (int32_t& i : later) i = lu->var_[size_t(i)];  // the solve works on the unknowns
+  return lu;
+}
+
+bool StaticPivotLu::Factor(const double* values) {
+  const size_t n = var_.size(), m = later_.size();
+  std::fill(factor_.begin(), factor_.end(), 0.0);
+  for (size_t s = 0; s < value_.size(); ++s) factor_[size_t(value_[s])] = values[s];
+  double* const f = factor_.data();
+  double* const inv_d = f;  // holds the pivot d_k while it accumulates, then 1 / d_k
+  double* const l = f + n;
+  const double* const u = f + n + m;
+  const int32_t* update = update_.data();
+  for (size_t k = 0; k < n; ++k) {
+    const int32_t e0 = first_[k], e1 = first_[k + 1];
+    const double d = inv_d[k];
+    double below = 0.0;  // the largest entry below the pivot
+    for (int32_t e = e0; e < e1; ++e) below = std::max(below, std::abs(l[e]));
+    if (!std::isfinite(d) || d == 0.0 || !(std::abs(d) >= 1e-3 * below)) return false;
+    inv_d[k] = 1.0 / d;
+    for (int32_t e = e0; e < e1; ++e) l[e] *= inv_d[k];
+    for (int32_t a = e0; a < e1; ++a)
+      for (int32_t b = e0; b < e1; ++b) f[*update++] -= l[a] * u[b];
+  }
+  return true;
+}
+
+void StaticPivotLu::Solve(double* b) const {
+  const size_t n = var_.size(), m = later_.size();
+  const double* const inv_d = factor_.data();
+  const double* const l = inv_d + n;
+  const double* const u = l + m;
+  for (size_t k = 0; k < n; ++k) {  // L y = b
+    const double y = b[var_[k]];
+    for (int32_t e = first_[k]; e < first_[k + 1]; ++e) b[later_[size_t(e)]] -= l[e] * y;
+  }
+  for (size_t k = n; k-- > 0;) {  // U x = y
+    double x = b[var_[k]];
+    for (int32_t e = first_[k]; e < first_[k + 1]; ++e) x -= u[e] * b[later_[size_t(e)]];
+    b[var_[k]] = x * inv_d[k];
+  }
+}
+
+}  // namespace kron::solver

@@ -1,0 +1,75 @@
+// Direct LU of a sparse matrix in a fixed elimination order with static pivots: the
+// symbolic factorization once, then every refactorization a pass of precomputed updates.
+//
+// A communication layer closes cycles through the feeder (a ring of the inverters in
+// depth-first order closes one between each two consecutive inverters: tree_ordering.h),
+// so no order is fill-free and the tree elimination does not apply. The fill of a good
+// order stays small: cutting the line above a subtree leaves the ring two links into it,
+// and AMD's minimum-degree order (SuiteSparse) keeps each unknown's remaining neighbours
+// at about three. With the order and the fill fixed, Gaussian elimination on the
+// structurally symmetric pattern of A + Aᵀ is, for each unknown k in turn,
+//
+//   d_k = a_kk,   l_ik = a_ik / d_k,   u_ki = a_ki            (i ∈ R_k, the neighbours
+//   a_ij −= l_ik u_kj                  (i, j ∈ R_k)             k has left at its turn)
+//
+// where every a_ij updated is an entry of the factors (the fill of R_k is a clique), so
+// the slot of each update is computed once by the plan. A factorization is then |R_k|²
+// multiply-adds per unknown with no search, no pivot choice and no allocation, and a
+// solve one pass down L and one up U, as KLU's refactorization and solve do with its
+// pivot sequence frozen, without their column-by-column bookkeeping.
+//
+// Like the tree elimination it exchanges no rows: a pivot below KLU's partial-pivoting
+// threshold (|d_k| < 10⁻³ times the largest entry below it), zero or not finite makes
+// Factor return false, and the caller (sparse_lu.h) hands the matrix to KLU from then on.
+// An order whose fill would cost more than kMaxUpdates updates per unknown (a dense or
+// strongly meshed matrix, where KLU's supernodal-free left-looking factorization does no
+// worse) is not planned.
+#ifndef KRON_ENGINE_SRC_SOLVER_STATIC_PIVOT_LU_H_
+#define KRON_ENGINE_SRC_SOLVER_STATIC_PIVOT_LU_H_
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "../assembly/sparse_pattern.h"
+
+namespace kron::solver {
+
+class StaticPivotLu {
+ public:
+  static constexpr int64_t kMaxUpdates = 64;  // per unknown, on average
+
+  /// The elimination of `pattern` in `order` (order[k]: the unknown eliminated k-th;
+  /// empty: AMD's order of A + Aᵀ); null when the fill is beyond kMaxUpdates per unknown,
+  /// `order` is no permutation or the pattern has 2³¹ − 1 unknowns or factor entries.
+  static std::unique_ptr<StaticPivotLu> Plan(const assembly::SparsePattern& pattern,
+                                             std::vector<int64_t> order = {});
+
+  /// Factor the matrix with these values (in pattern order). False, with the factors
+  /// left unusable, on a pivot KLU would not have taken (above).
+  bool Factor(const double* values);
+  /// Overwrite b with A⁻¹ b.
+  void Solve(double* b) const;
+  /// Entries of L and U, each with its diagonal, as KLU counts them (fill included).
+  long FactorNonzeros() const { return 2 * long(var_.size() + later_.size()); }
+  /// The elimination order (for KLU, should it take over).
+  std::vector<int64_t> Order() const { return {var_.begin(), var_.end()}; }
+
+ private:
+  StaticPivotLu() = default;
+
+  // Unknown k's neighbours left at its turn are later_[first_[k], first_[k + 1]) (their
+  // variables); the factors are held in one array of slots, factor_ = [1/d (n) | L (m) |
+  // U (m)], m = later_.size(): L(R_k[j], k) and U(k, R_k[j]) at n + first_[k] + j and
+  // n + m + first_[k] + j.
+  std::vector<int32_t> var_;     // var_[k]: the unknown eliminated k-th
+  std::vector<int32_t> first_;   // n + 1
+  std::vector<int32_t> later_;   // m
+  std::vector<int32_t> value_;   // per pattern entry: its slot in factor_
+  std::vector<int32_t> update_;  // Σ |R_k|²: the slot each a_ij −= l_ik u_kj updates
+  std::vector<double> factor_;
+};
+
+}  // namespace kron::solver
+
+#endif  // KRON_ENGINE_SRC_SOLVER_STATIC_PIVOT_LU_H_

@@ -1,0 +1,90 @@
+// Whole runs with each elimination against KLU: the same steps and the same trajectory to
+// 1e-9, with the tree elimination on a radial and on a meshed feeder (a few cycles, cut
+// into its border), with the static-pivot elimination on a feeder with a DAPI ring over
+// its inverters and on one meshed beyond the tree elimination's border.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "kron/engine/generator.h"
+#include "kron/engine/simulation.h"
+#include "test_util.h"
+
+namespace kron {
+namespace {
+
+// A generated feeder, with `ties` extra lines between random buses (cycles) when asked.
+std::string Feeder(const test::TempDir& dir, size_t buses, size_t ties) {
+  FeederSpec spec;
+  spec.buses = buses;
+  spec.seed = 3;
+  Network net = GenerateFeeder(spec);
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<size_t> bus(0, buses - 1);
+  for (size_t k = 0; k < ties; ++k) {
+    Line l = net.lines.front();
+    l.from = bus(rng), l.to = bus(rng);
+    if (l.from == l.to) continue;
+    l.x *= 4.0, l.r *= 4.0;
+    net.lines.push_back(l);
+  }
+  const std::string path = dir.Path("feeder.json");
+  WriteNetwork(net, path);
+  return path;
+}
+
+// The whole run with "auto" (expected to pick `expected_method`) and with KLU.
+void ExpectSameTrajectory(const std::string& network, const test::TempDir& dir,
+                          const char* expected_method, const std::string& blocks = "") {
+  auto run = [&](const std::string& method, test::Rows* rows) {
+    auto study = test::BuildStudy(test::DroopScenario(
+        dir, network, "rating / 3.7699111843", "0.6 * rating",
+        blocks + "[solver]\nt_end = 3\nlinear_solver = \"" + method +
+            "\"\n[record]\ninterval = 0.25\nbuses = \"all\"\n[[event]]\nt = 1\nselect = "
+            "\"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"));
+    SimulationResult r = Simulate(*study, {rows});
+    EXPECT_TRUE(r.ok) << r.error;
+    return r;
+  };
+  test::Rows auto_rows, klu_rows;
+  const SimulationResult a = run("auto", &auto_rows), k = run("klu", &klu_rows);
+  EXPECT_EQ(a.stats.linear_solver, expected_method);
+  EXPECT_EQ(k.stats.linear_solver, "klu");
+  EXPECT_EQ(a.stats.steps, k.stats.steps);
+  ASSERT_EQ(auto_rows.rows.size(), klu_rows.rows.size());
+  ASSERT_GT(auto_rows.rows.size(), 10u);
+  double worst = 0, moved = 0;
+  for (size_t r = 0; r < auto_rows.rows.size(); ++r)
+    for (size_t c = 0; c < auto_rows.columns.size(); ++c) {
+      worst = std::max(worst, std::abs(auto_rows.rows[r][c] - klu_rows.rows[r][c]));
+      moved = std::max(moved, std::abs(auto_rows.rows[r][c] - auto_rows.rows[0][c]));
+    }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(moved, 1e-3);  // the load step moved the trajectory: not a comparison of constants
+}
+
+TEST(Elimination, TreeGivesKlusTrajectoryOnARadialFeeder) {
+  test::TempDir dir;
+  ExpectSameTrajectory(Feeder(dir, 2000, 0), dir, "tree");
+}
+
+TEST(Elimination, TreeGivesKlusTrajectoryOnAMeshedFeeder) {
+  test::TempDir dir;
+  ExpectSameTrajectory(Feeder(dir, 2000, 6), dir, "tree");
+}
+
+TEST(Elimination, StaticGivesKlusTrajectoryWithADapiRing) {
+  test::TempDir dir;
+  ExpectSameTrajectory(Feeder(dir, 2000, 0), dir, "static", test::DapiBlocks());
+}
+
+// 150 tie lines: more cut buses than the tree elimination's border takes, so "auto"
+// orders by AMD and the static-pivot elimination factors.
+TEST(Elimination, StaticGivesKlusTrajectoryOnAHeavilyMeshedFeeder) {
+  test::TempDir dir;
+  ExpectSameTrajectory(Feeder(dir, 2000, 150), dir, "static");
+}
+
+}  // namespace
+}  // namespace kron
