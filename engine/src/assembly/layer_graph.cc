@@ -5,11 +5,13 @@
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
-#include <boost/graph/adjacency_list.hpp>
-#include <boost/graph/connected_components.hpp>
+#include <boost/pending/disjoint_sets.hpp>
 #include <cmath>
 #include <map>
 #include <tuple>
+#include <utility>
+
+#include "kron/engine/error.h"
 
 namespace kron::assembly {
 namespace {
@@ -57,39 +59,43 @@ double SparseAlgebraicConnectivity(size_t n, const std::vector<Eigen::Triplet<do
 }  // namespace
 
 std::vector<LayerFacts> DescribeLayers(const System& sys, bool algebraic_connectivity) {
-  std::map<std::string, LayerFacts> facts;
-  std::map<std::string, std::map<size_t, size_t>> vertex;  // layer -> bus -> vertex
+  const size_t n_buses = sys.bus_potential().size();
+  struct Layer {
+    LayerFacts facts;
+    std::vector<int32_t> vertex;  // per bus: its vertex (in the order the nodes come), or −1
+    size_t n = 0;
+    std::vector<std::pair<int32_t, int32_t>> links;
+  };
+  std::map<std::string, Layer> layers;
   for (const NodeBlock& b : sys.nodes()) {
     if (b.layer == "electrical" || b.layout.n_ports == 0) continue;
-    auto& v = vertex[b.layer];
-    facts[b.layer].layer = b.layer;
+    Layer& l = layers[b.layer];
+    l.facts.layer = b.layer;
+    if (l.vertex.empty()) l.vertex.assign(n_buses, -1);
     for (size_t k = 0; k < b.count; ++k)
-      if (b.in_service[k]) v.emplace(b.bus[k], v.size());
+      if (b.in_service[k] && l.vertex[b.bus[k]] < 0) l.vertex[b.bus[k]] = int32_t(l.n++);
   }
-  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS>;
-  std::map<std::string, Graph> graphs;
   std::map<std::string, std::vector<Eigen::Triplet<double>>> laplacian;
-  for (auto& [layer, v] : vertex) {
-    graphs.emplace(layer, Graph(v.size()));
-    if (algebraic_connectivity) laplacian[layer];  // the weights only when λ2 is asked for
-  }
+  if (algebraic_connectivity)  // the weights only when λ2 is asked for
+    for (const auto& [layer, l] : layers) laplacian[layer];
   for (const EdgeBlock& e : sys.edges()) {
-    if (e.layer == "electrical" || !vertex.count(e.layer)) continue;
-    const auto& v = vertex[e.layer];
+    auto layer = layers.find(e.layer);
+    if (e.layer == "electrical" || layer == layers.end()) continue;
+    Layer& l = layer->second;
     std::vector<uint8_t> out(e.count, 0);
     for (size_t k : e.out) out[k] = 1;
     const size_t w = 2 * e.nq;
     for (size_t k = 0; k < e.count; ++k) {
       if (out[k]) continue;
-      const long a = long(v.at(e.from_bus[k])), b = long(v.at(e.to_bus[k]));
-      boost::add_edge(size_t(a), size_t(b), graphs[e.layer]);
-      ++facts[e.layer].links;
+      const int32_t a = l.vertex[e.from_bus[k]], b = l.vertex[e.to_bus[k]];
+      if (a < 0 || b < 0) throw Error("layer '" + e.layer + "': a link to a bus without its node");
+      l.links.emplace_back(a, b);
       auto it = laplacian.find(e.layer);
       if (it == laplacian.end()) continue;
       // A consensus link: flow_from = w (z_from − z_to) with w > 0.
       const double wij = e.d0[(k * w) * w], cross = e.d0[(k * w) * w + e.nq];
       if (!(wij > 0) || cross != -wij) {
-        facts[e.layer].note = "not a consensus layer";
+        l.facts.note = "not a consensus layer";
         laplacian.erase(it);
         continue;
       }
@@ -98,25 +104,39 @@ std::vector<LayerFacts> DescribeLayers(const System& sys, bool algebraic_connect
     }
   }
   std::vector<LayerFacts> out;
-  for (auto& [layer, f] : facts) {
-    const auto& v = vertex[layer];
-    f.nodes = v.size();
-    std::vector<int> comp(v.size(), 0);
-    const int n_comp = v.empty() ? 0 : boost::connected_components(graphs[layer], comp.data());
-    f.components.assign(size_t(n_comp), {});
-    for (const auto& [bus, i] : v) f.components[size_t(comp[i])].push_back(bus);
+  for (auto& [layer, l] : layers) {
+    LayerFacts& f = l.facts;
+    f.nodes = l.n;
+    f.links = l.links.size();
+    // Components by union-find, numbered as the vertices first reach them; each lists
+    // its buses in bus order.
+    std::vector<size_t> rank(l.n), parent(l.n);
+    boost::disjoint_sets<size_t*, size_t*> sets(rank.data(), parent.data());
+    for (size_t v = 0; v < l.n; ++v) sets.make_set(v);
+    for (auto [a, b] : l.links) sets.union_set(size_t(a), size_t(b));
+    std::vector<int32_t> component(l.n, -1), number_of_root(l.n, -1);
+    size_t n_comp = 0;
+    for (size_t v = 0; v < l.n; ++v) {
+      int32_t& c = number_of_root[sets.find_set(v)];
+      if (c < 0) c = int32_t(n_comp++);
+      component[v] = c;
+    }
+    f.components.assign(n_comp, {});
+    for (size_t bus = 0; bus < n_buses; ++bus)
+      if (l.vertex[bus] >= 0) f.components[size_t(component[size_t(l.vertex[bus])])].push_back(bus);
+    const size_t nv = l.n;
     auto it = laplacian.find(layer);
     if (it == laplacian.end()) {
       f.algebraic_connectivity = std::nan("");
     } else if (n_comp > 1) {
       f.algebraic_connectivity = 0.0;
-    } else if (v.size() <= LayerFacts::kMaxDenseNodes) {
-      Eigen::MatrixXd L = Eigen::MatrixXd::Zero(long(v.size()), long(v.size()));
+    } else if (nv <= LayerFacts::kMaxDenseNodes) {
+      Eigen::MatrixXd L = Eigen::MatrixXd::Zero(long(nv), long(nv));
       for (const Eigen::Triplet<double>& t : it->second) L(t.row(), t.col()) += t.value();
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(L, Eigen::EigenvaluesOnly);
-      f.algebraic_connectivity = v.size() >= 2 ? std::max(0.0, eig.eigenvalues()(1)) : 0.0;
+      f.algebraic_connectivity = nv >= 2 ? std::max(0.0, eig.eigenvalues()(1)) : 0.0;
     } else {
-      f.algebraic_connectivity = SparseAlgebraicConnectivity(v.size(), it->second);
+      f.algebraic_connectivity = SparseAlgebraicConnectivity(nv, it->second);
       if (std::isnan(f.algebraic_connectivity))
         f.note = "the eigenvalue iteration did not converge";
     }
