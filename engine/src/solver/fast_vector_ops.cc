@@ -84,6 +84,27 @@ int LinearCombination(int nvec, sunrealtype* c, N_Vector* xv, N_Vector zv) {
   return 0;
 }
 
+// Z_j = a X_j + b Y_j for j = 0, 1, ..., chunk by chunk with j in order within each: the
+// fallback's operations to the bit, in one pass over memory. IDA's step completion
+// updates its history this way at every step with Y_j = X_{j−1} (just updated, still in
+// the cache): phi[k] += e, phi[k−1] += phi[k], ..., which the fallback's k + 1 separate
+// linear sums read from memory again.
+int LinearSumVectorArray(int nvec, sunrealtype a, N_Vector* xv, sunrealtype b, N_Vector* yv,
+                         N_Vector* zv) {
+  constexpr sunindextype kChunk = 512;
+  const sunindextype n = NV_LENGTH_S(zv[0]);
+  for (sunindextype i0 = 0; i0 < n; i0 += kChunk) {
+    const sunindextype i1 = std::min(n, i0 + kChunk);
+    for (int j = 0; j < nvec; ++j) {
+      const double* x = NV_DATA_S(xv[j]);
+      const double* y = NV_DATA_S(yv[j]);
+      double* z = NV_DATA_S(zv[j]);
+      for (sunindextype i = i0; i < i1; ++i) z[i] = a * x[i] + b * y[i];
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 void UseFastVectorOps(N_Vector v) {
@@ -94,6 +115,7 @@ void UseFastVectorOps(N_Vector v) {
   v->ops->nvlinearsum = &LinearSum;
   v->ops->nvscale = &Scale;
   v->ops->nvlinearcombination = &LinearCombination;
+  v->ops->nvlinearsumvectorarray = &LinearSumVectorArray;
   v->ops->nvconst = &Const;
 }
 
