@@ -76,7 +76,8 @@ bool Eliminate(const assembly::SparsePattern& pattern, const std::vector<int32_t
 // unknowns whose children are all eliminated, the one latest in memory goes first. The
 // variables are laid out bus by bus along the feeder, so this runs through them in
 // reverse, as the tree elimination does, and keeps a solve's accesses near each other
-// (AMD's own order scatters them: at 10⁶ buses its solve took twice as long).
+// (in AMD's own order, at 10⁶ buses with a DAPI ring, a solve took 17–33 % and a
+// factorization 5–10 % longer: kron_bench_kernels --dapi, alternating runs).
 std::vector<int64_t> FollowLayout(const Fill& fill, const std::vector<int64_t>& order) {
   const size_t n = order.size();
   std::vector<int32_t> waiting(n, 0);  // children not yet eliminated

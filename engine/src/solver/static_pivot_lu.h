@@ -22,8 +22,8 @@
 // threshold (|d_k| < 10⁻³ times the largest entry below it), zero or not finite makes
 // Factor return false, and the caller (sparse_lu.h) hands the matrix to KLU from then on.
 // An order whose fill would cost more than kMaxUpdates updates per unknown (a dense or
-// strongly meshed matrix, where KLU's supernodal-free left-looking factorization does no
-// worse) is not planned.
+// strongly meshed matrix: the precomputed slots would outweigh the factors) is not
+// planned, and KLU factors it.
 #ifndef KRON_ENGINE_SRC_SOLVER_STATIC_PIVOT_LU_H_
 #define KRON_ENGINE_SRC_SOLVER_STATIC_PIVOT_LU_H_
 

@@ -30,7 +30,7 @@ struct SolverStats {
   long unknowns = 0;           ///< variables of the DAE
   long jacobian_nonzeros = 0;  ///< of the Newton matrix's pattern
   long factor_nonzeros = 0;    ///< of the LU's L and U (each with its diagonal), at the end
-  std::string linear_solver;   ///< which LU factored at the end: "tree" or "klu"
+  std::string linear_solver;   ///< which LU factored at the end: "tree", "static" or "klu"
   double wall_s = 0.0;         ///< the whole Simulate call
   double steady_s = 0.0;       ///< of which steady state and feasibility checks
   double setup_s = 0.0;        ///< of which pattern, KLU analysis and IDA setup
