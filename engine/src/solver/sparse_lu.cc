@@ -7,11 +7,12 @@
 namespace kron::solver {
 
 SparseLu::SparseLu(const assembly::SparsePattern& pattern, Elimination elimination,
-                   const std::string& method)
+                   const std::string& method, bool static_pivots)
     : pattern_(pattern), order_(std::move(elimination.order)) {
   if (method != "klu") {
     tree_ = TreeElimination::Plan(pattern_, order_, elimination.border);
-    if (!tree_ && elimination.border == 0) static_ = StaticPivotLu::Plan(pattern_, order_);
+    if (!tree_ && elimination.border == 0 && static_pivots)
+      static_ = StaticPivotLu::Plan(pattern_, order_);
     if (static_) order_ = static_->Order();
   }
   if (!tree_ && !static_) klu_ = std::make_unique<KluSolver>(pattern_, order_);

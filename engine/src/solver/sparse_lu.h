@@ -28,9 +28,11 @@ class SparseLu {
  public:
   /// `elimination`: the order (rows and columns alike; empty: KLU's AMD) and its border.
   /// `method`: "auto" (an elimination where one applies) or "klu" ([solver]
-  /// linear_solver).
+  /// linear_solver). `static_pivots`: whether the static-pivot elimination may take a
+  /// pattern the tree elimination does not (false for a matrix known to need row
+  /// exchanges, which would only be planned to be handed to KLU).
   SparseLu(const assembly::SparsePattern& pattern, Elimination elimination,
-           const std::string& method = "auto");
+           const std::string& method = "auto", bool static_pivots = true);
   ~SparseLu();
   SparseLu(const SparseLu&) = delete;
   SparseLu& operator=(const SparseLu&) = delete;

@@ -237,13 +237,20 @@ struct SteadySolver::Impl {
   ShiftedSystem shifted;
   solver::SparseLu lu;  // planned once for every solve
   std::vector<double> x, flow;
+  // Where the tree elimination does not apply (a communication layer, a network meshed
+  // beyond its border), KLU factors the shifted system: a consensus layer's block is a
+  // graph Laplacian, singular until the islands' synchronous frequencies enter, which
+  // AMD orders last (coupled to every unit), and without row exchanges its pivots shrink
+  // towards them (10⁵ buses with DAPI: the first below KLU's threshold a third of the
+  // way, 10⁻¹² of its column at the end), so the static-pivot elimination would only
+  // be planned to hand the matrix over.
   explicit Impl(Context& s)
       : context(s),
         shifted(s),
         lu(shifted.pattern(),
            solver::EliminationOrder(s.study(), shifted.size() - s.size(),
                                     shifted.reference_angles()),
-           s.study().scenario().solver.linear_solver),
+           s.study().scenario().solver.linear_solver, /*static_pivots=*/false),
         x(shifted.size()) {}
 };
 
