@@ -10,6 +10,7 @@
 #include <random>
 
 #include "assembly/sparse_pattern.h"
+#include "lu_test_util.h"
 #include "solver/sparse_lu.h"
 
 namespace kron {
@@ -71,15 +72,6 @@ struct TestMatrix {
   }
 };
 
-std::vector<double> Times(const SparsePattern& p, const std::vector<double>& values,
-                          const std::vector<double>& x) {
-  std::vector<double> y(size_t(p.n), 0.0);
-  for (long c = 0; c < p.n; ++c)
-    for (long s = p.colptr[size_t(c)]; s < p.colptr[size_t(c) + 1]; ++s)
-      y[size_t(p.rowind[size_t(s)])] += values[size_t(s)] * x[size_t(c)];
-  return y;
-}
-
 // A x = b solved by the elimination (AMD's order) and by KLU: both give x to 1e-11.
 void ExpectSameSolveAsKlu(const TestMatrix& a, uint64_t seed) {
   SparseLu lu(a.pattern, Elimination{}), klu(a.pattern, Elimination{}, "klu");
@@ -88,18 +80,7 @@ void ExpectSameSolveAsKlu(const TestMatrix& a, uint64_t seed) {
   ASSERT_TRUE(klu.Factor(a.values.data()));
   EXPECT_STREQ(lu.method(), "static");  // no pivot handed to KLU
   EXPECT_GT(lu.FactorNonzeros(), a.pattern.nnz() + a.pattern.n);  // the cycles filled
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<double> x(size_t(a.pattern.n));
-  for (double& xi : x) xi = u(rng);
-  const std::vector<double> b = Times(a.pattern, a.values, x);
-  std::vector<double> xs = b, xk = b;
-  lu.Solve(xs.data());
-  klu.Solve(xk.data());
-  for (size_t i = 0; i < x.size(); ++i) {
-    EXPECT_NEAR(xs[i], x[i], 1e-11) << "unknown " << i;
-    EXPECT_NEAR(xs[i], xk[i], 1e-11) << "unknown " << i;
-  }
+  test::ExpectSolvesLikeKlu(lu, klu, a.pattern, a.values, seed);
 }
 
 TEST(StaticPivotLu, SolvesTreesWithARingAsKluDoes) {
@@ -122,7 +103,7 @@ TEST(StaticPivotLu, RefactorsInPlace) {
   ASSERT_NE(lu, nullptr);
   ASSERT_TRUE(lu->Factor(a.values.data()));
   ASSERT_TRUE(lu->Factor(b.values.data()));
-  std::vector<double> x(500, 1.0), rhs = Times(b.pattern, b.values, x);
+  std::vector<double> x(500, 1.0), rhs = test::Times(b.pattern, b.values, x);
   lu->Solve(rhs.data());
   for (size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(rhs[i], 1.0, 1e-12) << "unknown " << i;
 }
@@ -157,7 +138,7 @@ TEST(StaticPivotLu, HandsAPivotItCannotTakeToKlu) {
   ASSERT_TRUE(sparse.Factor(values.data()));
   EXPECT_STREQ(sparse.method(), "klu");
   const std::vector<double> x = {1.0, -2.0, 0.5};
-  std::vector<double> b = Times(p, values, x);
+  std::vector<double> b = test::Times(p, values, x);
   sparse.Solve(b.data());
   for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(b[i], x[i], 1e-14);
 }

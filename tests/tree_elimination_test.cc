@@ -9,6 +9,7 @@
 #include <random>
 
 #include "assembly/sparse_pattern.h"
+#include "lu_test_util.h"
 #include "solver/sparse_lu.h"
 
 namespace kron {
@@ -63,16 +64,6 @@ struct TestMatrix {
   }
 };
 
-// A x for the matrix in pattern order.
-std::vector<double> Times(const SparsePattern& p, const std::vector<double>& values,
-                          const std::vector<double>& x) {
-  std::vector<double> y(size_t(p.n), 0.0);
-  for (long c = 0; c < p.n; ++c)
-    for (long s = p.colptr[size_t(c)]; s < p.colptr[size_t(c) + 1]; ++s)
-      y[size_t(p.rowind[size_t(s)])] += values[size_t(s)] * x[size_t(c)];
-  return y;
-}
-
 void ExpectSameSolveAsKlu(const TestMatrix& a, uint64_t seed) {
   SparseLu tree(a.pattern, a.elimination), klu(a.pattern, a.elimination, "klu");
   ASSERT_STREQ(tree.method(), "tree");
@@ -81,18 +72,7 @@ void ExpectSameSolveAsKlu(const TestMatrix& a, uint64_t seed) {
   ASSERT_TRUE(klu.Factor(a.values.data()));
   EXPECT_STREQ(tree.method(), "tree");  // no pivot handed to KLU
   EXPECT_EQ(tree.FactorNonzeros(), klu.FactorNonzeros());
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<double> x(size_t(a.pattern.n));
-  for (double& xi : x) xi = u(rng);
-  const std::vector<double> b = Times(a.pattern, a.values, x);
-  std::vector<double> xt = b, xk = b;
-  tree.Solve(xt.data());
-  klu.Solve(xk.data());
-  for (size_t i = 0; i < x.size(); ++i) {
-    EXPECT_NEAR(xt[i], x[i], 1e-11) << "unknown " << i;
-    EXPECT_NEAR(xt[i], xk[i], 1e-11) << "unknown " << i;
-  }
+  test::ExpectSolvesLikeKlu(tree, klu, a.pattern, a.values, seed);
 }
 
 TEST(TreeElimination, SolvesRandomTreesAsKluDoes) {
