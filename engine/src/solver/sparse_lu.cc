@@ -13,7 +13,6 @@ SparseLu::SparseLu(const assembly::SparsePattern& pattern, Elimination eliminati
     tree_ = TreeElimination::Plan(pattern_, order_, elimination.border);
     if (!tree_ && elimination.border == 0 && static_pivots)
       static_ = StaticPivotLu::Plan(pattern_, order_);
-    if (static_) order_ = static_->Order();
   }
   if (!tree_ && !static_) klu_ = std::make_unique<KluSolver>(pattern_, order_);
 }
@@ -24,6 +23,7 @@ bool SparseLu::Factor(const double* values) {
   if (tree_ && tree_->Factor(values)) return true;
   if (static_ && static_->Factor(values)) return true;
   if (!klu_) {
+    if (static_) order_ = static_->Order();  // KLU keeps the elimination's order
     tree_.reset(), static_.reset();
     klu_ = std::make_unique<KluSolver>(pattern_, order_);
   }

@@ -100,6 +100,26 @@ std::vector<int64_t> FollowLayout(const Fill& fill, const std::vector<int64_t>& 
   return out;
 }
 
+// `fill` in another order of its elimination tree (FollowLayout's): the same sets R_k,
+// their positions mapped old → new (`moved`) and each sorted again.
+Fill Renumber(const Fill& fill, const std::vector<int32_t>& moved) {
+  const size_t n = moved.size();
+  std::vector<int32_t> was(n);  // new position → old
+  for (size_t k = 0; k < n; ++k) was[size_t(moved[k])] = int32_t(k);
+  Fill out;
+  out.updates = fill.updates;
+  out.first.assign(n + 1, 0);
+  out.later.reserve(fill.later.size());
+  for (size_t k = 0; k < n; ++k) {
+    const size_t old = size_t(was[k]);
+    for (int32_t e = fill.first[old]; e < fill.first[old + 1]; ++e)
+      out.later.push_back(moved[size_t(fill.later[size_t(e)])]);
+    std::sort(out.later.begin() + out.first[k], out.later.end());
+    out.first[k + 1] = int32_t(out.later.size());
+  }
+  return out;
+}
+
 std::vector<int32_t> Positions(const std::vector<int64_t>& order) {
   std::vector<int32_t> position(order.size(), -1);
   for (size_t k = 0; k < order.size(); ++k) {
@@ -130,8 +150,12 @@ std::unique_ptr<StaticPivotLu> StaticPivotLu::Plan(const assembly::SparsePattern
   if (position.empty() || !Eliminate(pattern, position, kMaxUpdates * n, fill)) return nullptr;
   if (amd) {
     order = FollowLayout(fill, order);
+    const std::vector<int32_t> old_position = std::move(position);
     position = Positions(order);
-    Eliminate(pattern, position, kMax * n, fill);  // the same fill, renumbered
+    std::vector<int32_t> moved(static_cast<size_t>(n));  // old position → new
+    for (int64_t k = 0; k < n; ++k)
+      moved[size_t(old_position[size_t(order[size_t(k)])])] = int32_t(k);
+    fill = Renumber(fill, moved);
   }
 
   // The slots: 1/d_k at k, L(i, k) at n + e and U(k, i) at n + m + e for i = later[e].
