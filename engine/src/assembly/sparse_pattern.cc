@@ -13,7 +13,7 @@ SparsePattern BuildPattern(int64_t n, const std::vector<int32_t>& rows,
   SparsePattern p;
   p.n = n;
   const size_t m = rows.size();
-  if (m >= size_t(std::numeric_limits<int32_t>::max()))
+  if (m >= size_t(std::numeric_limits<int32_t>::max()) || n >= std::numeric_limits<int32_t>::max())
     throw Error("the Jacobian has " + std::to_string(m) +
                 " contributions, more than the 2^31 - 1 its pattern can number");
   // Bucket the contributions by column (a counting sort: start[j + 1] counts column j,
@@ -42,7 +42,7 @@ SparsePattern BuildPattern(int64_t n, const std::vector<int32_t>& rows,
         p.rowind.push_back(r);
       p.slot[size_t(*it)] = static_cast<int32_t>(p.rowind.size() - 1);
     }
-    p.colptr[size_t(j) + 1] = static_cast<int64_t>(p.rowind.size());
+    p.colptr[size_t(j) + 1] = static_cast<int32_t>(p.rowind.size());
   }
   return p;
 }

@@ -10,14 +10,15 @@ namespace kron::assembly {
 
 struct SparsePattern {
   int64_t n = 0;                // square: n × n
-  std::vector<int64_t> colptr;  // n + 1
-  std::vector<int64_t> rowind;  // nnz, sorted within each column
+  std::vector<int32_t> colptr;  // n + 1
+  std::vector<int32_t> rowind;  // nnz, sorted within each column
   std::vector<int32_t> slot;    // per contribution: nonzero index, or -1 if skipped
   int64_t nnz() const { return static_cast<int64_t>(rowind.size()); }
 };
 
-/// Contributions with a negative row or column are skipped (slot -1). Throws for 2³¹
-/// nonzeros or more (about 7·10⁸ buses), which 32-bit slots cannot number.
+/// Contributions with a negative row or column are skipped (slot -1). 32-bit indices
+/// throughout (KLU's and AMD's int interfaces take them as they are): throws for 2³¹
+/// contributions or more (about 4·10⁸ buses), which they cannot number.
 SparsePattern BuildPattern(int64_t n, const std::vector<int32_t>& rows,
                            const std::vector<int32_t>& cols);
 

@@ -31,41 +31,49 @@ int ConsistentStart::Solve(double t, double* y, double* yp) {
   // closer than ε a_ij |θ| (measured: ‖F‖∞ stalled at 1.7e-10 at t = 210 s on a 10⁵-bus
   // feeder, tools/bench/long_run.py).
   double converged = 1e-10;
+  const std::vector<int32_t>& row = sys_.contrib_row();
+  const std::vector<int32_t>& col = sys_.contrib_col();
+  const std::vector<double>& dy = sys_.dy();
+  const std::vector<double>& dyp = sys_.dyp();  // node contributions first, then edges' (none)
+  // The unknowns u: y of the algebraic variables, y' of the differential ones, changed in
+  // place in y and y' (u0 holds them at the start of each step, for the damping).
+  auto unknown = [&](size_t i) -> double& { return differential[i] ? yp[i] : y[i]; };
   int it = 0;
   for (; it < 50 && norm > 0; ++it) {
-    // The unknowns: y of the algebraic variables, y' of the differential ones.
     if (sys_.Jacobian(t, y, yp) != 0) break;
     std::fill_n(values_, size_t(pattern_.nnz()), 0.0);
-    const std::vector<int32_t>& row = sys_.contrib_row();
-    const std::vector<int32_t>& col = sys_.contrib_col();
-    const std::vector<double>& dy = sys_.dy();
-    terms_.assign(n, 0.0);
-    for (size_t q = 0; q < dy.size(); ++q) {
+    // ft_ serves first as each row's round-off scale Σ |∂F/∂y| |y| + |∂F/∂y'| |y'|.
+    ft_.assign(n, 0.0);
+    const size_t mp = dyp.size();
+    for (size_t q = 0; q < mp; ++q) {
       if (pattern_.slot[q] < 0) continue;
-      const double dyp = sys_.dyp_at(q);
-      values_[pattern_.slot[q]] += differential[col[q]] ? dyp : dy[q];
-      terms_[size_t(row[q])] += std::abs(dy[q] * y[col[q]]) + std::abs(dyp * yp[col[q]]);
+      const size_t c = size_t(col[q]);
+      values_[pattern_.slot[q]] += differential[c] ? dyp[q] : dy[q];
+      ft_[size_t(row[q])] += std::abs(dy[q] * y[c]) + std::abs(dyp[q] * yp[c]);
     }
-    converged = std::max(converged, 64 * DBL_EPSILON * NormInf(terms_));
+    for (size_t q = mp; q < dy.size(); ++q) {  // the edges': no y' part
+      if (pattern_.slot[q] < 0) continue;
+      const size_t c = size_t(col[q]);
+      values_[pattern_.slot[q]] += differential[c] ? 0.0 : dy[q];
+      ft_[size_t(row[q])] += std::abs(dy[q] * y[c]);
+    }
+    converged = std::max(converged, 64 * DBL_EPSILON * NormInf(ft_));
     if (!lu_.Factor(values_)) break;
     dx_ = f_;
     lu_.Solve(dx_.data());
     // Damped: the step halved until the residual decreases.
+    u0_.resize(n);
+    for (size_t i = 0; i < n; ++i) u0_[i] = unknown(i);
     double lambda = 1.0, trial = HUGE_VAL;
-    trial_y_.assign(y, y + n);
-    trial_yp_.assign(yp, yp + n);
-    ft_.assign(n, 0.0);
     for (int half = 0; half < 30; ++half, lambda *= 0.5) {
-      for (size_t i = 0; i < n; ++i) {
-        trial_y_[i] = differential[i] ? y[i] : y[i] - lambda * dx_[i];
-        trial_yp_[i] = differential[i] ? yp[i] - lambda * dx_[i] : yp[i];
-      }
-      trial = residual(trial_y_.data(), trial_yp_.data(), ft_);
+      for (size_t i = 0; i < n; ++i) unknown(i) = u0_[i] - lambda * dx_[i];
+      trial = residual(y, yp, ft_);
       if (trial < norm) break;
     }
-    if (!(trial < norm)) break;  // no progress: converged to round-off, or stuck
-    std::copy(trial_y_.begin(), trial_y_.end(), y);
-    std::copy(trial_yp_.begin(), trial_yp_.end(), yp);
+    if (!(trial < norm)) {  // no progress: converged to round-off, or stuck
+      for (size_t i = 0; i < n; ++i) unknown(i) = u0_[i];
+      break;
+    }
     f_.swap(ft_);
     const double gain = norm / trial;
     norm = trial;

@@ -35,8 +35,8 @@ class ConsistentStart {
   const assembly::SparsePattern& pattern_;
   SparseLu& lu_;
   double* values_;
-  std::vector<double> f_, trial_y_, trial_yp_, ft_, dx_;
-  std::vector<double> terms_;  // per row: Σ |∂F/∂y| |y| + |∂F/∂y'| |y'|, its round-off scale
+  std::vector<double> f_, ft_, dx_;
+  std::vector<double> u0_;  // the unknowns (y algebraic, y' differential) before a step
 };
 
 }  // namespace kron::solver

@@ -8,20 +8,24 @@ namespace kron::solver {
 
 struct KluSolver::Impl {
   const assembly::SparsePattern& p;
-  klu_l_common common;
-  klu_l_symbolic* symbolic = nullptr;
-  klu_l_numeric* numeric = nullptr;
+  klu_common common;
+  klu_symbolic* symbolic = nullptr;
+  klu_numeric* numeric = nullptr;
   explicit Impl(const assembly::SparsePattern& pattern) : p(pattern) {}
 };
 
 KluSolver::KluSolver(const assembly::SparsePattern& pattern, std::vector<int64_t> order)
     : impl_(new Impl(pattern)) {
-  klu_l_defaults(&impl_->common);
-  auto* ap = const_cast<int64_t*>(pattern.colptr.data());
-  auto* ai = const_cast<int64_t*>(pattern.rowind.data());
-  impl_->symbolic = order.empty() ? klu_l_analyze(pattern.n, ap, ai, &impl_->common)
-                                  : klu_l_analyze_given(pattern.n, ap, ai, order.data(),
-                                                        order.data(), &impl_->common);
+  klu_defaults(&impl_->common);
+  // KLU's int interface: the pattern's indices as they are (a SparsePattern numbers at
+  // most 2³¹ − 1 of anything).
+  auto* ap = const_cast<int32_t*>(pattern.colptr.data());
+  auto* ai = const_cast<int32_t*>(pattern.rowind.data());
+  std::vector<int32_t> given(order.begin(), order.end());
+  const int n = int(pattern.n);
+  impl_->symbolic = given.empty() ? klu_analyze(n, ap, ai, &impl_->common)
+                                  : klu_analyze_given(n, ap, ai, given.data(), given.data(),
+                                                      &impl_->common);
   if (!impl_->symbolic) {
     const int status = impl_->common.status;
     delete impl_;
@@ -30,28 +34,28 @@ KluSolver::KluSolver(const assembly::SparsePattern& pattern, std::vector<int64_t
 }
 
 KluSolver::~KluSolver() {
-  if (impl_->numeric) klu_l_free_numeric(&impl_->numeric, &impl_->common);
-  klu_l_free_symbolic(&impl_->symbolic, &impl_->common);
+  if (impl_->numeric) klu_free_numeric(&impl_->numeric, &impl_->common);
+  klu_free_symbolic(&impl_->symbolic, &impl_->common);
   delete impl_;
 }
 
 bool KluSolver::Factor(const double* values) {
-  auto* ap = const_cast<int64_t*>(impl_->p.colptr.data());
-  auto* ai = const_cast<int64_t*>(impl_->p.rowind.data());
+  auto* ap = const_cast<int32_t*>(impl_->p.colptr.data());
+  auto* ai = const_cast<int32_t*>(impl_->p.rowind.data());
   auto* ax = const_cast<double*>(values);
   if (impl_->numeric) {
     // Same pivots as before; redo the full factorization if they went bad.
-    if (klu_l_refactor(ap, ai, ax, impl_->symbolic, impl_->numeric, &impl_->common) &&
-        klu_l_rcond(impl_->symbolic, impl_->numeric, &impl_->common) && impl_->common.rcond > 1e-14)
+    if (klu_refactor(ap, ai, ax, impl_->symbolic, impl_->numeric, &impl_->common) &&
+        klu_rcond(impl_->symbolic, impl_->numeric, &impl_->common) && impl_->common.rcond > 1e-14)
       return true;
-    klu_l_free_numeric(&impl_->numeric, &impl_->common);
+    klu_free_numeric(&impl_->numeric, &impl_->common);
   }
-  impl_->numeric = klu_l_factor(ap, ai, ax, impl_->symbolic, &impl_->common);
+  impl_->numeric = klu_factor(ap, ai, ax, impl_->symbolic, &impl_->common);
   return impl_->numeric != nullptr && impl_->common.status == KLU_OK;
 }
 
 void KluSolver::Solve(double* b) {
-  klu_l_solve(impl_->symbolic, impl_->numeric, impl_->p.n, 1, b, &impl_->common);
+  klu_solve(impl_->symbolic, impl_->numeric, int(impl_->p.n), 1, b, &impl_->common);
 }
 
 long KluSolver::FactorNonzeros() const {

@@ -139,10 +139,11 @@ std::unique_ptr<StaticPivotLu> StaticPivotLu::Plan(const assembly::SparsePattern
   if (n == 0 || n >= kMax || pattern.nnz() >= kMax) return nullptr;
   const bool amd = order.empty();
   if (amd) {
-    order.resize(size_t(n));
-    const int status = int(amd_l_order(n, pattern.colptr.data(), pattern.rowind.data(),
-                                       order.data(), nullptr, nullptr));
+    std::vector<int32_t> amd(static_cast<size_t>(n));
+    const int status = amd_order(int32_t(n), pattern.colptr.data(), pattern.rowind.data(),
+                                 amd.data(), nullptr, nullptr);
     if (status != AMD_OK && status != AMD_OK_BUT_JUMBLED) return nullptr;
+    order.assign(amd.begin(), amd.end());
   }
   if (int64_t(order.size()) != n) return nullptr;
   std::vector<int32_t> position = Positions(order);
