@@ -260,7 +260,17 @@ TEST(NetworkJson, SimdjsonReadsWhatTheReferenceParserReads) {
       R"({"id": "a"}]} x)",
       R"({"id": "a", "p_load": 0.30000000000000004441, "q_load": 2.2250738585072011e-308}]})",
       R"({"id": "a", "p_load": true}]})",
-      R"({"id": "a", "E": 1.05}, {"id": "b"}], "lines": [{"from": "a", "to": "b", "x": 0.1, "z": 2}]})"};
+      R"({"id": "a", "E": 1.05}, {"id": "b"}], "lines": [{"from": "a", "to": "b", "x": 0.1, "z": 2}]})",
+      // What simdjson's On-Demand iteration would pass unless every value is consumed (a
+      // bus without its brace), and separators out of place.
+      R"("id": "a", "p_load": 1}, {"id": "b"}]})",
+      R"({"id": "a"} {"id": "b"}]})",
+      R"({"id": "a",}]})",
+      R"({"id": "a"},]})",
+      R"({"id": "a", "p_load" 1}]})",
+      // Mantissas of more than 20 digits, which Debian's simdjson misreads on that path.
+      R"({"id": "a", "p_load": -0.5682469858603811676486, "rating": 1234567890123456789012e-21}]})",
+      R"({"id": "b\"c", "p_load": 1}]})"};
   for (const std::string& body : bodies) {
     for (const std::string& text : {head + body, "\xEF\xBB\xBF" + head + body}) {
       const std::string path = dir.File("n.json", text);

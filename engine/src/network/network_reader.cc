@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -39,22 +40,22 @@ class NetworkEvents {
   bool Boolean() { return Fail("true/false"); }
   bool String(std::string_view v) {
     if (depth_ == 1) {
-      if (key_ == "format")
+      if (name_ == kFormat)
         format_.assign(v);
-      else if (key_ == "name")
+      else if (name_ == kNameKey)
         net_->name.assign(v);
     } else if (InElement()) {
-      if (key_ == "id" && section_ == kBuses)
+      if (name_ == kId && section_ == kBuses)
         bus_.id.assign(v), has_id_ = true, net_->bus_index.Prefetch(v);  // inserted at the end
-      else if (key_ == "load_shape" && section_ == kBuses)
+      else if (name_ == kLoadShape && section_ == kBuses)
         bus_shape_.assign(v);
-      else if (key_ == "name" && section_ == kShapes)
+      else if (name_ == kNameKey && section_ == kShapes)
         shape_.name.assign(v);
-      else if (key_ == "from" && section_ == kLines)
+      else if (name_ == kFrom && section_ == kLines)
         from_.assign(v);
-      else if (key_ == "to" && section_ == kLines)
+      else if (name_ == kTo && section_ == kLines)
         to_.assign(v);
-      else if (key_ == "id" || key_ == "from" || key_ == "to" || !IsNumericKey())
+      else if (name_ == kId || name_ == kFrom || name_ == kTo || !IsNumericKey())
         return true;
       else
         throw Error(Where() + ": '" + key_ + "' must be a number");
@@ -88,13 +89,13 @@ class NetworkEvents {
   }
   bool Key(std::string_view k) {
     if (depth_ == 1) {
-      key_.assign(k);
+      key_.assign(k), name_ = NameOf(k);
       section_ = k == "buses"         ? kBuses
                  : k == "lines"       ? kLines
                  : k == "load_shapes" ? kShapes
                                       : kOther;
     } else if (InElement()) {
-      key_.assign(k);
+      key_.assign(k), name_ = NameOf(k);
     }
     return true;
   }
@@ -103,46 +104,46 @@ class NetworkEvents {
 
   bool Number(double v) {
     if (depth_ == 1) {
-      if (key_ == "base_mva")
+      if (name_ == kBaseMva)
         net_->base_mva = v;
-      else if (key_ == "base_kv")
+      else if (name_ == kBaseKv)
         net_->base_kv = v;
-      else if (key_ == "frequency_hz")
+      else if (name_ == kFrequencyHz)
         net_->frequency_hz = v;
       return true;
     }
     if (section_ == kShapes && depth_ == 4) {  // an element of "t" or "mult"
       if (!std::isfinite(v)) throw Error(Where() + ": '" + key_ + "' has a value that is not finite");
-      if (key_ == "t") shape_.t.push_back(v);
-      if (key_ == "mult") shape_.mult.push_back(v);
+      if (name_ == kT) shape_.t.push_back(v);
+      if (name_ == kMult) shape_.mult.push_back(v);
       return true;
     }
     if (!InElement()) return true;
     if (!std::isfinite(v)) throw Error(Where() + ": '" + key_ + "' is not a finite number");
     if (section_ == kShapes) {
-      if (key_ == "period") shape_.period = v;
-      if (key_ == "interval") interval_ = v;
+      if (name_ == kPeriod) shape_.period = v;
+      if (name_ == kInterval) interval_ = v;
       return true;
     }
     if (section_ == kBuses) {
-      if (key_ == "p_load")
+      if (name_ == kPLoad)
         bus_.p_load = v;
-      else if (key_ == "q_load")
+      else if (name_ == kQLoad)
         bus_.q_load = v;
-      else if (key_ == "rating")
+      else if (name_ == kRating)
         bus_.rating = v;
-      else if (key_ == "id")
+      else if (name_ == kId)
         bus_.id = NumericId(v), has_id_ = true, net_->bus_index.Prefetch(bus_.id);
       else
         bus_.extra.emplace_back(key_, v);
     } else {
-      if (key_ == "r")
+      if (name_ == kR)
         line_.r = v;
-      else if (key_ == "x")
+      else if (name_ == kX)
         line_.x = v, has_x_ = true;
-      else if (key_ == "from")
+      else if (name_ == kFrom)
         from_ = NumericId(v);
-      else if (key_ == "to")
+      else if (name_ == kTo)
         to_ = NumericId(v);
       else
         line_.extra.emplace_back(key_, v);
@@ -152,16 +153,41 @@ class NetworkEvents {
 
  private:
   enum Section { kNone, kBuses, kLines, kShapes, kOther };
+  // The keys the format knows, told apart once per key (not by comparing the key with
+  // each name in turn at every value).
+  enum Name {
+    kUnknown, kFormat, kNameKey, kBaseMva, kBaseKv, kFrequencyHz, kId, kLoadShape, kFrom, kTo,
+    kPLoad, kQLoad, kRating, kR, kX, kT, kMult, kPeriod, kInterval
+  };
+  static Name NameOf(std::string_view k) {
+    switch (k.size()) {
+      case 1: return k == "r" ? kR : k == "x" ? kX : k == "t" ? kT : kUnknown;
+      case 2: return k == "id" ? kId : k == "to" ? kTo : kUnknown;
+      case 4: return k == "name" ? kNameKey : k == "from" ? kFrom : k == "mult" ? kMult : kUnknown;
+      case 6:
+        return k == "format"   ? kFormat
+               : k == "p_load" ? kPLoad
+               : k == "q_load" ? kQLoad
+               : k == "rating" ? kRating
+               : k == "period" ? kPeriod
+                               : kUnknown;
+      case 7: return k == "base_kv" ? kBaseKv : kUnknown;
+      case 8: return k == "base_mva" ? kBaseMva : k == "interval" ? kInterval : kUnknown;
+      case 10: return k == "load_shape" ? kLoadShape : kUnknown;
+      case 12: return k == "frequency_hz" ? kFrequencyHz : kUnknown;
+      default: return kUnknown;
+    }
+  }
 
   bool InElement() const { return depth_ == 3 && in_array_; }
   bool IsNumericKey() const {
-    return key_ == "p_load" || key_ == "q_load" || key_ == "rating" || key_ == "r" || key_ == "x";
+    return name_ == kPLoad || name_ == kQLoad || name_ == kRating || name_ == kR || name_ == kX;
   }
   // A value the format does not allow where it matters.
   bool Fail(const char* what) {
-    if (depth_ == 1 && (key_ == "base_mva" || key_ == "base_kv" || key_ == "frequency_hz"))
+    if (depth_ == 1 && (name_ == kBaseMva || name_ == kBaseKv || name_ == kFrequencyHz))
       throw Error(path_ + ": top level: '" + key_ + "' must be a number, got " + what);
-    if (InElement() && (IsNumericKey() || key_ == "id" || key_ == "from" || key_ == "to"))
+    if (InElement() && (IsNumericKey() || name_ == kId || name_ == kFrom || name_ == kTo))
       throw Error(Where() + ": '" + key_ + "' must not be " + what);
     return true;
   }
@@ -271,6 +297,7 @@ class NetworkEvents {
   Section section_ = kNone;
   bool in_array_ = false;
   std::string key_, format_;
+  Name name_ = kUnknown;  // key_'s
   // The element being read.
   Bus bus_;
   Line line_;
@@ -317,41 +344,83 @@ class ReferenceSax : public nlohmann::json_sax<nlohmann::json> {
   std::string_view text_;
 };
 
-// simdjson's document walked depth first, in document order.
-void Walk(simdjson::dom::element v, NetworkEvents& e) {
-  using simdjson::dom::element_type;
+// A string as it stands in the document when it holds no escape (most do), not copied
+// into simdjson's buffer of unescaped strings; `text` starts after its opening quote,
+// whose closing quote simdjson's first stage has found.
+std::optional<std::string_view> Unescaped(const char* text) {
+  const char* end = text;
+  while (*end != '"' && *end != '\\') ++end;
+  if (*end == '\\') return std::nullopt;
+  return std::string_view(text, size_t(end - text));
+}
+
+// The digits of a number's mantissa (its token up to the exponent).
+size_t MantissaDigits(std::string_view token) {
+  size_t digits = 0;
+  for (char c : token) {
+    if (c == 'e' || c == 'E') break;
+    digits += c >= '0' && c <= '9';
+  }
+  return digits;
+}
+
+// simdjson's On-Demand iteration, depth first in document order: no parse tree is built
+// (the DOM's tape and string copies were about 150 bytes of fresh, zeroed memory per bus
+// and per line). Every value is consumed, so that the iteration checks what follows it
+// (a value left unread is skipped by depth, and On-Demand then took `["id": 1}, …]` for
+// an array): any error, and any text after the root, hands the file to the reference.
+void Walk(simdjson::ondemand::value v, NetworkEvents& e) {
+  using simdjson::ondemand::json_type;
   switch (v.type()) {
-    case element_type::OBJECT:
+    case json_type::object:
       e.StartObject();
-      for (simdjson::dom::key_value_pair field : simdjson::dom::object(v)) {
-        e.Key(field.key);
-        Walk(field.value, e);
+      for (simdjson::ondemand::field field : v.get_object()) {
+        const std::optional<std::string_view> key = Unescaped(field.key().raw());
+        e.Key(key ? *key : std::string_view(field.unescaped_key()));
+        Walk(field.value(), e);
       }
       e.EndObject();
       break;
-    case element_type::ARRAY: {
-      const simdjson::dom::array a(v);
-      e.StartArray(a.size());
-      for (simdjson::dom::element x : a) Walk(x, e);
+    case json_type::array: {
+      simdjson::ondemand::array a = v.get_array();
+      e.StartArray(a.count_elements());
+      for (simdjson::ondemand::value x : a) Walk(x, e);
       e.EndArray();
       break;
     }
-    case element_type::STRING:
-      e.String(std::string_view(v));
+    case json_type::string: {
+      const std::optional<std::string_view> text =
+          Unescaped(std::string_view(v.raw_json_token()).data() + 1);
+      if (text)
+        v.get_raw_json_string().value();  // consumed, not copied
+      e.String(text ? *text : std::string_view(v.get_string()));
       break;
-    case element_type::INT64:
-      e.Number(double(int64_t(v)));
+    }
+    case json_type::number: {
+      // Debian's simdjson 3.0.1 misreads mantissas of more than 20 digits on this path
+      // (0.30000000000000004441 as 0.1155…, where its DOM does not): a file with one is
+      // read by the reference parser (kron's writers write at most 17).
+      if (MantissaDigits(v.raw_json_token()) > 19)
+        throw simdjson::simdjson_error(simdjson::NUMBER_ERROR);
+      // Integers as integers, as the reference parser reads them ("-0" is 0, not −0).
+      switch (v.get_number_type()) {
+        case simdjson::ondemand::number_type::signed_integer:
+          e.Number(double(int64_t(v.get_int64())));
+          break;
+        case simdjson::ondemand::number_type::unsigned_integer:
+          e.Number(double(uint64_t(v.get_uint64())));
+          break;
+        default:
+          e.Number(double(v.get_double()));
+      }
       break;
-    case element_type::UINT64:
-      e.Number(double(uint64_t(v)));
-      break;
-    case element_type::DOUBLE:
-      e.Number(double(v));
-      break;
-    case element_type::BOOL:
+    }
+    case json_type::boolean:
+      v.get_bool().value();
       e.Boolean();
       break;
-    case element_type::NULL_VALUE:
+    case json_type::null:
+      if (!v.is_null()) throw simdjson::simdjson_error(simdjson::INCORRECT_TYPE);
       e.Null();
       break;
   }
@@ -406,9 +475,14 @@ void Parse(const FileText& text, const std::string& path, bool reference, Networ
   if (!reference) {
     try {
       NetworkEvents events(net, path);
-      simdjson::dom::parser parser;
-      Walk(parser.parse(reinterpret_cast<const uint8_t*>(text.data()), text.size(), false),
-           events);
+      simdjson::ondemand::parser parser;
+      simdjson::ondemand::document doc =
+          parser.iterate(text.data(), text.size(), text.size() + simdjson::SIMDJSON_PADDING);
+      Walk(doc.get_value(), events);
+      // Anything after the root value (a second object, a stray bracket) is not JSON:
+      // the location is past the end only when nothing follows.
+      if (doc.current_location().error() == simdjson::SUCCESS)
+        throw simdjson::simdjson_error(simdjson::TRAILING_CONTENT);
       *format = events.format();
       return;
     } catch (const simdjson::simdjson_error&) {

@@ -7,6 +7,7 @@
 #ifndef KRON_ENGINE_NETWORK_H_
 #define KRON_ENGINE_NETWORK_H_
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -52,8 +53,37 @@ class IdIndex {
   std::unique_ptr<Impl> impl_;  // null while empty
 };
 
-/// Extra numeric keys of a bus or line beyond the fixed ones (for example "E").
-using Attributes = std::vector<std::pair<std::string, double>>;
+/// Extra numeric keys of a bus or line beyond the fixed ones (for example "E"), in the
+/// order read: one pointer where there are none, as on most buses and lines (a vector
+/// would be three).
+class Attributes {
+ public:
+  using value_type = std::pair<std::string, double>;
+  Attributes() = default;
+  Attributes(const Attributes& other) { *this = other; }
+  Attributes& operator=(const Attributes& other) {
+    if (this != &other)
+      v_ = other.v_ ? std::make_unique<std::vector<value_type>>(*other.v_) : nullptr;
+    return *this;
+  }
+  Attributes(Attributes&&) noexcept = default;
+  Attributes& operator=(Attributes&&) noexcept = default;
+
+  void emplace_back(std::string key, double value) {
+    if (!v_) v_ = std::make_unique<std::vector<value_type>>();
+    v_->emplace_back(std::move(key), value);
+  }
+  const value_type* begin() const { return v_ ? v_->data() : nullptr; }
+  const value_type* end() const { return v_ ? v_->data() + v_->size() : nullptr; }
+  size_t size() const { return v_ ? v_->size() : 0; }
+  bool empty() const { return size() == 0; }
+  friend bool operator==(const Attributes& a, const Attributes& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end());
+  }
+
+ private:
+  std::unique_ptr<std::vector<value_type>> v_;
+};
 
 struct Bus {
   std::string id;
