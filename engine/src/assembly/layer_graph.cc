@@ -85,6 +85,13 @@ std::vector<LayerFacts> DescribeLayers(const System& sys, bool algebraic_connect
     std::vector<uint8_t> out(e.count, 0);
     for (size_t k : e.out) out[k] = 1;
     const size_t w = 2 * e.nq;
+    std::vector<double> d0;  // the links' derivatives at the nominal state, when asked
+    if (laplacian.count(e.layer)) {
+      d0.resize(e.count * w * w);
+      if (e.count && sys.NominalLinearization(e, 0, e.count, nullptr, d0.data()) != 0)
+        throw Error("layer '" + e.layer + "': " + e.model->id +
+                    ": evaluation at the nominal potentials failed");
+    }
     for (size_t k = 0; k < e.count; ++k) {
       if (out[k]) continue;
       const int32_t a = l.vertex[e.from_bus[k]], b = l.vertex[e.to_bus[k]];
@@ -93,7 +100,7 @@ std::vector<LayerFacts> DescribeLayers(const System& sys, bool algebraic_connect
       auto it = laplacian.find(e.layer);
       if (it == laplacian.end()) continue;
       // A consensus link: flow_from = w (z_from − z_to) with w > 0.
-      const double wij = e.d0[(k * w) * w], cross = e.d0[(k * w) * w + e.nq];
+      const double wij = d0[(k * w) * w], cross = d0[(k * w) * w + e.nq];
       if (!(wij > 0) || cross != -wij) {
         l.facts.note = "not a consensus layer";
         laplacian.erase(it);

@@ -187,18 +187,16 @@ void System::Finalize(std::vector<std::string> bus_ids, size_t n_lines) {
       std::vector<double>().swap(coef);
     e.in_service.assign(e.count, 1);
     e.out.clear();
-    // Linearization at the nominal potentials, for the DC network.
-    std::vector<double> nominal(e.count * w);  // the nominal potentials at the ends
-    for (size_t j = 0; j < nominal.size(); ++j) nominal[j] = nominal_w[size_t(pot[j])];
-    kron_batch batch{sizeof(kron_batch), e.count,  e.params.data(), nominal.data(),
-                     nullptr,            nullptr,  e.layout.host};
-    std::vector<double>& flow0 = e.flow0.mut();
-    std::vector<double>& d0 = e.d0.mut();
-    flow0.assign(e.count * w, 0.0);
-    d0.assign(e.count * w * w, 0.0);
-    if (e.model->residual(e.model->model_data, &batch, 0.0, flow0.data()) != 0 ||
-        EdgeJacobian(e, batch, 0.0, d0.data()) != 0)
-      throw Error(std::string(e.model->id) + ": evaluation at the nominal potentials failed");
+  }
+  // The DC network linearizes every edge at the nominal potentials: a model that cannot
+  // be evaluated there is refused now, not at the first solve.
+  for (const EdgeBlock& e : edges_) {
+    const size_t w = 2 * e.nq;
+    std::vector<double> flow0(kEdgeChunk * w), d0(kEdgeChunk * w * w);
+    for (size_t k0 = 0; k0 < e.count; k0 += kEdgeChunk)
+      if (NominalLinearization(e, k0, std::min(e.count, k0 + kEdgeChunk), flow0.data(),
+                               d0.data()) != 0)
+        throw Error(std::string(e.model->id) + ": evaluation at the nominal potentials failed");
   }
 
   // A device's port quantity must be one the edges at its bus carry (a voltage port on
@@ -502,13 +500,16 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, double* d, Si
     for (size_t j = 0; j < m; ++j) pots[j] = y[pot[j]];
     if (linear_edges_ && e.layer == "electrical") {
       // flow = flow0 + d0 · (potentials − nominal)
-      const double* d0 = e.d0.data() + k0 * w * w;
-      const double* nominal = nominal_.get().data();
       if (dk) {
-        std::copy_n(d0, m * w, dk);
+        if (int rc = NominalLinearization(e, k0, k1, nullptr, dk)) return rc;
       } else {
+        chunk_flow0_.resize(m), chunk_d0_.resize(m * w);
+        const double* d0 = chunk_d0_.data();
+        if (int rc = NominalLinearization(e, k0, k1, chunk_flow0_.data(), chunk_d0_.data()))
+          return rc;
+        const double* nominal = nominal_.get().data();
         for (size_t i = 0; i < m; ++i) {
-          double f = e.flow0[k0 * w + i];
+          double f = chunk_flow0_[i];
           const size_t k = i / w;
           for (size_t j = 0; j < w; ++j)
             f += d0[i * w + j] * (pots[k * w + j] - nominal[pot[k * w + j]]);
@@ -775,14 +776,35 @@ void System::BusInjections(const double* y, const std::vector<size_t>& buses, do
 
 std::vector<double> System::LineSlopes() const {
   std::vector<double> a(line_block_.size(), 0.0);
-  for (size_t l = 0; l < a.size(); ++l) {
-    if (line_block_[l] < 0) continue;
-    const EdgeBlock& e = edges_[line_block_[l]];
-    const size_t w = 2 * e.nq, k = line_instance_[l];
-    // d flow_from / d theta_from: row 0, column 0 of the instance's block.
-    a[l] = e.d0[(k * w) * w];
+  for (const EdgeBlock& e : edges_) {
+    if (e.layer != "electrical") continue;
+    const size_t w = 2 * e.nq;
+    std::vector<double> d0(kEdgeChunk * w * w);
+    for (size_t k0 = 0; k0 < e.count; k0 += kEdgeChunk) {
+      const size_t k1 = std::min(e.count, k0 + kEdgeChunk);
+      if (NominalLinearization(e, k0, k1, nullptr, d0.data()) != 0)
+        throw Error(std::string(e.model->id) + ": evaluation at the nominal potentials failed");
+      // d flow_from / d theta_from: row 0, column 0 of the instance's block.
+      for (size_t k = k0; k < k1; ++k) a[e.line[k]] = d0[((k - k0) * w) * w];
+    }
   }
   return a;
+}
+
+int System::NominalLinearization(const EdgeBlock& e, size_t k0, size_t k1, double* flow0,
+                                 double* d0) const {
+  const size_t w = 2 * e.nq;
+  std::vector<double> pots((k1 - k0) * w);
+  const int32_t* pot = e.pot.data() + k0 * w;
+  for (size_t j = 0; j < pots.size(); ++j) pots[j] = nominal_.get()[size_t(pot[j])];
+  const kron_batch batch{sizeof(kron_batch), k1 - k0, e.params.data() + k0 * e.np, pots.data(),
+                         nullptr,            nullptr, e.layout.host};
+  if (flow0)
+    if (int rc = e.model->residual(e.model->model_data, &batch, 0.0, flow0)) return rc;
+  if (!d0) return 0;
+  if (e.model->jacobian) return e.model->jacobian(e.model->model_data, &batch, 0.0, d0, nullptr, nullptr);
+  FiniteDifferenceScratch fd;
+  return EdgeJacobianByDifferences(*e.model, batch, e.nq, 0.0, d0, fd);
 }
 
 int System::Failed(const kron_model& m, const std::string& where, const char* what, int rc) {

@@ -147,7 +147,6 @@ struct EdgeBlock {
   Shared<double> coef;
   const int32_t* rows() const { return row.empty() ? pot.data() : row.data(); }
   std::vector<double> pots, flows;     // scratch of the communication layers' views
-  Shared<double> flow0, d0;            // flows and Jacobian at the nominal potentials
   size_t contrib0 = 0;                 // count × 2nq × 2nq contributions
   std::vector<uint8_t> in_service;     // switched in (a closed line, a link that is up)
   std::vector<size_t> out;             // instances carrying no flow
@@ -195,6 +194,12 @@ class System {
   /// Slope of each line's from-end flow with respect to its angle difference, at the
   /// nominal potentials (a_ij for kron.line.inductive).
   std::vector<double> LineSlopes() const;
+  /// Edge block e's linearization at the nominal potentials, for instances [k0, k1): the
+  /// flows into flow0 ((k1 − k0) × 2nq values) and their derivatives by the potentials
+  /// into d0 ((k1 − k0) × (2nq)²), either may be null. Evaluated when asked (the DC
+  /// network, the line slopes, the layers' weights), not held: 48 bytes per line.
+  int NominalLinearization(const EdgeBlock& e, size_t k0, size_t k1, double* flow0,
+                           double* d0) const;
 
   /// Take every node at `bus` (all layers) out of service, holding its variables at their
   /// values in `y`, or put it back. Links at the bus follow (see above).
@@ -295,6 +300,7 @@ class System {
   // Edges are evaluated kEdgeChunk instances at a time (a multiple of the SIMD lanes).
   static constexpr size_t kEdgeChunk = 2048;
   std::vector<double> chunk_pots_, chunk_flows_;
+  std::vector<double> chunk_flow0_, chunk_d0_;  // the DC network's, while it is evaluated
   std::string failure_;
   std::vector<NodeBlock> nodes_;
   std::vector<EdgeBlock> edges_;

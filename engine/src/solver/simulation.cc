@@ -172,12 +172,13 @@ struct Ida {
   SUNMatrix A = nullptr;
   SUNLinearSolver ls = nullptr;
   void* mem = nullptr;
-  ~Ida() {
+  ~Ida() { Release(); }
+  void Release() {
     if (mem) IDAFree(&mem);
-    if (ls) SUNLinSolFree(ls);
-    if (A) SUNMatDestroy(A);
-    for (N_Vector v : {y, yp, id, row_y, row_yp, ele, ewt})
-      if (v) N_VDestroy(v);
+    if (ls) SUNLinSolFree(ls), ls = nullptr;
+    if (A) SUNMatDestroy(A), A = nullptr;
+    for (N_Vector* v : {&y, &yp, &id, &row_y, &row_yp, &ele, &ewt})
+      if (*v) N_VDestroy(*v), *v = nullptr;
     if (ctx) SUNContext_Free(&ctx);
   }
 };
@@ -837,14 +838,19 @@ SimulationResult Simulate(const Study& study, Context& context,
   res.stats.peak_rss_kb = PeakRssKb();
   res.y.assign(y, y + n);
   res.yp.assign(yp, yp + n);
+  // The integrator, the consistent start and the steady state go before the results are
+  // built in their place: they would otherwise be the run's peak memory, at its end.
+  reinit.reset();
+  steady_solver.reset();
+  ida.Release();
   res.theta.resize(net.buses.size());
   res.omega.resize(net.buses.size());
   for (size_t b = 0; b < net.buses.size(); ++b) {
-    res.theta[b] = y[sys.bus_potential()[b]];
-    res.omega[b] = yp[sys.bus_potential()[b]];
+    res.theta[b] = res.y[sys.bus_potential()[b]];
+    res.omega[b] = res.yp[sys.bus_potential()[b]];
   }
   res.p_e.resize(net.buses.size());
-  sys.BusInjections(y, res.p_e.data());
+  sys.BusInjections(res.y.data(), res.p_e.data());
   res.layers_final = context.Layers();
   // What the plugins logged: when the study was bound, and in this run (with other runs of
   // the study at the same time, in theirs too: the log is the study's).
