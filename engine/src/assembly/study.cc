@@ -129,7 +129,7 @@ assembly::EdgeBlock BuildEdges(const PluginRegistry& registry, const std::string
     throw Error(where + ": " + model + " must declare 1 to 32 port quantities");
   e.np = m.n_params;
   e.count = lines.size();
-  e.params.resize(e.count * e.np);
+  std::vector<double> params(e.count * e.np);
   struct Source {
     long rule = -1;
     std::string bus_key;  // non-empty: a bus attribute
@@ -173,10 +173,10 @@ assembly::EdgeBlock BuildEdges(const PluginRegistry& registry, const std::string
         throw Error(ctx() + ": needs parameter '" + ps.name +
                     "' (not given by a rule or the element)");
       CheckParam(ps, v, ctx);
-      e.params[k * e.np + p] = v;
+      params[k * e.np + p] = v;
     }
   }
-  Validate(m, e.params, e.count, name_of);
+  Validate(m, params, e.count, name_of);
   // Laid out in depth-first order of their first end, like the nodes.
   const std::vector<size_t> order = SortedOrder(
       e.count, [&](size_t l) { return std::min(dfs[lines[l].from], dfs[lines[l].to]); });
@@ -185,7 +185,7 @@ assembly::EdgeBlock BuildEdges(const PluginRegistry& registry, const std::string
     e.from_bus.push_back(lines[k].from);
     e.to_bus.push_back(lines[k].to);
   }
-  e.params = Permuted(e.params, e.np, order);
+  e.params = Permuted(params, e.np, order);
   return e;
 }
 

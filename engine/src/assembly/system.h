@@ -61,7 +61,8 @@ namespace kron::assembly {
 /// A vector shared by the copies of a System, the study's and every context's: the
 /// structure fixed when the study is bound (the wiring, the Jacobian's contributions),
 /// which a context has no reason to copy. Reads are const; mut() copies first if the
-/// vector is shared (copy on write), and is called only while the study is being bound.
+/// vector is shared (copy on write), and is called while the study is being bound (and
+/// by a sweep's case on the edges' parameters, which it changes in its context only).
 template <class T>
 class Shared {
  public:
@@ -138,7 +139,7 @@ struct EdgeBlock {
   size_t nq = 0, np = 0, count = 0;
   Shared<uint32_t> line;  // network line of each instance (32-bit, as Finalize checks)
   Shared<uint32_t> from_bus, to_bus;
-  std::vector<double> params;          // count × np
+  Shared<double> params;  // count × np; a context copies them only to change one (a sweep)
   Shared<int32_t> pot;                 // count × 2nq: global potential variables
   // count × 2nq: the global rows receiving the flows and their coefficients; empty when
   // every flow enters its own potential's row with coefficient 1 (sdk::Port's default),

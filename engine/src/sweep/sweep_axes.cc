@@ -284,7 +284,7 @@ void ResolvedAxis::Apply(size_t k, Context* context, double* last_event) const {
             const double next = axis_.scale ? e.params[p] * v : v;
             assembly::CheckParam(e.model->params[p % e.np], next,
                                  [&] { return axis_.where + ": a link of layer " + layer; });
-            e.params[p] = next, ++set;
+            e.params.mut()[p] = next, ++set;  // this context's own copy from now on
           }
       }
       for (size_t b : links_ > 0 ? std::vector<size_t>() : buses) {
