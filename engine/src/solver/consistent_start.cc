@@ -10,8 +10,8 @@
 
 namespace kron::solver {
 ConsistentStart::ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern,
-                                 SparseLu& lu, double* values)
-    : sys_(sys), pattern_(pattern), lu_(lu), values_(values) {}
+                                 SparseLu& lu, double* values, std::array<double*, 2> work)
+    : sys_(sys), pattern_(pattern), lu_(lu), values_(values), work_(work) {}
 
 int ConsistentStart::Solve(double t, double* y, double* yp) {
   const size_t n = sys_.size();
@@ -59,19 +59,20 @@ int ConsistentStart::Solve(double t, double* y, double* yp) {
     }
     converged = std::max(converged, 64 * DBL_EPSILON * NormInf(ft_));
     if (!lu_.Factor(values_)) break;
-    dx_ = f_;
-    lu_.Solve(dx_.data());
+    double* dx = work_[0];
+    std::copy(f_.begin(), f_.end(), dx);
+    lu_.Solve(dx);
     // Damped: the step halved until the residual decreases.
-    u0_.resize(n);
-    for (size_t i = 0; i < n; ++i) u0_[i] = unknown(i);
+    double* u0 = work_[1];
+    for (size_t i = 0; i < n; ++i) u0[i] = unknown(i);
     double lambda = 1.0, trial = HUGE_VAL;
     for (int half = 0; half < 30; ++half, lambda *= 0.5) {
-      for (size_t i = 0; i < n; ++i) unknown(i) = u0_[i] - lambda * dx_[i];
+      for (size_t i = 0; i < n; ++i) unknown(i) = u0[i] - lambda * dx[i];
       trial = residual(y, yp, ft_);
       if (trial < norm) break;
     }
     if (!(trial < norm)) {  // no progress: converged to round-off, or stuck
-      for (size_t i = 0; i < n; ++i) unknown(i) = u0_[i];
+      for (size_t i = 0; i < n; ++i) unknown(i) = u0[i];
       break;
     }
     f_.swap(ft_);

@@ -7,6 +7,7 @@
 #ifndef KRON_ENGINE_SRC_SOLVER_CONSISTENT_START_H_
 #define KRON_ENGINE_SRC_SOLVER_CONSISTENT_START_H_
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,9 +23,10 @@ class ConsistentStart {
   /// `lu`: a sparse LU planned for `pattern`, and `values`, room for its nonzeros, not
   /// owned. The integrator's own serve: every consistent start is followed by IDAReInit,
   /// whose first step evaluates and factors its Newton matrix anew (72 bytes per unknown
-  /// not held twice).
+  /// not held twice). `work`: room for sys.size() values each, not owned, free while Solve
+  /// runs (the integrator's scratch for interpolated rows: 16 bytes per unknown not held).
   ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern, SparseLu& lu,
-                  double* values);
+                  double* values, std::array<double*, 2> work);
   /// Updates the algebraic components of y and the differential components of y' in
   /// place. Throws Error naming the worst residual row when Newton does not reach
   /// ‖F‖∞ ≤ 1e-10 (the Jacobian singular, or no convergence in 50 damped steps).
@@ -35,8 +37,9 @@ class ConsistentStart {
   const assembly::SparsePattern& pattern_;
   SparseLu& lu_;
   double* values_;
-  std::vector<double> f_, ft_, dx_;
-  std::vector<double> u0_;  // the unknowns (y algebraic, y' differential) before a step
+  std::vector<double> f_, ft_;
+  // The Newton step, and the unknowns (y algebraic, y' differential) before it.
+  std::array<double*, 2> work_;
 };
 
 }  // namespace kron::solver

@@ -166,7 +166,7 @@ void ErrorHandler(int, const char*, const char*, char* msg, void* data) {
 // Owns the SUNDIALS objects.
 struct Ida {
   SUNContext ctx = nullptr;
-  N_Vector y = nullptr, yp = nullptr, id = nullptr;
+  N_Vector y = nullptr, yp = nullptr;
   N_Vector row_y = nullptr, row_yp = nullptr;  // the solution interpolated at a row time
   N_Vector ele = nullptr, ewt = nullptr;       // a step's local errors and weights (steps.csv)
   SUNMatrix A = nullptr;
@@ -177,7 +177,7 @@ struct Ida {
     if (mem) IDAFree(&mem);
     if (ls) SUNLinSolFree(ls), ls = nullptr;
     if (A) SUNMatDestroy(A), A = nullptr;
-    for (N_Vector* v : {&y, &yp, &id, &row_y, &row_yp, &ele, &ewt})
+    for (N_Vector* v : {&y, &yp, &row_y, &row_yp, &ele, &ewt})
       if (*v) N_VDestroy(*v), *v = nullptr;
     if (ctx) SUNContext_Free(&ctx);
   }
@@ -516,24 +516,27 @@ SimulationResult Simulate(const Study& study, Context& context,
   if (SUNContext_Create(nullptr, &ida.ctx) != 0) throw Error("SUNContext_Create failed");
   ida.y = N_VNew_Serial(long(n), ida.ctx);
   ida.yp = N_VNew_Serial(long(n), ida.ctx);
-  ida.id = N_VNew_Serial(long(n), ida.ctx);
+  ida.row_y = N_VNew_Serial(long(n), ida.ctx);
+  ida.row_yp = N_VNew_Serial(long(n), ida.ctx);
   double* y = N_VGetArrayPointer(ida.y);
   double* yp = N_VGetArrayPointer(ida.yp);
   std::copy(y0.begin(), y0.end(), y);
   std::copy(yp0.begin(), yp0.end(), yp);
   // IDA's id vector: 1 for differential variables (which change when units switch).
+  // IDASetId keeps a copy of its own: ours is written into the rows' scratch just
+  // before (8 bytes per unknown not held).
   auto set_id = [&] {
     for (size_t k = 0; k < n; ++k)
-      N_VGetArrayPointer(ida.id)[k] = sys.differential()[k] ? 1.0 : 0.0;
+      N_VGetArrayPointer(ida.row_y)[k] = sys.differential()[k] ? 1.0 : 0.0;
+    Check(IDASetId(ida.mem, ida.row_y), "id", c);
   };
-  set_id();
   solver::UseFastVectorOps(ida.y);  // IDA clones its work vectors from y, ops included
   ida.mem = IDACreate(ida.ctx);
   IDASetErrHandlerFn(ida.mem, &ErrorHandler, &c);
   Check(IDAInit(ida.mem, &ResidualFn, 0.0, ida.y, ida.yp), "init", c);
   Check(IDASetUserData(ida.mem, &c), "user data", c);
   Check(IDAWFtolerances(ida.mem, &ErrorWeights), "tolerances", c);
-  Check(IDASetId(ida.mem, ida.id), "id", c);
+  set_id();
   // Index 1: the algebraic variables follow the differential ones; keeping them out of
   // the local error test lets the step size follow the dynamics.
   Check(IDASetSuppressAlg(ida.mem, SUNTRUE), "suppress algebraic", c);
@@ -591,8 +594,6 @@ SimulationResult Simulate(const Study& study, Context& context,
     recording.Row(context, y_t, yp_t, &row);
     Notify(observers, t, [&](Observer& o) { o.Row(t, row); });
   };
-  ida.row_y = N_VClone(ida.y);
-  ida.row_yp = N_VClone(ida.y);
   if (sc.record.steps) ida.ele = N_VClone(ida.y), ida.ewt = N_VClone(ida.y);
   // The last step, and with [record] steps the differential variable IDA's error test
   // weighs most.
@@ -655,15 +656,16 @@ SimulationResult Simulate(const Study& study, Context& context,
   // round-off under tight tolerances (atol 1e-14).
   auto reinitialize = [&](const std::string& applied) {
     if (!reinit)
-      reinit = std::make_unique<solver::ConsistentStart>(sys, study.pattern(), lu,
-                                                         solver::NewtonMatrixValues(ida.A));
+      reinit = std::make_unique<solver::ConsistentStart>(
+          sys, study.pattern(), lu, solver::NewtonMatrixValues(ida.A),
+          std::array{N_VGetArrayPointer(ida.row_y), N_VGetArrayPointer(ida.row_yp)});
     try {
       reinit->Solve(t, y, yp);
     } catch (const Error& e) {
       throw Error("after the event at t = " + Num(t) + " s (" + applied + "): " + e.what());
     }
     Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
-    Check(IDASetId(ida.mem, ida.id), "id", c);
+    set_id();
     sys.channels().Restart(t, y, yp);  // delayed links see the state after it
     restart = true;
   };
@@ -821,10 +823,9 @@ SimulationResult Simulate(const Study& study, Context& context,
                 "after the event at t = " + Num(t) + " s: layer '" + l.name + "' is split into " +
                 std::to_string(l.components) + " groups (containing buses " + l.component_buses[0] +
                 " and " + l.component_buses[1] + "): p_i/D_i is equalized only within each group");
-        set_id();
         stats();
         carried = res.stats;
-        reinitialize(applied);
+        reinitialize(applied);  // with IDA's id anew (units switched on or off)
       }
     }
     res.ok = true;
