@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <list>
@@ -85,10 +86,30 @@ void Validate(const kron_model& m, const std::vector<double>& params, size_t cou
 }
 
 // The order of `count` instances sorted by `key(instance)`, and rows of `np` values
-// (instance-major) permuted into that order.
+// (instance-major) permuted into that order. Distinct keys of a range not much wider
+// than the count (a node block's buses: one device of a model per bus) are placed by
+// one pass through a table, the only order there is; others (lines from one bus share
+// their key) sorted as before, ties as std::sort leaves them.
 template <class Key>
 std::vector<size_t> SortedOrder(size_t count, const Key& key) {
   std::vector<size_t> order(count);
+  size_t max_key = 0;
+  for (size_t k = 0; k < count; ++k) max_key = std::max(max_key, size_t(key(k)));
+  if (count > 0 && count < size_t(INT32_MAX) && max_key < 4 * count) {
+    std::vector<int32_t> at(max_key + 1, -1);
+    bool distinct = true;
+    for (size_t k = 0; k < count && distinct; ++k) {
+      int32_t& a = at[size_t(key(k))];
+      distinct = a < 0;
+      a = int32_t(k);
+    }
+    if (distinct) {
+      size_t i = 0;
+      for (int32_t a : at)
+        if (a >= 0) order[i++] = size_t(a);
+      return order;
+    }
+  }
   for (size_t k = 0; k < count; ++k) order[k] = k;
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
   return order;
