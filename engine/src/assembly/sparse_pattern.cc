@@ -13,7 +13,8 @@ SparsePattern BuildPattern(int64_t n, const std::vector<int32_t>& rows,
   SparsePattern p;
   p.n = n;
   const size_t m = rows.size();
-  if (m >= size_t(std::numeric_limits<int32_t>::max()) || n >= std::numeric_limits<int32_t>::max())
+  constexpr int32_t kMax = std::numeric_limits<int32_t>::max();
+  if (m >= size_t(kMax) || n >= kMax)
     throw Error("the Jacobian has " + std::to_string(m) +
                 " contributions, more than the 2^31 - 1 its pattern can number");
   // Bucket the contributions by column (a counting sort: start[j + 1] counts column j,

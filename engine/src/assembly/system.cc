@@ -190,14 +190,9 @@ void System::Finalize(std::vector<std::string> bus_ids, size_t n_lines) {
   }
   // The DC network linearizes every edge at the nominal potentials: a model that cannot
   // be evaluated there is refused now, not at the first solve.
-  for (const EdgeBlock& e : edges_) {
-    const size_t w = 2 * e.nq;
-    std::vector<double> flow0(kEdgeChunk * w), d0(kEdgeChunk * w * w);
-    for (size_t k0 = 0; k0 < e.count; k0 += kEdgeChunk)
-      if (NominalLinearization(e, k0, std::min(e.count, k0 + kEdgeChunk), flow0.data(),
-                               d0.data()) != 0)
-        throw Error(std::string(e.model->id) + ": evaluation at the nominal potentials failed");
-  }
+  std::vector<double> flow0;
+  for (const EdgeBlock& e : edges_)
+    ForNominalChunks(e, &flow0, [](size_t, size_t, const double*) {});
 
   // A device's port quantity must be one the edges at its bus carry (a voltage port on
   // a bus of inductive lines would receive no flow).
@@ -289,10 +284,24 @@ int System::NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, 
   return NodeJacobianByDifferences(*b.model, batch, b.nv, b.ni, t, d_y, d_yp, d_in, fd_);
 }
 
-int System::EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, double* d) {
+int System::EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, double* d,
+                         FiniteDifferenceScratch& fd) {
   if (e.model->jacobian)
     return e.model->jacobian(e.model->model_data, &batch, t, d, nullptr, nullptr);
-  return EdgeJacobianByDifferences(*e.model, batch, e.nq, t, d, fd_);
+  return EdgeJacobianByDifferences(*e.model, batch, e.nq, t, d, fd);
+}
+
+template <class F>
+void System::ForNominalChunks(const EdgeBlock& e, std::vector<double>* flow0, F&& f) const {
+  const size_t w = 2 * e.nq;
+  std::vector<double> d0(kEdgeChunk * w * w);
+  if (flow0) flow0->resize(kEdgeChunk * w);
+  for (size_t k0 = 0; k0 < e.count; k0 += kEdgeChunk) {
+    const size_t k1 = std::min(e.count, k0 + kEdgeChunk);
+    if (NominalLinearization(e, k0, k1, flow0 ? flow0->data() : nullptr, d0.data()) != 0)
+      throw Error(std::string(e.model->id) + ": evaluation at the nominal potentials failed");
+    f(k0, k1, d0.data());
+  }
 }
 
 void System::WireInputs(size_t n_buses) {
@@ -444,8 +453,8 @@ int System::EvaluateViews(EdgeBlock& e, double t, const double* y, double* d) {
   b.y = to.data();
   if (jacobian) {
     e.d_to.resize(e.count * w * w);
-    if (int rc = EdgeJacobian(e, a, t, d)) return rc;
-    if (int rc = EdgeJacobian(e, b, t, e.d_to.data())) return rc;
+    if (int rc = EdgeJacobian(e, a, t, d, fd_)) return rc;
+    if (int rc = EdgeJacobian(e, b, t, e.d_to.data(), fd_)) return rc;
   } else {
     e.flows.resize(e.count * w);
     if (int rc = e.model->residual(e.model->model_data, &a, t, e.flows.data())) return rc;
@@ -519,7 +528,7 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, double* d, Si
     } else {
       kron_batch batch{sizeof(kron_batch), k1 - k0, e.params.data() + k0 * e.np, pots,
                        nullptr,            nullptr, e.layout.host};
-      const int rc = dk ? EdgeJacobian(e, batch, t, dk)
+      const int rc = dk ? EdgeJacobian(e, batch, t, dk, fd_)
                         : e.model->residual(e.model->model_data, &batch, t, flows);
       if (rc) return rc;
     }
@@ -779,14 +788,10 @@ std::vector<double> System::LineSlopes() const {
   for (const EdgeBlock& e : edges_) {
     if (e.layer != "electrical") continue;
     const size_t w = 2 * e.nq;
-    std::vector<double> d0(kEdgeChunk * w * w);
-    for (size_t k0 = 0; k0 < e.count; k0 += kEdgeChunk) {
-      const size_t k1 = std::min(e.count, k0 + kEdgeChunk);
-      if (NominalLinearization(e, k0, k1, nullptr, d0.data()) != 0)
-        throw Error(std::string(e.model->id) + ": evaluation at the nominal potentials failed");
+    ForNominalChunks(e, nullptr, [&](size_t k0, size_t k1, const double* d0) {
       // d flow_from / d theta_from: row 0, column 0 of the instance's block.
       for (size_t k = k0; k < k1; ++k) a[e.line[k]] = d0[((k - k0) * w) * w];
-    }
+    });
   }
   return a;
 }
@@ -802,9 +807,8 @@ int System::NominalLinearization(const EdgeBlock& e, size_t k0, size_t k1, doubl
   if (flow0)
     if (int rc = e.model->residual(e.model->model_data, &batch, 0.0, flow0)) return rc;
   if (!d0) return 0;
-  if (e.model->jacobian) return e.model->jacobian(e.model->model_data, &batch, 0.0, d0, nullptr, nullptr);
-  FiniteDifferenceScratch fd;
-  return EdgeJacobianByDifferences(*e.model, batch, e.nq, 0.0, d0, fd);
+  FiniteDifferenceScratch fd;  // used only by a model without a Jacobian
+  return EdgeJacobian(e, batch, 0.0, d0, fd);
 }
 
 int System::Failed(const kron_model& m, const std::string& where, const char* what, int rc) {

@@ -280,7 +280,13 @@ class System {
   // The model's Jacobian callback, or finite differences when it has none.
   int NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, double* d_y, double* d_yp,
                    double* d_in);
-  int EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, double* d);
+  static int EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, double* d,
+                          FiniteDifferenceScratch& fd);
+  // Edge block e's linearization at the nominal potentials, chunk by chunk: f(k0, k1, d0)
+  // with the derivatives of instances [k0, k1) (and their flows in flow0, when asked).
+  // Throws naming the model when it cannot be evaluated there.
+  template <class F>
+  void ForNominalChunks(const EdgeBlock& e, std::vector<double>* flow0, F&& f) const;
   // Edge block e's flows at y, handed chunk by chunk (instances [k0, k1)) to
   // sink(k0, k1, flows); with d, their derivatives by the potentials into d instead
   // (count × 2nq × 2nq), sink not called. Out-of-service instances give zeros.

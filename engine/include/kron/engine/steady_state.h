@@ -63,8 +63,8 @@ struct LoadingMargin {
 
 /// The steady-state solver of one context, reusable: the shifted system's sparse pattern
 /// and its LU's plan (the tree elimination's, or KLU's symbolic analysis) are built once,
-/// so a check after each event costs one numeric factorization. It evaluates the context's parameters as they are at each
-/// call (the context must outlive it).
+/// so a check after each event costs one numeric factorization. It evaluates the
+/// context's parameters as they are at each call (the context must outlive it).
 class SteadySolver {
  public:
   explicit SteadySolver(Context& context);
