@@ -37,8 +37,15 @@ int main() {
     double sink = 0;
     double t[2][4];
     for (int k = 0; k < 2; ++k) {
-      t[k][0] = Ms([&] { N_VLinearSum(0.3, x[k], 0.7, y[k], z[k]); }, reps);
-      t[k][1] = Ms([&] { N_VScale(0.3, x[k], z[k]); }, reps);
+      // kron's wait until asked for: each is carried out within its timing.
+      t[k][0] = Ms([&] {
+        N_VLinearSum(0.3, x[k], 0.7, y[k], z[k]);
+        kron::solver::FlushVectorOps();
+      }, reps);
+      t[k][1] = Ms([&] {
+        N_VScale(0.3, x[k], z[k]);
+        kron::solver::FlushVectorOps();
+      }, reps);
       t[k][2] = Ms([&] { sink += N_VWrmsNorm(x[k], y[k]); }, reps);
       t[k][3] = Ms([&] { sink += N_VWrmsNormMask(x[k], y[k], x[k]); }, reps);
     }

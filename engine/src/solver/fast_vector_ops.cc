@@ -4,31 +4,176 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <type_traits>
 
 namespace kron::solver {
 namespace {
 
-// Σ (x_i w_i)² over the entries with mask_i > 0 (all entries when mask is null), in four
-// independent partial sums.
-double WeightedSquareSum(N_Vector xv, N_Vector wv, N_Vector maskv) {
-  const sunindextype n = NV_LENGTH_S(xv);
-  const double* x = NV_DATA_S(xv);
-  const double* w = NV_DATA_S(wv);
-  const double* m = maskv ? NV_DATA_S(maskv) : nullptr;
-  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-  sunindextype i = 0;
-  auto term = [&](sunindextype k) {
-    const double p = x[k] * w[k];
-    return (m == nullptr || m[k] > 0) ? p * p : 0.0;
-  };
-  for (; i + 4 <= n; i += 4) {
-    s0 += term(i);
-    s1 += term(i + 1);
-    s2 += term(i + 2);
-    s3 += term(i + 3);
+// The entries of a chunk: every pending operation runs over one chunk before the next,
+// so that the vectors a run of operations shares stay in the cache between them.
+constexpr sunindextype kChunk = 512;  // a multiple of 4 (the norm's partial sums)
+constexpr int kMaxTerms = 8;          // a linear combination's vectors in one operation
+constexpr int kMaxPending = 32;
+
+// One elementwise operation, z_i = f(x_i, y_i, ...), waiting for its vectors' values to
+// be asked for.
+struct Op {
+  enum class Kind : uint8_t { kAxpby, kScale, kConst, kCombination };
+  Kind kind = Kind::kConst;
+  int terms = 0;  // kCombination: c[0..terms) and x[0..terms)
+  double a = 0, b = 0;
+  const double* x[kMaxTerms] = {};
+  double c[kMaxTerms] = {};
+  const double* y = nullptr;
+  double* z = nullptr;
+};
+
+// A weighted sum of squares, Σ (x_i w_i)² over the entries with m_i > 0 (all when m is
+// null), in four partial sums over the entries i ≡ 0, 1, 2, 3 (mod 4), the last n mod 4
+// entries into the first.
+struct SquareSum {
+  const double* x = nullptr;
+  const double* w = nullptr;
+  const double* m = nullptr;
+  double s[4] = {0, 0, 0, 0};
+  // Over entries [i0, i1), i0 a multiple of 4; in locals, as Apply's loops.
+  void Add(sunindextype i0, sunindextype i1) {
+    const double* const xv = x;
+    const double* const wv = w;
+    const double* const mv = m;
+    auto term = [&](sunindextype k) {
+      const double p = xv[k] * wv[k];
+      return (mv == nullptr || mv[k] > 0) ? p * p : 0.0;
+    };
+    double s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3];
+    sunindextype i = i0;
+    for (; i + 4 <= i1; i += 4) {
+      s0 += term(i);
+      s1 += term(i + 1);
+      s2 += term(i + 2);
+      s3 += term(i + 3);
+    }
+    for (; i < i1; ++i) s0 += term(i);
+    s[0] = s0, s[1] = s1, s[2] = s2, s[3] = s3;
   }
-  for (; i < n; ++i) s0 += term(i);
-  return (s0 + s1) + (s2 + s3);
+  double Total() const { return (s[0] + s[1]) + (s[2] + s[3]); }
+};
+
+// The operations enqueued on this thread, on vectors of one length.
+struct Pending {
+  sunindextype n = 0;
+  int count = 0;
+  Op ops[kMaxPending];
+};
+thread_local Pending pending;
+
+// Over entries [i0, i1); the operation's fields in locals, which the stores through z
+// cannot alias (so that the loops vectorize).
+void Apply(const Op& op, sunindextype i0, sunindextype i1) {
+  double* const z = op.z;
+  const double a = op.a, b = op.b;
+  const double* const x = op.x[0];
+  const double* const y = op.y;
+  switch (op.kind) {
+    case Op::Kind::kAxpby:
+      for (sunindextype i = i0; i < i1; ++i) z[i] = a * x[i] + b * y[i];
+      break;
+    case Op::Kind::kScale:
+      for (sunindextype i = i0; i < i1; ++i) z[i] = a * x[i];
+      break;
+    case Op::Kind::kConst:
+      std::fill(z + i0, z + i1, a);
+      break;
+    case Op::Kind::kCombination: {
+      const double c0 = op.c[0];
+      for (sunindextype i = i0; i < i1; ++i) z[i] = c0 * x[i];
+      for (int j = 1; j < op.terms; ++j) {
+        const double* const xj = op.x[j];
+        const double cj = op.c[j];
+        for (sunindextype i = i0; i < i1; ++i) z[i] = cj * xj[i] + 1.0 * z[i];
+      }
+      break;
+    }
+  }
+}
+
+// Runs the pending operations chunk by chunk, each chunk through all of them in the
+// order they came, then `sum` over the chunk (its vectors of the pending length).
+void Run(SquareSum* sum) {
+  Pending& p = pending;
+  const sunindextype n = p.n;
+  const int count = p.count;
+  p.count = 0;  // before running: nothing below enqueues
+  for (sunindextype i0 = 0; i0 < n; i0 += kChunk) {
+    const sunindextype i1 = std::min(n, i0 + kChunk);
+    for (int k = 0; k < count; ++k) Apply(p.ops[k], i0, i1);
+    if (sum) sum->Add(i0, i1);
+  }
+}
+
+void Enqueue(sunindextype n, const Op& op) {
+  Pending& p = pending;
+  if (p.count > 0 && (p.n != n || p.count == kMaxPending)) Run(nullptr);
+  p.n = n;
+  p.ops[p.count++] = op;
+}
+
+double* Data(N_Vector v) { return NV_DATA_S(v); }
+
+void LinearSum(sunrealtype a, N_Vector xv, sunrealtype b, N_Vector yv, N_Vector zv) {
+  Op op;
+  op.kind = Op::Kind::kAxpby;
+  op.a = a, op.b = b, op.x[0] = Data(xv), op.y = Data(yv), op.z = Data(zv);
+  Enqueue(NV_LENGTH_S(zv), op);
+}
+
+void Scale(sunrealtype c, N_Vector xv, N_Vector zv) {
+  Op op;
+  op.kind = Op::Kind::kScale;
+  op.a = c, op.x[0] = Data(xv), op.z = Data(zv);
+  Enqueue(NV_LENGTH_S(zv), op);
+}
+
+void Const(sunrealtype c, N_Vector zv) {
+  Op op;
+  op.kind = Op::Kind::kConst;
+  op.a = c, op.z = Data(zv);
+  Enqueue(NV_LENGTH_S(zv), op);
+}
+
+// z = c_0 X_0, then z = c_j X_j + z for j = 1, 2, ...: the very operations and order of
+// SUNDIALS' fallback (a scale, then linear sums), so the result is the same to the bit.
+// Beyond kMaxTerms vectors the rest are those linear sums. z may be X_0.
+int LinearCombination(int nvec, sunrealtype* c, N_Vector* xv, N_Vector zv) {
+  Op op;
+  op.kind = Op::Kind::kCombination;
+  op.terms = std::min(nvec, kMaxTerms);
+  for (int j = 0; j < op.terms; ++j) op.c[j] = c[j], op.x[j] = Data(xv[j]);
+  op.z = Data(zv);
+  Enqueue(NV_LENGTH_S(zv), op);
+  for (int j = op.terms; j < nvec; ++j) LinearSum(c[j], xv[j], 1.0, zv, zv);
+  return 0;
+}
+
+// Z_j = a X_j + b Y_j for j = 0, 1, ...: IDA's history update at every step, with
+// Y_j = X_{j−1} just updated (phi[k] += e, phi[k−1] += phi[k], ...).
+int LinearSumVectorArray(int nvec, sunrealtype a, N_Vector* xv, sunrealtype b, N_Vector* yv,
+                         N_Vector* zv) {
+  for (int j = 0; j < nvec; ++j) LinearSum(a, xv[j], b, yv[j], zv[j]);
+  return 0;
+}
+
+// The sum of squares in the same pass as the pending operations when they run over
+// vectors of its length (the norm IDA asks for next to the vectors just computed).
+double WeightedSquareSum(N_Vector xv, N_Vector wv, N_Vector maskv) {
+  SquareSum sum;
+  sum.x = Data(xv), sum.w = Data(wv), sum.m = maskv ? Data(maskv) : nullptr;
+  const sunindextype n = NV_LENGTH_S(xv);
+  if (pending.count > 0 && pending.n != n) Run(nullptr);
+  pending.n = n;
+  Run(&sum);
+  return sum.Total();
 }
 
 sunrealtype WSqrSumLocal(N_Vector x, N_Vector w) { return WeightedSquareSum(x, w, nullptr); }
@@ -42,81 +187,96 @@ sunrealtype WrmsNormMask(N_Vector x, N_Vector w, N_Vector id) {
   return std::sqrt(WeightedSquareSum(x, w, id) / double(NV_LENGTH_S(x)));
 }
 
-// z = a x + b y; z may be x or y.
-void LinearSum(sunrealtype a, N_Vector xv, sunrealtype b, N_Vector yv, N_Vector zv) {
-  const sunindextype n = NV_LENGTH_S(xv);
-  const double* x = NV_DATA_S(xv);
-  const double* y = NV_DATA_S(yv);
-  double* z = NV_DATA_S(zv);
-  for (sunindextype i = 0; i < n; ++i) z[i] = a * x[i] + b * y[i];
+// Every other operation of the serial vector, run after the pending ones.
+const _generic_N_Vector_Ops& SerialOps(SUNContext ctx) {
+  static const _generic_N_Vector_Ops ops = [ctx] {
+    N_Vector v = N_VNewEmpty_Serial(0, ctx);
+    _generic_N_Vector_Ops o = *v->ops;
+    N_VDestroy(v);
+    return o;
+  }();
+  return ops;
 }
+const _generic_N_Vector_Ops* serial_ops = nullptr;
 
-// z = c x; z may be x.
-void Scale(sunrealtype c, N_Vector xv, N_Vector zv) {
-  const sunindextype n = NV_LENGTH_S(xv);
-  const double* x = NV_DATA_S(xv);
-  double* z = NV_DATA_S(zv);
-  for (sunindextype i = 0; i < n; ++i) z[i] = c * x[i];
-}
-
-// z_i = c (IDA zeroes its Newton correction before every step's iteration).
-void Const(sunrealtype c, N_Vector zv) { std::fill_n(NV_DATA_S(zv), NV_LENGTH_S(zv), c); }
-
-// z = Σ_j c_j X_j, in one pass over memory: chunk by chunk (in the first-level cache),
-// z = c_0 X_0, then z = c_j X_j + z for j = 1, 2, ..., the very operations and order of
-// SUNDIALS' fallback (a scale, then linear sums), so the result is the same to the bit,
-// but each vector is read once instead of z being read and written nvec times. IDA's
-// predictor combines k + 1 of its history vectors this way at every step. z may be X_0.
-int LinearCombination(int nvec, sunrealtype* c, N_Vector* xv, N_Vector zv) {
-  constexpr sunindextype kChunk = 512;
-  const sunindextype n = NV_LENGTH_S(zv);
-  double* z = NV_DATA_S(zv);
-  for (sunindextype i0 = 0; i0 < n; i0 += kChunk) {
-    const sunindextype i1 = std::min(n, i0 + kChunk);
-    const double* x0 = NV_DATA_S(xv[0]);
-    for (sunindextype i = i0; i < i1; ++i) z[i] = c[0] * x0[i];
-    for (int j = 1; j < nvec; ++j) {
-      const double* x = NV_DATA_S(xv[j]);
-      const double a = c[j];
-      for (sunindextype i = i0; i < i1; ++i) z[i] = a * x[i] + 1.0 * z[i];
-    }
+template <auto Field, class F>
+struct AfterPending;
+template <auto Field, class R, class... A>
+struct AfterPending<Field, R (*)(A...)> {
+  static R Call(A... a) {
+    FlushVectorOps();
+    return (serial_ops->*Field)(a...);
   }
-  return 0;
-}
-
-// Z_j = a X_j + b Y_j for j = 0, 1, ..., chunk by chunk with j in order within each: the
-// fallback's operations to the bit, in one pass over memory. IDA's step completion
-// updates its history this way at every step with Y_j = X_{j−1} (just updated, still in
-// the cache): phi[k] += e, phi[k−1] += phi[k], ..., which the fallback's k + 1 separate
-// linear sums read from memory again.
-int LinearSumVectorArray(int nvec, sunrealtype a, N_Vector* xv, sunrealtype b, N_Vector* yv,
-                         N_Vector* zv) {
-  constexpr sunindextype kChunk = 512;
-  const sunindextype n = NV_LENGTH_S(zv[0]);
-  for (sunindextype i0 = 0; i0 < n; i0 += kChunk) {
-    const sunindextype i1 = std::min(n, i0 + kChunk);
-    for (int j = 0; j < nvec; ++j) {
-      const double* x = NV_DATA_S(xv[j]);
-      const double* y = NV_DATA_S(yv[j]);
-      double* z = NV_DATA_S(zv[j]);
-      for (sunindextype i = i0; i < i1; ++i) z[i] = a * x[i] + b * y[i];
-    }
-  }
-  return 0;
+};
+template <auto Field>
+void RunAfterPending(N_Vector_Ops ops) {
+  using F = std::remove_reference_t<decltype(ops->*Field)>;
+  if (ops->*Field != nullptr) ops->*Field = &AfterPending<Field, F>::Call;
 }
 
 }  // namespace
 
+void FlushVectorOps() {
+  if (pending.count > 0) Run(nullptr);
+}
+
 void UseFastVectorOps(N_Vector v) {
-  v->ops->nvwrmsnorm = &WrmsNorm;
-  v->ops->nvwrmsnormmask = &WrmsNormMask;
-  v->ops->nvwsqrsumlocal = &WSqrSumLocal;
-  v->ops->nvwsqrsummasklocal = &WSqrSumMaskLocal;
-  v->ops->nvlinearsum = &LinearSum;
-  v->ops->nvscale = &Scale;
-  v->ops->nvlinearcombination = &LinearCombination;
-  v->ops->nvlinearsumvectorarray = &LinearSumVectorArray;
-  v->ops->nvconst = &Const;
+  serial_ops = &SerialOps(v->sunctx);
+  using O = _generic_N_Vector_Ops;
+  N_Vector_Ops ops = v->ops;
+  *ops = *serial_ops;
+  // Those that read or write the values, or hand them out, or free them.
+  RunAfterPending<&O::nvdestroy>(ops);
+  RunAfterPending<&O::nvgetarraypointer>(ops);
+  RunAfterPending<&O::nvgetdevicearraypointer>(ops);
+  RunAfterPending<&O::nvsetarraypointer>(ops);
+  RunAfterPending<&O::nvprod>(ops);
+  RunAfterPending<&O::nvdiv>(ops);
+  RunAfterPending<&O::nvabs>(ops);
+  RunAfterPending<&O::nvinv>(ops);
+  RunAfterPending<&O::nvaddconst>(ops);
+  RunAfterPending<&O::nvdotprod>(ops);
+  RunAfterPending<&O::nvmaxnorm>(ops);
+  RunAfterPending<&O::nvmin>(ops);
+  RunAfterPending<&O::nvwl2norm>(ops);
+  RunAfterPending<&O::nvl1norm>(ops);
+  RunAfterPending<&O::nvcompare>(ops);
+  RunAfterPending<&O::nvinvtest>(ops);
+  RunAfterPending<&O::nvconstrmask>(ops);
+  RunAfterPending<&O::nvminquotient>(ops);
+  RunAfterPending<&O::nvscaleaddmulti>(ops);
+  RunAfterPending<&O::nvdotprodmulti>(ops);
+  RunAfterPending<&O::nvscalevectorarray>(ops);
+  RunAfterPending<&O::nvconstvectorarray>(ops);
+  RunAfterPending<&O::nvwrmsnormvectorarray>(ops);
+  RunAfterPending<&O::nvwrmsnormmaskvectorarray>(ops);
+  RunAfterPending<&O::nvscaleaddmultivectorarray>(ops);
+  RunAfterPending<&O::nvlinearcombinationvectorarray>(ops);
+  RunAfterPending<&O::nvdotprodlocal>(ops);
+  RunAfterPending<&O::nvmaxnormlocal>(ops);
+  RunAfterPending<&O::nvminlocal>(ops);
+  RunAfterPending<&O::nvl1normlocal>(ops);
+  RunAfterPending<&O::nvinvtestlocal>(ops);
+  RunAfterPending<&O::nvconstrmasklocal>(ops);
+  RunAfterPending<&O::nvminquotientlocal>(ops);
+  RunAfterPending<&O::nvdotprodmultilocal>(ops);
+  RunAfterPending<&O::nvdotprodmultiallreduce>(ops);
+  RunAfterPending<&O::nvbufsize>(ops);
+  RunAfterPending<&O::nvbufpack>(ops);
+  RunAfterPending<&O::nvbufunpack>(ops);
+  RunAfterPending<&O::nvprint>(ops);
+  RunAfterPending<&O::nvprintfile>(ops);
+  // Those that wait.
+  ops->nvlinearsum = &LinearSum;
+  ops->nvscale = &Scale;
+  ops->nvconst = &Const;
+  ops->nvlinearcombination = &LinearCombination;
+  ops->nvlinearsumvectorarray = &LinearSumVectorArray;
+  // The norms, in the pass of what waits.
+  ops->nvwrmsnorm = &WrmsNorm;
+  ops->nvwrmsnormmask = &WrmsNormMask;
+  ops->nvwsqrsumlocal = &WSqrSumLocal;
+  ops->nvwsqrsummasklocal = &WSqrSumMaskLocal;
 }
 
 }  // namespace kron::solver

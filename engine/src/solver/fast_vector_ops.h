@@ -1,14 +1,24 @@
 // Faster kernels for the vector operations IDA spends most of its own time in, installed
 // into the operation table of a serial N_Vector (SUNDIALS supports replacing any of
-// them). Measured on Debian's SUNDIALS 6.4 build (docs/performance.md): its weighted
-// RMS norm runs one long chain of dependent additions, 7 ns per entry; its linear sum and
-// scale are about twice as slow as a plain loop, and without its fused operations a
-// linear combination of k vectors (IDA's predictor, every step) is a scale and k − 1
-// linear sums, each reading and writing the result again; the linear sums of a vector
-// array (its history's update, every step) are as many passes over memory. The
-// replacements compute the same quantities (the norms with four partial sums instead of
-// one, so the last bits of rounding differ; the linear combination and the array's sums
-// in the fallback's own order, to the bit) and are deterministic.
+// them). Measured on Debian's SUNDIALS 6.4 build (docs/performance.md): its serial
+// vector is compiled without optimization; its weighted RMS norm runs one long chain of
+// dependent additions; without its fused operations a linear combination of k vectors
+// (IDA's predictor, every step) is a scale and k − 1 linear sums, each reading and
+// writing the result again.
+//
+// The elementwise operations (linear sums, scales, constants, linear combinations) wait:
+// IDA issues them in runs (a step's predictor is two combinations of its history, a zero
+// correction and two linear sums, before the residual reads any of them), and a run is
+// carried out chunk by chunk, every operation over one chunk before the next, so that each
+// vector is read from memory once per run rather than once per operation. A weighted norm
+// runs the run and sums in the same pass; every other operation, and the vector's values
+// handed out (N_VGetArrayPointer) or freed, runs it first. Per entry, the arithmetic and
+// its order are the fallback's: the results are the same to the bit (the norms, in four
+// partial sums instead of one chain, differ in the last bits) and deterministic.
+//
+// Whoever reads or writes a vector's values by a pointer held from before must call
+// FlushVectorOps() after each IDA call first: the simulation does so in its checks of
+// IDA's return flags, and IDA's callbacks ask for the values (N_VGetArrayPointer).
 #ifndef KRON_ENGINE_SRC_SOLVER_FAST_VECTOR_OPS_H_
 #define KRON_ENGINE_SRC_SOLVER_FAST_VECTOR_OPS_H_
 
@@ -18,6 +28,9 @@ namespace kron::solver {
 
 /// Install the kernels into `v` (and so into every vector IDA clones from it).
 void UseFastVectorOps(N_Vector v);
+
+/// Carry out the operations this thread's vectors have waiting.
+void FlushVectorOps();
 
 }  // namespace kron::solver
 

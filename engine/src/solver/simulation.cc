@@ -183,7 +183,10 @@ struct Ida {
   }
 };
 
+// After the IDA call that returned `flag`: its vector operations carried out (the values
+// are read by pointer next), and a failure thrown with IDA's message.
 void Check(int flag, const char* what, const Integration& c) {
+  solver::FlushVectorOps();
   if (flag < 0)
     throw Error(std::string("IDA ") + what + " failed (flag " + std::to_string(flag) +
                 "): " + c.last_ida_message);
@@ -530,7 +533,11 @@ SimulationResult Simulate(const Study& study, Context& context,
       N_VGetArrayPointer(ida.row_y)[k] = sys.differential()[k] ? 1.0 : 0.0;
     Check(IDASetId(ida.mem, ida.row_y), "id", c);
   };
-  solver::UseFastVectorOps(ida.y);  // IDA clones its work vectors from y, ops included
+  // IDA clones its work vectors from y, ops included; y′ and the rows' scratch receive
+  // IDA's interpolations (IDASolve's y′, IDAGetDky's rows), linear combinations that
+  // without the kernels fall back to a scale and linear sums in Debian's unoptimized
+  // serial vector.
+  for (N_Vector v : {ida.y, ida.yp, ida.row_y, ida.row_yp}) solver::UseFastVectorOps(v);
   ida.mem = IDACreate(ida.ctx);
   IDASetErrHandlerFn(ida.mem, &ErrorHandler, &c);
   Check(IDAInit(ida.mem, &ResidualFn, 0.0, ida.y, ida.yp), "init", c);
@@ -690,6 +697,7 @@ SimulationResult Simulate(const Study& study, Context& context,
           restart = false;
           double tret = t;
           const int flag = IDASolve(ida.mem, tout, &tret, ida.y, ida.yp, IDA_ONE_STEP);
+          solver::FlushVectorOps();
           if (flag < 0) {
             double tcur = t, h = 0;
             IDAGetCurrentTime(ida.mem, &tcur);
