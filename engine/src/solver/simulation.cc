@@ -538,28 +538,34 @@ SimulationResult Simulate(const Study& study, Context& context,
   // without the kernels fall back to a scale and linear sums in Debian's unoptimized
   // serial vector.
   for (N_Vector v : {ida.y, ida.yp, ida.row_y, ida.row_yp}) solver::UseFastVectorOps(v);
-  ida.mem = IDACreate(ida.ctx);
-  IDASetErrHandlerFn(ida.mem, &ErrorHandler, &c);
-  Check(IDAInit(ida.mem, &ResidualFn, 0.0, ida.y, ida.yp), "init", c);
-  Check(IDASetUserData(ida.mem, &c), "user data", c);
-  Check(IDAWFtolerances(ida.mem, &ErrorWeights), "tolerances", c);
-  set_id();
-  // Index 1: the algebraic variables follow the differential ones; keeping them out of
-  // the local error test lets the step size follow the dynamics.
-  Check(IDASetSuppressAlg(ida.mem, SUNTRUE), "suppress algebraic", c);
-  Check(IDASetMaxNumSteps(ida.mem, 1000000), "max steps", c);
-  // A delayed link's value at t must come from accepted steps: steps no longer than the
-  // shortest continuous delay (channel.h).
-  const double max_step = std::min(sc.solver.max_step > 0 ? sc.solver.max_step : HUGE_VAL,
-                                   sys.channels().MaxStep());
-  if (max_step < HUGE_VAL) Check(IDASetMaxStep(ida.mem, max_step), "max step", c);
   ida.A = solver::MakeNewtonMatrix(size_t(c.pattern.nnz()), ida.ctx);
   solver::SparseLu lu(c.pattern, solver::EliminationOrder(study),
                       sc.solver.linear_solver);  // planned once per run
   ida.ls = solver::MakeLinearSolver(&lu, ida.ctx);
   if (!ida.A || !ida.ls) throw Error("could not create the linear solver");
-  Check(IDASetLinearSolver(ida.mem, ida.ls, ida.A), "linear solver", c);
-  Check(IDASetJacFn(ida.mem, &JacobianFn), "Jacobian", c);
+  // A delayed link's value at t must come from accepted steps: steps no longer than the
+  // shortest continuous delay (channel.h).
+  const double max_step = std::min(sc.solver.max_step > 0 ? sc.solver.max_step : HUGE_VAL,
+                                   sys.channels().MaxStep());
+  // IDA from y, y′ at t0 with the run's options: at the start, and after an event whose
+  // steady-state check ran with IDA's memory freed (below).
+  auto start_ida = [&](double t0) {
+    ida.mem = IDACreate(ida.ctx);
+    if (!ida.mem) throw Error("IDACreate failed");
+    IDASetErrHandlerFn(ida.mem, &ErrorHandler, &c);
+    Check(IDAInit(ida.mem, &ResidualFn, t0, ida.y, ida.yp), "init", c);
+    Check(IDASetUserData(ida.mem, &c), "user data", c);
+    Check(IDAWFtolerances(ida.mem, &ErrorWeights), "tolerances", c);
+    set_id();
+    // Index 1: the algebraic variables follow the differential ones; keeping them out of
+    // the local error test lets the step size follow the dynamics.
+    Check(IDASetSuppressAlg(ida.mem, SUNTRUE), "suppress algebraic", c);
+    Check(IDASetMaxNumSteps(ida.mem, 1000000), "max steps", c);
+    if (max_step < HUGE_VAL) Check(IDASetMaxStep(ida.mem, max_step), "max step", c);
+    Check(IDASetLinearSolver(ida.mem, ida.ls, ida.A), "linear solver", c);
+    Check(IDASetJacFn(ida.mem, &JacobianFn), "Jacobian", c);
+  };
+  start_ida(0.0);
 
   res.stats.setup_s = elapsed() - setup_start;
   const double t_end = sc.solver.t_end;
@@ -631,6 +637,7 @@ SimulationResult Simulate(const Study& study, Context& context,
   // carried here.
   SolverStats carried;
   auto stats = [&]() {
+    if (!ida.mem) return;  // freed for a check after an event, with its counts carried
     long v = 0;
     IDAGetNumSteps(ida.mem, &v), res.stats.steps = carried.steps + v;
     IDAGetNumNonlinSolvIters(ida.mem, &v), res.stats.newton_iters = carried.newton_iters + v;
@@ -671,8 +678,12 @@ SimulationResult Simulate(const Study& study, Context& context,
     } catch (const Error& e) {
       throw Error("after the event at t = " + Num(t) + " s (" + applied + "): " + e.what());
     }
-    Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
-    set_id();
+    if (ida.mem) {
+      Check(IDAReInit(ida.mem, t, ida.y, ida.yp), "re-initialization", c);
+      set_id();
+    } else {
+      start_ida(t);
+    }
     sys.channels().Restart(t, y, yp);  // delayed links see the state after it
     restart = true;
   };
@@ -811,6 +822,12 @@ SimulationResult Simulate(const Study& study, Context& context,
         }
       }
       if (changed && t < t_end) {
+        // IDA's history ends here: its memory goes while the steady state is checked and
+        // the state made consistent, so that the two solvers' are never held at once
+        // (the steady state holds only its plan in between, steady_state.cc).
+        stats();
+        carried = res.stats;
+        IDAFree(&ida.mem);
         try {
           timed(&res.stats.steady_s, [&] {
             // New islands need a new shifted system; the integrator keeps its pattern.
@@ -831,9 +848,7 @@ SimulationResult Simulate(const Study& study, Context& context,
                 "after the event at t = " + Num(t) + " s: layer '" + l.name + "' is split into " +
                 std::to_string(l.components) + " groups (containing buses " + l.component_buses[0] +
                 " and " + l.component_buses[1] + "): p_i/D_i is equalized only within each group");
-        stats();
-        carried = res.stats;
-        reinitialize(applied);  // with IDA's id anew (units switched on or off)
+        reinitialize(applied);  // IDA anew, with its id (units switched on or off)
       }
     }
     res.ok = true;

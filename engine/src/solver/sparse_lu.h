@@ -43,6 +43,10 @@ class SparseLu {
   void Solve(double* b);
   /// Entries of L and U, each with its diagonal (KLU's: 0 before its first Factor).
   long FactorNonzeros() const;
+  /// Frees the eliminations' factor values, keeping the plan (KLU keeps its numeric
+  /// factorization, to refactor): memory not held between solves far apart (the steady
+  /// state's checks after events). The next Factor allocates again.
+  void Release();
   /// "tree", "static" or "klu": which one factors now.
   const char* method() const { return tree_ ? "tree" : static_ ? "static" : "klu"; }
 

@@ -184,16 +184,17 @@ std::unique_ptr<StaticPivotLu> StaticPivotLu::Plan(const assembly::SparsePattern
     for (int32_t a = first[size_t(k)]; a < first[size_t(k) + 1]; ++a)
       for (int32_t b = first[size_t(k)]; b < first[size_t(k) + 1]; ++b)
         lu->update_.push_back(slot(later[size_t(a)], later[size_t(b)]));
-  lu->factor_.assign(size_t(n) + 2 * size_t(m), 0.0);
   lu->var_.resize(size_t(n));
   for (int64_t k = 0; k < n; ++k) lu->var_[size_t(k)] = int32_t(order[size_t(k)]);
   for (int32_t& i : later) i = lu->var_[size_t(i)];  // the solve works on the unknowns
   return lu;
 }
 
+void StaticPivotLu::Release() { std::vector<double>().swap(factor_); }
+
 bool StaticPivotLu::Factor(const double* values) {
   const size_t n = var_.size(), m = later_.size();
-  std::fill(factor_.begin(), factor_.end(), 0.0);
+  factor_.assign(n + 2 * m, 0.0);
   for (size_t s = 0; s < value_.size(); ++s) factor_[size_t(value_[s])] = values[s];
   double* const f = factor_.data();
   double* const inv_d = f;  // holds the pivot d_k while it accumulates, then 1 / d_k

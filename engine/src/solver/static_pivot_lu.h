@@ -52,6 +52,8 @@ class StaticPivotLu {
   void Solve(double* b) const;
   /// Entries of L and U, each with its diagonal, as KLU counts them (fill included).
   long FactorNonzeros() const { return 2 * long(var_.size() + later_.size()); }
+  /// Frees the factors' values, keeping the plan (the next Factor allocates them again).
+  void Release();
   /// The elimination order (for KLU, should it take over).
   std::vector<int64_t> Order() const { return {var_.begin(), var_.end()}; }
 

@@ -53,8 +53,6 @@ class ShiftedSystem {
       c.push_back(int32_t(ref_var_[i]));
     }
     pattern_ = assembly::BuildPattern(long(n_ + k_), r, c);
-    values_.resize(pattern_.nnz());
-    yp_.resize(n_);
   }
 
   // Each island needs a unit in service whose angle is differential (a droop term).
@@ -81,6 +79,7 @@ class ShiftedSystem {
   const std::vector<long>& reference_angles() const { return ref_var_; }
 
   const std::vector<double>& Derivatives(const double* x) {
+    yp_.resize(n_);
     for (size_t v = 0; v < n_; ++v) yp_[v] = sys_.angle()[v] ? x[n_ + island_of_var_[v]] : 0.0;
     return yp_;
   }
@@ -96,7 +95,7 @@ class ShiftedSystem {
     Derivatives(x);
     if (sys_.Jacobian(t_, x, yp_.data()) != 0)
       throw Error("a plugin Jacobian failed in the steady-state solve");
-    std::fill(values_.begin(), values_.end(), 0.0);
+    values_.assign(size_t(pattern_.nnz()), 0.0);
     const size_t m = sys_.contrib_row().size();
     const auto& slot = pattern_.slot;
     for (size_t q = 0; q < m; ++q)
@@ -107,13 +106,17 @@ class ShiftedSystem {
     for (size_t i = 0; i < k_; ++i) values_[slot[m + mp + i]] += 1.0;
   }
 
-  // Newton's vectors, kept from one solve to the next (a check after every event of a
-  // long run allocates nothing: fresh vectors of 10⁵–10⁶ values each time fragment the
-  // heap, and the peak memory crept up with the number of events).
+  // Newton's vectors, allocated by each solve.
   struct Workspace {
     std::vector<double> f, dx, trial, ft;
   };
   Workspace& workspace() { return work_; }
+
+  /// Frees the values and vectors of the last solve (the pattern stays).
+  void Release() {
+    for (std::vector<double>* v : {&values_, &yp_, &work_.f, &work_.dx, &work_.trial, &work_.ft})
+      std::vector<double>().swap(*v);
+  }
 
   std::string RowName(size_t r) const {
     return r < n_ ? sys_.VariableName(r) : "reference angle of island " + std::to_string(r - n_);
@@ -189,7 +192,7 @@ void DcSolve(Context& context, ShiftedSystem& shifted, solver::SparseLu& lu, std
   assembly::System& sys = context.system();
   const Network& net = context.network();
   shifted.RequireDroop();
-  std::fill(x.begin(), x.end(), 0.0);
+  x.assign(shifted.size(), 0.0);
   std::copy(sys.nominal_state().begin(), sys.nominal_state().end(), x.begin());
   sys.set_linear_edges(true);
   try {
@@ -236,7 +239,7 @@ struct SteadySolver::Impl {
   Context& context;
   ShiftedSystem shifted;
   solver::SparseLu lu;  // planned once for every solve
-  std::vector<double> x, flow;
+  std::vector<double> x, flow;  // the last solve's unknowns and DC line flows
   // Where the tree elimination does not apply (a communication layer, a network meshed
   // beyond its border), KLU factors the shifted system: a consensus layer's block is a
   // graph Laplacian, singular until the islands' synchronous frequencies enter, which
@@ -250,8 +253,22 @@ struct SteadySolver::Impl {
         lu(shifted.pattern(),
            solver::EliminationOrder(s.study(), shifted.size() - s.size(),
                                     shifted.reference_angles()),
-           s.study().scenario().solver.linear_solver, /*static_pivots=*/false),
-        x(shifted.size()) {}
+           s.study().scenario().solver.linear_solver, /*static_pivots=*/false) {}
+
+  // What a solve computes is held only during it: between the checks after a run's
+  // events the solver keeps its plan (the shifted pattern, the LU's), not the values,
+  // factors and vectors (at 10⁶ buses about 120 bytes per bus, while the integrator
+  // holds its own).
+  void Release() {
+    shifted.Release();
+    lu.Release();
+    std::vector<double>().swap(x);
+    std::vector<double>().swap(flow);
+  }
+  struct Releasing {
+    Impl& m;
+    ~Releasing() { m.Release(); }
+  };
 };
 
 SteadySolver::SteadySolver(Context& context) : impl_(std::make_unique<Impl>(context)) {}
@@ -259,6 +276,7 @@ SteadySolver::~SteadySolver() = default;
 
 Feasibility SteadySolver::Check(double t) {
   Impl& m = *impl_;
+  const Impl::Releasing releasing{m};
   m.shifted.set_time(t);
   int iterations = 0;
   return DcFeasibility(m.context, m.shifted, m.lu, m.x, &m.flow, &iterations);
@@ -266,6 +284,7 @@ Feasibility SteadySolver::Check(double t) {
 
 SteadySolver::DcNetwork SteadySolver::Dc(double t) {
   Impl& m = *impl_;
+  const Impl::Releasing releasing{m};
   m.shifted.set_time(t);
   int iterations = 0;
   DcSolve(m.context, m.shifted, m.lu, m.x, &m.flow, &iterations);
@@ -324,6 +343,7 @@ LoadingMargin SteadySolver::Margin() {
 
 SteadyState SteadySolver::Solve(double t) {
   Impl& m = *impl_;
+  const Impl::Releasing releasing{m};
   Context& context = m.context;
   assembly::System& sys = context.system();
   const Network& net = context.network();

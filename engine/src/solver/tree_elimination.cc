@@ -69,9 +69,6 @@ std::unique_ptr<TreeElimination> TreeElimination::Plan(const assembly::SparsePat
     }
   }
   Pivots& p = t->pivots_;  // a border unknown's pivot is in the dense LU
-  p.l.assign(size_t(nt), 0.0);
-  p.u.assign(size_t(nt), 0.0);
-  p.inv_d.assign(size_t(nt), 0.0);
   p.var.resize(size_t(nt));
   p.parent_var.resize(size_t(nt));
   t->factor_nonzeros_ = 2 * n;
@@ -114,8 +111,14 @@ std::unique_ptr<TreeElimination> TreeElimination::Plan(const assembly::SparsePat
   return t;
 }
 
+void TreeElimination::Release() {
+  for (std::vector<double>* v : {&pivots_.l, &pivots_.u, &pivots_.inv_d})
+    std::vector<double>().swap(*v);
+}
+
 bool TreeElimination::Factor(const double* values) {
   const size_t nt = slots_.size();
+  for (std::vector<double>* v : {&pivots_.l, &pivots_.u, &pivots_.inv_d}) v->resize(nt);
   auto value = [&](int32_t slot) { return slot >= 0 ? values[slot] : 0.0; };
   // inv_d holds the pivot d_j while it accumulates, then 1 / d_j.
   double* const l = pivots_.l.data();

@@ -57,6 +57,8 @@ class TreeElimination {
   void Solve(double* b) const;
   /// Entries of L and U, each with its diagonal, as KLU counts them (fill included).
   long FactorNonzeros() const { return factor_nonzeros_; }
+  /// Frees the factors' values, keeping the plan (the next Factor allocates them again).
+  void Release();
 
  private:
   TreeElimination() = default;
