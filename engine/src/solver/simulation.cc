@@ -45,18 +45,18 @@ struct Integration {
   std::string last_ida_message;
   std::string failure;  // why a residual or Jacobian evaluation stopped the run
   double rtol = 0.0, atol = 0.0;
-  std::vector<long> angle_ref;  // per variable: its island's reference angle, −1 if no angle
+  std::vector<int32_t> angle_ref;  // per variable: its island's reference angle, or −1
 };
 
 // The reference angle of each angle variable: its island's (as in the steady state).
 // Recomputed when a line event changes the islands.
-std::vector<long> AngleReferences(const Context& context) {
+std::vector<int32_t> AngleReferences(const Context& context) {
   const assembly::System& sys = context.system();
   const Topology& topo = context.topology();
   const std::vector<long> ref_of_island = solver::IslandReferenceAngles(context);
-  std::vector<long> out(sys.size(), -1);
+  std::vector<int32_t> out(sys.size(), -1);
   for (size_t v = 0; v < sys.size(); ++v)
-    if (sys.angle()[v]) out[v] = ref_of_island[topo.island[sys.bus_of_variable()[v]]];
+    if (sys.angle()[v]) out[v] = int32_t(ref_of_island[topo.island[sys.bus_of_variable()[v]]]);
   return out;
 }
 
@@ -525,6 +525,7 @@ SimulationResult Simulate(const Study& study, Context& context,
   double* yp = N_VGetArrayPointer(ida.yp);
   std::copy(y0.begin(), y0.end(), y);
   std::copy(yp0.begin(), yp0.end(), yp);
+  std::vector<double>().swap(y0), std::vector<double>().swap(yp0);  // IDA's y, y′ from here
   // IDA's id vector: 1 for differential variables (which change when units switch).
   // IDASetId keeps a copy of its own: ours is written into the rows' scratch just
   // before (8 bytes per unknown not held).

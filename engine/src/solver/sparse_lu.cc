@@ -8,13 +8,14 @@ namespace kron::solver {
 
 SparseLu::SparseLu(const assembly::SparsePattern& pattern, Elimination elimination,
                    const std::string& method, bool static_pivots)
-    : pattern_(pattern), order_(std::move(elimination.order)) {
+    : pattern_(pattern) {
+  const std::vector<int64_t>& order = elimination.order;
   if (method != "klu") {
-    tree_ = TreeElimination::Plan(pattern_, order_, elimination.border);
+    tree_ = TreeElimination::Plan(pattern_, order, elimination.border);
     if (!tree_ && elimination.border == 0 && static_pivots)
-      static_ = StaticPivotLu::Plan(pattern_, order_);
+      static_ = StaticPivotLu::Plan(pattern_, order);
   }
-  if (!tree_ && !static_) klu_ = std::make_unique<KluSolver>(pattern_, order_);
+  if (!tree_ && !static_) klu_ = std::make_unique<KluSolver>(pattern_, order);
 }
 
 SparseLu::~SparseLu() = default;
@@ -22,10 +23,9 @@ SparseLu::~SparseLu() = default;
 bool SparseLu::Factor(const double* values) {
   if (tree_ && tree_->Factor(values)) return true;
   if (static_ && static_->Factor(values)) return true;
-  if (!klu_) {
-    if (static_) order_ = static_->Order();  // KLU keeps the elimination's order
+  if (!klu_) {  // KLU takes over, in the elimination's order
+    klu_ = std::make_unique<KluSolver>(pattern_, tree_ ? tree_->Order() : static_->Order());
     tree_.reset(), static_.reset();
-    klu_ = std::make_unique<KluSolver>(pattern_, order_);
   }
   return klu_->Factor(values);
 }

@@ -52,7 +52,6 @@ class SparseLu {
 
  private:
   const assembly::SparsePattern& pattern_;
-  std::vector<int64_t> order_;  // kept for KLU, should it take over (empty: AMD's)
   std::unique_ptr<TreeElimination> tree_;
   std::unique_ptr<StaticPivotLu> static_;
   std::unique_ptr<KluSolver> klu_;

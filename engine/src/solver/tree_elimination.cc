@@ -111,22 +111,35 @@ std::unique_ptr<TreeElimination> TreeElimination::Plan(const assembly::SparsePat
   return t;
 }
 
+std::vector<int64_t> TreeElimination::Order() const {
+  std::vector<int64_t> order(pivots_.var.begin(), pivots_.var.end());
+  if (border_) order.insert(order.end(), border_->var.begin(), border_->var.end());
+  return order;
+}
+
 void TreeElimination::Release() {
-  for (std::vector<double>* v : {&pivots_.l, &pivots_.u, &pivots_.inv_d})
+  Pivots& p = pivots_;
+  for (std::vector<double>* v : {&p.l, &p.u, &p.inv_d, &p.border_l, &p.border_u})
     std::vector<double>().swap(*v);
 }
 
 bool TreeElimination::Factor(const double* values) {
   const size_t nt = slots_.size();
-  for (std::vector<double>* v : {&pivots_.l, &pivots_.u, &pivots_.inv_d}) v->resize(nt);
+  Pivots& p = pivots_;
+  for (std::vector<double>* v : {&p.l, &p.u, &p.inv_d}) v->resize(nt);
   auto value = [&](int32_t slot) { return slot >= 0 ? values[slot] : 0.0; };
   // inv_d holds the pivot d_j while it accumulates, then 1 / d_j.
-  double* const l = pivots_.l.data();
-  double* const u = pivots_.u.data();
-  double* const inv_d = pivots_.inv_d.data();
+  double* const l = p.l.data();
+  double* const u = p.u.data();
+  double* const inv_d = p.inv_d.data();
   for (size_t k = 0; k < nt; ++k) inv_d[k] = value(slots_[k].diag);
+  double* bl = nullptr;  // L(B_i, j) and U(j, B_i) per border entry
+  double* bu = nullptr;
   if (border_) {
-    for (BorderEntry& e : entries_) e.l = value(e.lower), e.u = value(e.upper);
+    p.border_l.resize(entries_.size()), p.border_u.resize(entries_.size());
+    bl = p.border_l.data(), bu = p.border_u.data();
+    for (size_t e = 0; e < entries_.size(); ++e)
+      bl[e] = value(entries_[e].lower), bu[e] = value(entries_[e].upper);
     border_->s.setZero();
     for (const Border::Entry& e : border_->block) border_->s(e.row, e.col) += values[e.slot];
   }
@@ -136,24 +149,24 @@ bool TreeElimination::Factor(const double* values) {
     if (!std::isfinite(d) || d == 0.0) return false;
     const double a_pj = value(s.lower), a_jp = value(s.upper);
     double below = std::abs(a_pj);  // the largest entry below the pivot
-    BorderEntry* e0 = border_ ? entries_.data() + first_[k] : nullptr;
-    BorderEntry* e1 = border_ ? entries_.data() + first_[k + 1] : nullptr;
-    for (BorderEntry* e = e0; e != e1; ++e) below = std::max(below, std::abs(e->l));
+    const int32_t e0 = border_ ? first_[k] : 0, e1 = border_ ? first_[k + 1] : 0;
+    for (int32_t e = e0; e != e1; ++e) below = std::max(below, std::abs(bl[e]));
     if (!(std::abs(d) >= 1e-3 * below)) return false;  // KLU would exchange rows
     l[k] = a_pj / d;
     u[k] = a_jp;
     inv_d[k] = 1.0 / d;
-    for (BorderEntry* e = e0; e != e1; ++e) e->l *= inv_d[k];
+    for (int32_t e = e0; e != e1; ++e) bl[e] *= inv_d[k];
     if (s.parent >= 0) {
       inv_d[size_t(s.parent)] -= l[k] * a_jp;
-      for (BorderEntry* e = e0; e != e1; ++e) {
-        BorderEntry& q = entries_[size_t(e->in_parent)];
-        q.l -= e->l * a_jp;  // a(B_i, p) −= L(B_i, j) U(j, p)
-        q.u -= l[k] * e->u;  // a(p, B_i) −= L(p, j) U(j, B_i)
+      for (int32_t e = e0; e != e1; ++e) {
+        const int32_t q = entries_[size_t(e)].in_parent;
+        bl[q] -= bl[e] * a_jp;  // a(B_i, p) −= L(B_i, j) U(j, p)
+        bu[q] -= l[k] * bu[e];  // a(p, B_i) −= L(p, j) U(j, B_i)
       }
     }
-    for (BorderEntry* e = e0; e != e1; ++e)
-      for (BorderEntry* f = e0; f != e1; ++f) border_->s(e->index, f->index) -= e->l * f->u;
+    for (int32_t e = e0; e != e1; ++e)
+      for (int32_t f = e0; f != e1; ++f)
+        border_->s(entries_[size_t(e)].index, entries_[size_t(f)].index) -= bl[e] * bu[f];
   }
   if (!border_) return true;
   border_->lu.compute(border_->s);
@@ -173,7 +186,7 @@ void TreeElimination::Solve(double* b) const {
     if (parent[k] >= 0) b[parent[k]] -= l[k] * y;
     if (border_)
       for (int32_t e = first_[k]; e < first_[k + 1]; ++e)
-        b[border_->var[entries_[size_t(e)].index]] -= entries_[size_t(e)].l * y;
+        b[border_->var[entries_[size_t(e)].index]] -= pivots_.border_l[size_t(e)] * y;
   }
   if (border_) {
     Eigen::VectorXd& y = border_->y;
@@ -186,7 +199,7 @@ void TreeElimination::Solve(double* b) const {
     if (parent[k] >= 0) x -= u[k] * b[parent[k]];
     if (border_)
       for (int32_t e = first_[k]; e < first_[k + 1]; ++e)
-        x -= entries_[size_t(e)].u * b[border_->var[entries_[size_t(e)].index]];
+        x -= pivots_.border_u[size_t(e)] * b[border_->var[entries_[size_t(e)].index]];
     b[var[k]] = x * inv_d[k];
   }
 }

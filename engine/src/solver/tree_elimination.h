@@ -59,6 +59,8 @@ class TreeElimination {
   long FactorNonzeros() const { return factor_nonzeros_; }
   /// Frees the factors' values, keeping the plan (the next Factor allocates them again).
   void Release();
+  /// The elimination order it was planned with (the tree's unknowns, then the border's).
+  std::vector<int64_t> Order() const;
 
  private:
   TreeElimination() = default;
@@ -67,14 +69,14 @@ class TreeElimination {
   // unknown and solve, not the 64 of one record read twice).
   struct Pivots {
     std::vector<double> l, u, inv_d;
-    std::vector<int32_t> var, parent_var;  // the unknown and its parent's (−1: a root)
+    std::vector<double> border_l, border_u;  // per border entry: L(B_i, j) and U(j, B_i)
+    std::vector<int32_t> var, parent_var;    // the unknown and its parent's (−1: a root)
   };
   struct Slots {          // where the factorization reads its values (−1: structurally zero)
     int32_t parent = -1;  // the parent's elimination position
     int32_t diag = -1, lower = -1, upper = -1;  // a_jj, a_pj, a_jp
   };
   struct BorderEntry {               // a tree unknown's entry in border row and column `index`
-    double l = 0, u = 0;             // L(B_i, j) and U(j, B_i)
     int32_t lower = -1, upper = -1;  // the slots of a(B_i, j) and a(j, B_i); −1: fill
     int32_t in_parent = -1;          // the same border index's entry of the parent
     uint8_t index = 0;
