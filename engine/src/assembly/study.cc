@@ -477,8 +477,11 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
         for (size_t k = 0; k < blocks[bi].count; ++k) place.at[fill[blocks[bi].bus[k]]++] = {bi, k};
   }
 
-  std::vector<std::string> ids(n_buses);
-  for (size_t b = 0; b < n_buses; ++b) ids[b] = net.buses[b].id;
+  assembly::BusIds ids;
+  size_t id_chars = 0;
+  for (const Bus& b : net.buses) id_chars += b.id.size();
+  ids.Reserve(n_buses, id_chars);
+  for (const Bus& b : net.buses) ids.Add(b.id);
   system.Finalize(std::move(ids), net.lines.size());
   s.initial.reset(new Context(study.get(), std::move(state)));
   // DAPI's steady state is unique and shares power only over a connected layer: a layer

@@ -12,7 +12,14 @@
 
 namespace kron::assembly {
 
-void System::Finalize(std::vector<std::string> bus_ids, size_t n_lines) {
+void BusIds::Add(std::string_view id) {
+  if (chars_.size() + id.size() > std::numeric_limits<uint32_t>::max())
+    throw Error("the network's bus ids take more than 2^32 characters");
+  chars_.insert(chars_.end(), id.begin(), id.end());
+  start_.push_back(uint32_t(chars_.size()));
+}
+
+void System::Finalize(BusIds bus_ids, size_t n_lines) {
   // The structure is written here and in WireInputs only, through the writable view
   // (name_w) of each Shared vector; every copy of the System shares it after.
   auto& angle_w = angle_.mut();
@@ -25,8 +32,8 @@ void System::Finalize(std::vector<std::string> bus_ids, size_t n_lines) {
   auto& line_instance_w = line_instance_.mut();
   auto& bus_line_start_w = bus_line_start_.mut();
   auto& bus_line_w = bus_line_.mut();
-  bus_ids_ = std::move(bus_ids);
-  const std::vector<std::string>& bus_ids_w = bus_ids_.get();
+  bus_ids_ = std::make_shared<const BusIds>(std::move(bus_ids));
+  const BusIds& bus_ids_w = *bus_ids_;
   const size_t n_buses = bus_ids_w.size();
   if (n_lines >= size_t(std::numeric_limits<int32_t>::max()))
     throw Error("the network has " + std::to_string(n_lines) + " lines, more than the 2^31 - 1 " +
@@ -307,7 +314,7 @@ void System::ForNominalChunks(const EdgeBlock& e, std::vector<double>* flow0, F&
 void System::WireInputs(size_t n_buses) {
   auto& bus_node_start_w = bus_node_start_.mut();
   auto& bus_node_w = bus_node_.mut();
-  auto& bus_ids_w = bus_ids_.mut();
+  const BusIds& bus_ids_w = *bus_ids_;
   // The nodes at each bus (one per layer).
   bus_node_start_w.assign(n_buses + 1, 0);
   for (const NodeBlock& b : nodes_)
@@ -750,7 +757,7 @@ void System::LineFlows(const double* y, double* flow) {
 
 void System::BusInjections(const double* y, double* p_e) {
   EnsureScratch();
-  std::fill(p_e, p_e + bus_ids_.size(), 0.0);
+  std::fill(p_e, p_e + bus_ids_->size(), 0.0);
   for (EdgeBlock& e : edges_) {
     if (e.layer != "electrical") continue;
     const size_t w = 2 * e.nq;
@@ -831,7 +838,7 @@ std::string System::VariableName(size_t g) const {
   const NodeBlock& b = nodes_[var_block_[g]];
   const size_t local = (g - b.var0) % b.nv;
   return std::string(b.layout.vars[local].name) + " of " + b.model->id + " at bus " +
-         bus_ids_[var_bus_[g]];
+         (*bus_ids_)[size_t(var_bus_[g])];
 }
 
 }  // namespace kron::assembly

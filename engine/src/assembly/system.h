@@ -47,6 +47,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -87,6 +88,22 @@ class Shared {
 
  private:
   std::shared_ptr<std::vector<T>> v_;
+};
+
+/// The buses' ids, for the system's messages, packed: bus b's is chars[start[b],
+/// start[b + 1]) (about 10 bytes per bus where strings take 32).
+class BusIds {
+ public:
+  void Reserve(size_t buses, size_t chars) { start_.reserve(buses + 1), chars_.reserve(chars); }
+  void Add(std::string_view id);  ///< the next bus's
+  size_t size() const { return start_.size() - 1; }
+  std::string operator[](size_t b) const {
+    return {chars_.data() + start_[b], size_t(start_[b + 1] - start_[b])};
+  }
+
+ private:
+  std::vector<char> chars_;
+  std::vector<uint32_t> start_{0};
 };
 
 /// All instances of one node model type.
@@ -254,7 +271,7 @@ class System {
   /// Called once by the study builder after the blocks are filled: lays out the
   /// variables, wires edges to the node ports, builds the contribution lists and the
   /// edge linearizations. Throws Error when an edge end has no matching port.
-  void Finalize(std::vector<std::string> bus_ids, size_t n_lines);
+  void Finalize(BusIds bus_ids, size_t n_lines);
 
   /// Fill b.inputs from the outputs wired to them.
   void GatherInputs(NodeBlock& b, const double* y, const double* yp);
@@ -327,7 +344,7 @@ class System {
   size_t alias_contrib0_ = 0;  // 2 per alias, in its flow row: (alias) 1, (owner) −1
   Shared<int32_t> line_block_, line_instance_;    // edge block and instance of each line
   Shared<uint32_t> bus_line_start_, bus_line_;    // lines at each bus (CSR)
-  Shared<std::string> bus_ids_;
+  std::shared_ptr<const BusIds> bus_ids_ = std::make_shared<const BusIds>();
   FiniteDifferenceScratch fd_;
   Schedule schedule_;
   Channels channels_;
