@@ -66,8 +66,8 @@ std::string Context::NodeModel(size_t bus, const std::string& layer) const {
 std::vector<std::string> Context::NodeLayers(size_t bus) const {
   std::vector<std::string> out;
   if (HasNode(bus, "electrical")) out.push_back("electrical");
-  for (const auto& [layer, place] : study_->impl_->placement)
-    if (layer != "electrical" && place.count(bus) > 0) out.push_back(layer);
+  for (const std::string& layer : study_->impl_->node_layers)
+    if (layer != "electrical" && HasNode(bus, layer)) out.push_back(layer);
   return out;
 }
 
@@ -159,7 +159,7 @@ size_t Context::SetBusRoleAllLayers(size_t bus, Role role, double value,
                                     const std::string& except_layer) {
   size_t set = 0;
   double old = 0;
-  for (const auto& [layer, place] : study_->impl_->placement) {
+  for (const std::string& layer : study_->impl_->node_layers) {
     if (layer == except_layer || !BusRole(bus, role, &old, layer)) continue;
     try {
       SetBusRole(bus, role, value, layer);
@@ -178,7 +178,7 @@ void Context::SetNodeParam(size_t bus, const std::string& name, double value,
 
 bool Context::BusParam(size_t bus, const std::string& name, double* value,
                        const std::string& except_layer) const {
-  for (const auto& [layer, place] : study_->impl_->placement)
+  for (const std::string& layer : study_->impl_->node_layers)
     if (layer != except_layer && NodeParam(bus, name, value, layer)) return true;
   return false;
 }
@@ -187,7 +187,7 @@ size_t Context::SetBusParam(size_t bus, const std::string& name, double value,
                             const std::string& except_layer) {
   size_t set = 0;
   double old = 0;
-  for (const auto& [layer, place] : study_->impl_->placement) {
+  for (const std::string& layer : study_->impl_->node_layers) {
     if (layer == except_layer || !NodeParam(bus, name, &old, layer)) continue;
     try {
       SetNodeParam(bus, name, value, layer);

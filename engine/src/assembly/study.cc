@@ -462,20 +462,10 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
 
   if (!junctions.empty()) blocks.push_back(JunctionBlock(system, junctions, dfs, &s.junction, &s.layouts));
 
-  // Where each device is, per layer and bus, in block order.
-  for (size_t bi = 0; bi < blocks.size(); ++bi) {
-    Impl::Placement& place = s.placement[blocks[bi].layer];
-    place.start.resize(n_buses + 1, 0);
-    for (size_t b : blocks[bi].bus) ++place.start[b + 1];
-  }
-  for (auto& [layer, place] : s.placement) {
-    for (size_t b = 0; b < n_buses; ++b) place.start[b + 1] += place.start[b];
-    place.at.resize(place.start[n_buses]);
-    std::vector<size_t> fill(place.start.begin(), place.start.end() - 1);
-    for (size_t bi = 0; bi < blocks.size(); ++bi)
-      if (blocks[bi].layer == layer)
-        for (size_t k = 0; k < blocks[bi].count; ++k) place.at[fill[blocks[bi].bus[k]]++] = {bi, k};
-  }
+  for (const assembly::NodeBlock& b : blocks) s.node_layers.push_back(b.layer);
+  std::sort(s.node_layers.begin(), s.node_layers.end());
+  s.node_layers.erase(std::unique(s.node_layers.begin(), s.node_layers.end()),
+                      s.node_layers.end());
 
   assembly::BusIds ids;
   size_t id_chars = 0;

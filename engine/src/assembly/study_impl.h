@@ -30,19 +30,16 @@ struct Study::Impl {
   Scenario scenario;
   Network network;
   ImportReport import_report;  // when the network came from a foreign format
-  // Per layer: the devices (node block, instance) on each bus, in scenario order (CSR).
-  struct Placement {
-    std::vector<size_t> start;                     // n_buses + 1
-    std::vector<std::pair<size_t, size_t>> at;     // (block, instance)
-    size_t count(size_t bus) const { return start[bus + 1] - start[bus]; }
-  };
-  std::map<std::string, Placement> placement;
-  // The devices on a bus and layer (empty when none).
+  // The layers with nodes, in name order.
+  std::vector<std::string> node_layers;
+  // The devices (node block, instance) on a bus and layer, in scenario order (empty when
+  // none): the system's list of the bus's devices (the same in every context), filtered.
   std::vector<std::pair<size_t, size_t>> Devices(size_t bus, const std::string& layer) const {
-    auto it = placement.find(layer);
-    if (it == placement.end()) return {};
-    const Placement& p = it->second;
-    return {p.at.begin() + long(p.start[bus]), p.at.begin() + long(p.start[bus + 1])};
+    const assembly::System& sys = initial->system();
+    std::vector<std::pair<size_t, size_t>> out;
+    for (auto [at, end] = sys.DevicesAt(bus); at != end; ++at)
+      if (sys.nodes()[at->first].layer == layer) out.emplace_back(at->first, at->second);
+    return out;
   }
   // The bound model types, which own the arrays their layouts point into.
   std::list<BoundModel> layouts;
@@ -57,11 +54,12 @@ struct Study::Impl {
   template <class System>
   auto Find(System& sys, size_t bus, const std::string& layer, long* k) const
       -> decltype(&sys.nodes()[0]) {
-    auto it = placement.find(layer);
-    if (it == placement.end() || it->second.count(bus) == 0) return nullptr;
-    const auto [block, instance] = it->second.at[it->second.start[bus]];
-    *k = long(instance);
-    return &sys.nodes()[block];
+    for (auto [at, end] = sys.DevicesAt(bus); at != end; ++at)
+      if (sys.nodes()[at->first].layer == layer) {
+        *k = long(at->second);
+        return &sys.nodes()[at->first];
+      }
+    return nullptr;
   }
 };
 

@@ -263,6 +263,12 @@ class System {
   const std::vector<int32_t>& block_of_variable() const { return var_block_.get(); }
   const std::vector<int32_t>& bus_potential() const { return bus_pot_.get(); }
 
+  /// The devices at a bus, of every layer, in block order: (block, instance) pairs.
+  std::pair<const std::pair<uint32_t, uint32_t>*, const std::pair<uint32_t, uint32_t>*>
+  DevicesAt(size_t bus) const {
+    const auto* at = bus_node_.data();
+    return {at + bus_node_start_[bus], at + bus_node_start_[bus + 1]};
+  }
   std::vector<NodeBlock>& nodes() { return nodes_; }
   const std::vector<NodeBlock>& nodes() const { return nodes_; }
   std::vector<EdgeBlock>& edges() { return edges_; }
