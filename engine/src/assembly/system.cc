@@ -335,7 +335,7 @@ void System::WireInputs(size_t n_buses) {
     consumed[bi].assign(nodes_[bi].count * nodes_[bi].layout.n_outputs, 0);
   for (size_t bi = 0; bi < nodes_.size(); ++bi) {
     NodeBlock& b = nodes_[bi];
-    std::vector<long>& input_src = b.input_src.mut();
+    std::vector<int32_t>& input_src = b.input_src.mut();
     std::vector<uint8_t>& input_dot = b.input_dot.mut();
     std::vector<double>& input_gain = b.input_gain.mut();
     std::vector<std::pair<long, size_t>>& input_gain_param = b.input_gain_param.mut();
@@ -355,7 +355,7 @@ void System::WireInputs(size_t n_buses) {
             if (name != out.name) continue;
             // Through aliases, the devices at a bus may offer the same quantity (the
             // frequency θ' of the bus): one source, not two.
-            const long src = long(Canonical(o.var0 + ok * o.nv + size_t(out.var)));
+            const int32_t src = int32_t(Canonical(o.var0 + ok * o.nv + size_t(out.var)));
             const bool same = found != nullptr && src == input_src[k * b.ni + j] &&
                               out.derivative == input_dot[k * b.ni + j] &&
                               (out.struct_size < offsetof(kron_output_spec, gain_param) +
@@ -388,6 +388,15 @@ void System::WireInputs(size_t n_buses) {
           }
         }
       }
+    }
+    // Gains of 1 with no parameter (the usual wiring) are not held (InputGain).
+    const bool unit = std::all_of(input_gain.begin(), input_gain.end(),
+                                  [](double g) { return g == 1.0; }) &&
+                      std::all_of(input_gain_param.begin(), input_gain_param.end(),
+                                  [](const auto& gp) { return gp.first < 0; });
+    if (unit) {
+      b.input_gain = std::vector<double>();
+      b.input_gain_param = std::vector<std::pair<long, size_t>>();
     }
   }
   // A controller (a node off the electrical layer) whose outputs reach nothing is placed

@@ -115,7 +115,7 @@ struct NodeBlock {
   Shared<uint32_t> bus;        // bus of each instance (fewer than 2³² buses: IdIndex)
   std::vector<double> params;  // count × np
   size_t var0 = 0;             // first global variable
-  Shared<long> input_src;      // count × ni: global variable, or -1 if unconnected
+  Shared<int32_t> input_src;   // count × ni: global variable, or -1 if unconnected
   Shared<uint8_t> input_dot;   // count × ni: 1 when the input is that variable's y'
   Shared<double> input_gain;   // count × ni: the output's constant gain
   // count × ni: the output's parameter factor, as (node block, index into its params);
@@ -296,9 +296,10 @@ class System {
   void HeldJacobian(const NodeBlock& b);
   // The factor an input sees its source with (the output's gain).
   double InputGain(const NodeBlock& b, size_t i) const {
+    const double scale = b.input_scale.empty() ? 1.0 : b.input_scale[i];
+    if (b.input_gain.empty()) return scale;  // every gain 1, none a parameter
     const auto [block, p] = b.input_gain_param[i];
-    return b.input_gain[i] * (block >= 0 ? nodes_[size_t(block)].params[p] : 1.0) *
-           (b.input_scale.empty() ? 1.0 : b.input_scale[i]);
+    return b.input_gain[i] * (block >= 0 ? nodes_[size_t(block)].params[p] : 1.0) * scale;
   }
   // The model's Jacobian callback, or finite differences when it has none.
   int NodeJacobian(const NodeBlock& b, const kron_batch& batch, double t, double* d_y, double* d_yp,

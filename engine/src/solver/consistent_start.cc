@@ -16,6 +16,12 @@ ConsistentStart::ConsistentStart(assembly::System& sys, const assembly::SparsePa
 int ConsistentStart::Solve(double t, double* y, double* yp) {
   const size_t n = sys_.size();
   const std::vector<uint8_t>& differential = sys_.differential();
+  // The residuals are held only during the solve (it runs at events, far apart).
+  struct Releasing {
+    std::vector<double>& f;
+    std::vector<double>& ft;
+    ~Releasing() { std::vector<double>().swap(f), std::vector<double>().swap(ft); }
+  } releasing{f_, ft_};
   f_.assign(n, 0.0);
   auto residual = [&](const double* yy, const double* yyp, std::vector<double>& out) {
     std::fill(out.begin(), out.end(), 0.0);
