@@ -48,6 +48,46 @@ TEST(IdIndex, NumbersIdsInTheOrderTheyCome) {
   EXPECT_EQ(many.Find("7920"), IdIndex::npos);
 }
 
+// Ids that count up from the first (found from their number, with no table) behave as
+// any others: other spellings of a number are other ids, a repeat is refused, and the
+// first id out of sequence (a gap, a repeat, a name) leaves every id found, in copies too.
+TEST(IdIndex, IdsCountingUpAreFoundByTheirNumber) {
+  IdIndex index;
+  for (size_t k = 0; k < 1000; ++k) ASSERT_EQ(index.Insert(std::to_string(5 + k)).first, k);
+  EXPECT_EQ(index.Find("5"), 0u);
+  EXPECT_EQ(index.Find("1004"), 999u);
+  EXPECT_EQ(index.Find("1005"), IdIndex::npos);
+  EXPECT_EQ(index.Find("4"), IdIndex::npos);
+  EXPECT_EQ(index.Find("05"), IdIndex::npos);
+  EXPECT_EQ(index.Find("+5"), IdIndex::npos);
+  EXPECT_EQ(index.Find(""), IdIndex::npos);
+  EXPECT_EQ(index.Find("7", 999), 2u);
+  EXPECT_EQ(index.Id(2), "7");
+  const IdIndex dense = index;
+  EXPECT_EQ(index.Insert("6"), std::make_pair(size_t(1), false));  // a repeat ends the run
+  EXPECT_EQ(index.Insert("bus x"), std::make_pair(size_t(1000), true));
+  EXPECT_EQ(index.Insert("1005"), std::make_pair(size_t(1001), true));
+  for (size_t k = 0; k < 1000; k += 37) EXPECT_EQ(index.Find(std::to_string(5 + k)), k);
+  EXPECT_EQ(index.Find("bus x"), 1000u);
+  EXPECT_EQ(index.Find("1005"), 1001u);
+  EXPECT_EQ(index.Find("05"), IdIndex::npos);
+  const IdIndex copy = index;
+  EXPECT_EQ(copy.Find("bus x"), 1000u);
+  EXPECT_EQ(copy.Find("500"), 495u);
+  EXPECT_EQ(dense.Find("bus x"), IdIndex::npos);
+  EXPECT_EQ(dense.Find("500"), 495u);
+  // A gap: "0", "1", "3".
+  IdIndex gap;
+  for (const char* id : {"0", "1", "3"}) gap.Insert(id);
+  EXPECT_EQ(gap.Find("3"), 2u);
+  EXPECT_EQ(gap.Find("2"), IdIndex::npos);
+  // A leading zero is a name, not a number.
+  IdIndex named;
+  for (const char* id : {"00", "01", "2"}) named.Insert(id);
+  EXPECT_EQ(named.Find("2"), 2u);
+  EXPECT_EQ(named.Find("0"), IdIndex::npos);
+}
+
 using test::ExpectError;
 using test::TempDir;
 

@@ -1,6 +1,9 @@
 // IdIndex over Abseil's flat hash set: the set holds bus numbers, hashed and compared
 // through the packed ids they name (heterogeneous lookup by string_view), so that no id
-// is a node of its own and the table stays valid however the network is copied.
+// is a node of its own and the table stays valid however the network is copied. Ids
+// that number the buses in order (base, base + 1, ..., as decimal whole numbers: every
+// generated feeder, many test cases) need no table: an id is found from its number,
+// until the first id that breaks the sequence builds the table from those before it.
 #include <absl/container/flat_hash_set.h>
 #include <absl/hash/hash.h>
 
@@ -10,6 +13,20 @@
 #include "kron/engine/network.h"
 
 namespace kron {
+namespace {
+
+// The id as a decimal whole number without leading zeros (its only spelling), or −1.
+int64_t Number(std::string_view id) {
+  if (id.empty() || id.size() > 18 || (id[0] == '0' && id.size() > 1)) return -1;
+  int64_t v = 0;
+  for (const char ch : id) {
+    if (ch < '0' || ch > '9') return -1;
+    v = 10 * v + (ch - '0');
+  }
+  return v;
+}
+
+}  // namespace
 
 struct IdIndex::Impl {
   // Bus k's id is ids[start[k], start[k + 1]); the table holds the numbers k. Small
@@ -17,7 +34,10 @@ struct IdIndex::Impl {
   // they can be: at 10⁶ buses every lookup of a line's end is a random one.
   std::string ids;
   std::vector<size_t> start{0};
+  int64_t base = -1;  // while the ids are base, base + 1, ...: the first's number; else −1
+  size_t reserve = 0;  // the table's size when it is built
 
+  size_t size() const { return start.size() - 1; }
   std::string_view Id(uint32_t k) const { return {ids.data() + start[k], start[k + 1] - start[k]}; }
   struct Hash {
     using is_transparent = void;
@@ -34,10 +54,16 @@ struct IdIndex::Impl {
   };
   absl::flat_hash_set<uint32_t, Hash, Eq> set{0, Hash{this}, Eq{this}};
 
+  // The table, of the ids so far.
+  void BuildSet() {
+    base = -1;
+    set.reserve(std::max(reserve, size()));
+    for (uint32_t k = 0; k < size(); ++k) set.insert(k);
+  }
+
   Impl() = default;
-  Impl(const Impl& o) : ids(o.ids), start(o.start) {
-    set.reserve(start.size() - 1);
-    for (uint32_t k = 0; k + 1 < start.size(); ++k) set.insert(k);
+  Impl(const Impl& o) : ids(o.ids), start(o.start), base(o.base) {
+    if (base < 0) BuildSet();
   }
 };
 
@@ -54,15 +80,34 @@ IdIndex& IdIndex::operator=(IdIndex&&) noexcept = default;
 
 size_t IdIndex::Find(std::string_view id) const {
   if (!impl_) return npos;
-  const auto it = impl_->set.find(id);
-  return it == impl_->set.end() ? npos : *it;
+  const Impl& m = *impl_;
+  if (m.base >= 0) {
+    const int64_t v = Number(id);
+    return v >= m.base && size_t(v - m.base) < m.size() ? size_t(v - m.base) : npos;
+  }
+  const auto it = m.set.find(id);
+  return it == m.set.end() ? npos : *it;
+}
+
+size_t IdIndex::Find(std::string_view id, size_t hint) const {
+  if (impl_ && impl_->base >= 0) return Find(id);
+  return hint < size() && Id(hint) == id ? hint : Find(id);
 }
 
 std::pair<size_t, bool> IdIndex::Insert(std::string_view id) {
   if (!impl_) impl_ = std::make_unique<Impl>();
   Impl& m = *impl_;
-  const size_t k = m.start.size() - 1;
+  const size_t k = m.size();
   if (k >= std::numeric_limits<uint32_t>::max()) throw Error("more than 2^32 - 1 bus ids");
+  if (k == 0 && m.set.empty()) m.base = Number(id);
+  if (m.base >= 0) {
+    if (Number(id) == m.base + int64_t(k)) {
+      m.ids.append(id);
+      m.start.push_back(m.ids.size());
+      return {k, true};
+    }
+    m.BuildSet();  // the sequence ends here
+  }
   m.ids.append(id);  // first: the new number is hashed through it
   m.start.push_back(m.ids.size());
   const auto [it, added] = m.set.insert(uint32_t(k));
@@ -71,18 +116,19 @@ std::pair<size_t, bool> IdIndex::Insert(std::string_view id) {
 }
 
 void IdIndex::Prefetch(std::string_view id) const {
-  if (impl_) impl_->set.prefetch(id);
+  if (impl_ && impl_->base < 0) impl_->set.prefetch(id);
 }
 
 void IdIndex::Reserve(size_t n) {
   if (!impl_) impl_ = std::make_unique<Impl>();
-  impl_->set.reserve(n);
+  impl_->reserve = n;
+  if (impl_->base < 0 && impl_->size() > 0) impl_->set.reserve(n);
   impl_->start.reserve(n + 1);
 }
 
 void IdIndex::Clear() { impl_.reset(); }
 
-size_t IdIndex::size() const { return impl_ ? impl_->start.size() - 1 : 0; }
+size_t IdIndex::size() const { return impl_ ? impl_->size() : 0; }
 
 std::string_view IdIndex::Id(size_t k) const { return impl_->Id(uint32_t(k)); }
 

@@ -34,9 +34,7 @@ class IdIndex {
   /// The index of `id`, or npos.
   size_t Find(std::string_view id) const;
   /// The same, comparing with the id of index `hint` first (any value: a guess).
-  size_t Find(std::string_view id, size_t hint) const {
-    return hint < size() && Id(hint) == id ? hint : Find(id);
-  }
+  size_t Find(std::string_view id, size_t hint) const;
   /// Adds `id` as index size() unless it is there already: (its index, whether added).
   std::pair<size_t, bool> Insert(std::string_view id);
   /// Starts loading the table's place for `id`, to be found or inserted soon after (the
