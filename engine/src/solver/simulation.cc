@@ -77,11 +77,17 @@ double Weight(const Integration& c, const double* y, size_t i) {
   return 1.0 / (c.rtol * std::abs(Relative(c, y, i)) + c.atol);
 }
 
+// Weight's, in two passes: the relative values (a gather where an angle has a reference),
+// then the division, which vectorizes (one per entry and step: 3 % of a 10⁶-bus run
+// when it did not).
 int ErrorWeights(N_Vector y, N_Vector ewt, void* data) {
   const auto* c = static_cast<const Integration*>(data);
   const double* v = N_VGetArrayPointer(y);
   double* w = N_VGetArrayPointer(ewt);
-  for (size_t i = 0; i < c->angle_ref.size(); ++i) w[i] = Weight(*c, v, i);
+  const size_t n = c->angle_ref.size();
+  for (size_t i = 0; i < n; ++i) w[i] = Relative(*c, v, i);
+  const double rtol = c->rtol, atol = c->atol;
+  for (size_t i = 0; i < n; ++i) w[i] = 1.0 / (rtol * std::abs(w[i]) + atol);
   return 0;
 }
 
