@@ -33,7 +33,7 @@ struct IdIndex::Impl {
   // slots keep the table and the ids (20 bytes per bus in all) in the caches as long as
   // they can be: at 10⁶ buses every lookup of a line's end is a random one.
   std::string ids;
-  std::vector<size_t> start{0};
+  std::vector<uint32_t> start{0};
   int64_t base = -1;  // while the ids are base, base + 1, ...: the first's number; else −1
   size_t reserve = 0;  // the table's size when it is built
 
@@ -99,17 +99,19 @@ std::pair<size_t, bool> IdIndex::Insert(std::string_view id) {
   Impl& m = *impl_;
   const size_t k = m.size();
   if (k >= std::numeric_limits<uint32_t>::max()) throw Error("more than 2^32 - 1 bus ids");
+  if (m.ids.size() + id.size() > std::numeric_limits<uint32_t>::max())
+    throw Error("the bus ids take more than 2^32 - 1 characters");
   if (k == 0 && m.set.empty()) m.base = Number(id);
   if (m.base >= 0) {
     if (Number(id) == m.base + int64_t(k)) {
       m.ids.append(id);
-      m.start.push_back(m.ids.size());
+      m.start.push_back(uint32_t(m.ids.size()));
       return {k, true};
     }
     m.BuildSet();  // the sequence ends here
   }
   m.ids.append(id);  // first: the new number is hashed through it
-  m.start.push_back(m.ids.size());
+  m.start.push_back(uint32_t(m.ids.size()));
   const auto [it, added] = m.set.insert(uint32_t(k));
   if (!added) m.start.pop_back(), m.ids.resize(m.start.back());
   return {*it, added};
