@@ -131,7 +131,7 @@ assembly::EdgeBlock BuildEdges(const PluginRegistry& registry, const std::string
                                const std::vector<ParamRule>& rules, const std::string& where,
                                const std::string& layer, const std::vector<Line>& lines,
                                const Network& net, const std::string& element,
-                               const std::vector<size_t>& dfs, std::list<BoundModel>* store,
+                               const std::vector<uint32_t>& dfs, std::list<BoundModel>* store,
                                PluginLog* log) {
   const kron_model& m = registry.Require(model, where);
   if (m.kind != KRON_MODEL_EDGE) throw Error(where + ": " + model + " is not an edge model");
@@ -233,7 +233,7 @@ void SetChannels(const LayerBlock& lb, const std::vector<Line>& links, const Net
 // The passive junctions (junction.h) on `buses`: one variable per quantity the lines
 // carry, flagged and started like that quantity at the study's devices.
 assembly::NodeBlock JunctionBlock(const assembly::System& system, const std::vector<size_t>& buses,
-                                  const std::vector<size_t>& dfs,
+                                  const std::vector<uint32_t>& dfs,
                                   std::unique_ptr<assembly::Junction>* junction,
                                   std::list<BoundModel>* layouts) {
   const kron_port_spec& line_port = system.edges().front().layout.ports[0];
@@ -380,7 +380,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
   if (!junctions.empty() && net.lines.empty())
     throw Error(sc.path + ": bus '" + net.buses[junctions[0]].id +
                 "' has no device and no line; add a [[node]] block that selects it");
-  const std::vector<size_t>& dfs = state->topology->dfs_position;
+  const std::vector<uint32_t>& dfs = state->topology->dfs_position;
 
   // Node blocks: one per [[node]] entry, in scenario order.
   auto& blocks = system.nodes();

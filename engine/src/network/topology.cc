@@ -4,8 +4,10 @@
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/depth_first_search.hpp>
 #include <cstdint>
+#include <string>
 #include <utility>
 
+#include "kron/engine/error.h"
 #include "kron/engine/network.h"
 
 namespace kron {
@@ -21,39 +23,43 @@ using Graph = boost::compressed_sparse_row_graph<boost::directedS, boost::no_pro
 // Records the tree edge that discovers each vertex, and the depth.
 class TreeRecorder : public boost::default_bfs_visitor {
  public:
-  TreeRecorder(std::vector<long>* parent_line, std::vector<size_t>* depth,
-               std::vector<size_t>* order)
+  TreeRecorder(std::vector<int32_t>* parent_line, std::vector<uint32_t>* depth,
+               std::vector<uint32_t>* order)
       : parent_line_(parent_line), depth_(depth), order_(order) {}
   void discover_vertex(Graph::vertex_descriptor v, const Graph&) const { order_->push_back(v); }
   void tree_edge(Graph::edge_descriptor e, const Graph& g) const {
     const auto u = boost::source(e, g), v = boost::target(e, g);
-    (*parent_line_)[v] = static_cast<long>(g[e]);
+    (*parent_line_)[v] = static_cast<int32_t>(g[e]);
     (*depth_)[v] = (*depth_)[u] + 1;
   }
 
  private:
-  std::vector<long>* parent_line_;
-  std::vector<size_t>* depth_;
-  std::vector<size_t>* order_;
+  std::vector<int32_t>* parent_line_;
+  std::vector<uint32_t>* depth_;
+  std::vector<uint32_t>* order_;
 };
 
 // Numbers the vertices in the order a depth-first search discovers them (preorder).
 class DfsRecorder : public boost::default_dfs_visitor {
  public:
-  explicit DfsRecorder(std::vector<size_t>* preorder) : preorder_(preorder) {}
+  explicit DfsRecorder(std::vector<uint32_t>* preorder) : preorder_(preorder) {}
   void discover_vertex(Graph::vertex_descriptor v, const Graph&) {
     (*preorder_)[v] = discovered_++;
   }
 
  private:
-  std::vector<size_t>* preorder_;
-  size_t discovered_ = 0;
+  std::vector<uint32_t>* preorder_;
+  uint32_t discovered_ = 0;
 };
 
 }  // namespace
 
 Topology AnalyzeTopology(const Network& net, const std::vector<uint8_t>& in_service) {
   const size_t n = net.buses.size();
+  if (net.lines.size() >= size_t(INT32_MAX) || n >= size_t(UINT32_MAX))
+    throw Error("the network has " + std::to_string(net.buses.size()) + " buses and " +
+                std::to_string(net.lines.size()) +
+                " lines, more than the 2^32 - 1 and 2^31 - 1 its topology can number");
   std::vector<std::pair<uint32_t, uint32_t>> ends;
   std::vector<uint32_t> line_of;
   ends.reserve(2 * net.lines.size());
@@ -75,7 +81,7 @@ Topology AnalyzeTopology(const Network& net, const std::vector<uint8_t>& in_serv
   // numbered in the order of their first buses.
   t.island.assign(n, -1);
   t.parent_line.assign(n, -1);
-  std::vector<size_t> depth(n, 0);
+  std::vector<uint32_t> depth(n, 0);
   t.bfs_order.reserve(n);
   std::vector<boost::default_color_type> color(n, boost::white_color);
   auto color_map =
@@ -91,7 +97,7 @@ Topology AnalyzeTopology(const Network& net, const std::vector<uint8_t>& in_serv
   }
   t.n_cycles = n_lines + t.n_islands - n;
   t.radial = t.n_cycles == 0;
-  for (size_t d : depth) t.max_depth = std::max(t.max_depth, d);
+  for (const uint32_t d : depth) t.max_depth = std::max(t.max_depth, size_t(d));
 
   t.dfs_position.assign(n, 0);
   std::fill(color.begin(), color.end(), boost::white_color);

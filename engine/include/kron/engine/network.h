@@ -180,12 +180,12 @@ struct Topology {
   bool radial = false;  ///< a forest: no cycle
   size_t n_cycles = 0;  ///< independent cycles: |E| − |V| + islands
   /// Breadth-first order of each island from its first bus; parent_line[root] = -1.
-  std::vector<size_t> bfs_order;
-  std::vector<long> parent_line;
+  std::vector<uint32_t> bfs_order;
+  std::vector<int32_t> parent_line;
   size_t max_depth = 0;
   /// Depth-first preorder position of each bus (a subtree is a contiguous range):
   /// the engine lays out variables in this order for memory locality.
-  std::vector<size_t> dfs_position;
+  std::vector<uint32_t> dfs_position;
 };
 
 /// `in_service` (one flag per line; empty: all) leaves switched-out lines out.
