@@ -101,7 +101,10 @@ std::pair<size_t, bool> IdIndex::Insert(std::string_view id) {
   if (k >= std::numeric_limits<uint32_t>::max()) throw Error("more than 2^32 - 1 bus ids");
   if (m.ids.size() + id.size() > std::numeric_limits<uint32_t>::max())
     throw Error("the bus ids take more than 2^32 - 1 characters");
-  if (k == 0 && m.set.empty()) m.base = Number(id);
+  if (k == 0 && m.set.empty()) {
+    m.base = Number(id);
+    if (m.base < 0) m.BuildSet();  // no sequence: the table from the start, as reserved
+  }
   if (m.base >= 0) {
     if (Number(id) == m.base + int64_t(k)) {
       m.ids.append(id);
