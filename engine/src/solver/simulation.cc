@@ -73,8 +73,11 @@ double Relative(const Integration& c, const double* v, size_t i) {
   return r < 0 ? v[i] : v[i] - v[r];
 }
 
+// The weight of a value r relative to its reference.
+double WeightOf(double rtol, double atol, double r) { return 1.0 / (rtol * std::abs(r) + atol); }
+
 double Weight(const Integration& c, const double* y, size_t i) {
-  return 1.0 / (c.rtol * std::abs(Relative(c, y, i)) + c.atol);
+  return WeightOf(c.rtol, c.atol, Relative(c, y, i));
 }
 
 // Weight's, in two passes: the relative values (a gather where an angle has a reference),
@@ -87,7 +90,7 @@ int ErrorWeights(N_Vector y, N_Vector ewt, void* data) {
   const size_t n = c->angle_ref.size();
   for (size_t i = 0; i < n; ++i) w[i] = Relative(*c, v, i);
   const double rtol = c->rtol, atol = c->atol;
-  for (size_t i = 0; i < n; ++i) w[i] = 1.0 / (rtol * std::abs(w[i]) + atol);
+  for (size_t i = 0; i < n; ++i) w[i] = WeightOf(rtol, atol, w[i]);
   return 0;
 }
 
@@ -536,8 +539,8 @@ SimulationResult Simulate(const Study& study, Context& context,
   // IDASetId keeps a copy of its own: ours is written into the rows' scratch just
   // before (8 bytes per unknown not held).
   auto set_id = [&] {
-    for (size_t k = 0; k < n; ++k)
-      N_VGetArrayPointer(ida.row_y)[k] = sys.differential()[k] ? 1.0 : 0.0;
+    double* id = N_VGetArrayPointer(ida.row_y);
+    for (size_t k = 0; k < n; ++k) id[k] = sys.differential()[k] ? 1.0 : 0.0;
     Check(IDASetId(ida.mem, ida.row_y), "id", c);
   };
   // IDA clones its work vectors from y, ops included; y′ and the rows' scratch receive
