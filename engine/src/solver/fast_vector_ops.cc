@@ -3,6 +3,7 @@
 #include <nvector/nvector_serial.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -197,7 +198,9 @@ const _generic_N_Vector_Ops& SerialOps(SUNContext ctx) {
   }();
   return ops;
 }
-const _generic_N_Vector_Ops* serial_ops = nullptr;
+// Set by every UseFastVectorOps (a sweep's threads at once, hence atomic), to the same
+// table.
+std::atomic<const _generic_N_Vector_Ops*> serial_ops{nullptr};
 
 template <auto Field, class F>
 struct AfterPending;
@@ -205,7 +208,7 @@ template <auto Field, class R, class... A>
 struct AfterPending<Field, R (*)(A...)> {
   static R Call(A... a) {
     FlushVectorOps();
-    return (serial_ops->*Field)(a...);
+    return (serial_ops.load(std::memory_order_acquire)->*Field)(a...);
   }
 };
 template <auto Field>
@@ -221,10 +224,11 @@ void FlushVectorOps() {
 }
 
 void UseFastVectorOps(N_Vector v) {
-  serial_ops = &SerialOps(v->sunctx);
+  const _generic_N_Vector_Ops& serial = SerialOps(v->sunctx);
+  serial_ops.store(&serial, std::memory_order_release);
   using O = _generic_N_Vector_Ops;
   N_Vector_Ops ops = v->ops;
-  *ops = *serial_ops;
+  *ops = serial;
   // Those that read or write the values, or hand them out, or free them.
   RunAfterPending<&O::nvdestroy>(ops);
   RunAfterPending<&O::nvgetarraypointer>(ops);
