@@ -239,7 +239,7 @@ struct SteadySolver::Impl {
   Context& context;
   ShiftedSystem shifted;
   solver::SparseLu lu;  // planned once for every solve
-  std::vector<double> x, flow;  // the last solve's unknowns and DC line flows
+  std::vector<double> x, flow;  // a solve's unknowns and DC line flows, freed after it
   // Where the tree elimination does not apply (a communication layer, a network meshed
   // beyond its border), KLU factors the shifted system: a consensus layer's block is a
   // graph Laplacian, singular until the islands' synchronous frequencies enter, which
