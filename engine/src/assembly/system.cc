@@ -301,10 +301,10 @@ int System::EdgeJacobian(const EdgeBlock& e, const kron_batch& batch, double t, 
 template <class F>
 void System::ForNominalChunks(const EdgeBlock& e, std::vector<double>* flow0, F&& f) const {
   const size_t w = 2 * e.nq;
-  std::vector<double> d0(kEdgeChunk * w * w);
-  if (flow0) flow0->resize(kEdgeChunk * w);
-  for (size_t k0 = 0; k0 < e.count; k0 += kEdgeChunk) {
-    const size_t k1 = std::min(e.count, k0 + kEdgeChunk);
+  std::vector<double> d0(kChunk * w * w);
+  if (flow0) flow0->resize(kChunk * w);
+  for (size_t k0 = 0; k0 < e.count; k0 += kChunk) {
+    const size_t k1 = std::min(e.count, k0 + kChunk);
     if (NominalLinearization(e, k0, k1, flow0 ? flow0->data() : nullptr, d0.data()) != 0)
       throw Error(std::string(e.model->id) + ": evaluation at the nominal potentials failed");
     f(k0, k1, d0.data());
@@ -421,12 +421,14 @@ void System::EnsureScratch() {
     b.d_in.assign(b.count * b.nv * b.ni, 0.0);
   }
   size_t chunk = 0;  // the widest edge block's chunk of potentials
-  for (const EdgeBlock& e : edges_) chunk = std::max(chunk, kEdgeChunk * 2 * e.nq);
+  for (const EdgeBlock& e : edges_) chunk = std::max(chunk, kChunk * 2 * e.nq);
   chunk_pots_.assign(chunk, 0.0);
   chunk_flows_.assign(chunk, 0.0);
-  dy_.assign(contrib_row_.size(), 0.0);
-  dyp_.assign(edge_contrib0_, 0.0);  // the edges' contributions have no y' part
-  for (size_t c = alias_contrib0_; c < dy_.size(); c += 2) dy_[c] = 1.0, dy_[c + 1] = -1.0;
+  size_t jac = kChunk;  // the widest chunk of contributions (the aliases': kChunk)
+  for (const NodeBlock& b : nodes_) jac = std::max(jac, kChunk * b.nv * std::max(b.nv, b.ni));
+  for (const EdgeBlock& e : edges_) jac = std::max(jac, kChunk * 4 * e.nq * e.nq);
+  chunk_dy_.assign(jac, 0.0);
+  chunk_dyp_.assign(jac, 0.0);
   for (NodeBlock& b : nodes_) {
     if (b.aliases.empty()) continue;
     b.y_local.assign(b.count * b.nv, 0.0);
@@ -503,26 +505,28 @@ int System::EvaluateViews(EdgeBlock& e, double t, const double* y, double* d) {
 }
 
 template <class Sink>
-int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, double* d, Sink&& sink) {
+int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian, Sink&& sink) {
   const size_t w = 2 * e.nq;
   if (channels_.active() && !e.channel.empty() && !linear_edges_) {
     // The ends' views of a communication layer: the whole block at once.
-    if (int rc = EvaluateViews(e, t, y, d)) return rc;
-    for (size_t k : e.out)
-      std::fill_n(d ? d + k * w * w : e.flows.data() + k * w, d ? w * w : w, 0.0);
-    if (!d) sink(size_t(0), e.count, e.flows.data());
+    std::vector<double> d(jacobian ? e.count * w * w : 0);
+    if (int rc = EvaluateViews(e, t, y, jacobian ? d.data() : nullptr)) return rc;
+    double* values = jacobian ? d.data() : e.flows.data();
+    for (size_t k : e.out) std::fill_n(values + k * (jacobian ? w * w : w), jacobian ? w * w : w, 0.0);
+    sink(size_t(0), e.count, values);
     return 0;
   }
   // Chunk by chunk: its potentials and flows stay in the first-level caches between the
   // gather, the plugin's batch and the scatter.
   auto out = e.out.begin();  // in increasing order
-  for (size_t k0 = 0; k0 < e.count; k0 += kEdgeChunk) {
-    const size_t k1 = std::min(e.count, k0 + kEdgeChunk), m = (k1 - k0) * w;
+  for (size_t k0 = 0; k0 < e.count; k0 += kChunk) {
+    const size_t k1 = std::min(e.count, k0 + kChunk), m = (k1 - k0) * w;
     double* pots = chunk_pots_.data();
     double* flows = chunk_flows_.data();
-    double* dk = d ? d + k0 * w * w : nullptr;
+    double* dk = jacobian ? chunk_dy_.data() : nullptr;
     const int32_t* pot = e.pot.data() + k0 * w;
     for (size_t j = 0; j < m; ++j) pots[j] = y[pot[j]];
+    if (dk) std::fill_n(dk, m * w, 0.0);
     if (linear_edges_ && e.layer == "electrical") {
       // flow = flow0 + d0 · (potentials − nominal)
       if (dk) {
@@ -550,7 +554,7 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, double* d, Si
     }
     for (; out != e.out.end() && *out < k1; ++out)
       std::fill_n(dk ? dk + (*out - k0) * w * w : flows + (*out - k0) * w, dk ? w * w : w, 0.0);
-    if (!dk) sink(k0, k1, flows);
+    sink(k0, k1, dk ? dk : flows);
   }
   return 0;
 }
@@ -578,19 +582,6 @@ void System::HeldResidual(const NodeBlock& b, const double* y, double* res) cons
       const int v = b.held_var[r];
       res[g + r] = v < 0 ? 0.0 : y[g + v] - b.hold[k * b.nv + v];
     }
-  }
-}
-
-void System::HeldJacobian(const NodeBlock& b) {
-  const size_t in0 = b.contrib0 + b.count * b.nv * b.nv;
-  for (size_t k : b.out) {
-    const size_t local = b.contrib0 + k * b.nv * b.nv;
-    std::fill_n(dy_.begin() + long(local), b.nv * b.nv, 0.0);
-    std::fill_n(dyp_.begin() + long(local), b.nv * b.nv, 0.0);
-    std::fill_n(dy_.begin() + long(in0 + k * b.nv * b.ni), b.nv * b.ni, 0.0);
-    std::fill_n(dyp_.begin() + long(in0 + k * b.nv * b.ni), b.nv * b.ni, 0.0);
-    for (size_t r = 0; r < b.nv; ++r)
-      if (b.held_var[r] >= 0) dy_[local + r * b.nv + size_t(b.held_var[r])] = 1.0;
   }
 }
 
@@ -694,55 +685,112 @@ int System::Residual(double t, const double* y, const double* yp, double* res) {
         for (size_t j = 0; j < m; ++j) res[row[j]] += coef[j] * flows[j];
       }
     };
-    if (int rc = EvaluateEdges(e, t, y, nullptr, scatter))
+    if (int rc = EvaluateEdges(e, t, y, false, scatter))
       return Failed(*e.model, e.layer, "flows", rc);
   }
   return 0;
 }
 
-int System::Jacobian(double t, const double* y, const double* yp) {
+int System::NodeContributions(NodeBlock& b, double t, const double* y, const double* yp,
+                              const JacobianSink& sink) {
+  const kron_batch all = Batch(b, y, yp);
+  const size_t nv = b.nv, ni = b.ni, local = nv * nv;
+  double* dy = chunk_dy_.data();
+  double* dyp = chunk_dyp_.data();
+  // The local blocks, with those of instances out of service holding their variables.
+  auto out = b.out.begin();  // in increasing order, as the aliases are
+  auto alias = b.aliases.begin();
+  for (size_t k0 = 0; k0 < b.count; k0 += kChunk) {
+    const size_t k1 = std::min(b.count, k0 + kChunk), m = (k1 - k0) * local;
+    kron_batch batch = all;
+    batch.count = k1 - k0;
+    batch.params += k0 * b.np, batch.y += k0 * nv, batch.yp += k0 * nv;
+    if (batch.inputs) batch.inputs += k0 * ni;
+    std::fill_n(dy, m, 0.0), std::fill_n(dyp, m, 0.0);
+    if (int rc = NodeJacobian(b, batch, t, dy, dyp, b.d_in.data() + k0 * nv * ni))
+      return Failed(*b.model, b.where, "Jacobian", rc);
+    for (; out != b.out.end() && *out < k1; ++out) {
+      const size_t at = (*out - k0) * local;
+      std::fill_n(dy + at, local, 0.0), std::fill_n(dyp + at, local, 0.0);
+      for (size_t r = 0; r < nv; ++r)
+        if (b.held_var[r] >= 0) dy[at + r * nv + size_t(b.held_var[r])] = 1.0;
+    }
+    // An alias's row enters its balance row scaled (the ratio of flow coefficients), and
+    // not at all while its device is out of service.
+    for (; alias != b.aliases.end() && alias->k < k1; ++alias) {
+      const double f = b.in_service[alias->k] ? alias->scale : 0.0;
+      if (f == 1.0) continue;
+      const size_t at = ((alias->k - k0) * nv + alias->flow) * nv;
+      for (size_t j = 0; j < nv; ++j) dy[at + j] *= f, dyp[at + j] *= f;
+    }
+    sink(b.contrib0 + k0 * local, m, dy, dyp);
+  }
+  if (ni == 0) return 0;
+  // The blocks by the inputs, to dy or dyp by source.
+  const size_t in0 = b.contrib0 + b.count * local;
+  out = b.out.begin();
+  alias = b.aliases.begin();
+  for (size_t k0 = 0; k0 < b.count; k0 += kChunk) {
+    const size_t k1 = std::min(b.count, k0 + kChunk), m = (k1 - k0) * nv * ni;
+    for (size_t k = k0; k < k1; ++k)
+      for (size_t i = 0; i < nv; ++i)
+        for (size_t j = 0; j < ni; ++j) {
+          const size_t c = ((k - k0) * nv + i) * ni + j;
+          const double d = b.d_in[(k * nv + i) * ni + j] * InputGain(b, k * ni + j);
+          const bool dot = b.input_dot[k * ni + j];
+          dy[c] = dot ? 0.0 : d;
+          dyp[c] = dot ? d : 0.0;
+        }
+    for (; out != b.out.end() && *out < k1; ++out) {
+      std::fill_n(dy + (*out - k0) * nv * ni, nv * ni, 0.0);
+      std::fill_n(dyp + (*out - k0) * nv * ni, nv * ni, 0.0);
+    }
+    for (; alias != b.aliases.end() && alias->k < k1; ++alias) {
+      const double f = b.in_service[alias->k] ? alias->scale : 0.0;
+      if (f == 1.0) continue;
+      const size_t at = ((alias->k - k0) * nv + alias->flow) * ni;
+      for (size_t j = 0; j < ni; ++j) dy[at + j] *= f, dyp[at + j] *= f;
+    }
+    sink(in0 + k0 * nv * ni, m, dy, dyp);
+  }
+  return 0;
+}
+
+int System::Jacobian(double t, const double* y, const double* yp, const JacobianSink& sink) {
   EnsureScratch();
   schedule_.Apply(nodes_, t);
   channels_.Apply(edges_, t);
-  for (NodeBlock& b : nodes_) {
-    const kron_batch batch = Batch(b, y, yp);
-    // The local blocks land in place; the input block goes to dy or dyp by source.
-    if (int rc = NodeJacobian(b, batch, t, dy_.data() + b.contrib0, dyp_.data() + b.contrib0,
-                              b.d_in.data()))
-      return Failed(*b.model, b.where, "Jacobian", rc);
-    const size_t in0 = b.contrib0 + b.count * b.nv * b.nv;
-    for (size_t k = 0; k < b.count; ++k)
-      for (size_t i = 0; i < b.nv; ++i)
-        for (size_t j = 0; j < b.ni; ++j) {
-          const size_t c = in0 + (k * b.nv + i) * b.ni + j;
-          const double d = b.d_in[(k * b.nv + i) * b.ni + j] * InputGain(b, k * b.ni + j);
-          const bool dot = b.input_dot[k * b.ni + j];
-          dy_[c] = dot ? 0.0 : d;
-          dyp_[c] = dot ? d : 0.0;
-        }
-    HeldJacobian(b);
-    // An alias's row enters its balance row scaled (the ratio of flow coefficients), and
-    // not at all while its device is out of service.
-    for (const NodeBlock::Alias& a : b.aliases) {
-      const double f = b.in_service[a.k] ? a.scale : 0.0;
-      if (f == 1.0) continue;
-      const size_t local = b.contrib0 + (a.k * b.nv + a.flow) * b.nv;
-      for (size_t j = 0; j < b.nv; ++j) dy_[local + j] *= f, dyp_[local + j] *= f;
-      const size_t in = in0 + (a.k * b.nv + a.flow) * b.ni;
-      for (size_t j = 0; j < b.ni; ++j) dy_[in + j] *= f, dyp_[in + j] *= f;
-    }
-  }
+  for (NodeBlock& b : nodes_)
+    if (int rc = NodeContributions(b, t, y, yp, sink)) return rc;
   for (EdgeBlock& e : edges_) {
-    // The derivatives land in place, each row then times its flow coefficient.
-    double* d = dy_.data() + e.contrib0;
-    if (int rc = EvaluateEdges(e, t, y, d, [](size_t, size_t, const double*) {}))
-      return Failed(*e.model, e.layer, "Jacobian", rc);
+    // Each row of the derivatives times its flow coefficient.
     const size_t w = 2 * e.nq;
-    if (!e.coef.empty())
-      for (size_t r = 0; r < e.count * w; ++r)
-        for (size_t j = 0; j < w; ++j) d[r * w + j] *= e.coef[r];
+    auto scaled = [&](size_t k0, size_t k1, double* d) {
+      if (!e.coef.empty())
+        for (size_t r = 0; r < (k1 - k0) * w; ++r)
+          for (size_t j = 0; j < w; ++j) d[r * w + j] *= e.coef[k0 * w + r];
+      sink(e.contrib0 + k0 * w * w, (k1 - k0) * w * w, d, nullptr);
+    };
+    if (int rc = EvaluateEdges(e, t, y, true, scaled))
+      return Failed(*e.model, e.layer, "Jacobian", rc);
+  }
+  // Two per alias, in its flow row: (alias) 1, (owner) −1.
+  const size_t end = contrib_row_.size();
+  for (size_t q0 = alias_contrib0_; q0 < end; q0 += kChunk) {
+    const size_t m = std::min(end - q0, kChunk);
+    for (size_t i = 0; i < m; i += 2) chunk_dy_[i] = 1.0, chunk_dy_[i + 1] = -1.0;
+    sink(q0, m, chunk_dy_.data(), nullptr);
   }
   return 0;
+}
+
+int System::Jacobian(double t, const double* y, const double* yp) {
+  dy_.resize(contrib_row_.size());
+  dyp_.resize(edge_contrib0_);  // the edges' and aliases' contributions have no y' part
+  return Jacobian(t, y, yp, [this](size_t q0, size_t n, const double* dy, const double* dyp) {
+    std::copy_n(dy, n, dy_.begin() + long(q0));
+    if (dyp) std::copy_n(dyp, n, dyp_.begin() + long(q0));
+  });
 }
 
 void System::AddJacobian(const std::vector<int32_t>& slot, double c, double* values) const {
@@ -758,7 +806,7 @@ void System::LineFlows(const double* y, double* flow) {
   for (EdgeBlock& e : edges_) {
     if (e.layer != "electrical") continue;
     const size_t w = 2 * e.nq;
-    EvaluateEdges(e, 0.0, y, nullptr, [&](size_t k0, size_t k1, const double* flows) {
+    EvaluateEdges(e, 0.0, y, false, [&](size_t k0, size_t k1, const double* flows) {
       for (size_t k = k0; k < k1; ++k) flow[e.line[k]] = flows[(k - k0) * w];
     });
   }
@@ -770,7 +818,7 @@ void System::BusInjections(const double* y, double* p_e) {
   for (EdgeBlock& e : edges_) {
     if (e.layer != "electrical") continue;
     const size_t w = 2 * e.nq;
-    EvaluateEdges(e, 0.0, y, nullptr, [&](size_t k0, size_t k1, const double* flows) {
+    EvaluateEdges(e, 0.0, y, false, [&](size_t k0, size_t k1, const double* flows) {
       for (size_t k = k0; k < k1; ++k) {
         p_e[e.from_bus[k]] += flows[(k - k0) * w];
         p_e[e.to_bus[k]] += flows[(k - k0) * w + e.nq];

@@ -45,6 +45,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -193,7 +194,15 @@ class System {
   /// Which model returned the last non-zero code, and the code.
   const std::string& failure() const { return failure_; }
 
-  /// Evaluate every Jacobian contribution at (t, y, y') into dy() and dyp().
+  /// A run of Jacobian contributions [q0, q0 + n): their ∂F/∂y in dy, their ∂F/∂y' in
+  /// dyp (null: none, as for the edges' and the aliases').
+  using JacobianSink =
+      std::function<void(size_t q0, size_t n, const double* dy, const double* dyp)>;
+  /// Evaluate every Jacobian contribution at (t, y, y'), handed to `sink` a chunk of
+  /// instances at a time, in increasing order of q and covering them all: no array of
+  /// every contribution is held. Returns 0, or the first non-zero plugin return code.
+  int Jacobian(double t, const double* y, const double* yp, const JacobianSink& sink);
+  /// The same into dy() and dyp(), which are held from the first call on.
   int Jacobian(double t, const double* y, const double* yp);
 
   /// Replace every line by its linearization at the nominal potentials (θ = 0, and for
@@ -291,9 +300,13 @@ class System {
   static double NominalOf(const kron_port_quantity& pq);
   // Recompute which edges carry flow and which variables are differential.
   void UpdateService();
-  // Overwrite the rows and local Jacobian blocks of the instances out of service.
+  // Overwrite the rows of the instances out of service.
   void HeldResidual(const NodeBlock& b, const double* y, double* res) const;
-  void HeldJacobian(const NodeBlock& b);
+  // Node block b's contributions, chunk by chunk: its instances' local blocks, then the
+  // blocks by their inputs (with the rows of instances out of service held, and the
+  // aliases' rows scaled).
+  int NodeContributions(NodeBlock& b, double t, const double* y, const double* yp,
+                        const JacobianSink& sink);
   // The factor an input sees its source with (the output's gain).
   double InputGain(const NodeBlock& b, size_t i) const {
     const double scale = b.input_scale.empty() ? 1.0 : b.input_scale[i];
@@ -312,11 +325,12 @@ class System {
   template <class F>
   void ForNominalChunks(const EdgeBlock& e, std::vector<double>* flow0, F&& f) const;
   // Edge block e's flows at y, handed chunk by chunk (instances [k0, k1)) to
-  // sink(k0, k1, flows); with d, their derivatives by the potentials into d instead
-  // (count × 2nq × 2nq), sink not called. Out-of-service instances give zeros.
+  // sink(k0, k1, flows); with `jacobian`, their derivatives by the potentials instead
+  // ((k1 − k0) × 2nq × 2nq). Out-of-service instances give zeros.
   template <class Sink>
-  int EvaluateEdges(EdgeBlock& e, double t, const double* y, double* d, Sink&& sink);
-  // The same through the links' channels: each end with its own view (channel.h).
+  int EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian, Sink&& sink);
+  // The same through the links' channels, the whole block at once into e.flows or d:
+  // each end with its own view (channel.h).
   int EvaluateViews(EdgeBlock& e, double t, const double* y, double* d);
   // Allocates the evaluation scratch (inputs, edge potentials and flows, the Jacobian's
   // contributions) on the first evaluation: a study's own state never evaluates, so it
@@ -328,9 +342,11 @@ class System {
   size_t n_ = 0;
   bool linear_edges_ = false;
   bool scratch_ready_ = false;
-  // Edges are evaluated kEdgeChunk instances at a time (a multiple of the SIMD lanes).
-  static constexpr size_t kEdgeChunk = 2048;
+  // Edges, and nodes' Jacobians, are evaluated kChunk instances at a time (a multiple of
+  // the SIMD lanes, so that the last chunk's tail is the whole block's).
+  static constexpr size_t kChunk = 2048;
   std::vector<double> chunk_pots_, chunk_flows_;
+  std::vector<double> chunk_dy_, chunk_dyp_;  // a chunk's Jacobian contributions
   std::vector<double> chunk_flow0_, chunk_d0_;  // the DC network's, while it is evaluated
   std::string failure_;
   std::vector<NodeBlock> nodes_;

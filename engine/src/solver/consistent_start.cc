@@ -39,30 +39,29 @@ int ConsistentStart::Solve(double t, double* y, double* yp) {
   double converged = 1e-10;
   const std::vector<int32_t>& row = sys_.contrib_row();
   const std::vector<int32_t>& col = sys_.contrib_col();
-  const std::vector<double>& dy = sys_.dy();
-  const std::vector<double>& dyp = sys_.dyp();  // node contributions first, then edges' (none)
   // The unknowns u: y of the algebraic variables, y' of the differential ones, changed in
   // place in y and y' (u0 holds them at the start of each step, for the damping).
   auto unknown = [&](size_t i) -> double& { return differential[i] ? yp[i] : y[i]; };
   int it = 0;
   for (; it < 50 && norm > 0; ++it) {
-    if (sys_.Jacobian(t, y, yp) != 0) break;
     std::fill_n(values_, size_t(pattern_.nnz()), 0.0);
     // ft_ serves first as each row's round-off scale Σ |∂F/∂y| |y| + |∂F/∂y'| |y'|.
     ft_.assign(n, 0.0);
-    const size_t mp = dyp.size();
-    for (size_t q = 0; q < mp; ++q) {
-      if (pattern_.slot[q] < 0) continue;
-      const size_t c = size_t(col[q]);
-      values_[pattern_.slot[q]] += differential[c] ? dyp[q] : dy[q];
-      ft_[size_t(row[q])] += std::abs(dy[q] * y[c]) + std::abs(dyp[q] * yp[c]);
-    }
-    for (size_t q = mp; q < dy.size(); ++q) {  // the edges': no y' part
-      if (pattern_.slot[q] < 0) continue;
-      const size_t c = size_t(col[q]);
-      values_[pattern_.slot[q]] += differential[c] ? 0.0 : dy[q];
-      ft_[size_t(row[q])] += std::abs(dy[q] * y[c]);
-    }
+    auto add = [&](size_t q0, size_t m, const double* dy, const double* dyp) {
+      for (size_t i = 0; i < m; ++i) {
+        const size_t q = q0 + i;
+        if (pattern_.slot[q] < 0) continue;
+        const size_t c = size_t(col[q]);
+        if (dyp) {
+          values_[pattern_.slot[q]] += differential[c] ? dyp[i] : dy[i];
+          ft_[size_t(row[q])] += std::abs(dy[i] * y[c]) + std::abs(dyp[i] * yp[c]);
+        } else {  // the edges' and the aliases': no y' part
+          values_[pattern_.slot[q]] += differential[c] ? 0.0 : dy[i];
+          ft_[size_t(row[q])] += std::abs(dy[i] * y[c]);
+        }
+      }
+    };
+    if (sys_.Jacobian(t, y, yp, add) != 0) break;
     converged = std::max(converged, 64 * DBL_EPSILON * NormInf(ft_));
     if (!lu_.Factor(values_)) break;
     double* dx = work_[0];

@@ -148,24 +148,35 @@ int ResidualFn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
 int JacobianFn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector, SUNMatrix J,
                void* data, N_Vector, N_Vector, N_Vector) {
   auto* c = static_cast<Integration*>(data);
-  if (int rc = c->sys->Jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp))) {
-    if (rc < 0) c->failure = c->sys->failure();
-    return rc;
-  }
-  for (const std::vector<double>* d : {&c->sys->dy(), &c->sys->dyp()}) {
-    const size_t q = FirstNonFinite(d->data(), d->size());
-    if (q == d->size()) continue;
-    const long row = c->sys->contrib_row()[q], col = c->sys->contrib_col()[q];
-    c->failure = "the Jacobian (d/d" + std::string(d == &c->sys->dy() ? "y" : "y'") + ") is " +
-                 Num((*d)[q]) + " in the row of " + c->sys->VariableName(size_t(row)) +
-                 ", column of " + c->sys->VariableName(size_t(col)) + ", at t = " + Num(t) + " s";
-    return -1;
-  }
   const auto& p = c->pattern;
   double* v = solver::NewtonMatrixValues(J);
   std::fill(v, v + p.nnz(), 0.0);
-  c->sys->AddJacobian(p.slot, cj, v);
-  return 0;
+  std::string bad;  // what the first contribution that is not finite is
+  auto add = [&](size_t q0, size_t n, const double* dy, const double* dyp) {
+    for (const double* d : {dy, dyp}) {
+      const size_t i = d && bad.empty() ? FirstNonFinite(d, n) : n;
+      if (i == n) continue;
+      const long row = c->sys->contrib_row()[q0 + i], col = c->sys->contrib_col()[q0 + i];
+      bad = "the Jacobian (d/d" + std::string(d == dy ? "y" : "y'") + ") is " + Num(d[i]) +
+            " in the row of " + c->sys->VariableName(size_t(row)) + ", column of " +
+            c->sys->VariableName(size_t(col)) + ", at t = " + Num(t) + " s";
+    }
+    const int32_t* slot = p.slot.data() + q0;
+    if (dyp) {
+      for (size_t i = 0; i < n; ++i)
+        if (slot[i] >= 0) v[slot[i]] += dy[i] + cj * dyp[i];
+    } else {
+      for (size_t i = 0; i < n; ++i)
+        if (slot[i] >= 0) v[slot[i]] += dy[i];
+    }
+  };
+  if (int rc = c->sys->Jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), add)) {
+    if (rc < 0) c->failure = c->sys->failure();
+    return rc;
+  }
+  if (bad.empty()) return 0;
+  c->failure = bad;
+  return -1;
 }
 
 void ErrorHandler(int, const char*, const char*, char* msg, void* data) {

@@ -93,16 +93,19 @@ class ShiftedSystem {
 
   void Jacobian(const double* x) {
     Derivatives(x);
-    if (sys_.Jacobian(t_, x, yp_.data()) != 0)
-      throw Error("a plugin Jacobian failed in the steady-state solve");
     values_.assign(size_t(pattern_.nnz()), 0.0);
-    const size_t m = sys_.contrib_row().size();
+    // The contributions' y′ parts (of the node contributions, the first mp) go to the ω
+    // columns, the y parts never: each slot sums its entries in the order of q.
+    const size_t m = sys_.contrib_row().size(), mp = sys_.node_contributions();
     const auto& slot = pattern_.slot;
-    for (size_t q = 0; q < m; ++q)
-      if (slot[q] >= 0) values_[slot[q]] += sys_.dy()[q];
-    const size_t mp = sys_.node_contributions();
-    for (size_t q = 0; q < mp; ++q)
-      if (slot[m + q] >= 0) values_[slot[m + q]] += sys_.dyp()[q];
+    auto add = [&](size_t q0, size_t n, const double* dy, const double* dyp) {
+      for (size_t i = 0; i < n; ++i)
+        if (slot[q0 + i] >= 0) values_[slot[q0 + i]] += dy[i];
+      for (size_t i = 0; dyp && i < n; ++i)
+        if (slot[m + q0 + i] >= 0) values_[slot[m + q0 + i]] += dyp[i];
+    };
+    if (sys_.Jacobian(t_, x, yp_.data(), add) != 0)
+      throw Error("a plugin Jacobian failed in the steady-state solve");
     for (size_t i = 0; i < k_; ++i) values_[slot[m + mp + i]] += 1.0;
   }
 
