@@ -2,12 +2,14 @@
 // through the packed ids they name (heterogeneous lookup by string_view), so that no id
 // is a node of its own and the table stays valid however the network is copied. Ids
 // that number the buses in order (base, base + 1, ..., as decimal whole numbers: every
-// generated feeder, many test cases) need no table: an id is found from its number,
-// until the first id that breaks the sequence builds the table from those before it.
+// generated feeder, many test cases) are held as their count alone, neither text nor
+// table: an id is found from its number, until the first id that breaks the sequence
+// spells out those before it and builds their table.
 #include <absl/container/flat_hash_set.h>
 #include <absl/hash/hash.h>
 
 #include <limits>
+#include <string>
 
 #include "kron/engine/error.h"
 #include "kron/engine/network.h"
@@ -29,15 +31,17 @@ int64_t Number(std::string_view id) {
 }  // namespace
 
 struct IdIndex::Impl {
-  // Bus k's id is ids[start[k], start[k + 1]); the table holds the numbers k. Small
-  // slots keep the table and the ids (20 bytes per bus in all) in the caches as long as
-  // they can be: at 10⁶ buses every lookup of a line's end is a random one.
+  // While the ids count up from base, nothing but their count is held. Else bus k's id is
+  // ids[start[k], start[k + 1]) and the table holds the numbers k. Small slots keep the
+  // table and the ids (20 bytes per bus in all) in the caches as long as they can be: at
+  // 10⁶ buses every lookup of a line's end is a random one.
+  size_t n = 0;
+  int64_t base = -1;  // while the ids are base, base + 1, ...: the first's number; else −1
   std::string ids;
   std::vector<uint32_t> start{0};
-  int64_t base = -1;  // while the ids are base, base + 1, ...: the first's number; else −1
   size_t reserve = 0;  // the table's size when it is built
 
-  size_t size() const { return start.size() - 1; }
+  size_t size() const { return n; }
   std::string_view Id(uint32_t k) const { return {ids.data() + start[k], start[k + 1] - start[k]}; }
   struct Hash {
     using is_transparent = void;
@@ -54,15 +58,22 @@ struct IdIndex::Impl {
   };
   absl::flat_hash_set<uint32_t, Hash, Eq> set{0, Hash{this}, Eq{this}};
 
-  // The table, of the ids so far.
+  void Append(std::string_view id) {
+    ids.append(id);
+    start.push_back(uint32_t(ids.size()));
+  }
+  // The ids so far spelled out and their table: the sequence has ended.
   void BuildSet() {
+    start.reserve(std::max(reserve, n) + 1);
+    if (base >= 0)
+      for (size_t k = 0; k < n; ++k) Append(std::to_string(base + int64_t(k)));
     base = -1;
-    set.reserve(std::max(reserve, size()));
-    for (uint32_t k = 0; k < size(); ++k) set.insert(k);
+    set.reserve(std::max(reserve, n));
+    for (uint32_t k = 0; k < n; ++k) set.insert(k);
   }
 
   Impl() = default;
-  Impl(const Impl& o) : ids(o.ids), start(o.start), base(o.base) {
+  Impl(const Impl& o) : n(o.n), base(o.base), ids(o.ids), start(o.start) {
     if (base < 0) BuildSet();
   }
 };
@@ -91,7 +102,7 @@ size_t IdIndex::Find(std::string_view id) const {
 
 size_t IdIndex::Find(std::string_view id, size_t hint) const {
   if (impl_ && impl_->base >= 0) return Find(id);
-  return hint < size() && Id(hint) == id ? hint : Find(id);
+  return hint < size() && impl_->Id(uint32_t(hint)) == id ? hint : Find(id);
 }
 
 std::pair<size_t, bool> IdIndex::Insert(std::string_view id) {
@@ -99,24 +110,20 @@ std::pair<size_t, bool> IdIndex::Insert(std::string_view id) {
   Impl& m = *impl_;
   const size_t k = m.size();
   if (k >= std::numeric_limits<uint32_t>::max()) throw Error("more than 2^32 - 1 bus ids");
-  if (m.ids.size() + id.size() > std::numeric_limits<uint32_t>::max())
-    throw Error("the bus ids take more than 2^32 - 1 characters");
   if (k == 0 && m.set.empty()) {
     m.base = Number(id);
     if (m.base < 0) m.BuildSet();  // no sequence: the table from the start, as reserved
   }
   if (m.base >= 0) {
-    if (Number(id) == m.base + int64_t(k)) {
-      m.ids.append(id);
-      m.start.push_back(uint32_t(m.ids.size()));
-      return {k, true};
-    }
+    if (Number(id) == m.base + int64_t(k)) return ++m.n, std::pair{k, true};
     m.BuildSet();  // the sequence ends here
   }
-  m.ids.append(id);  // first: the new number is hashed through it
-  m.start.push_back(uint32_t(m.ids.size()));
+  if (m.ids.size() + id.size() > std::numeric_limits<uint32_t>::max())
+    throw Error("the bus ids take more than 2^32 - 1 characters");
+  m.Append(id);  // first: the new number is hashed through it
   const auto [it, added] = m.set.insert(uint32_t(k));
-  if (!added) m.start.pop_back(), m.ids.resize(m.start.back());
+  if (added) ++m.n;
+  else m.start.pop_back(), m.ids.resize(m.start.back());
   return {*it, added};
 }
 
@@ -127,7 +134,8 @@ void IdIndex::Prefetch(std::string_view id) const {
 void IdIndex::Reserve(size_t n) {
   if (!impl_) impl_ = std::make_unique<Impl>();
   impl_->reserve = n;
-  if (impl_->base < 0 && impl_->size() > 0) impl_->set.reserve(n);
+  if (impl_->base >= 0 || impl_->size() == 0) return;  // the table is built when needed
+  impl_->set.reserve(n);
   impl_->start.reserve(n + 1);
 }
 
@@ -135,6 +143,9 @@ void IdIndex::Clear() { impl_.reset(); }
 
 size_t IdIndex::size() const { return impl_ ? impl_->size() : 0; }
 
-std::string_view IdIndex::Id(size_t k) const { return impl_->Id(uint32_t(k)); }
+std::string IdIndex::Id(size_t k) const {
+  const Impl& m = *impl_;
+  return m.base >= 0 ? std::to_string(m.base + int64_t(k)) : std::string(m.Id(uint32_t(k)));
+}
 
 }  // namespace kron

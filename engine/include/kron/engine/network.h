@@ -44,7 +44,7 @@ class IdIndex {
   void Clear();
   size_t size() const;
   /// The id of index k < size().
-  std::string_view Id(size_t k) const;
+  std::string Id(size_t k) const;
 
  private:
   struct Impl;
