@@ -45,6 +45,7 @@ SparsePattern BuildPattern(int64_t n, const std::vector<int32_t>& rows,
     }
     p.colptr[size_t(j) + 1] = static_cast<int32_t>(p.rowind.size());
   }
+  p.rowind.shrink_to_fit();  // reserved for every contribution; repeats share an entry
   return p;
 }
 
