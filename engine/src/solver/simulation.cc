@@ -235,8 +235,8 @@ struct Event {
   double t;
   const EventSpec* spec;
   // kParam, kUnplug, kReplug: shared by the events of one selector (a load step every
-  // 15 s on a 10⁵-bus feeder held 7·10⁴ indices per event).
-  std::shared_ptr<const std::vector<size_t>> buses;
+  // 15 s on a 10⁵-bus feeder held 7·10⁴ indices per event), 32-bit (as IdIndex numbers them).
+  std::shared_ptr<const std::vector<uint32_t>> buses;
   size_t target = 0;          // kTrip/kReclose: the line; kLinkDown/kLinkUp: the link
   size_t block = 0;           // kLinkDown/kLinkUp: its edge block
 };
@@ -250,7 +250,7 @@ std::vector<Event> ResolveEvents(const Context& context) {
   const Network& net = context.network();
   const assembly::System& sys = context.system();
   std::vector<Event> events;
-  std::map<std::pair<int, std::string>, std::shared_ptr<const std::vector<size_t>>> selected;
+  std::map<std::pair<int, std::string>, std::shared_ptr<const std::vector<uint32_t>>> selected;
   for (const EventSpec& e : context.events()) {
     if (!(e.t >= 0 && e.t <= sc.solver.t_end))
       throw Error(e.where + ": event time " + Num(e.t) + " is outside [0, t_end = " +
@@ -260,8 +260,10 @@ std::vector<Event> ResolveEvents(const Context& context) {
       std::string key = e.select.text + "|" + std::to_string(e.select.count);
       for (const std::string& id : e.select.ids) key += "|" + id;
       auto& buses = selected[{int(e.select.kind), key}];
-      if (!buses)
-        buses = std::make_shared<const std::vector<size_t>>(SelectBuses(net, e.select, e.where));
+      if (!buses) {
+        const std::vector<size_t> chosen = SelectBuses(net, e.select, e.where);
+        buses = std::make_shared<const std::vector<uint32_t>>(chosen.begin(), chosen.end());
+      }
       ev.buses = buses;
     }
     if (e.kind == Kind::kParam) {
@@ -385,7 +387,7 @@ void SyncFrequency(Context& context, size_t bus, double* y, const double* yp) {
 // ω_net its bus had (D_i θ' = P* − P_e + u with P_e = u = 0 at the replug), so that the
 // unit starts at the network's frequency (below nominal, P* starts below 0: an offset of
 // the droop line, not power drawn).
-void SoftStart(Context& context, const std::vector<size_t>& buses, double t, double ramp,
+void SoftStart(Context& context, const std::vector<uint32_t>& buses, double t, double ramp,
                bool sync, const double* yp) {
   assembly::System& sys = context.system();
   struct Ramp {
