@@ -467,12 +467,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
   s.node_layers.erase(std::unique(s.node_layers.begin(), s.node_layers.end()),
                       s.node_layers.end());
 
-  assembly::BusIds ids;
-  size_t id_chars = 0;
-  for (const Bus& b : net.buses) id_chars += b.id.size();
-  ids.Reserve(n_buses, id_chars);
-  for (const Bus& b : net.buses) ids.Add(b.id);
-  system.Finalize(std::move(ids), net.lines.size());
+  system.Finalize(assembly::BusIds(net.buses), net.lines.size());
   s.initial.reset(new Context(study.get(), std::move(state)));
   // DAPI's steady state is unique and shares power only over a connected layer: a layer
   // with a node whose model needs it (kron.roles/1) must be connected.

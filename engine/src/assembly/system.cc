@@ -12,13 +12,6 @@
 
 namespace kron::assembly {
 
-void BusIds::Add(std::string_view id) {
-  if (chars_.size() + id.size() > std::numeric_limits<uint32_t>::max())
-    throw Error("the network's bus ids take more than 2^32 characters");
-  chars_.insert(chars_.end(), id.begin(), id.end());
-  start_.push_back(uint32_t(chars_.size()));
-}
-
 void System::Finalize(BusIds bus_ids, size_t n_lines) {
   // The structure is written here and in WireInputs only, through the writable view
   // (name_w) of each Shared vector; every copy of the System shares it after.
@@ -32,8 +25,8 @@ void System::Finalize(BusIds bus_ids, size_t n_lines) {
   auto& line_instance_w = line_instance_.mut();
   auto& bus_line_start_w = bus_line_start_.mut();
   auto& bus_line_w = bus_line_.mut();
-  bus_ids_ = std::make_shared<const BusIds>(std::move(bus_ids));
-  const BusIds& bus_ids_w = *bus_ids_;
+  bus_ids_ = bus_ids;
+  const BusIds& bus_ids_w = bus_ids_;
   const size_t n_buses = bus_ids_w.size();
   if (n_lines >= size_t(std::numeric_limits<int32_t>::max()))
     throw Error("the network has " + std::to_string(n_lines) + " lines, more than the 2^31 - 1 " +
@@ -128,7 +121,6 @@ void System::Finalize(BusIds bus_ids, size_t n_lines) {
   declared_differential_w = differential_;
   for (NodeBlock& b : nodes_) {
     b.in_service.assign(b.count, 1);
-    b.hold.assign(b.count * b.nv, 0.0);
     b.out.clear();
     std::vector<int>& held_var = b.held_var.mut();
     held_var.resize(b.nv);
@@ -314,7 +306,7 @@ void System::ForNominalChunks(const EdgeBlock& e, std::vector<double>* flow0, F&
 void System::WireInputs(size_t n_buses) {
   auto& bus_node_start_w = bus_node_start_.mut();
   auto& bus_node_w = bus_node_.mut();
-  const BusIds& bus_ids_w = *bus_ids_;
+  const BusIds& bus_ids_w = bus_ids_;
   // The nodes at each bus (one per layer).
   bus_node_start_w.assign(n_buses + 1, 0);
   for (const NodeBlock& b : nodes_)
@@ -595,7 +587,9 @@ void System::SetBusInService(size_t bus, bool on, const double* y) {
     NodeBlock& b = nodes_[bus_node_[q].first];
     const size_t k = bus_node_[q].second;
     b.in_service[k] = on;
-    if (!on) std::copy_n(y + b.var0 + k * b.nv, b.nv, b.hold.begin() + long(k * b.nv));
+    if (on) continue;
+    if (b.hold.empty()) b.hold.assign(b.count * b.nv, 0.0);
+    std::copy_n(y + b.var0 + k * b.nv, b.nv, b.hold.begin() + long(k * b.nv));
   }
   UpdateService();
 }
@@ -814,7 +808,7 @@ void System::LineFlows(const double* y, double* flow) {
 
 void System::BusInjections(const double* y, double* p_e) {
   EnsureScratch();
-  std::fill(p_e, p_e + bus_ids_->size(), 0.0);
+  std::fill(p_e, p_e + bus_ids_.size(), 0.0);
   for (EdgeBlock& e : edges_) {
     if (e.layer != "electrical") continue;
     const size_t w = 2 * e.nq;
@@ -895,7 +889,7 @@ std::string System::VariableName(size_t g) const {
   const NodeBlock& b = nodes_[var_block_[g]];
   const size_t local = (g - b.var0) % b.nv;
   return std::string(b.layout.vars[local].name) + " of " + b.model->id + " at bus " +
-         (*bus_ids_)[size_t(var_bus_[g])];
+         bus_ids_[size_t(var_bus_[g])];
 }
 
 }  // namespace kron::assembly

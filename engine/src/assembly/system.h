@@ -53,6 +53,7 @@
 #include <vector>
 
 #include "finite_difference.h"
+#include "kron/engine/network.h"
 #include "channel.h"
 #include "kron/abi/kron_plugin.h"
 #include "kron/engine/scenario.h"
@@ -91,20 +92,17 @@ class Shared {
   std::shared_ptr<std::vector<T>> v_;
 };
 
-/// The buses' ids, for the system's messages, packed: bus b's is chars[start[b],
-/// start[b + 1]) (about 10 bytes per bus where strings take 32).
+/// The buses' ids, for the system's messages: a view of the network's buses, which the
+/// study holds as long as any of its systems lives.
 class BusIds {
  public:
-  void Reserve(size_t buses, size_t chars) { start_.reserve(buses + 1), chars_.reserve(chars); }
-  void Add(std::string_view id);  ///< the next bus's
-  size_t size() const { return start_.size() - 1; }
-  std::string operator[](size_t b) const {
-    return {chars_.data() + start_[b], size_t(start_[b + 1] - start_[b])};
-  }
+  BusIds() = default;
+  explicit BusIds(const std::vector<Bus>& buses) : buses_(&buses) {}
+  size_t size() const { return buses_ ? buses_->size() : 0; }
+  const std::string& operator[](size_t b) const { return (*buses_)[b].id; }
 
  private:
-  std::vector<char> chars_;
-  std::vector<uint32_t> start_{0};
+  const std::vector<Bus>* buses_ = nullptr;
 };
 
 /// All instances of one node model type.
@@ -127,7 +125,7 @@ struct NodeBlock {
   std::vector<double> d_in;         // count × nv × ni, Jacobian scratch
   size_t contrib0 = 0;              // first contribution: count × nv × nv local, then inputs
   std::vector<uint8_t> in_service;  // per instance
-  std::vector<double> hold;         // count × nv: the values held while out of service
+  std::vector<double> hold;  // count × nv: the values held while out of service (from the first)
   Shared<int> held_var;     // per row: the variable it holds out of service, −1: flows only
   std::vector<size_t> out;  // instances out of service
   std::string where;        // the scenario block that placed it, for messages
@@ -367,7 +365,7 @@ class System {
   size_t alias_contrib0_ = 0;  // 2 per alias, in its flow row: (alias) 1, (owner) −1
   Shared<int32_t> line_block_, line_instance_;    // edge block and instance of each line
   Shared<uint32_t> bus_line_start_, bus_line_;    // lines at each bus (CSR)
-  std::shared_ptr<const BusIds> bus_ids_ = std::make_shared<const BusIds>();
+  BusIds bus_ids_;
   FiniteDifferenceScratch fd_;
   Schedule schedule_;
   Channels channels_;
