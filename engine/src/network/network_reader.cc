@@ -428,7 +428,8 @@ void Walk(simdjson::ondemand::value v, NetworkEvents& e) {
 
 // A file's bytes, mapped (the page cache's pages, neither copied nor zeroed) when the
 // last page leaves simdjson the padding it reads past the end, else copied into a padded
-// buffer.
+// buffer. The mapping is populated at once: one fault per page of a 168 MB file cost
+// 7 % of its first read.
 class FileText {
  public:
   explicit FileText(const std::string& path) {
@@ -443,7 +444,7 @@ class FileText {
     const size_t page = size_t(::sysconf(_SC_PAGESIZE));
     const size_t mapped = (size_ + page - 1) / page * page;
     if (size_ > 0 && mapped - size_ >= simdjson::SIMDJSON_PADDING) {
-      void* p = ::mmap(nullptr, mapped, PROT_READ, MAP_PRIVATE, fd, 0);
+      void* p = ::mmap(nullptr, mapped, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
       if (p != MAP_FAILED) map_ = p, mapped_ = mapped;
     }
     if (!map_) {
