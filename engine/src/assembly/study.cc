@@ -89,7 +89,10 @@ void Validate(const kron_model& m, const std::vector<double>& params, size_t cou
 // (instance-major) permuted into that order. Distinct keys of a range not much wider
 // than the count (a node block's buses: one device of a model per bus) are placed by
 // one pass through a table, the only order there is; others (lines from one bus share
-// their key) sorted as before, ties as std::sort leaves them.
+// their key) sorted as before, ties as std::sort leaves them. They are sorted as packed
+// (key, instance) pairs compared by key alone: std::sort moves what it sorts by the
+// outcomes of its comparisons only, so the order, ties included, is the one of sorting
+// the instances by key(instance), without a key gathered at every comparison.
 template <class Key>
 std::vector<size_t> SortedOrder(size_t count, const Key& key) {
   std::vector<size_t> order(count);
@@ -110,8 +113,12 @@ std::vector<size_t> SortedOrder(size_t count, const Key& key) {
       return order;
     }
   }
-  for (size_t k = 0; k < count; ++k) order[k] = k;
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
+  if (count > UINT32_MAX || max_key > UINT32_MAX)
+    throw Error("more than 2^32 - 1 instances of one model to lay out");
+  std::vector<uint64_t> keyed(count);  // key in the high half, instance in the low
+  for (size_t k = 0; k < count; ++k) keyed[k] = uint64_t(key(k)) << 32 | k;
+  std::sort(keyed.begin(), keyed.end(), [](uint64_t a, uint64_t b) { return a >> 32 < b >> 32; });
+  for (size_t k = 0; k < count; ++k) order[k] = size_t(keyed[k] & UINT32_MAX);
   return order;
 }
 
