@@ -407,13 +407,15 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
     blk.bus = std::vector<uint32_t>(chosen[i].begin(), chosen[i].end());
     blk.params.resize(blk.count * blk.np);
     std::vector<io::RuleValue> rules;
-    std::vector<std::string> ids;
-    for (size_t b : blk.bus) ids.push_back(net.buses[b].id);
+    std::vector<std::string> ids;  // the block's buses, listed for a rule given as a table
     std::vector<long> rule_of(blk.np, -1);
     for (uint32_t p = 0; p < m.n_params; ++p) {
       if (const ParamRule* r = FindRule(nb.params, m.params[p].name)) {
         rule_of[p] = static_cast<long>(rules.size());
-        rules.emplace_back(*r).RequireWithin(ids, "the block");
+        const io::RuleValue& rule = rules.emplace_back(*r);
+        if (rule.table() && ids.empty())
+          for (size_t b : blk.bus) ids.push_back(net.buses[b].id);
+        rule.RequireWithin(ids, "the block");
       } else if (m.params[p].flags & KRON_PARAM_REQUIRED) {
         throw Error(nb.where + ": " + nb.model + " needs parameter '" + m.params[p].name + "' (" +
                     m.params[p].unit + ", " + m.params[p].doc + ")");

@@ -34,6 +34,8 @@ class RuleValue {
   /// the table has no entry for `id`.
   double At(const std::string& id,
             const std::function<bool(const std::string&, double*)>& lookup) const;
+  /// Whether the rule is a table of values per bus (not an expression).
+  bool table() const { return !expression_; }
   /// Throws Error when the table names a bus outside `ids` (the buses it applies to).
   void RequireWithin(const std::vector<std::string>& ids, const std::string& what) const;
 
