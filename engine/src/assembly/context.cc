@@ -105,7 +105,7 @@ size_t Context::AdjustNodeParam(size_t bus, const std::string& name, bool scale,
     assembly::NodeBlock& b = state_->system.nodes()[bi];
     const long p = assembly::ParamIndex(*b.model, name);
     if (p < 0 || (!model.empty() && model != b.model->id)) continue;
-    double& v = b.params[k * b.np + size_t(p)];
+    double& v = b.params.mut()[k * b.np + size_t(p)];
     const double next = scale ? v * value : value;
     assembly::CheckParam(b.model->params[p], next, [&] { return where; });
     v = next;
@@ -143,7 +143,7 @@ void Context::SetBusRole(size_t bus, Role role, double value, const std::string&
   for (const auto& [bi, k] : study_->impl_->Devices(bus, layer)) {
     assembly::NodeBlock& b = state_->system.nodes()[bi];
     if (const long p = b.role_param[size_t(role)]; p >= 0)
-      params.emplace_back(&b.params[k * b.np + size_t(p)], &b.model->params[p]);
+      params.emplace_back(&b.params.mut()[k * b.np + size_t(p)], &b.model->params[p]);
   }
   std::vector<double> next;
   for (const auto& [v, spec] : params) {

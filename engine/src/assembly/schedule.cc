@@ -9,7 +9,7 @@ namespace kron::assembly {
 
 double& Schedule::Value(std::vector<NodeBlock>& nodes, const Target& t) {
   NodeBlock& b = nodes[t.block];
-  if (!t.input) return b.params[t.index];
+  if (!t.input) return b.params.mut()[t.index];
   if (b.input_scale.empty()) b.input_scale.assign(b.count * b.ni, 1.0);
   return b.input_scale[t.index];
 }

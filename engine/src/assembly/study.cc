@@ -405,7 +405,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
     blk.np = m.n_params;
     blk.count = chosen[i].size();
     blk.bus = std::vector<uint32_t>(chosen[i].begin(), chosen[i].end());
-    blk.params.resize(blk.count * blk.np);
+    std::vector<double> params(blk.count * blk.np);  // in file order
     std::vector<io::RuleValue> rules;
     std::vector<std::string> ids;  // the block's buses, listed for a rule given as a table
     std::vector<long> rule_of(blk.np, -1);
@@ -431,10 +431,10 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
             rule_of[p] >= 0 ? rules[rule_of[p]].At(bus->id, lookup) : m.params[p].default_value;
         CheckParam(m.params[p], v,
                    [&] { return nb.where + ": bus " + bus->id + " (" + nb.model + ")"; });
-        blk.params[k * blk.np + p] = v;
+        params[k * blk.np + p] = v;
       }
     }
-    Validate(m, blk.params, blk.count,
+    Validate(m, params, blk.count,
              [&](size_t k) { return nb.where + ": bus " + net.buses[blk.bus[k]].id; });
     // Checked in file order (so the first bad bus reported is the first in the file);
     // laid out in depth-first order: neighbours in the feeder are neighbours in memory.
@@ -443,7 +443,7 @@ std::unique_ptr<Study> Study::BindNetwork(Network network, const Scenario& sc,
     std::vector<uint32_t> buses(blk.count);
     for (size_t k = 0; k < blk.count; ++k) buses[k] = blk.bus[order[k]];
     blk.bus = std::move(buses);
-    blk.params = Permuted(blk.params, blk.np, order);
+    blk.params = Permuted(params, blk.np, order);
     blk.layer = nb.layer;
     blk.where = nb.where;
     const plugins::ModelRoles roles = plugins::RolesOf(m);

@@ -111,8 +111,10 @@ struct NodeBlock {
   std::string layer;
   kron_layout layout{};
   size_t nv = 0, ni = 0, np = 0, count = 0;
-  Shared<uint32_t> bus;        // bus of each instance (fewer than 2³² buses: IdIndex)
-  std::vector<double> params;  // count × np
+  Shared<uint32_t> bus;  // bus of each instance (fewer than 2³² buses: IdIndex)
+  // count × np; a context copies them when it first changes one (an event, a profile, a
+  // sweep's case), so that the blocks it never changes stay the study's.
+  Shared<double> params;
   size_t var0 = 0;             // first global variable
   Shared<int32_t> input_src;   // count × ni: global variable, or -1 if unconnected
   Shared<uint8_t> input_dot;   // count × ni: 1 when the input is that variable's y'

@@ -310,8 +310,11 @@ LoadingMargin SteadySolver::Margin() {
   for (assembly::NodeBlock& b : context.system().nodes()) {
     const long p = b.role_param[size_t(Role::kPowerSetpoint)];
     if (b.layer != "electrical" || p < 0) continue;
-    for (size_t k = 0; k < b.count; ++k)
-      if (double& v = b.params[k * b.np + size_t(p)]; v < 0) loads.emplace_back(&v, v);
+    for (size_t k = 0; k < b.count; ++k) {
+      if (b.params[k * b.np + size_t(p)] >= 0) continue;
+      double& v = b.params.mut()[k * b.np + size_t(p)];  // the context's own from now on
+      loads.emplace_back(&v, v);
+    }
   }
   if (loads.empty())
     throw Error(context.scenario().path + ": no load (no device with a power setpoint < 0) to scale");

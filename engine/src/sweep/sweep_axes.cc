@@ -295,7 +295,7 @@ void ResolvedAxis::Apply(size_t k, Context* context, double* last_event) const {
             const double next = axis_.scale ? blk.params[p] * v : v;
             assembly::CheckParam(blk.model->params[p % blk.np], next,
                                  [&] { return axis_.where + ": bus " + net.buses[b].id; });
-            blk.params[p] = next, ++set;
+            blk.params.mut()[p] = next, ++set;
           }
       }
       if (set == 0)
@@ -308,7 +308,8 @@ void ResolvedAxis::Apply(size_t k, Context* context, double* last_event) const {
       for (assembly::NodeBlock& b : sys.nodes()) {
         if (!IsLoad(b)) continue;
         const size_t p = size_t(b.role_param[size_t(Role::kPowerSetpoint)]);
-        for (size_t i = 0; i < b.count; ++i) b.params[i * b.np + p] *= scale;
+        std::vector<double>& params = b.params.mut();
+        for (size_t i = 0; i < b.count; ++i) params[i * b.np + p] *= scale;
       }
       break;
     }
