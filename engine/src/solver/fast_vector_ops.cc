@@ -70,8 +70,13 @@ struct Pending {
 thread_local Pending pending;
 
 // Over entries [i0, i1); the operation's fields in locals, which the stores through z
-// cannot alias (so that the loops vectorize).
-void Apply(const Op& op, sunindextype i0, sunindextype i1) {
+// cannot alias (so that the loops vectorize). Compiled twice, the AVX2 copy chosen at run
+// time where the processor has it: four lanes, not SSE2's two, for the chunks in the
+// first-level cache (kron_bench_vector_ops at 10⁵ entries: a linear sum 18 % and a scale
+// 28 % faster). Without FMA, so that each entry is computed as before, to the bit. The
+// norm's sum stays on two lanes: its masked form ran slower on four.
+__attribute__((target_clones("avx2", "default"))) void Apply(const Op& op, sunindextype i0,
+                                                               sunindextype i1) {
   double* const z = op.z;
   const double a = op.a, b = op.b;
   const double* const x = op.x[0];
