@@ -35,10 +35,11 @@ void CheckNetwork(Network& net) {
     if (!(v > 0) || !std::isfinite(v))
       throw Error(src + ": " + key + " must be a finite number > 0, got " + io::Num(v));
   // A reader's index is kept when it is the index of these ids, bus k's id its k-th
-  // (one pass over both in order, no lookups); otherwise it is built here.
+  // (one pass over both in order: each found at its own index first, or from its number);
+  // otherwise it is built here.
   bool indexed = net.bus_index.size() == net.buses.size();
   for (size_t i = 0; indexed && i < net.buses.size(); ++i)
-    indexed = net.bus_index.Id(i) == net.buses[i].id;
+    indexed = net.bus_index.Find(net.buses[i].id, i) == i;
   if (!indexed) {
     net.bus_index.Clear();
     net.bus_index.Reserve(net.buses.size());
