@@ -504,7 +504,8 @@ int System::EvaluateEdges(EdgeBlock& e, double t, const double* y, bool jacobian
     std::vector<double> d(jacobian ? e.count * w * w : 0);
     if (int rc = EvaluateViews(e, t, y, jacobian ? d.data() : nullptr)) return rc;
     double* values = jacobian ? d.data() : e.flows.data();
-    for (size_t k : e.out) std::fill_n(values + k * (jacobian ? w * w : w), jacobian ? w * w : w, 0.0);
+    const size_t per = jacobian ? w * w : w;  // values per instance
+    for (size_t k : e.out) std::fill_n(values + k * per, per, 0.0);
     sink(size_t(0), e.count, values);
     return 0;
   }

@@ -52,10 +52,10 @@
 #include <utility>
 #include <vector>
 
-#include "finite_difference.h"
-#include "kron/engine/network.h"
 #include "channel.h"
+#include "finite_difference.h"
 #include "kron/abi/kron_plugin.h"
+#include "kron/engine/network.h"
 #include "kron/engine/scenario.h"
 #include "schedule.h"
 
@@ -115,10 +115,10 @@ struct NodeBlock {
   // count × np; a context copies them when it first changes one (an event, a profile, a
   // sweep's case), so that the blocks it never changes stay the study's.
   Shared<double> params;
-  size_t var0 = 0;             // first global variable
-  Shared<int32_t> input_src;   // count × ni: global variable, or -1 if unconnected
-  Shared<uint8_t> input_dot;   // count × ni: 1 when the input is that variable's y'
-  Shared<double> input_gain;   // count × ni: the output's constant gain
+  size_t var0 = 0;            // first global variable
+  Shared<int32_t> input_src;  // count × ni: global variable, or -1 if unconnected
+  Shared<uint8_t> input_dot;  // count × ni: 1 when the input is that variable's y'
+  Shared<double> input_gain;  // count × ni: the output's constant gain
   // count × ni: the output's parameter factor, as (node block, index into its params);
   // block −1: none. Indices, not pointers, so that a copy of the System is self-contained.
   Shared<std::pair<long, size_t>> input_gain_param;
@@ -346,7 +346,7 @@ class System {
   // the SIMD lanes, so that the last chunk's tail is the whole block's).
   static constexpr size_t kChunk = 2048;
   std::vector<double> chunk_pots_, chunk_flows_;
-  std::vector<double> chunk_dy_, chunk_dyp_;  // a chunk's Jacobian contributions
+  std::vector<double> chunk_dy_, chunk_dyp_;    // a chunk's Jacobian contributions
   std::vector<double> chunk_flow0_, chunk_d0_;  // the DC network's, while it is evaluated
   std::string failure_;
   std::vector<NodeBlock> nodes_;

@@ -122,8 +122,10 @@ std::pair<size_t, bool> IdIndex::Insert(std::string_view id) {
     throw Error("the bus ids take more than 2^32 - 1 characters");
   m.Append(id);  // first: the new number is hashed through it
   const auto [it, added] = m.set.insert(uint32_t(k));
-  if (added) ++m.n;
-  else m.start.pop_back(), m.ids.resize(m.start.back());
+  if (added)
+    ++m.n;
+  else
+    m.start.pop_back(), m.ids.resize(m.start.back());
   return {*it, added};
 }
 

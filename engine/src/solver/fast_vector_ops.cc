@@ -76,7 +76,7 @@ thread_local Pending pending;
 // 28 % faster). Without FMA, so that each entry is computed as before, to the bit. The
 // norm's sum stays on two lanes: its masked form ran slower on four.
 __attribute__((target_clones("avx2", "default"))) void Apply(const Op& op, sunindextype i0,
-                                                               sunindextype i1) {
+                                                             sunindextype i1) {
   double* const z = op.z;
   const double a = op.a, b = op.b;
   const double* const x = op.x[0];
