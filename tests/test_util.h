@@ -4,6 +4,7 @@
 #define KRON_TESTS_TEST_UTIL_H_
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -24,8 +25,10 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    // The process id too: two test runs at once (two builds' suites) share no folder.
     path_ = std::filesystem::temp_directory_path() /
-            ("kron_test_" + std::string(info->test_suite_name()) + "_" + info->name());
+            ("kron_test_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+             std::to_string(::getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
