@@ -68,9 +68,11 @@ add_executable(kron_tests
   sweep_test.cc
   tree_elimination_test.cc
   static_pivot_lu_test.cc
+  fast_vector_ops_test.cc
   elimination_trajectory_test.cc)
 target_include_directories(kron_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_SOURCE_DIR}/plugins)
-target_link_libraries(kron_tests PRIVATE kron::engine GTest::gtest_main Eigen3::Eigen)
+target_link_libraries(kron_tests PRIVATE kron::engine GTest::gtest_main Eigen3::Eigen
+  ${SUNDIALS_nvecserial} ${SUNDIALS_ida})
 target_compile_definitions(kron_tests PRIVATE
   KRON_TEST_PLUGIN_DIR="${KRON_PLUGIN_OUTPUT_DIR}"
   KRON_TEST_BAD_PLUGIN_DIR="${KRON_BAD_PLUGIN_DIR}"

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
+#include <vector>
 
 namespace kron::solver {
 namespace {
@@ -37,15 +38,24 @@ struct SquareSum {
   const double* x = nullptr;
   const double* w = nullptr;
   const double* m = nullptr;
+  const uint8_t* on = nullptr;  // m_i > 0, where the mask is held compact
   double s[4] = {0, 0, 0, 0};
   // Over entries [i0, i1), i0 a multiple of 4; in locals, as Apply's loops.
   void Add(sunindextype i0, sunindextype i1) {
+    if (on != nullptr)
+      AddMasked(i0, i1, [on = on](sunindextype k) { return on[k] != 0; });
+    else if (m != nullptr)
+      AddMasked(i0, i1, [m = m](sunindextype k) { return m[k] > 0; });
+    else
+      AddMasked(i0, i1, [](sunindextype) { return true; });
+  }
+  template <class In>
+  void AddMasked(sunindextype i0, sunindextype i1, In in) {
     const double* const xv = x;
     const double* const wv = w;
-    const double* const mv = m;
     auto term = [&](sunindextype k) {
       const double p = xv[k] * wv[k];
-      return (mv == nullptr || mv[k] > 0) ? p * p : 0.0;
+      return in(k) ? p * p : 0.0;
     };
     double s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3];
     sunindextype i = i0;
@@ -118,7 +128,23 @@ void Run(SquareSum* sum) {
   }
 }
 
+// A norm's mask (IDA's id vector: 1 for a differential variable, 0 for an algebraic one)
+// held as a byte per entry, m_i > 0, so that the masked norms of every step read an
+// eighth of what they would. Kept while nothing can have written the mask: an operation
+// here with it as its result, its values handed out, or any operation of the serial
+// vector's that writes, forgets it.
+struct CompactMask {
+  const double* m = nullptr;
+  std::vector<uint8_t> on;
+  void Forget() { m = nullptr, on = {}; }
+  void ForgetIf(N_Vector v) {
+    if (m != nullptr && v != nullptr && NV_DATA_S(v) == m) Forget();
+  }
+};
+thread_local CompactMask compact_mask;
+
 void Enqueue(sunindextype n, const Op& op) {
+  if (op.z == compact_mask.m) compact_mask.Forget();
   Pending& p = pending;
   if (p.count > 0 && (p.n != n || p.count == kMaxPending)) Run(nullptr);
   p.n = n;
@@ -177,6 +203,16 @@ double WeightedSquareSum(N_Vector xv, N_Vector wv, N_Vector maskv) {
   sum.x = Data(xv), sum.w = Data(wv), sum.m = maskv ? Data(maskv) : nullptr;
   const sunindextype n = NV_LENGTH_S(xv);
   if (pending.count > 0 && pending.n != n) Run(nullptr);
+  if (sum.m != nullptr) {
+    CompactMask& c = compact_mask;
+    if (c.m != sum.m || c.on.size() != size_t(n)) {
+      Run(nullptr);  // the mask as the pending operations leave it
+      c.m = sum.m;
+      c.on.resize(size_t(n));
+      for (sunindextype i = 0; i < n; ++i) c.on[size_t(i)] = sum.m[i] > 0;
+    }
+    sum.on = c.on.data();
+  }
   pending.n = n;
   Run(&sum);
   return sum.Total();
@@ -207,25 +243,62 @@ const _generic_N_Vector_Ops& SerialOps(SUNContext ctx) {
 // table.
 std::atomic<const _generic_N_Vector_Ops*> serial_ops{nullptr};
 
-template <auto Field, class F>
+// What a serial operation may do to the compact mask: forget it unless it only reads
+// (the norms and reductions), or unless the one vector it hands out or frees is another.
+enum class Touches { kAny, kNothing, kItsVector };
+
+template <Touches T, class... A>
+void ForgetMaskFor(A... a) {
+  if constexpr (T == Touches::kItsVector) {
+    (compact_mask.ForgetIf(a), ...);
+  } else if constexpr (T == Touches::kAny) {
+    compact_mask.Forget();
+  }
+}
+
+template <auto Field, Touches T, class F>
 struct AfterPending;
-template <auto Field, class R, class... A>
-struct AfterPending<Field, R (*)(A...)> {
+template <auto Field, Touches T, class R, class... A>
+struct AfterPending<Field, T, R (*)(A...)> {
   static R Call(A... a) {
     FlushVectorOps();
+    ForgetMaskFor<T>(a...);
     return (serial_ops.load(std::memory_order_acquire)->*Field)(a...);
   }
 };
-template <auto Field>
+template <auto Field, Touches T = Touches::kAny>
 void RunAfterPending(N_Vector_Ops ops) {
   using F = std::remove_reference_t<decltype(ops->*Field)>;
-  if (ops->*Field != nullptr) ops->*Field = &AfterPending<Field, F>::Call;
+  if (ops->*Field != nullptr) ops->*Field = &AfterPending<Field, T, F>::Call;
 }
 
 }  // namespace
 
 void FlushVectorOps() {
   if (pending.count > 0) Run(nullptr);
+}
+
+void CopyVector(N_Vector from, N_Vector to) {
+  double* const z = Data(to);
+  if (Data(from) == z) return;
+  // Pending results in `to` that no later pending operation reads are dropped: they are
+  // overwritten unseen (IDA zeroes its linear solver's x before every solve).
+  Pending& p = pending;
+  bool read_after = false;
+  int kept = p.count;
+  for (int k = p.count - 1; k >= 0; --k) {
+    const Op& op = p.ops[k];
+    const int xs = std::max(op.terms, 1);
+    const bool reads = op.y == z || std::find(op.x, op.x + xs, z) != op.x + xs;
+    if (op.z == z && !read_after) {
+      std::copy(p.ops + k + 1, p.ops + kept, p.ops + k);
+      --kept;
+      continue;
+    }
+    read_after = read_after || reads;
+  }
+  p.count = kept;
+  Scale(1.0, from, to);
 }
 
 void UseFastVectorOps(N_Vector v) {
@@ -235,46 +308,46 @@ void UseFastVectorOps(N_Vector v) {
   N_Vector_Ops ops = v->ops;
   *ops = serial;
   // Those that read or write the values, or hand them out, or free them.
-  RunAfterPending<&O::nvdestroy>(ops);
-  RunAfterPending<&O::nvgetarraypointer>(ops);
-  RunAfterPending<&O::nvgetdevicearraypointer>(ops);
+  RunAfterPending<&O::nvdestroy, Touches::kItsVector>(ops);
+  RunAfterPending<&O::nvgetarraypointer, Touches::kItsVector>(ops);
+  RunAfterPending<&O::nvgetdevicearraypointer, Touches::kItsVector>(ops);
   RunAfterPending<&O::nvsetarraypointer>(ops);
   RunAfterPending<&O::nvprod>(ops);
   RunAfterPending<&O::nvdiv>(ops);
   RunAfterPending<&O::nvabs>(ops);
   RunAfterPending<&O::nvinv>(ops);
   RunAfterPending<&O::nvaddconst>(ops);
-  RunAfterPending<&O::nvdotprod>(ops);
-  RunAfterPending<&O::nvmaxnorm>(ops);
-  RunAfterPending<&O::nvmin>(ops);
-  RunAfterPending<&O::nvwl2norm>(ops);
-  RunAfterPending<&O::nvl1norm>(ops);
+  RunAfterPending<&O::nvdotprod, Touches::kNothing>(ops);
+  RunAfterPending<&O::nvmaxnorm, Touches::kNothing>(ops);
+  RunAfterPending<&O::nvmin, Touches::kNothing>(ops);
+  RunAfterPending<&O::nvwl2norm, Touches::kNothing>(ops);
+  RunAfterPending<&O::nvl1norm, Touches::kNothing>(ops);
   RunAfterPending<&O::nvcompare>(ops);
   RunAfterPending<&O::nvinvtest>(ops);
   RunAfterPending<&O::nvconstrmask>(ops);
-  RunAfterPending<&O::nvminquotient>(ops);
+  RunAfterPending<&O::nvminquotient, Touches::kNothing>(ops);
   RunAfterPending<&O::nvscaleaddmulti>(ops);
-  RunAfterPending<&O::nvdotprodmulti>(ops);
+  RunAfterPending<&O::nvdotprodmulti, Touches::kNothing>(ops);
   RunAfterPending<&O::nvscalevectorarray>(ops);
   RunAfterPending<&O::nvconstvectorarray>(ops);
-  RunAfterPending<&O::nvwrmsnormvectorarray>(ops);
-  RunAfterPending<&O::nvwrmsnormmaskvectorarray>(ops);
+  RunAfterPending<&O::nvwrmsnormvectorarray, Touches::kNothing>(ops);
+  RunAfterPending<&O::nvwrmsnormmaskvectorarray, Touches::kNothing>(ops);
   RunAfterPending<&O::nvscaleaddmultivectorarray>(ops);
   RunAfterPending<&O::nvlinearcombinationvectorarray>(ops);
-  RunAfterPending<&O::nvdotprodlocal>(ops);
-  RunAfterPending<&O::nvmaxnormlocal>(ops);
-  RunAfterPending<&O::nvminlocal>(ops);
-  RunAfterPending<&O::nvl1normlocal>(ops);
+  RunAfterPending<&O::nvdotprodlocal, Touches::kNothing>(ops);
+  RunAfterPending<&O::nvmaxnormlocal, Touches::kNothing>(ops);
+  RunAfterPending<&O::nvminlocal, Touches::kNothing>(ops);
+  RunAfterPending<&O::nvl1normlocal, Touches::kNothing>(ops);
   RunAfterPending<&O::nvinvtestlocal>(ops);
   RunAfterPending<&O::nvconstrmasklocal>(ops);
-  RunAfterPending<&O::nvminquotientlocal>(ops);
-  RunAfterPending<&O::nvdotprodmultilocal>(ops);
-  RunAfterPending<&O::nvdotprodmultiallreduce>(ops);
-  RunAfterPending<&O::nvbufsize>(ops);
-  RunAfterPending<&O::nvbufpack>(ops);
+  RunAfterPending<&O::nvminquotientlocal, Touches::kNothing>(ops);
+  RunAfterPending<&O::nvdotprodmultilocal, Touches::kNothing>(ops);
+  RunAfterPending<&O::nvdotprodmultiallreduce, Touches::kNothing>(ops);
+  RunAfterPending<&O::nvbufsize, Touches::kNothing>(ops);
+  RunAfterPending<&O::nvbufpack, Touches::kNothing>(ops);
   RunAfterPending<&O::nvbufunpack>(ops);
-  RunAfterPending<&O::nvprint>(ops);
-  RunAfterPending<&O::nvprintfile>(ops);
+  RunAfterPending<&O::nvprint, Touches::kNothing>(ops);
+  RunAfterPending<&O::nvprintfile, Touches::kNothing>(ops);
   // Those that wait.
   ops->nvlinearsum = &LinearSum;
   ops->nvscale = &Scale;

@@ -16,9 +16,14 @@
 // its order are the fallback's: the results are the same to the bit (the norms, in four
 // partial sums instead of one chain, differ in the last bits) and deterministic.
 //
+// A masked norm's mask (IDA's id vector, read by four norms a step) is held as a byte per
+// entry from one norm to the next, while nothing here writes it and its values are not
+// asked for: the masked norms read an eighth of it.
+//
 // Whoever reads or writes a vector's values by a pointer held from before must call
 // FlushVectorOps() after each IDA call first: the simulation does so in its checks of
-// IDA's return flags, and IDA's callbacks ask for the values (N_VGetArrayPointer).
+// IDA's return flags, and IDA's callbacks ask for the values (N_VGetArrayPointer). A mask
+// is written only through a pointer asked for anew.
 #ifndef KRON_ENGINE_SRC_SOLVER_FAST_VECTOR_OPS_H_
 #define KRON_ENGINE_SRC_SOLVER_FAST_VECTOR_OPS_H_
 
@@ -31,6 +36,11 @@ void UseFastVectorOps(N_Vector v);
 
 /// Carry out the operations this thread's vectors have waiting.
 void FlushVectorOps();
+
+/// to ← from, waiting with the others. Operations waiting to write `to` whose results
+/// nothing reads before are dropped (a linear solver's x, which IDA zeroes before each
+/// solve, copied from b).
+void CopyVector(N_Vector from, N_Vector to);
 
 }  // namespace kron::solver
 

@@ -2,8 +2,9 @@
 
 #include <nvector/nvector_serial.h>
 
-#include <cstring>
 #include <vector>
+
+#include "fast_vector_ops.h"
 
 namespace kron::solver {
 namespace {
@@ -17,11 +18,11 @@ int Setup(SUNLinearSolver s, SUNMatrix a) {
   return Lu(s)->Factor(NewtonMatrixValues(a)) ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
 }
 
+// x = b, in the pass of IDA's own operations on b (its copy and sign), then solved in place.
 int Solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
-  const sunindextype n = N_VGetLength(b);
-  double* xd = N_VGetArrayPointer(x);
-  std::memcpy(xd, N_VGetArrayPointer(b), sizeof(double) * size_t(n));
-  Lu(s)->Solve(xd);
+  CopyVector(b, x);
+  FlushVectorOps();
+  Lu(s)->Solve(N_VGetArrayPointer(x));
   return SUNLS_SUCCESS;
 }
 

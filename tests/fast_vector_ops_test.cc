@@ -1,0 +1,119 @@
+// The waiting vector operations (engine/src/solver/fast_vector_ops.cc) against SUNDIALS'
+// serial ones: a run of them as IDA issues them, to the bit; a masked norm whose mask is
+// changed between norms in each way a mask can be written (the compact copy of the mask
+// must follow it); a copy that drops the pending writes to its target that nothing reads,
+// and keeps those read.
+#include "solver/fast_vector_ops.h"
+
+#include <gtest/gtest.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace kron {
+namespace {
+
+// Not a multiple of the chunk (512) nor of the norm's four partial sums.
+constexpr sunindextype kN = 1283;
+
+class FastVectorOps : public ::testing::Test {
+ protected:
+  void SetUp() override { ASSERT_EQ(SUNContext_Create(nullptr, &ctx_), 0); }
+  void TearDown() override {
+    solver::FlushVectorOps();
+    for (N_Vector v : made_) N_VDestroy(v);
+    SUNContext_Free(&ctx_);
+  }
+  // A vector of random values in [-1, 1], with kron's operations or SUNDIALS' own.
+  N_Vector Vector(bool fast, unsigned seed) {
+    N_Vector v = N_VNew_Serial(kN, ctx_);
+    if (fast) solver::UseFastVectorOps(v);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    double* d = N_VGetArrayPointer(v);
+    for (sunindextype i = 0; i < kN; ++i) d[i] = u(rng);
+    made_.push_back(v);
+    return v;
+  }
+  static std::vector<double> Values(N_Vector v) {
+    const double* d = N_VGetArrayPointer(v);
+    return {d, d + kN};
+  }
+  // The masked weighted RMS norm, summed in long double.
+  static double MaskedNorm(N_Vector x, N_Vector w, N_Vector m) {
+    const double *xd = N_VGetArrayPointer(x), *wd = N_VGetArrayPointer(w),
+                 *md = N_VGetArrayPointer(m);
+    long double s = 0;
+    for (sunindextype i = 0; i < kN; ++i)
+      if (md[i] > 0) s += (long double)(xd[i] * wd[i]) * (xd[i] * wd[i]);
+    return double(std::sqrt(s / kN));
+  }
+
+  SUNContext ctx_ = nullptr;
+  std::vector<N_Vector> made_;
+};
+
+TEST_F(FastVectorOps, ARunOfOperationsGivesSundialsResultsToTheBit) {
+  // IDA's step: the history update, a predictor of six terms, a zero correction, the
+  // iterate, then the values asked for.
+  N_Vector fast[8], ref[8];
+  for (int k = 0; k < 8; ++k) fast[k] = Vector(true, 7 + k), ref[k] = Vector(false, 7 + k);
+  for (N_Vector* v : {fast, ref}) {
+    N_VLinearSumVectorArray(3, 1.0, v, 1.0, v + 1, v + 1);
+    double c[6] = {1.0, 0.7, -0.3, 0.2, 1.0 / 3.0, -0.05};
+    N_VLinearCombination(6, c, v, v[6]);
+    N_VConst(0.0, v[7]);
+    N_VLinearSum(1.0, v[6], 1.0, v[7], v[0]);
+    N_VLinearSum(1.0, v[6], 2.5, v[7], v[5]);
+    N_VScale(-0.75, v[5], v[4]);
+  }
+  for (int k = 0; k < 8; ++k) EXPECT_EQ(Values(fast[k]), Values(ref[k])) << "vector " << k;
+}
+
+TEST_F(FastVectorOps, AMaskedNormFollowsEveryChangeOfItsMask) {
+  N_Vector x = Vector(true, 1), w = Vector(true, 2), m = Vector(true, 3), other = Vector(true, 4);
+  auto norm = [&] { return N_VWrmsNormMask(x, w, m); };
+  auto expect = [&](const char* after) {
+    const double got = norm(), want = MaskedNorm(x, w, m);
+    EXPECT_NEAR(got, want, 1e-14 * want) << after;
+    EXPECT_EQ(norm(), got) << after << ", asked twice";
+  };
+  expect("the first norm");
+  N_VConst(1.0, m);  // an operation that waits, into the mask
+  expect("a constant into the mask");
+  N_VGetArrayPointer(m)[5] = -1.0;  // its values written by a pointer asked for anew
+  N_VGetArrayPointer(m)[kN - 1] = 0.0;
+  expect("entries written by a pointer");
+  N_VScale(1.0, other, m);  // as IDASetId copies the caller's id into IDA's
+  expect("a copy into the mask");
+  N_VAbs(other, m);  // one of the serial vector's operations
+  expect("an absolute value into the mask");
+  N_VLinearSum(1.0, x, 1.0, w, other);  // another vector's changes keep the mask
+  N_VGetArrayPointer(other)[0] = 3.0;
+  expect("another vector changed");
+}
+
+TEST_F(FastVectorOps, ACopyDropsThePendingWritesToItsTargetThatNothingReads) {
+  N_Vector a = Vector(true, 1), b = Vector(true, 2), x = Vector(true, 3), z = Vector(true, 4);
+  const std::vector<double> av = Values(a), bv = Values(b);
+  N_VConst(0.0, x);  // as IDA zeroes its linear solver's x
+  N_VScale(2.0, x, x);
+  solver::CopyVector(b, x);
+  EXPECT_EQ(Values(x), bv);
+
+  N_VConst(2.0, x);
+  N_VLinearSum(1.0, x, 1.0, a, z);  // reads the constant: it must be written first
+  N_VConst(-1.0, x);
+  solver::CopyVector(b, x);
+  EXPECT_EQ(Values(x), bv);
+  for (sunindextype i = 0; i < kN; ++i) ASSERT_EQ(N_VGetArrayPointer(z)[i], 2.0 + av[i]);
+
+  solver::CopyVector(x, x);  // onto itself: nothing changes
+  EXPECT_EQ(Values(x), bv);
+}
+
+}  // namespace
+}  // namespace kron
