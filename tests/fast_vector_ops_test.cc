@@ -1,8 +1,9 @@
 // The waiting vector operations (engine/src/solver/fast_vector_ops.cc) against SUNDIALS'
 // serial ones: a run of them as IDA issues them, to the bit; a masked norm whose mask is
 // changed between norms in each way a mask can be written (the compact copy of the mask
-// must follow it); a copy that drops the pending writes to its target that nothing reads,
-// and keeps those read.
+// must follow it); a caller's kernel that reads its vector at any entry, between writes to
+// that vector; a copy that drops the pending writes to its target that nothing reads, and
+// keeps those read.
 #include "solver/fast_vector_ops.h"
 
 #include <gtest/gtest.h>
@@ -113,6 +114,40 @@ TEST_F(FastVectorOps, ACopyDropsThePendingWritesToItsTargetThatNothingReads) {
 
   solver::CopyVector(x, x);  // onto itself: nothing changes
   EXPECT_EQ(Values(x), bv);
+}
+
+// z_i = x_i − x_r, r at `data`, as the error weights take an angle relative to its
+// island's reference.
+void Relative(const void* data, const double* x, sunindextype i0, sunindextype i1, double* z) {
+  const sunindextype r = *static_cast<const sunindextype*>(data);
+  for (sunindextype i = i0; i < i1; ++i) z[i] = x[i] - x[r];
+}
+
+TEST_F(FastVectorOps, ACallersKernelReadsItsVectorAsTheOperationsAroundItLeaveIt) {
+  N_Vector x = Vector(true, 1), z = Vector(true, 2), w = Vector(true, 3);
+  auto expect_relative = [&](const std::vector<double>& from, sunindextype r, const char* when) {
+    const double* zd = N_VGetArrayPointer(z);
+    for (sunindextype i = 0; i < kN; ++i)
+      ASSERT_EQ(zd[i], from[size_t(i)] - from[size_t(r)]) << when << ", entry " << i;
+  };
+  // Written after, the reference in the first chunk (which the write reaches first): the
+  // kernel reads the values before.
+  const sunindextype first = 0, last = kN - 1;
+  const std::vector<double> xv = Values(x);
+  solver::EnqueueKernel(x, z, &Relative, &first);
+  N_VConst(5.0, x);
+  expect_relative(xv, first, "x written after the kernel");
+  // Written before, the reference in the last chunk: the kernel reads the new values.
+  N_VScale(-2.0, w, x);
+  solver::EnqueueKernel(x, z, &Relative, &last);
+  const std::vector<double> wv = Values(w);
+  std::vector<double> scaled(wv.size());
+  for (size_t i = 0; i < wv.size(); ++i) scaled[i] = -2.0 * wv[i];
+  expect_relative(scaled, last, "x written before the kernel");
+  // A norm in the kernel's pass sums what the kernel wrote.
+  solver::EnqueueKernel(x, z, &Relative, &last);
+  const double fused = N_VWrmsNorm(z, w);
+  EXPECT_EQ(N_VWrmsNorm(z, w), fused);
 }
 
 }  // namespace

@@ -21,14 +21,16 @@ constexpr int kMaxPending = 32;
 // One elementwise operation, z_i = f(x_i, y_i, ...), waiting for its vectors' values to
 // be asked for.
 struct Op {
-  enum class Kind : uint8_t { kAxpby, kScale, kConst, kCombination };
+  enum class Kind : uint8_t { kAxpby, kScale, kConst, kCombination, kCaller };
   Kind kind = Kind::kConst;
   int terms = 0;  // kCombination: c[0..terms) and x[0..terms)
   double a = 0, b = 0;
   const double* x[kMaxTerms] = {};
   double c[kMaxTerms] = {};
-  const double* y = nullptr;
+  const double* y = nullptr;  // kCaller: the vector it reads, at any entry
   double* z = nullptr;
+  ChunkKernel kernel = nullptr;  // kCaller
+  const void* data = nullptr;
 };
 
 // A weighted sum of squares, Σ (x_i w_i)² over the entries with m_i > 0 (all when m is
@@ -101,6 +103,9 @@ __attribute__((target_clones("avx2", "default"))) void Apply(const Op& op, sunin
     case Op::Kind::kConst:
       std::fill(z + i0, z + i1, a);
       break;
+    case Op::Kind::kCaller:
+      op.kernel(op.data, y, i0, i1, z);
+      break;
     case Op::Kind::kCombination: {
       const double c0 = op.c[0];
       for (sunindextype i = i0; i < i1; ++i) z[i] = c0 * x[i];
@@ -143,10 +148,18 @@ struct CompactMask {
 };
 thread_local CompactMask compact_mask;
 
+// Whether a pending caller's kernel reads z, at entries other chunks may have reached.
+bool GatheredByPending(const Pending& p, const double* z) {
+  for (int k = 0; k < p.count; ++k)
+    if (p.ops[k].kind == Op::Kind::kCaller && p.ops[k].y == z) return true;
+  return false;
+}
+
 void Enqueue(sunindextype n, const Op& op) {
   if (op.z == compact_mask.m) compact_mask.Forget();
   Pending& p = pending;
-  if (p.count > 0 && (p.n != n || p.count == kMaxPending)) Run(nullptr);
+  if (p.count > 0 && (p.n != n || p.count == kMaxPending || GatheredByPending(p, op.z)))
+    Run(nullptr);
   p.n = n;
   p.ops[p.count++] = op;
 }
@@ -276,6 +289,21 @@ void RunAfterPending(N_Vector_Ops ops) {
 
 void FlushVectorOps() {
   if (pending.count > 0) Run(nullptr);
+}
+
+void EnqueueKernel(N_Vector x, N_Vector z, ChunkKernel kernel, const void* data) {
+  Pending& p = pending;
+  const double* const xd = Data(x);
+  // It reads x at any entry: x as every operation before it leaves it.
+  for (int k = 0; k < p.count; ++k)
+    if (p.ops[k].z == xd) {
+      Run(nullptr);
+      break;
+    }
+  Op op;
+  op.kind = Op::Kind::kCaller;
+  op.y = xd, op.z = Data(z), op.kernel = kernel, op.data = data;
+  Enqueue(NV_LENGTH_S(z), op);
 }
 
 void CopyVector(N_Vector from, N_Vector to) {

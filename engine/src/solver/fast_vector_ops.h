@@ -31,11 +31,20 @@
 
 namespace kron::solver {
 
+/// A caller's elementwise kernel: z_i for i in [i0, i1), from x at any entries, by `data`.
+using ChunkKernel = void (*)(const void* data, const double* x, sunindextype i0,
+                             sunindextype i1, double* z);
+
 /// Install the kernels into `v` (and so into every vector IDA clones from it).
 void UseFastVectorOps(N_Vector v);
 
 /// Carry out the operations this thread's vectors have waiting.
 void FlushVectorOps();
+
+/// z ← kernel(x), waiting with the others and run chunk by chunk with them (IDA's error
+/// weights, in the pass of the norm IDA asks for next). x must not be written until it
+/// runs: an operation into x runs it first.
+void EnqueueKernel(N_Vector x, N_Vector z, ChunkKernel kernel, const void* data);
 
 /// to ← from, waiting with the others. Operations waiting to write `to` whose results
 /// nothing reads before are dropped (a linear solver's x, which IDA zeroes before each

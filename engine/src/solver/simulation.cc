@@ -80,21 +80,21 @@ double Weight(const Integration& c, const double* y, size_t i) {
   return WeightOf(c.rtol, c.atol, Relative(c, y, i));
 }
 
-// Weight's, in two loops over each chunk of 512 entries: the relative values (a gather
-// where an angle has a reference), then the division, which vectorizes (one per entry and
-// step: 3 % of a 10⁶-bus run when it did not), over the chunk just written, in the cache.
-int ErrorWeights(N_Vector y, N_Vector ewt, void* data) {
+// Weight's over the entries [i0, i1) of a chunk, in two loops: the relative values (a
+// gather where an angle has a reference), then the division, which vectorizes (one per
+// entry and step: 3 % of a 10⁶-bus run when it did not), over the chunk just written.
+void ErrorWeightsOver(const void* data, const double* v, sunindextype i0, sunindextype i1,
+                      double* w) {
   const auto* c = static_cast<const Integration*>(data);
-  const double* v = N_VGetArrayPointer(y);
-  double* w = N_VGetArrayPointer(ewt);
-  const size_t n = c->angle_ref.size();
   const double rtol = c->rtol, atol = c->atol;
-  constexpr size_t kChunk = 512;
-  for (size_t i0 = 0; i0 < n; i0 += kChunk) {
-    const size_t i1 = std::min(n, i0 + kChunk);
-    for (size_t i = i0; i < i1; ++i) w[i] = Relative(*c, v, i);
-    for (size_t i = i0; i < i1; ++i) w[i] = WeightOf(rtol, atol, w[i]);
-  }
+  for (sunindextype i = i0; i < i1; ++i) w[i] = Relative(*c, v, size_t(i));
+  for (sunindextype i = i0; i < i1; ++i) w[i] = WeightOf(rtol, atol, w[i]);
+}
+
+// Waiting with IDA's vector operations: IDA asks for the weighted norm of y next, which
+// then reads y once for both.
+int ErrorWeights(N_Vector y, N_Vector ewt, void* data) {
+  solver::EnqueueKernel(y, ewt, &ErrorWeightsOver, data);
   return 0;
 }
 
