@@ -1,7 +1,8 @@
 // Whole runs with each elimination against KLU: the same steps and the same trajectory to
 // 1e-9, with the tree elimination on a radial and on a meshed feeder (a few cycles, cut
 // into its border), with the static-pivot elimination on a feeder with a DAPI ring over
-// its inverters and on one meshed beyond the tree elimination's border.
+// its inverters and on one meshed beyond the tree elimination's border; and a run with
+// IDA's vector operations on two threads against one.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -84,6 +85,32 @@ TEST(Elimination, StaticGivesKlusTrajectoryWithADapiRing) {
 TEST(Elimination, StaticGivesKlusTrajectoryOnAHeavilyMeshedFeeder) {
   test::TempDir dir;
   ExpectSameTrajectory(Feeder(dir, 2000, 150), dir, "static");
+}
+
+// [solver] threads: IDA's vector operations shared between threads on a feeder of
+// 70 000 unknowns (runs over 65 536 entries are shared) give the same run to the bit.
+TEST(VectorThreads, TwoThreadsGiveTheSameRunAsOne) {
+  test::TempDir dir;
+  const std::string network = Feeder(dir, 70000, 0);
+  auto run = [&](int threads, test::Rows* rows) {
+    auto study = test::BuildStudy(test::DroopScenario(
+        dir, network, "rating / 3.7699111843", "0.6 * rating",
+        "[solver]\nt_end = 0.4\nthreads = " + std::to_string(threads) +
+            "\n[record]\ninterval = 0.1\nbuses = \"sources\"\n[[event]]\nt = 0.1\n"
+            "select = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"));
+    SimulationResult r = Simulate(*study, {rows});
+    EXPECT_TRUE(r.ok) << r.error;
+    return r;
+  };
+  test::Rows one, two;
+  const SimulationResult a = run(1, &one), b = run(2, &two);
+  ASSERT_GT(a.stats.unknowns, 65536u);
+  EXPECT_EQ(a.stats.steps, b.stats.steps);
+  EXPECT_EQ(a.stats.newton_iters, b.stats.newton_iters);
+  ASSERT_EQ(one.rows.size(), two.rows.size());
+  ASSERT_GT(one.rows.size(), 3u);
+  EXPECT_TRUE(one.rows == two.rows);
+  EXPECT_NE(one.rows.front(), one.rows.back());  // the load step moved the run
 }
 
 }  // namespace

@@ -150,5 +150,48 @@ TEST_F(FastVectorOps, ACallersKernelReadsItsVectorAsTheOperationsAroundItLeaveIt
   EXPECT_EQ(N_VWrmsNorm(z, w), fused);
 }
 
+// A step's operations and norms over 200 003 entries (beyond the 65 536 shared between
+// threads; not a multiple of a block): the same values at 1, 2 and 3 threads, to the bit.
+TEST(FastVectorOpsThreads, EveryThreadCountGivesTheSameResults) {
+  SUNContext ctx = nullptr;
+  ASSERT_EQ(SUNContext_Create(nullptr, &ctx), 0);
+  constexpr sunindextype n = 200003;
+  auto run = [&](int threads) {
+    solver::SetVectorOpsThreads(threads);
+    std::vector<N_Vector> v(6);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (N_Vector& x : v) {
+      x = N_VNew_Serial(n, ctx);
+      solver::UseFastVectorOps(x);
+      double* d = N_VGetArrayPointer(x);
+      for (sunindextype i = 0; i < n; ++i) d[i] = u(rng);
+    }
+    double* m = N_VGetArrayPointer(v[5]);
+    for (sunindextype i = 0; i < n; ++i) m[i] = i % 3 == 0 ? 0.0 : 1.0;
+    std::vector<double> out;
+    double c[4] = {1.0, -0.5, 0.25, 1.0 / 3.0};
+    N_VLinearCombination(4, c, v.data(), v[4]);
+    N_VLinearSum(1.0, v[4], 2.0, v[1], v[0]);
+    const sunindextype r = n - 1;
+    solver::EnqueueKernel(v[2], v[3], &Relative, &r);
+    out.push_back(N_VWrmsNorm(v[0], v[3]));
+    out.push_back(N_VWrmsNormMask(v[4], v[3], v[5]));
+    N_VScale(3.0, v[0], v[1]);
+    out.push_back(N_VWrmsNormMask(v[1], v[3], v[5]));
+    for (int k : {0, 1, 3, 4}) {
+      const double* d = N_VGetArrayPointer(v[size_t(k)]);
+      out.insert(out.end(), d, d + n);
+    }
+    for (N_Vector x : v) N_VDestroy(x);
+    solver::SetVectorOpsThreads(1);
+    return out;
+  };
+  const std::vector<double> one = run(1);
+  EXPECT_TRUE(run(2) == one) << "2 threads";
+  EXPECT_TRUE(run(3) == one) << "3 threads";
+  SUNContext_Free(&ctx);
+}
+
 }  // namespace
 }  // namespace kron

@@ -76,6 +76,16 @@ TEST(ScenarioErrors, UnknownOrderingHasLine) {
               {"t.toml:4:", "'linear_solver' must be \"auto\" or \"klu\""});
 }
 
+TEST(ScenarioErrors, ThreadsMustBeAWholeNumberFromOne) {
+  TempDir dir;
+  for (const char* bad : {"0", "2.5", "-1", "1000", "\"two\""}) {
+    const std::string p = dir.File("s.toml", std::string("format = \"kron-scenario/1\"\nnetwork = "
+                                                         "\"x.json\"\n[solver]\nthreads = ") +
+                                                 bad + "\n");
+    ExpectError([&] { ReadScenario(p); }, {"s.toml:4:", "'threads'"});
+  }
+}
+
 TEST(ScenarioErrors, StepLogFlagMustBeABoolean) {
   TempDir dir;
   const std::string p = dir.File(

@@ -4,7 +4,7 @@
     tools/bench/feeders.py [--kron build/bin/kron] [--sizes 1000,10000,100000,1000000]
                            [--dapi [--k 1] [--w 5] [--period T] [--delay TAU]]
                            [--ordering auto|tree|amd] [--linear-solver auto|klu]
-                           [--t-end 10] [--steps]
+                           [--t-end 10] [--steps] [--threads 1]
 
 Per size: `kron generate feeder` (30 % of buses are droop inverters, loads elsewhere),
 then `kron simulate` of 10 s from the synchronized state with a 10 % step of every load
@@ -56,7 +56,7 @@ scale = 1.1
 [solver]
 t_end = {t_end}
 ordering = "{ordering}"
-{linear_solver}rtol = {rtol}
+{linear_solver}{threads}rtol = {rtol}
 atol = {atol}
 init = "steady"
 
@@ -85,14 +85,16 @@ D = "rating / 3.7699111843"
 
 
 def scenario_text(n, dapi="", t_end=10.0, ordering="auto", linear_solver="auto", steps=False,
-                  rtol=1e-6, atol=1e-8, record=1000, interval=0.5):
+                  rtol=1e-6, atol=1e-8, record=1000, interval=0.5, threads=1):
     """The benchmark's scenario on the generated n-bus feeder (bus ids 1 ... n): `record`
     buses spread evenly over the ids recorded every `interval` s (the issue's shape:
     about 1000 buses every 0.5 s)."""
     ids = sorted({1 + k * n // record for k in range(min(record, n))})
     # The default goes unsaid, so that the builds of older commits read the scenario too.
     lu = "" if linear_solver == "auto" else f'linear_solver = "{linear_solver}"\n'
+    th = "" if threads == 1 else f"threads = {threads}\n"
     return SCENARIO.format(dapi=dapi, t_end=t_end, ordering=ordering, linear_solver=lu,
+                           threads=th,
                            steps="true" if steps else "false", rtol=rtol, atol=atol,
                            interval=interval, buses=", ".join(f'"{i}"' for i in ids))
 
@@ -118,6 +120,8 @@ def main():
     ap.add_argument("--steps", action="store_true",
                     help="keep each run's steps.csv (every step's t, h, order and worst variable) "
                          "as steps-N.csv or steps-N-dapi.csv in this folder")
+    ap.add_argument("--threads", type=int, default=1,
+                    help="[solver] threads: threads for IDA's vector operations")
     ap.add_argument("--t-end", type=float, default=10.0,
                     help="stop earlier to see where the steps go (the load step is at 1 s)")
     args = ap.parse_args()
@@ -135,7 +139,8 @@ def main():
                     f"delay = {args.delay}\n" if args.delay > 0 else "")
                 dapi = DAPI.format(k=args.k, w=args.w, channel=channel) if args.dapi else ""
                 f.write(scenario_text(n, dapi, t_end=args.t_end, ordering=args.ordering,
-                                      linear_solver=args.linear_solver, steps=args.steps))
+                                      linear_solver=args.linear_solver, steps=args.steps,
+                                      threads=args.threads))
             t0 = time.perf_counter()
             r = subprocess.run([args.kron, "simulate", os.path.join(d, "s.toml"), "--out", os.path.join(d, "out"),
                                 "--quiet"])

@@ -366,6 +366,11 @@ class Reader : public io::TomlReader {
         s->linear_solver = Text(v, key);
         if (s->linear_solver != "auto" && s->linear_solver != "klu")
           Fail(v, "'linear_solver' must be \"auto\" or \"klu\"");
+      } else if (key == "threads") {
+        const double n = Number(v, key);
+        if (!(n >= 1 && n <= 256 && n == std::floor(n)))
+          Fail(v, "'threads' must be a whole number from 1 to 256, got " + io::Num(n));
+        s->threads = int(n);
       } else
         Fail(v, "unknown key '" + key + "' in [solver]");
     }

@@ -6,6 +6,8 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -119,18 +121,102 @@ __attribute__((target_clones("avx2", "default"))) void Apply(const Op& op, sunin
   }
 }
 
-// Runs the pending operations chunk by chunk, each chunk through all of them in the
-// order they came, then `sum` over the chunk (its vectors of the pending length).
-void Run(SquareSum* sum) {
+// A norm sums each block of entries in four partial sums, then the blocks' totals in
+// order: the same value whichever thread ran which block (and, up to one block, the sum of
+// one long run of partial sums it was).
+constexpr sunindextype kBlock = 16 * kChunk;
+// Runs over fewer entries stay on the calling thread.
+constexpr sunindextype kShared = 8 * kBlock;
+
+// The helper threads of one thread's vector operations ([solver] threads − 1). At each
+// run over kShared entries or more, helper k runs its share of the blocks while the
+// calling thread runs the first share, and the call returns when all are done.
+class Helpers {
+ public:
+  explicit Helpers(int count) {
+    for (int k = 1; k <= count; ++k) threads_.emplace_back([this, k] { Serve(k); });
+  }
+  ~Helpers() {
+    stop_.store(true, std::memory_order_relaxed);
+    epoch_.fetch_add(1, std::memory_order_release);
+    epoch_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+  int size() const { return int(threads_.size()); }
+  // f(k) for every share k = 0 (here) ... size() (the helpers).
+  template <class F>
+  void Run(F& f) {
+    job_ = [](void* g, int k) { (*static_cast<F*>(g))(k); };
+    job_data_ = &f;
+    done_.store(0, std::memory_order_relaxed);
+    epoch_.fetch_add(1, std::memory_order_release);
+    epoch_.notify_all();
+    f(0);
+    for (int d; (d = done_.load(std::memory_order_acquire)) < size();) done_.wait(d);
+  }
+
+ private:
+  void Serve(int k) {
+    uint64_t seen = 0;
+    for (;;) {
+      epoch_.wait(seen, std::memory_order_acquire);
+      seen = epoch_.load(std::memory_order_acquire);
+      if (stop_.load(std::memory_order_relaxed)) return;
+      job_(job_data_, k);
+      done_.fetch_add(1, std::memory_order_release);
+      done_.notify_one();
+    }
+  }
+  std::vector<std::thread> threads_;
+  std::atomic<uint64_t> epoch_{0};
+  std::atomic<int> done_{0};
+  std::atomic<bool> stop_{false};
+  void (*job_)(void*, int) = nullptr;
+  void* job_data_ = nullptr;
+};
+thread_local std::unique_ptr<Helpers> helpers;
+
+// Blocks [b0, b1) of a run: each chunk through every operation in the order they came,
+// then the sum over it, whose total per block goes to totals[b].
+void RunBlocks(const Op* ops, int count, sunindextype n, const SquareSum* sum, double* totals,
+               sunindextype b0, sunindextype b1) {
+  for (sunindextype b = b0; b < b1; ++b) {
+    const sunindextype e0 = b * kBlock, e1 = std::min(n, e0 + kBlock);
+    SquareSum part;
+    if (sum) part = *sum;
+    for (sunindextype i0 = e0; i0 < e1; i0 += kChunk) {
+      const sunindextype i1 = std::min(e1, i0 + kChunk);
+      for (int k = 0; k < count; ++k) Apply(ops[k], i0, i1);
+      if (sum) part.Add(i0, i1);
+    }
+    if (sum) totals[b] = part.Total();
+  }
+}
+
+// Runs the pending operations (its vectors of the pending length), and returns `sum`'s
+// total over the same pass.
+double Run(const SquareSum* sum) {
   Pending& p = pending;
   const sunindextype n = p.n;
   const int count = p.count;
   p.count = 0;  // before running: nothing below enqueues
-  for (sunindextype i0 = 0; i0 < n; i0 += kChunk) {
-    const sunindextype i1 = std::min(n, i0 + kChunk);
-    for (int k = 0; k < count; ++k) Apply(p.ops[k], i0, i1);
-    if (sum) sum->Add(i0, i1);
+  const sunindextype blocks = (n + kBlock - 1) / kBlock;
+  thread_local std::vector<double> totals;
+  if (sum) totals.resize(size_t(blocks));
+  double* const t = totals.data();
+  if (Helpers* h = helpers.get(); h != nullptr && n >= kShared) {
+    const sunindextype shares = h->size() + 1;
+    auto share = [&](int k) {
+      RunBlocks(p.ops, count, n, sum, t, blocks * k / shares, blocks * (k + 1) / shares);
+    };
+    h->Run(share);
+  } else {
+    RunBlocks(p.ops, count, n, sum, t, 0, blocks);
   }
+  double total = 0;
+  if (sum)
+    for (sunindextype b = 0; b < blocks; ++b) total += t[b];
+  return total;
 }
 
 // A norm's mask (IDA's id vector: 1 for a differential variable, 0 for an algebraic one)
@@ -227,8 +313,7 @@ double WeightedSquareSum(N_Vector xv, N_Vector wv, N_Vector maskv) {
     sum.on = c.on.data();
   }
   pending.n = n;
-  Run(&sum);
-  return sum.Total();
+  return Run(&sum);
 }
 
 sunrealtype WSqrSumLocal(N_Vector x, N_Vector w) { return WeightedSquareSum(x, w, nullptr); }
@@ -289,6 +374,14 @@ void RunAfterPending(N_Vector_Ops ops) {
 
 void FlushVectorOps() {
   if (pending.count > 0) Run(nullptr);
+}
+
+void SetVectorOpsThreads(int threads) {
+  FlushVectorOps();
+  const int count = std::max(threads, 1) - 1;
+  if (count == (helpers ? helpers->size() : 0)) return;
+  helpers.reset();
+  if (count > 0) helpers = std::make_unique<Helpers>(count);
 }
 
 void EnqueueKernel(N_Vector x, N_Vector z, ChunkKernel kernel, const void* data) {

@@ -14,7 +14,8 @@
 // runs the run and sums in the same pass; every other operation, and the vector's values
 // handed out (N_VGetArrayPointer) or freed, runs it first. Per entry, the arithmetic and
 // its order are the fallback's: the results are the same to the bit (the norms, in four
-// partial sums instead of one chain, differ in the last bits) and deterministic.
+// partial sums per block of 8192 entries and the blocks' totals in order, instead of one
+// chain, differ in the last bits) and deterministic, at every count of threads.
 //
 // A masked norm's mask (IDA's id vector, read by four norms a step) is held as a byte per
 // entry from one norm to the next, while nothing here writes it and its values are not
@@ -40,6 +41,11 @@ void UseFastVectorOps(N_Vector v);
 
 /// Carry out the operations this thread's vectors have waiting.
 void FlushVectorOps();
+
+/// Run this thread's vector operations on `threads` threads (1: this one alone), each
+/// over its share of the entries of a run of 65 536 entries or more. Every result is the
+/// same at every count, to the bit: a norm sums blocks of 8192 entries in a fixed order.
+void SetVectorOpsThreads(int threads);
 
 /// z ← kernel(x), waiting with the others and run chunk by chunk with them (IDA's error
 /// weights, in the pass of the norm IDA asks for next). x must not be written until it

@@ -471,6 +471,11 @@ SimulationResult Simulate(const Study& study, Context& context,
   };
   SimulationResult res;
   res.layers = context.Layers(true);
+  // IDA's vector operations on [solver] threads threads for this run, on one after it.
+  struct VectorThreads {
+    explicit VectorThreads(int threads) { solver::SetVectorOpsThreads(threads); }
+    ~VectorThreads() { solver::SetVectorOpsThreads(1); }
+  } vector_threads(sc.solver.threads);
 
   // The supervisors' first step on this context's parameters (a changed cost changes
   // what they set); on the study's own parameters it sets what they already hold.

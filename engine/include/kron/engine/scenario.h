@@ -156,6 +156,9 @@ struct SolverOptions {
   /// The Newton matrix's LU: "auto" (the tree elimination where the pattern is a forest
   /// in that order, KLU otherwise) or "klu" (always KLU).
   std::string linear_solver = "auto";
+  /// Threads for IDA's vector operations of a run (the calling one and threads − 1
+  /// helpers), on runs of 65 536 unknowns or more; the results are the same at every count.
+  int threads = 1;
 };
 
 struct RecordOptions {
