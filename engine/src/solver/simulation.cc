@@ -440,23 +440,30 @@ void SoftStart(Context& context, const std::vector<uint32_t>& buses, double t, d
 
 }  // namespace
 
-// glibc raises its mmap threshold each time a large block is freed, so that later large
-// blocks (the KLU factors and the checks' vectors of every event) come from the heap,
-// whose top cannot shrink past a live block: a 10⁵-bus run with a load step every 15 s
-// grew its peak memory by 16 % from 60 s to 600 s simulated. Fixing the threshold at
-// glibc's own initial value (128 KB) keeps large blocks in mmap, returned when freed: the
-// same run then holds within 1.5 %, and is no slower (tools/bench/long_run.py). Process-
-// wide, set once, before the first run.
-void FixMmapThreshold() {
+// glibc's heap for a run's blocks up to 32 MB (its largest mmap threshold), fixed, and
+// kept: a block freed by one phase of a run (the steady state's values after each solve,
+// IDA's vectors while the check after an event runs) is reused by the next from pages
+// already touched, not returned and faulted afresh. On this machine a fresh page costs
+// about a millisecond per megabyte: the 10⁶-bus primary run zeroed 1.26 GB of huge pages
+// for a 0.68 GB peak. Kept, it zeroes 0.88 GB and runs 10 % faster, for 17 MB more at the
+// peak (docs/performance.md). The threshold is fixed, since glibc's own raises itself at
+// every large block freed, and then later events' blocks came from the heap's top past
+// live ones: a 10⁵-bus run with a load step every 15 s grew its peak by 16 % from 60 s to
+// 600 s simulated; fixed, 0.2 % (tools/bench/long_run.py). Process-wide, set once, before
+// the first run.
+void KeepHeapForRuns() {
 #ifdef __GLIBC__
   static std::once_flag once;
-  std::call_once(once, [] { mallopt(M_MMAP_THRESHOLD, 128 * 1024); });
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  });
 #endif
 }
 
 SimulationResult Simulate(const Study& study, Context& context,
                           const std::vector<Observer*>& observers) {
-  FixMmapThreshold();
+  KeepHeapForRuns();
   if (&context.study() != &study)
     throw Error("Simulate: the context was made for another study (" + context.scenario().path +
                 ", not " + study.scenario().path + ")");
