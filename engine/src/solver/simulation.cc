@@ -461,6 +461,16 @@ void KeepHeapForRuns() {
 #endif
 }
 
+// The pages of the heap's free blocks back to the system, once a (re)start's first step
+// has allocated what the integration holds: what the phases before it freed and the
+// integration did not take again (17 MB at the peak of the 10⁶-bus primary run, 699 MB
+// without it, 684 MB with it). The next phases reuse what the integration frees.
+void ReleaseFreedHeap() {
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
+}
+
 SimulationResult Simulate(const Study& study, Context& context,
                           const std::vector<Observer*>& observers) {
   KeepHeapForRuns();
@@ -741,6 +751,7 @@ SimulationResult Simulate(const Study& study, Context& context,
         while (t < t_stop) {
           // One step at a time; tout, ahead of t, gives IDA the direction.
           const double tout = std::min(double(next_row) * dt, t_stop);
+          const bool first_step = restart;
           if (restart)
             Check(IDASetInitStep(ida.mem, FirstStep(c, sys.differential(), y, yp, tout - t)),
                   "initial step", c);
@@ -748,6 +759,7 @@ SimulationResult Simulate(const Study& study, Context& context,
           double tret = t;
           const int flag = IDASolve(ida.mem, tout, &tret, ida.y, ida.yp, IDA_ONE_STEP);
           solver::FlushVectorOps();
+          if (first_step) ReleaseFreedHeap();
           if (flag < 0) {
             double tcur = t, h = 0;
             IDAGetCurrentTime(ida.mem, &tcur);
