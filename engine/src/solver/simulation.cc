@@ -8,6 +8,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -451,12 +452,17 @@ void SoftStart(Context& context, const std::vector<uint32_t>& buses, double t, d
 // live ones: a 10⁵-bus run with a load step every 15 s grew its peak by 16 % from 60 s to
 // 600 s simulated; fixed, 0.2 % (tools/bench/long_run.py). Process-wide, set once, before
 // the first run.
+// Whether glibc's allocator took those settings: not where another allocator stands in
+// for it (a sanitizer's, or one preloaded), whose heap glibc's calls must not walk.
+std::atomic<bool> glibc_heap_kept{false};
+
 void KeepHeapForRuns() {
 #ifdef __GLIBC__
   static std::once_flag once;
   std::call_once(once, [] {
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    const bool mmap = mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1;
+    const bool trim = mallopt(M_TRIM_THRESHOLD, 1 << 30) == 1;
+    glibc_heap_kept.store(mmap && trim, std::memory_order_release);
   });
 #endif
 }
@@ -467,7 +473,7 @@ void KeepHeapForRuns() {
 // without it, 684 MB with it). The next phases reuse what the integration frees.
 void ReleaseFreedHeap() {
 #ifdef __GLIBC__
-  malloc_trim(0);
+  if (glibc_heap_kept.load(std::memory_order_acquire)) malloc_trim(0);
 #endif
 }
 
