@@ -35,18 +35,26 @@ std::string Feeder(const test::TempDir& dir, size_t buses, size_t ties) {
   return path;
 }
 
+// The whole run of the feeder under proportional droop with `rest` (the scenario's
+// blocks after the nodes), its rows into `rows`.
+SimulationResult RunDroop(const test::TempDir& dir, const std::string& network,
+                          const std::string& rest, test::Rows* rows) {
+  auto study = test::BuildStudy(
+      test::DroopScenario(dir, network, "rating / 3.7699111843", "0.6 * rating", rest));
+  SimulationResult r = Simulate(*study, {rows});
+  EXPECT_TRUE(r.ok) << r.error;
+  return r;
+}
+
 // The whole run with "auto" (expected to pick `expected_method`) and with KLU.
 void ExpectSameTrajectory(const std::string& network, const test::TempDir& dir,
                           const char* expected_method, const std::string& blocks = "") {
   auto run = [&](const std::string& method, test::Rows* rows) {
-    auto study = test::BuildStudy(test::DroopScenario(
-        dir, network, "rating / 3.7699111843", "0.6 * rating",
-        blocks + "[solver]\nt_end = 3\nlinear_solver = \"" + method +
-            "\"\n[record]\ninterval = 0.25\nbuses = \"all\"\n[[event]]\nt = 1\nselect = "
-            "\"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"));
-    SimulationResult r = Simulate(*study, {rows});
-    EXPECT_TRUE(r.ok) << r.error;
-    return r;
+    return RunDroop(dir, network,
+                    blocks + "[solver]\nt_end = 3\nlinear_solver = \"" + method +
+                        "\"\n[record]\ninterval = 0.25\nbuses = \"all\"\n[[event]]\nt = "
+                        "1\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n",
+                    rows);
   };
   test::Rows auto_rows, klu_rows;
   const SimulationResult a = run("auto", &auto_rows), k = run("klu", &klu_rows);
@@ -93,14 +101,11 @@ TEST(VectorThreads, TwoThreadsGiveTheSameRunAsOne) {
   test::TempDir dir;
   const std::string network = Feeder(dir, 70000, 0);
   auto run = [&](int threads, test::Rows* rows) {
-    auto study = test::BuildStudy(test::DroopScenario(
-        dir, network, "rating / 3.7699111843", "0.6 * rating",
-        "[solver]\nt_end = 0.4\nthreads = " + std::to_string(threads) +
-            "\n[record]\ninterval = 0.1\nbuses = \"sources\"\n[[event]]\nt = 0.1\n"
-            "select = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n"));
-    SimulationResult r = Simulate(*study, {rows});
-    EXPECT_TRUE(r.ok) << r.error;
-    return r;
+    return RunDroop(dir, network,
+                    "[solver]\nt_end = 0.4\nthreads = " + std::to_string(threads) +
+                        "\n[record]\ninterval = 0.1\nbuses = \"sources\"\n[[event]]\nt = "
+                        "0.1\nselect = \"loaded\"\nparam = \"P_star\"\nscale = 1.2\n",
+                    rows);
   };
   test::Rows one, two;
   const SimulationResult a = run(1, &one), b = run(2, &two);

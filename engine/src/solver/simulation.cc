@@ -441,6 +441,10 @@ void SoftStart(Context& context, const std::vector<uint32_t>& buses, double t, d
 
 }  // namespace
 
+// Whether glibc's allocator took the settings below: not where another allocator stands
+// in for it (a sanitizer's, or one preloaded), whose heap glibc's calls must not walk.
+std::atomic<bool> glibc_heap_kept{false};
+
 // glibc's heap for a run's blocks up to 32 MB (its largest mmap threshold), fixed, and
 // kept: a block freed by one phase of a run (the steady state's values after each solve,
 // IDA's vectors while the check after an event runs) is reused by the next from pages
@@ -452,10 +456,6 @@ void SoftStart(Context& context, const std::vector<uint32_t>& buses, double t, d
 // live ones: a 10⁵-bus run with a load step every 15 s grew its peak by 16 % from 60 s to
 // 600 s simulated; fixed, 0.2 % (tools/bench/long_run.py). Process-wide, set once, before
 // the first run.
-// Whether glibc's allocator took those settings: not where another allocator stands in
-// for it (a sanitizer's, or one preloaded), whose heap glibc's calls must not walk.
-std::atomic<bool> glibc_heap_kept{false};
-
 void KeepHeapForRuns() {
 #ifdef __GLIBC__
   static std::once_flag once;
