@@ -1,8 +1,9 @@
 // Whole runs with each elimination against KLU: the same steps and the same trajectory to
 // 1e-9, with the tree elimination on a radial and on a meshed feeder (a few cycles, cut
 // into its border), with the static-pivot elimination on a feeder with a DAPI ring over
-// its inverters and on one meshed beyond the tree elimination's border; and a run with
-// IDA's vector operations on two threads against one.
+// its inverters and on one meshed beyond the tree elimination's border; the steady state
+// with the static-pivot elimination and its border (a DAPI ring) against KLU's; and a run
+// with IDA's vector operations on two threads against one.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 
 #include "kron/engine/generator.h"
 #include "kron/engine/simulation.h"
+#include "kron/engine/steady_state.h"
 #include "test_util.h"
 
 namespace kron {
@@ -93,6 +95,42 @@ TEST(Elimination, StaticGivesKlusTrajectoryWithADapiRing) {
 TEST(Elimination, StaticGivesKlusTrajectoryOnAHeavilyMeshedFeeder) {
   test::TempDir dir;
   ExpectSameTrajectory(Feeder(dir, 2000, 150), dir, "static");
+}
+
+// The synchronized state under DAPI with "auto" (the static-pivot elimination, the
+// frequency, the reference angle and one potential of the ring in its dense border) and
+// with KLU: the same state to 1e-12, and the restored frequency of Theorem 4.3 (ω = 0).
+void ExpectSameSteadyStateWithDapi(const std::string& network, const test::TempDir& dir) {
+  auto solve = [&](const std::string& method) {
+    auto study = test::BuildStudy(test::DroopScenario(
+        dir, network, "rating / 3.7699111843", "0.6 * rating",
+        test::DapiBlocks() + "[solver]\nlinear_solver = \"" + method + "\"\n"));
+    return SolveSteadyState(*study);
+  };
+  const SteadyState a = solve("auto"), k = solve("klu");
+  EXPECT_EQ(a.linear_solver, "static");
+  EXPECT_EQ(k.linear_solver, "klu");
+  ASSERT_EQ(a.y.size(), k.y.size());
+  double worst = 0, spread = 0;
+  for (size_t i = 0; i < a.y.size(); ++i) {
+    worst = std::max(worst, std::abs(a.y[i] - k.y[i]));
+    spread = std::max(spread, std::abs(a.y[i] - a.y[0]));
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_GT(spread, 1e-3);  // a state, not zeros
+  ASSERT_EQ(a.omega.size(), 1u);
+  EXPECT_NEAR(a.omega[0], 0.0, 1e-12);
+  EXPECT_LT(a.residual_norm, 1e-11);
+}
+
+TEST(Elimination, StaticGivesKlusSteadyStateWithADapiRing) {
+  test::TempDir dir;
+  ExpectSameSteadyStateWithDapi(Feeder(dir, 2000, 0), dir);
+}
+
+TEST(Elimination, StaticGivesKlusSteadyStateWithADapiRingOnAMeshedFeeder) {
+  test::TempDir dir;
+  ExpectSameSteadyStateWithDapi(Feeder(dir, 2000, 6), dir);
 }
 
 // [solver] threads: IDA's vector operations shared between threads on a feeder of

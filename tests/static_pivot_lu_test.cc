@@ -1,7 +1,8 @@
 // The static-pivot elimination against KLU: on random trees with cycles laid over them
 // (a ring through some of their unknowns, as a communication layer adds, and random
-// chords, as a meshed network has), where it must refuse (a fill beyond its budget) and
-// where it must give the matrix to KLU (a pivot KLU would not take).
+// chords, as a meshed network has), with a dense border of unknowns without a diagonal,
+// where it must refuse (a fill beyond its budget) and where it must give the matrix to
+// KLU (a pivot below the threshold, unscaled and scaled).
 #include "solver/static_pivot_lu.h"
 
 #include <gtest/gtest.h>
@@ -24,12 +25,14 @@ using solver::StaticPivotLu;
 // A random matrix on a random tree of n unknowns (parent[i] < i; four in ten continue
 // the last one's lateral, as a feeder's buses do), plus a ring through every `stride`-th
 // unknown (stride 0: none) and `chords` random couplings; values unsymmetric, pivots
-// dominant.
+// dominant. Then `border` unknowns n, n + 1, ... with a zero diagonal: each but the last
+// coupled to every 7th unknown (a dense row and column, as a synchronous frequency's)
+// and to the next, the last to the one before only (as a reference row to its angle).
 struct TestMatrix {
   SparsePattern pattern;
   std::vector<double> values;
 
-  TestMatrix(size_t n, size_t stride, size_t chords, uint64_t seed) {
+  TestMatrix(size_t n, size_t stride, size_t chords, uint64_t seed, size_t border = 0) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     std::vector<int32_t> rows, cols;
@@ -62,11 +65,16 @@ struct TestMatrix {
       const size_t i = any(rng), j = any(rng);
       if (i != j) couple(i, j);
     }
+    diag.resize(n + border, 0.0);
+    for (size_t b = n; b + 1 < n + border; ++b) {
+      for (size_t i = b % 7; i < n; i += 7) couple(i, b);
+      couple(b, b + 1);
+    }
     for (size_t i = 0; i < n; ++i) {
       rows.push_back(int32_t(i)), cols.push_back(int32_t(i));
       v.push_back((1.0 + diag[i]) * (u(rng) < 0 ? -1.0 : 1.0));
     }
-    pattern = assembly::BuildPattern(long(n), rows, cols);
+    pattern = assembly::BuildPattern(long(n + border), rows, cols);
     values.assign(size_t(pattern.nnz()), 0.0);
     for (size_t q = 0; q < v.size(); ++q) values[size_t(pattern.slot[q])] += v[q];
   }
@@ -92,6 +100,61 @@ TEST(StaticPivotLu, SolvesMeshedTreesAsKluDoes) {
   ExpectSameSolveAsKlu(TestMatrix(3000, 4, 20, 6), 6);
 }
 
+// A border without a diagonal, left to the dense LU with partial pivoting at the end:
+// AMD's order of the rest ends with it, and the solve gives x to 1e-11 (KLU, on the same
+// matrices, is off by up to 3e-11).
+TEST(StaticPivotLu, SolvesADenseBorderWithoutADiagonal) {
+  for (uint64_t seed : {11, 12}) {
+    const size_t n = 3000, border = 3;
+    const TestMatrix a(n, 3, 0, seed, border);
+    Elimination e;
+    for (size_t b = n; b < n + border; ++b) e.border_unknowns.push_back(int64_t(b));
+    e.border = border;
+    SparseLu lu(a.pattern, e);
+    ASSERT_STREQ(lu.method(), "static");
+    ASSERT_TRUE(lu.Factor(a.values.data()));
+    EXPECT_STREQ(lu.method(), "static");
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<double> x(n + border);
+    for (double& xi : x) xi = u(rng);
+    std::vector<double> b = test::Times(a.pattern, a.values, x);
+    lu.Solve(b.data());
+    for (size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(b[i], x[i], 1e-11) << "unknown " << i;
+    // Without the border AMD takes the last of them early (one neighbour), and its zero
+    // diagonal is a pivot to refuse.
+    SparseLu plain(a.pattern, Elimination{});
+    ASSERT_STREQ(plain.method(), "static");
+    ASSERT_TRUE(plain.Factor(a.values.data()));
+    EXPECT_STREQ(plain.method(), "klu");
+  }
+}
+
+// A pivot small against the entry below it, in a row whose entries are all small: the
+// unscaled test refuses it, KLU's row-scaled one takes it (as KLU would). A pivot small
+// in its own row too is refused by both at KLU's threshold and taken at a smaller one.
+TEST(StaticPivotLu, TakesAPivotKluTakesOnScaledRows) {
+  // Rows (0: 1e-4 x0 + 2e-4 x1 + 1e-4 x2, 1: x0 + 5 x1 + x2, 2: x0 + x1 + 4 x2), a
+  // triangle, eliminated in the order 0, 1, 2.
+  const SparsePattern p =
+      assembly::BuildPattern(3, {0, 1, 2, 0, 1, 2, 0, 1, 2}, {0, 0, 0, 1, 1, 1, 2, 2, 2});
+  const std::vector<double> scaled = {1e-4, 1.0, 1.0, 2e-4, 5.0, 1.0, 1e-4, 1.0, 4.0};
+  auto lu = StaticPivotLu::Plan(p, Elimination{.order = {0, 1, 2}});
+  ASSERT_NE(lu, nullptr);
+  ASSERT_TRUE(lu->Factor(scaled.data(), SparseLu::kKluThreshold));
+  const std::vector<double> x = {1.0, -2.0, 0.5};
+  std::vector<double> b = test::Times(p, scaled, x);
+  lu->Solve(b.data());
+  for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(b[i], x[i], 1e-12);
+  // Row 0 (1e-6 x0 + x1 + x2): its pivot 1e-6 of its row, 1e-6 of its column.
+  const std::vector<double> small = {1e-6, 1.0, 1.0, 1.0, 5.0, 1.0, 1.0, 1.0, 4.0};
+  EXPECT_FALSE(lu->Factor(small.data(), SparseLu::kKluThreshold));
+  ASSERT_TRUE(lu->Factor(small.data(), 1e-8));
+  b = test::Times(p, small, x);
+  lu->Solve(b.data());
+  for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(b[i], x[i], 1e-9);
+}
+
 // A refactorization with new values gives the new matrix's solution: the plan keeps no
 // value of the first.
 TEST(StaticPivotLu, RefactorsInPlace) {
@@ -101,8 +164,8 @@ TEST(StaticPivotLu, RefactorsInPlace) {
   for (double& v : b.values) v *= u(rng);  // the same pattern, new values
   auto lu = StaticPivotLu::Plan(a.pattern);
   ASSERT_NE(lu, nullptr);
-  ASSERT_TRUE(lu->Factor(a.values.data()));
-  ASSERT_TRUE(lu->Factor(b.values.data()));
+  ASSERT_TRUE(lu->Factor(a.values.data(), SparseLu::kKluThreshold));
+  ASSERT_TRUE(lu->Factor(b.values.data(), SparseLu::kKluThreshold));
   std::vector<double> x(500, 1.0), rhs = test::Times(b.pattern, b.values, x);
   lu->Solve(rhs.data());
   for (size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(rhs[i], 1.0, 1e-12) << "unknown " << i;
@@ -118,7 +181,7 @@ TEST(StaticPivotLu, RefusesAFillBeyondItsBudget) {
   EXPECT_EQ(StaticPivotLu::Plan(dense), nullptr);
   EXPECT_STREQ(SparseLu(dense, Elimination{}).method(), "klu");
   const TestMatrix ring(1000, 3, 0, 9);
-  EXPECT_EQ(StaticPivotLu::Plan(ring.pattern, {0, 1, 2}), nullptr);  // not a permutation
+  EXPECT_EQ(StaticPivotLu::Plan(ring.pattern, Elimination{.order = {0, 1, 2}}), nullptr);  // not a permutation
   // 1500 random chords: a random graph, whose fill is far beyond the budget.
   const TestMatrix scattered(3000, 0, 1500, 10);
   EXPECT_EQ(StaticPivotLu::Plan(scattered.pattern), nullptr);
@@ -130,10 +193,10 @@ TEST(StaticPivotLu, HandsAPivotItCannotTakeToKlu) {
   const SparsePattern p =
       assembly::BuildPattern(3, {0, 1, 2, 0, 1, 2, 0, 1, 2}, {0, 0, 0, 1, 1, 1, 2, 2, 2});
   const std::vector<double> values = {0.0, 1.0, 1.0, 1.0, 2.0, 1.0, 1.0, 1.0, 3.0};
-  auto lu = StaticPivotLu::Plan(p, {0, 1, 2});
+  auto lu = StaticPivotLu::Plan(p, Elimination{.order = {0, 1, 2}});
   ASSERT_NE(lu, nullptr);
-  EXPECT_FALSE(lu->Factor(values.data()));
-  SparseLu sparse(p, Elimination{{0, 1, 2}, 0});
+  EXPECT_FALSE(lu->Factor(values.data(), SparseLu::kKluThreshold));
+  SparseLu sparse(p, Elimination{.order = {0, 1, 2}});
   EXPECT_STREQ(sparse.method(), "static");
   ASSERT_TRUE(sparse.Factor(values.data()));
   EXPECT_STREQ(sparse.method(), "klu");

@@ -97,7 +97,7 @@ TEST(TreeElimination, RefusesACycleOutsideTheBorderAndTooLargeABorder) {
   const TestMatrix big(300, TreeElimination::kMaxBorder + 1, 2, 9);
   EXPECT_EQ(TreeElimination::Plan(big.pattern, big.elimination.order, big.elimination.border),
             nullptr);
-  SparseLu lu(a.pattern, Elimination{a.elimination.order, 0});
+  SparseLu lu(a.pattern, Elimination{.order = a.elimination.order});
   EXPECT_STREQ(lu.method(), "static");  // the general elimination takes the cycle
 }
 
@@ -108,10 +108,10 @@ TEST(TreeElimination, HandsAPivotItCannotTakeToKlu) {
   const std::vector<double> values = {0.0, 1.0, 1.0, 1.0};  // column-major
   auto tree = TreeElimination::Plan(p, {0, 1});
   ASSERT_NE(tree, nullptr);
-  EXPECT_FALSE(tree->Factor(values.data()));
+  EXPECT_FALSE(tree->Factor(values.data(), SparseLu::kKluThreshold));
   const std::vector<double> small = {1e-6, 1.0, 1.0, 1.0};  // below 10⁻³ of the column
-  EXPECT_FALSE(tree->Factor(small.data()));
-  SparseLu lu(p, Elimination{{0, 1}, 0});
+  EXPECT_FALSE(tree->Factor(small.data(), SparseLu::kKluThreshold));
+  SparseLu lu(p, Elimination{.order = {0, 1}});
   EXPECT_STREQ(lu.method(), "tree");
   ASSERT_TRUE(lu.Factor(values.data()));
   EXPECT_STREQ(lu.method(), "klu");

@@ -6,28 +6,29 @@
 
 namespace kron::solver {
 
-SparseLu::SparseLu(const assembly::SparsePattern& pattern, Elimination elimination,
-                   const std::string& method, bool static_pivots)
-    : pattern_(pattern) {
-  const std::vector<int64_t>& order = elimination.order;
+SparseLu::SparseLu(const assembly::SparsePattern& pattern, const Elimination& elimination,
+                   const std::string& method, double pivot_threshold)
+    : pattern_(pattern), pivot_threshold_(pivot_threshold) {
   if (method != "klu") {
-    tree_ = TreeElimination::Plan(pattern_, order, elimination.border);
-    if (!tree_ && elimination.border == 0 && static_pivots)
-      static_ = StaticPivotLu::Plan(pattern_, order);
+    tree_ = TreeElimination::Plan(pattern_, elimination.order, elimination.border);
+    if (!tree_) static_ = StaticPivotLu::Plan(pattern_, elimination);
   }
-  if (!tree_ && !static_) klu_ = std::make_unique<KluSolver>(pattern_, order);
+  if (!tree_ && !static_) klu_ = std::make_unique<KluSolver>(pattern_, elimination.order);
 }
 
 SparseLu::~SparseLu() = default;
 
 bool SparseLu::Factor(const double* values) {
-  if (tree_ && tree_->Factor(values)) return true;
-  if (static_ && static_->Factor(values)) return true;
-  if (!klu_) {  // KLU takes over, in the elimination's order
-    klu_ = std::make_unique<KluSolver>(pattern_, tree_ ? tree_->Order() : static_->Order());
-    tree_.reset(), static_.reset();
-  }
+  if (tree_ && tree_->Factor(values, pivot_threshold_)) return true;
+  if (static_ && static_->Factor(values, pivot_threshold_)) return true;
+  UseKlu();
   return klu_->Factor(values);
+}
+
+void SparseLu::UseKlu() {
+  if (klu_) return;
+  klu_ = std::make_unique<KluSolver>(pattern_, tree_ ? tree_->Order() : static_->Order());
+  tree_.reset(), static_.reset();
 }
 
 void SparseLu::Solve(double* b) {

@@ -6,7 +6,10 @@
 //
 // When either elimination meets a pivot KLU would not take, KLU (analyzed for the same
 // order, with its partial pivoting) takes over the matrix for the rest of the solver's
-// life, so a run never depends on an unpivoted factorization it could not trust.
+// life, so a run never depends on an unpivoted factorization it could not trust. A
+// caller that checks every solve's effect (a Newton iteration to a residual norm, as the
+// steady state's) may take smaller pivots, as static pivoting with iterative refinement
+// does, and hand the matrix to KLU itself when the iteration does not converge.
 #ifndef KRON_ENGINE_SRC_SOLVER_SPARSE_LU_H_
 #define KRON_ENGINE_SRC_SOLVER_SPARSE_LU_H_
 
@@ -16,7 +19,7 @@
 #include <vector>
 
 #include "../assembly/sparse_pattern.h"
-#include "tree_ordering.h"
+#include "elimination.h"
 
 namespace kron::solver {
 
@@ -26,13 +29,15 @@ class TreeElimination;
 
 class SparseLu {
  public:
-  /// `elimination`: the order (rows and columns alike; empty: KLU's AMD) and its border.
+  static constexpr double kKluThreshold = 1e-3;  // KLU's partial-pivoting tolerance
+
+  /// `elimination`: the order (rows and columns alike; empty: AMD's) and its border.
   /// `method`: "auto" (an elimination where one applies) or "klu" ([solver]
-  /// linear_solver). `static_pivots`: whether the static-pivot elimination may take a
-  /// pattern the tree elimination does not (false for a matrix known to need row
-  /// exchanges, which would only be planned to be handed to KLU).
-  SparseLu(const assembly::SparsePattern& pattern, Elimination elimination,
-           const std::string& method = "auto", bool static_pivots = true);
+  /// linear_solver; KLU's border is no different from the rest of its order).
+  /// `pivot_threshold`: the smallest pivot the eliminations take, relative to the
+  /// largest entry below it (tree_elimination.h, static_pivot_lu.h).
+  SparseLu(const assembly::SparsePattern& pattern, const Elimination& elimination,
+           const std::string& method = "auto", double pivot_threshold = kKluThreshold);
   ~SparseLu();
   SparseLu(const SparseLu&) = delete;
   SparseLu& operator=(const SparseLu&) = delete;
@@ -47,11 +52,14 @@ class SparseLu {
   /// factorization, to refactor): memory not held between solves far apart (the steady
   /// state's checks after events). The next Factor allocates again.
   void Release();
+  /// KLU factors from the next Factor on, in the elimination's order.
+  void UseKlu();
   /// "tree", "static" or "klu": which one factors now.
   const char* method() const { return tree_ ? "tree" : static_ ? "static" : "klu"; }
 
  private:
   const assembly::SparsePattern& pattern_;
+  double pivot_threshold_;
   std::unique_ptr<TreeElimination> tree_;
   std::unique_ptr<StaticPivotLu> static_;
   std::unique_ptr<KluSolver> klu_;

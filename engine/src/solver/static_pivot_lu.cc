@@ -2,6 +2,7 @@
 
 #include <amd.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -49,7 +50,7 @@ bool Eliminate(const assembly::SparsePattern& pattern, const std::vector<int32_t
   std::vector<int32_t>& later = fill.later;
   first.assign(size_t(n) + 1, 0);
   later.clear();
-  later.reserve(size_t(adj_first[size_t(n)]));
+  later.reserve(size_t(adj_first.back()));
   fill.updates = 0;
   std::vector<int32_t> mark(size_t(n), -1), child(size_t(n), -1), sibling(size_t(n), -1);
   for (int32_t k = 0; k < int32_t(n); ++k) {
@@ -73,18 +74,20 @@ bool Eliminate(const assembly::SparsePattern& pattern, const std::vector<int32_t
 }
 
 // Another order of the same elimination tree, which fills exactly as `order` does: of the
-// unknowns whose children are all eliminated, the one latest in memory goes first. The
+// unknowns whose children are all eliminated, the one latest in memory goes first; the
+// last `border` stay last, in their order. The
 // variables are laid out bus by bus along the feeder, so this runs through them in
 // reverse, as the tree elimination does, and keeps a solve's accesses near each other
 // (in AMD's own order, at 10⁶ buses with a DAPI ring, a solve took 17–33 % and a
 // factorization 5–10 % longer: kron_bench_kernels --dapi, alternating runs).
-std::vector<int64_t> FollowLayout(const Fill& fill, const std::vector<int64_t>& order) {
-  const size_t n = order.size();
+std::vector<int64_t> FollowLayout(const Fill& fill, const std::vector<int64_t>& order,
+                                  size_t border) {
+  const size_t n = order.size(), nt = n - border;
   std::vector<int32_t> waiting(n, 0);  // children not yet eliminated
   for (size_t k = 0; k < n; ++k)
     if (fill.first[k] < fill.first[k + 1]) ++waiting[size_t(fill.later[size_t(fill.first[k])])];
   std::priority_queue<std::pair<int64_t, int32_t>> ready;  // (variable, old position)
-  for (size_t k = 0; k < n; ++k)
+  for (size_t k = 0; k < nt; ++k)
     if (waiting[k] == 0) ready.emplace(order[k], int32_t(k));
   std::vector<int64_t> out;
   out.reserve(n);
@@ -94,9 +97,11 @@ std::vector<int64_t> FollowLayout(const Fill& fill, const std::vector<int64_t>& 
     out.push_back(var);
     if (fill.first[size_t(k)] < fill.first[size_t(k) + 1]) {
       const int32_t parent = fill.later[size_t(fill.first[size_t(k)])];
-      if (--waiting[size_t(parent)] == 0) ready.emplace(order[size_t(parent)], parent);
+      if (size_t(parent) < nt && --waiting[size_t(parent)] == 0)
+        ready.emplace(order[size_t(parent)], parent);
     }
   }
+  out.insert(out.end(), order.begin() + long(nt), order.end());
   return out;
 }
 
@@ -131,26 +136,55 @@ std::vector<int32_t> Positions(const std::vector<int64_t>& order) {
   return position;
 }
 
+// KLU's default row scaling: each row's largest entry.
+std::vector<double> RowScales(const assembly::SparsePattern& pattern, const double* values) {
+  std::vector<double> scale(size_t(pattern.n), 0.0);
+  for (int64_t s = 0; s < pattern.nnz(); ++s) {
+    double& r = scale[size_t(pattern.rowind[size_t(s)])];
+    r = std::max(r, std::abs(values[s]));
+  }
+  return scale;
+}
+
 }  // namespace
 
+struct StaticPivotLu::Border {
+  std::vector<int32_t> var;   // the border's unknowns
+  std::vector<int32_t> slot;  // S(i, j) at slot[i · b + j] of the factors; −1: no entry
+  Eigen::MatrixXd s;          // the Schur complement as the elimination leaves it
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  mutable Eigen::VectorXd y;
+};
+
+StaticPivotLu::~StaticPivotLu() = default;
+
 std::unique_ptr<StaticPivotLu> StaticPivotLu::Plan(const assembly::SparsePattern& pattern,
-                                                   std::vector<int64_t> order) {
+                                                   const Elimination& elimination) {
   const int64_t n = pattern.n;
-  if (n == 0 || n >= kMax || pattern.nnz() >= kMax) return nullptr;
+  if (n <= 0 || n >= kMax || pattern.nnz() >= kMax) return nullptr;
+  std::vector<int64_t> order = elimination.order;
   const bool amd = order.empty();
+  const size_t border = amd ? elimination.border_unknowns.size() : elimination.border;
+  if (border > kMaxBorder || int64_t(border) > n) return nullptr;
   if (amd) {
     std::vector<int32_t> amd(static_cast<size_t>(n));
     const int status = amd_order(int32_t(n), pattern.colptr.data(), pattern.rowind.data(),
                                  amd.data(), nullptr, nullptr);
     if (status != AMD_OK && status != AMD_OK_BUT_JUMBLED) return nullptr;
-    order.assign(amd.begin(), amd.end());
+    std::vector<uint8_t> in_border(size_t(n), 0);
+    for (int64_t v : elimination.border_unknowns)
+      if (v >= 0 && v < n) in_border[size_t(v)] = 1;
+    for (int32_t v : amd)
+      if (!in_border[size_t(v)]) order.push_back(v);
+    order.insert(order.end(), elimination.border_unknowns.begin(),
+                 elimination.border_unknowns.end());
   }
   if (int64_t(order.size()) != n) return nullptr;
   std::vector<int32_t> position = Positions(order);
   Fill fill;
   if (position.empty() || !Eliminate(pattern, position, kMaxUpdates * n, fill)) return nullptr;
   if (amd) {
-    order = FollowLayout(fill, order);
+    order = FollowLayout(fill, order, border);
     const std::vector<int32_t> old_position = std::move(position);
     position = Positions(order);
     std::vector<int32_t> moved(static_cast<size_t>(n));  // old position → new
@@ -161,14 +195,16 @@ std::unique_ptr<StaticPivotLu> StaticPivotLu::Plan(const assembly::SparsePattern
 
   // The slots: 1/d_k at k, L(i, k) at n + e and U(k, i) at n + m + e for i = later[e].
   std::unique_ptr<StaticPivotLu> lu(new StaticPivotLu);
+  lu->pattern_ = &pattern;
   lu->first_ = std::move(fill.first);
   lu->later_ = std::move(fill.later);
   const std::vector<int32_t>& first = lu->first_;
   std::vector<int32_t>& later = lu->later_;
   const int32_t m = int32_t(later.size());
-  auto entry = [&](int32_t k, int32_t i) {  // the index e of i in R_k
+  auto entry = [&](int32_t k, int32_t i) {  // the index e of i in R_k (R_k's end: none)
     const auto r0 = later.begin() + first[size_t(k)], r1 = later.begin() + first[size_t(k) + 1];
-    return int32_t(std::lower_bound(r0, r1, i) - later.begin());
+    const auto at = std::lower_bound(r0, r1, i);
+    return int32_t((at != r1 && *at == i ? at : r1) - later.begin());
   };
   auto slot = [&](int32_t row, int32_t col) {
     if (row == col) return row;
@@ -179,8 +215,26 @@ std::unique_ptr<StaticPivotLu> StaticPivotLu::Plan(const assembly::SparsePattern
     for (int64_t s = pattern.colptr[size_t(col)]; s < pattern.colptr[size_t(col) + 1]; ++s)
       lu->value_[size_t(s)] =
           slot(position[size_t(pattern.rowind[size_t(s)])], position[size_t(col)]);
-  lu->update_.reserve(size_t(fill.updates));
-  for (int32_t k = 0; k < int32_t(n); ++k)
+  const int32_t nt = int32_t(n - int64_t(border));  // eliminated with static pivots
+  if (border > 0) {
+    lu->border_ = std::make_unique<Border>();
+    Border& b = *lu->border_;
+    b.var.assign(order.end() - long(border), order.end());
+    b.slot.assign(border * border, -1);
+    for (int32_t i = 0; i < int32_t(border); ++i)
+      for (int32_t j = 0; j < int32_t(border); ++j) {
+        const int32_t row = nt + i, col = nt + j, k = std::min(row, col);
+        if (row == col || entry(k, std::max(row, col)) < first[size_t(k) + 1])
+          b.slot[size_t(i) * border + size_t(j)] = slot(row, col);
+      }
+    b.s.resize(long(border), long(border));
+    b.y.resize(long(border));
+  }
+  int64_t updates = 0;
+  for (int32_t k = 0; k < nt; ++k) updates += int64_t(first[size_t(k) + 1] - first[size_t(k)]) *
+                                              (first[size_t(k) + 1] - first[size_t(k)]);
+  lu->update_.reserve(size_t(updates));
+  for (int32_t k = 0; k < nt; ++k)
     for (int32_t a = first[size_t(k)]; a < first[size_t(k) + 1]; ++a)
       for (int32_t b = first[size_t(k)]; b < first[size_t(k) + 1]; ++b)
         lu->update_.push_back(slot(later[size_t(a)], later[size_t(b)]));
@@ -192,8 +246,8 @@ std::unique_ptr<StaticPivotLu> StaticPivotLu::Plan(const assembly::SparsePattern
 
 void StaticPivotLu::Release() { std::vector<double>().swap(factor_); }
 
-bool StaticPivotLu::Factor(const double* values) {
-  const size_t n = var_.size(), m = later_.size();
+bool StaticPivotLu::Factor(const double* values, double threshold) {
+  const size_t n = var_.size(), m = later_.size(), nt = n - (border_ ? border_->var.size() : 0);
   factor_.assign(n + 2 * m, 0.0);
   for (size_t s = 0; s < value_.size(); ++s) factor_[size_t(value_[s])] = values[s];
   double* const f = factor_.data();
@@ -201,30 +255,55 @@ bool StaticPivotLu::Factor(const double* values) {
   double* const l = f + n;
   const double* const u = f + n + m;
   const int32_t* update = update_.data();
-  for (size_t k = 0; k < n; ++k) {
+  std::vector<double> row_scale;  // KLU's, at the first pivot the unscaled test refuses
+  for (size_t k = 0; k < nt; ++k) {
     const int32_t e0 = first_[k], e1 = first_[k + 1];
     const double d = inv_d[k];
+    if (!std::isfinite(d) || d == 0.0) return false;
     double below = 0.0;  // the largest entry below the pivot
     for (int32_t e = e0; e < e1; ++e) below = std::max(below, std::abs(l[e]));
-    if (!std::isfinite(d) || d == 0.0 || !(std::abs(d) >= 1e-3 * below)) return false;
+    if (!(std::abs(d) >= threshold * below)) {  // then as KLU tests it, on the scaled rows
+      if (row_scale.empty()) row_scale = RowScales(*pattern_, values);
+      double scaled = 0.0;
+      for (int32_t e = e0; e < e1; ++e)
+        if (const double r = row_scale[size_t(later_[size_t(e)])]; r > 0)
+          scaled = std::max(scaled, std::abs(l[e]) / r);
+      if (!(std::abs(d) >= threshold * scaled * row_scale[size_t(var_[k])])) return false;
+    }
     inv_d[k] = 1.0 / d;
     for (int32_t e = e0; e < e1; ++e) l[e] *= inv_d[k];
     for (int32_t a = e0; a < e1; ++a)
       for (int32_t b = e0; b < e1; ++b) f[*update++] -= l[a] * u[b];
   }
-  return true;
+  if (!border_) return true;
+  Border& b = *border_;
+  const size_t nb = b.var.size();
+  for (size_t i = 0; i < nb; ++i)
+    for (size_t j = 0; j < nb; ++j) {
+      const int32_t at = b.slot[i * nb + j];
+      b.s(long(i), long(j)) = at >= 0 ? f[at] : 0.0;
+    }
+  b.lu.compute(b.s);
+  const Eigen::VectorXd diag = b.lu.matrixLU().diagonal();
+  return diag.allFinite() && (diag.array() != 0.0).all();
 }
 
 void StaticPivotLu::Solve(double* b) const {
-  const size_t n = var_.size(), m = later_.size();
+  const size_t n = var_.size(), m = later_.size(), nt = n - (border_ ? border_->var.size() : 0);
   const double* const inv_d = factor_.data();
   const double* const l = inv_d + n;
   const double* const u = l + m;
-  for (size_t k = 0; k < n; ++k) {  // L y = b
+  for (size_t k = 0; k < nt; ++k) {  // L y = b
     const double y = b[var_[k]];
     for (int32_t e = first_[k]; e < first_[k + 1]; ++e) b[later_[size_t(e)]] -= l[e] * y;
   }
-  for (size_t k = n; k-- > 0;) {  // U x = y
+  if (border_) {  // S x_B = y_B
+    Eigen::VectorXd& y = border_->y;
+    for (size_t i = 0; i < border_->var.size(); ++i) y[long(i)] = b[border_->var[i]];
+    y = border_->lu.solve(y);
+    for (size_t i = 0; i < border_->var.size(); ++i) b[border_->var[i]] = y[long(i)];
+  }
+  for (size_t k = nt; k-- > 0;) {  // U x = y
     double x = b[var_[k]];
     for (int32_t e = first_[k]; e < first_[k + 1]; ++e) x -= u[e] * b[later_[size_t(e)]];
     b[var_[k]] = x * inv_d[k];

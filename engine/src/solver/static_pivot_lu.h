@@ -18,12 +18,22 @@
 // solve one pass down L and one up U, as KLU's refactorization and solve do with its
 // pivot sequence frozen, without their column-by-column bookkeeping.
 //
-// Like the tree elimination it exchanges no rows: a pivot below KLU's partial-pivoting
-// threshold (|d_k| < 10⁻³ times the largest entry below it), zero or not finite makes
-// Factor return false, and the caller (sparse_lu.h) hands the matrix to KLU from then on.
+// Like the tree elimination it exchanges no rows. A pivot is taken where KLU, with its
+// default row scaling, would take it too, or where partial pivoting without scaling
+// would: |d_k| ≥ τ times the largest entry below it, in the matrix as it is or with each
+// row divided by its largest entry (τ = 10⁻³, KLU's threshold, unless the caller corrects
+// the solves otherwise: sparse_lu.h). A pivot below both, zero or not finite makes Factor
+// return false, and the caller hands the matrix to KLU from then on.
 // An order whose fill would cost more than kMaxUpdates updates per unknown (a dense or
 // strongly meshed matrix: the precomputed slots would outweigh the factors) is not
 // planned, and KLU factors it.
+//
+// A border of at most kMaxBorder unknowns, ordered last, is left to a dense LU with
+// partial pivoting: the elimination updates their block like any other entries of the
+// factors, and the block, the Schur complement of the rest, is factored at the end. The
+// steady state's shifted system needs one (steady_state.cc): its synchronous frequencies
+// have no diagonal, and a consensus layer's potentials, with ż = 0, form a Laplacian whose
+// last pivot in each component is zero until the frequency's column enters.
 #ifndef KRON_ENGINE_SRC_SOLVER_STATIC_PIVOT_LU_H_
 #define KRON_ENGINE_SRC_SOLVER_STATIC_PIVOT_LU_H_
 
@@ -32,22 +42,27 @@
 #include <vector>
 
 #include "../assembly/sparse_pattern.h"
+#include "elimination.h"
 
 namespace kron::solver {
 
 class StaticPivotLu {
  public:
   static constexpr int64_t kMaxUpdates = 64;  // per unknown, on average
+  static constexpr size_t kMaxBorder = 64;
 
-  /// The elimination of `pattern` in `order` (order[k]: the unknown eliminated k-th;
-  /// empty: AMD's order of A + Aᵀ); null when the fill is beyond kMaxUpdates per unknown,
-  /// `order` is no permutation or the pattern has 2³¹ − 1 unknowns or factor entries.
+  /// The elimination of `pattern` (which must outlive it) in the given order, or AMD's
+  /// order of A + Aᵀ ending with the border's unknowns; null when the fill is beyond
+  /// kMaxUpdates per unknown, the order is no permutation, the border is beyond
+  /// kMaxBorder or the pattern has 2³¹ − 1 unknowns or factor entries.
   static std::unique_ptr<StaticPivotLu> Plan(const assembly::SparsePattern& pattern,
-                                             std::vector<int64_t> order = {});
+                                             const Elimination& elimination = {});
+  ~StaticPivotLu();
 
   /// Factor the matrix with these values (in pattern order). False, with the factors
-  /// left unusable, on a pivot KLU would not have taken (above).
-  bool Factor(const double* values);
+  /// left unusable, on a pivot neither test takes at `threshold` (τ above) or a singular
+  /// border.
+  bool Factor(const double* values, double threshold);
   /// Overwrite b with A⁻¹ b.
   void Solve(double* b) const;
   /// Entries of L and U, each with its diagonal, as KLU counts them (fill included).
@@ -70,6 +85,9 @@ class StaticPivotLu {
   std::vector<int32_t> value_;   // per pattern entry: its slot in factor_
   std::vector<int32_t> update_;  // Σ |R_k|²: the slot each a_ij −= l_ik u_kj updates
   std::vector<double> factor_;
+  const assembly::SparsePattern* pattern_ = nullptr;  // its rows, for the scaled test
+  struct Border;  // the last positions' block: its slots and its dense LU
+  std::unique_ptr<Border> border_;
 };
 
 }  // namespace kron::solver

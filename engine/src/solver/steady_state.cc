@@ -1,8 +1,11 @@
-// Steady-state Newton with KLU on the shifted system (see steady_state.h).
+// Steady-state Newton on the shifted system, with the sparse LU (see steady_state.h).
 #include "kron/engine/steady_state.h"
 
+#include <algorithm>
+#include <boost/pending/disjoint_sets.hpp>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 
 #include "../assembly/sparse_pattern.h"
 #include "../assembly/system.h"
@@ -18,6 +21,15 @@ namespace {
 
 using io::Num;
 using solver::NormInf;
+
+// The smallest pivot the eliminations take here, relative to the largest entry below it
+// (or, row-scaled, as KLU tests it): Newton's iteration corrects what a small pivot loses,
+// as iterative refinement does after static pivoting, and hands the matrix to KLU when it
+// does not converge (Newton, below). A consensus layer's Laplacian, grounded, is positive
+// definite, and its last pivots are the conductances left between its last potentials
+// through the chains already eliminated: at 10⁶ buses with a DAPI ring, about twenty of
+// them per factorization fall to 3 · 10⁻⁵ of their scaled column, and none below.
+constexpr double kPivotThreshold = 1e-8;
 
 // The shifted system: unknowns x = [y (n), ω (one per island)]; rows = the DAE rows
 // with y' = ω for angle variables and 0 otherwise, then one reference row per island.
@@ -73,10 +85,34 @@ class ShiftedSystem {
   void set_time(double t) { t_ = t; }
   const assembly::SparsePattern& pattern() const { return pattern_; }
   const std::vector<double>& values() const { return values_; }
-  /// Each island's reference angle. With ω_sync in the tree elimination's border they
-  /// go there too: without its reference row an island's angles are defined only up to
-  /// a rotation, and the tree's last pivot would be zero.
-  const std::vector<long>& reference_angles() const { return ref_var_; }
+  /// The variables of the elimination's border besides the frequencies: each island's
+  /// reference angle (without its reference row an island's angles are defined only up
+  /// to a rotation, and the elimination's last pivot would be zero), then one potential in each group of a communication layer (its potentials
+  /// joined by its links, in service or not: the pattern has them all). With ż = 0 a
+  /// consensus layer's rows are a Laplacian in its potentials, Σ_j w_ij (z_i − z_j) −
+  /// D_i ω, whose Schur complement on the last potential of each group is zero: only ω,
+  /// in the border, makes it regular. Grounded at one potential a group's Laplacian is
+  /// positive definite. (A layer split by links out of service has more groups than
+  /// grounds; its equilibria are not unique, as they are whatever the border.)
+  std::vector<long> Border() const {
+    std::vector<long> out = ref_var_;
+    std::vector<int32_t> rank(n_, 0), parent(n_, -1);  // parent −1: not a layer's potential
+    boost::disjoint_sets<int32_t*, int32_t*> groups(rank.data(), parent.data());
+    for (const assembly::EdgeBlock& e : sys_.edges()) {
+      if (e.layer == "electrical") continue;
+      const size_t w = 2 * e.nq;
+      for (size_t k = 0; k < e.count; ++k)
+        for (size_t q = 0; q < e.nq; ++q) {
+          const int32_t a = e.pot[k * w + q], b = e.pot[k * w + e.nq + q];
+          for (int32_t v : {a, b})
+            if (v >= 0 && parent[size_t(v)] < 0) groups.make_set(v);
+          if (a >= 0 && b >= 0) groups.union_set(a, b);
+        }
+    }
+    for (size_t v = 0; v < n_; ++v)
+      if (parent[v] >= 0 && groups.find_set(int32_t(v)) == int32_t(v)) out.push_back(long(v));
+    return out;
+  }
 
   const std::vector<double>& Derivatives(const double* x) {
     yp_.resize(n_);
@@ -137,14 +173,17 @@ class ShiftedSystem {
   Workspace work_;
 };
 
-// Damped Newton: x ← x − λ J⁻¹F with λ halved until ‖F‖∞ decreases.
-int Newton(ShiftedSystem& s, solver::SparseLu& lu, std::vector<double>& x, const char* what) {
+// Damped Newton: x ← x − λ J⁻¹F with λ halved until ‖F‖∞ decreases. The iterations it
+// took, or −1 when `max_iterations` did not reach ‖F‖∞ < 1e-11 (x and the residual in
+// the workspace then as the last iteration left them).
+int Iterate(ShiftedSystem& s, solver::SparseLu& lu, std::vector<double>& x, int max_iterations,
+            const char* what) {
   const size_t n = s.size();
   auto& [f, dx, trial, ft] = s.workspace();
   f.resize(n), dx.resize(n), trial.resize(n), ft.resize(n);
   s.Residual(x.data(), f.data());
   double norm = NormInf(f);
-  for (int it = 0; it < 50; ++it) {
+  for (int it = 0; it < max_iterations; ++it) {
     if (norm < 1e-11) return it;
     s.Jacobian(x.data());
     if (!lu.Factor(s.values().data()))
@@ -166,6 +205,26 @@ int Newton(ShiftedSystem& s, solver::SparseLu& lu, std::vector<double>& x, const
     norm = tnorm;
     if (NormInf(dx) * lambda < 1e-15 && norm < 1e-9) return it + 1;
   }
+  return norm < 1e-11 ? max_iterations : -1;
+}
+
+// Newton from x. Factored by an elimination (whose pivots may be small: kPivotThreshold),
+// it gets kEliminatedIterations; if they do not converge, KLU with its row exchanges
+// factors from then on and Newton starts again from the same x.
+int Newton(ShiftedSystem& s, solver::SparseLu& lu, std::vector<double>& x, const char* what) {
+  constexpr int kIterations = 50, kEliminatedIterations = 12;
+  int it = -1, spent = 0;
+  if (std::string_view(lu.method()) != "klu") {
+    const std::vector<double> x0 = x;
+    it = Iterate(s, lu, x, kEliminatedIterations, what);
+    if (it >= 0) return it;
+    lu.UseKlu();
+    x = x0;
+    spent = kEliminatedIterations;
+  }
+  it = Iterate(s, lu, x, kIterations, what);
+  if (it >= 0) return spent + it;
+  const std::vector<double>& f = s.workspace().f;
   size_t worst = 0;
   NormInf(f, &worst);
   throw Error(std::string(what) + ": Newton did not converge; worst residual " + Num(f[worst]) +
@@ -243,20 +302,17 @@ struct SteadySolver::Impl {
   ShiftedSystem shifted;
   solver::SparseLu lu;  // planned once for every solve
   std::vector<double> x, flow;  // a solve's unknowns and DC line flows, freed after it
-  // Where the tree elimination does not apply (a communication layer, a network meshed
-  // beyond its border), KLU factors the shifted system: a consensus layer's block is a
-  // graph Laplacian, singular until the islands' synchronous frequencies enter, which
-  // AMD orders last (coupled to every unit), and without row exchanges its pivots shrink
-  // towards them (10⁵ buses with DAPI: the first below KLU's threshold a third of the
-  // way, 10⁻¹² of its column at the end), so the static-pivot elimination would only
-  // be planned to hand the matrix over.
+  // The border of the elimination: each island's reference angle and synchronous
+  // frequency (whose diagonal is zero), and one potential of each group of a consensus
+  // layer (ShiftedSystem::Border). Where the tree elimination does not apply (a
+  // communication layer, a network meshed beyond its border), the static-pivot one
+  // factors the rest.
   explicit Impl(Context& s)
       : context(s),
         shifted(s),
         lu(shifted.pattern(),
-           solver::EliminationOrder(s.study(), shifted.size() - s.size(),
-                                    shifted.reference_angles()),
-           s.study().scenario().solver.linear_solver, /*static_pivots=*/false) {}
+           solver::EliminationOrder(s.study(), shifted.size() - s.size(), shifted.Border()),
+           s.study().scenario().solver.linear_solver, kPivotThreshold) {}
 
   // What a solve computes is held only during it: between the checks after a run's
   // events the solver keeps its plan (the shifted pattern, the LU's), not the values,
@@ -381,6 +437,7 @@ SteadyState SteadySolver::Solve(double t) {
   std::vector<double> f(shifted.size());
   shifted.Residual(x.data(), f.data());
   out.residual_norm = NormInf(f);
+  out.linear_solver = lu.method();
   out.y.assign(x.begin(), x.begin() + long(n));
   out.yp = shifted.Derivatives(x.data());
   out.omega.assign(x.begin() + long(n), x.end());

@@ -123,7 +123,7 @@ void TreeElimination::Release() {
     std::vector<double>().swap(*v);
 }
 
-bool TreeElimination::Factor(const double* values) {
+bool TreeElimination::Factor(const double* values, double threshold) {
   const size_t nt = slots_.size();
   Pivots& p = pivots_;
   for (std::vector<double>* v : {&p.l, &p.u, &p.inv_d}) v->resize(nt);
@@ -151,7 +151,7 @@ bool TreeElimination::Factor(const double* values) {
     double below = std::abs(a_pj);  // the largest entry below the pivot
     const int32_t e0 = border_ ? first_[k] : 0, e1 = border_ ? first_[k + 1] : 0;
     for (int32_t e = e0; e != e1; ++e) below = std::max(below, std::abs(bl[e]));
-    if (!(std::abs(d) >= 1e-3 * below)) return false;  // KLU would exchange rows
+    if (!(std::abs(d) >= threshold * below)) return false;  // KLU would exchange rows
     l[k] = a_pj / d;
     u[k] = a_jp;
     inv_d[k] = 1.0 / d;

@@ -22,9 +22,9 @@
 // densely with partial pivoting at the end. Without a border none of this costs anything.
 //
 // Without row exchanges in the tree the elimination is only as stable as its pivots: a
-// pivot below KLU's partial-pivoting threshold (|d_j| < 10⁻³ times the largest entry
-// below it, where KLU would exchange rows), zero or not finite makes Factor return false,
-// and the caller (sparse_lu.h) hands the matrix to KLU from then on.
+// pivot below the caller's threshold τ (|d_j| < τ times the largest entry below it; with
+// KLU's 10⁻³, where KLU would exchange rows), zero or not finite makes Factor return
+// false, and the caller (sparse_lu.h) hands the matrix to KLU from then on.
 #ifndef KRON_ENGINE_SRC_SOLVER_TREE_ELIMINATION_H_
 #define KRON_ENGINE_SRC_SOLVER_TREE_ELIMINATION_H_
 
@@ -51,8 +51,8 @@ class TreeElimination {
   ~TreeElimination();
 
   /// Factor the matrix with these values (in pattern order). False, with the factors
-  /// left unusable, on a pivot KLU would not have taken (above) or a singular border.
-  bool Factor(const double* values);
+  /// left unusable, on a pivot below `threshold` (τ above) or a singular border.
+  bool Factor(const double* values, double threshold);
   /// Overwrite b with A⁻¹ b.
   void Solve(double* b) const;
   /// Entries of L and U, each with its diagonal, as KLU counts them (fill included).

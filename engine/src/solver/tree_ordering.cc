@@ -51,10 +51,18 @@ std::vector<size_t> ForestPostorder(const Network& net, const Topology& topo) {
 Elimination EliminationOrder(const Study& study, size_t extra, const std::vector<long>& last) {
   const assembly::System& sys = study.system();
   const SolverOptions& opt = study.scenario().solver;
-  if (opt.ordering == "amd") return {};
+  const size_t n = sys.size();
+  auto amd = [&] {
+    Elimination out;
+    out.border_unknowns.assign(last.begin(), last.end());
+    for (size_t k = n; k < n + extra; ++k) out.border_unknowns.push_back(int64_t(k));
+    out.border = out.border_unknowns.size();
+    return out;
+  };
+  if (opt.ordering == "amd") return amd();
   if (opt.ordering == "auto")
     for (const assembly::EdgeBlock& e : sys.edges())
-      if (e.layer != "electrical") return {};
+      if (e.layer != "electrical") return amd();
   const Network& net = study.network();
   const Topology& topo = study.topology();
   // One end of every line outside the spanning forest (in service or not: the pattern
@@ -66,7 +74,6 @@ Elimination EliminationOrder(const Study& study, size_t extra, const std::vector
     if (!cut[l.from] && !cut[l.to]) cut[l.to] = 1;
   }
   const std::vector<int32_t>& bus = sys.bus_of_variable();
-  const size_t n = sys.size();
   std::vector<uint8_t> in_border(n, 0);
   for (size_t v = 0; v < n; ++v) in_border[v] = cut[size_t(bus[v])];
   const size_t cut_variables = size_t(std::count(in_border.begin(), in_border.end(), 1));
@@ -74,7 +81,7 @@ Elimination EliminationOrder(const Study& study, size_t extra, const std::vector
   const size_t border =
       size_t(std::count(in_border.begin(), in_border.end(), 1)) + extra;
   if (cut_variables > 0 && border > TreeElimination::kMaxBorder) {
-    if (opt.ordering == "auto") return {};
+    if (opt.ordering == "auto") return amd();
     throw Error(study.scenario().path + ": [solver] ordering = \"tree\" cuts the " +
                 std::to_string(topo.n_cycles) + " independent cycles of this network at " +
                 std::to_string(cut_variables) + " variables, more than the " +

@@ -25,22 +25,19 @@
 #include <cstdint>
 #include <vector>
 
+#include "elimination.h"
 #include "kron/engine/study.h"
 
 namespace kron::solver {
-
-struct Elimination {
-  std::vector<int64_t> order;  ///< order[k]: the unknown eliminated k-th; empty: AMD
-  size_t border = 0;           ///< the last `border` of them: cut buses' and trailing ones
-};
 
 /// The variables of `study` bus by bus, every bus after all of its descendants in the
 /// spanning forest (the variables of a bus together, in their own order), then in the border those
 /// of the buses cut out of the cycles, the variables `last` and `extra` trailing unknowns
 /// (n, n+1, ...), when the scenario's [solver] ordering asks for it ("tree", or "auto" on
-/// a network without communication layers whose border fits the tree elimination); no
-/// order for AMD. Throws for "tree" on a network whose cycles need more than
-/// TreeElimination::kMaxBorder border variables.
+/// a network without communication layers whose border fits the tree elimination); else
+/// AMD's order, with the variables `last` and the trailing unknowns as its border. Throws
+/// for "tree" on a network whose cycles need more than TreeElimination::kMaxBorder border
+/// variables.
 Elimination EliminationOrder(const Study& study, size_t extra = 0,
                              const std::vector<long>& last = {});
 

@@ -4,7 +4,8 @@
 /// In a synchronized state every angle grows at its island's frequency ω_sync and every
 /// other variable is constant:  y(t) = y* + ω_sync t · e_angles.  Substituting gives the
 /// shifted system  F(y*, ω_sync e_angles) = 0  with one reference angle fixed per island;
-/// it is solved by Newton's method with KLU.
+/// it is solved by Newton's method, factored by the tree or the static-pivot elimination
+/// with the frequencies in a dense border, or by KLU (solver/sparse_lu.h).
 ///
 /// Order of work (Theorem 3.2):
 ///  1. the DC network (every line linearized at zero angle difference) gives ω_sync and
@@ -52,6 +53,7 @@ struct SteadyState {
   std::vector<double> y, yp;  ///< full DAE state, consistent
   int newton_iterations = 0;
   double residual_norm = 0.0;  ///< ‖F‖∞ at the solution
+  std::string linear_solver;   ///< which LU factored the last Newton step: "tree", "static" or "klu"
 };
 
 /// The loading margin: the largest factor s by which every load (an electrical node with
@@ -62,7 +64,7 @@ struct LoadingMargin {
 };
 
 /// The steady-state solver of one context, reusable: the shifted system's sparse pattern
-/// and its LU's plan (the tree elimination's, or KLU's symbolic analysis) are built once,
+/// and its LU's plan (an elimination's, or KLU's symbolic analysis) are built once,
 /// so a check after each event costs one numeric factorization. It evaluates the
 /// context's parameters as they are at each call (the context must outlive it).
 class SteadySolver {
