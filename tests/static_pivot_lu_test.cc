@@ -25,14 +25,16 @@ using solver::StaticPivotLu;
 // A random matrix on a random tree of n unknowns (parent[i] < i; four in ten continue
 // the last one's lateral, as a feeder's buses do), plus a ring through every `stride`-th
 // unknown (stride 0: none) and `chords` random couplings; values unsymmetric, pivots
-// dominant. Then `border` unknowns n, n + 1, ... with a zero diagonal: each but the last
-// coupled to every 7th unknown (a dense row and column, as a synchronous frequency's)
-// and to the next, the last to the one before only (as a reference row to its angle).
+// dominant. With `border`, three more unknowns n, n + 1, n + 2 with a zero diagonal, as
+// the steady state's border has: the first coupled both ways to every 7th unknown (a
+// cut bus); the second in the rows of every 5th unknown and in none of its own but the
+// border's (a synchronous frequency, whose reference row is in the border); the third
+// coupled to the second only (a reference angle).
 struct TestMatrix {
   SparsePattern pattern;
   std::vector<double> values;
 
-  TestMatrix(size_t n, size_t stride, size_t chords, uint64_t seed, size_t border = 0) {
+  TestMatrix(size_t n, size_t stride, size_t chords, uint64_t seed, bool border = false) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     std::vector<int32_t> rows, cols;
@@ -65,16 +67,22 @@ struct TestMatrix {
       const size_t i = any(rng), j = any(rng);
       if (i != j) couple(i, j);
     }
-    diag.resize(n + border, 0.0);
-    for (size_t b = n; b + 1 < n + border; ++b) {
-      for (size_t i = b % 7; i < n; i += 7) couple(i, b);
-      couple(b, b + 1);
+    const size_t nb = border ? 3 : 0;
+    diag.resize(n + nb, 0.0);
+    if (border) {
+      for (size_t i = 0; i < n; i += 7) couple(i, n);
+      for (size_t i = 3; i < n; i += 5) {
+        rows.push_back(int32_t(i)), cols.push_back(int32_t(n + 1)), v.push_back(u(rng));
+        diag[i] += std::abs(v.back());
+      }
+      couple(n, n + 1);
+      couple(n + 1, n + 2);
     }
     for (size_t i = 0; i < n; ++i) {
       rows.push_back(int32_t(i)), cols.push_back(int32_t(i));
       v.push_back((1.0 + diag[i]) * (u(rng) < 0 ? -1.0 : 1.0));
     }
-    pattern = assembly::BuildPattern(long(n + border), rows, cols);
+    pattern = assembly::BuildPattern(long(n + nb), rows, cols);
     values.assign(size_t(pattern.nnz()), 0.0);
     for (size_t q = 0; q < v.size(); ++q) values[size_t(pattern.slot[q])] += v[q];
   }
@@ -101,12 +109,12 @@ TEST(StaticPivotLu, SolvesMeshedTreesAsKluDoes) {
 }
 
 // A border without a diagonal, left to the dense LU with partial pivoting at the end:
-// AMD's order of the rest ends with it, and the solve gives x to 1e-11 (KLU, on the same
-// matrices, is off by up to 3e-11).
+// AMD's order of the rest ends with it, the frequency-like column enters without fill,
+// and the solve gives x to 1e-11 (KLU, on the same matrices, is off by up to 3e-11).
 TEST(StaticPivotLu, SolvesADenseBorderWithoutADiagonal) {
   for (uint64_t seed : {11, 12}) {
     const size_t n = 3000, border = 3;
-    const TestMatrix a(n, 3, 0, seed, border);
+    const TestMatrix a(n, 3, 0, seed, true);
     Elimination e;
     for (size_t b = n; b < n + border; ++b) e.border_unknowns.push_back(int64_t(b));
     e.border = border;

@@ -24,17 +24,21 @@ struct Fill {
 
 // The symbolic factorization of A + Aᵀ in the order `position` gives each unknown: R_k is
 // k's later neighbours and those its children in the elimination tree (the unknowns
-// whose first remaining neighbour is k) have left. False past `max_updates`.
+// whose first remaining neighbour is k) have left. The entries of the `detached`
+// unknowns' rows and columns are left out. False past `max_updates`.
 bool Eliminate(const assembly::SparsePattern& pattern, const std::vector<int32_t>& position,
-               int64_t max_updates, Fill& fill) {
+               const std::vector<uint8_t>& detached, int64_t max_updates, Fill& fill) {
   const int64_t n = pattern.n;
   // Each off-diagonal entry as a later neighbour of the earlier unknown (a counting
   // sort; an entry and its transpose both appear).
   std::vector<int32_t> adj_first(size_t(n) + 1, 0), adj(size_t(pattern.nnz()));
   auto for_each_entry = [&](auto&& f) {
-    for (int64_t col = 0; col < n; ++col)
+    for (int64_t col = 0; col < n; ++col) {
+      if (detached[size_t(col)]) continue;
       for (int64_t s = pattern.colptr[size_t(col)]; s < pattern.colptr[size_t(col) + 1]; ++s)
-        f(position[size_t(pattern.rowind[size_t(s)])], position[size_t(col)]);
+        if (const int32_t row = pattern.rowind[size_t(s)]; !detached[size_t(row)])
+          f(position[size_t(row)], position[size_t(col)]);
+    }
   };
   for_each_entry([&](int32_t r, int32_t c) {
     if (r != c) ++adj_first[size_t(std::min(r, c)) + 1];
@@ -148,9 +152,23 @@ std::vector<double> RowScales(const assembly::SparsePattern& pattern, const doub
 
 }  // namespace
 
+// The border, and of it the detached unknowns: those whose rows have entries in the
+// border only (a synchronous frequency's reference row). Their columns, coupled to much
+// of the matrix, are left out of the elimination's graph, where each would join the
+// fill of every unknown it touches (at 10⁶ buses with DAPI, twice the updates): each
+// enters the Schur complement by one pass down L, c̃ = L⁻¹ c, whose border entries are
+// its column of S and whose others the solve subtracts, times the unknown's value, before
+// its pass up U.
 struct StaticPivotLu::Border {
   std::vector<int32_t> var;   // the border's unknowns
   std::vector<int32_t> slot;  // S(i, j) at slot[i · b + j] of the factors; −1: no entry
+  struct Entry {
+    int32_t value, i, j;  // pattern entry `value` at S(i, j), or at row i of column j's c
+  };
+  std::vector<Entry> direct;  // a detached row's entries, into S
+  std::vector<Entry> column;  // a detached column's others, into c (i: the row's unknown)
+  std::vector<int32_t> detached;          // their border indices
+  std::vector<std::vector<double>> spike;  // per detached unknown: L⁻¹ c, by unknown
   Eigen::MatrixXd s;          // the Schur complement as the elimination leaves it
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   mutable Eigen::VectorXd y;
@@ -181,8 +199,17 @@ std::unique_ptr<StaticPivotLu> StaticPivotLu::Plan(const assembly::SparsePattern
   }
   if (int64_t(order.size()) != n) return nullptr;
   std::vector<int32_t> position = Positions(order);
+  if (position.empty()) return nullptr;
+  const int32_t nt = int32_t(n - int64_t(border));  // eliminated with static pivots
+  // The detached: border unknowns whose rows have no entry outside the border.
+  std::vector<uint8_t> detached(size_t(n), 0);
+  for (size_t k = size_t(nt); k < size_t(n); ++k) detached[size_t(order[k])] = 1;
+  for (int64_t col = 0; col < n; ++col)
+    if (position[size_t(col)] < nt)
+      for (int64_t s = pattern.colptr[size_t(col)]; s < pattern.colptr[size_t(col) + 1]; ++s)
+        detached[size_t(pattern.rowind[size_t(s)])] = 0;
   Fill fill;
-  if (position.empty() || !Eliminate(pattern, position, kMaxUpdates * n, fill)) return nullptr;
+  if (!Eliminate(pattern, position, detached, kMaxUpdates * n, fill)) return nullptr;
   if (amd) {
     order = FollowLayout(fill, order, border);
     const std::vector<int32_t> old_position = std::move(position);
@@ -210,26 +237,44 @@ std::unique_ptr<StaticPivotLu> StaticPivotLu::Plan(const assembly::SparsePattern
     if (row == col) return row;
     return row > col ? int32_t(n) + entry(col, row) : int32_t(n) + m + entry(row, col);
   };
-  lu->value_.resize(size_t(pattern.nnz()));
-  for (int64_t col = 0; col < n; ++col)
-    for (int64_t s = pattern.colptr[size_t(col)]; s < pattern.colptr[size_t(col) + 1]; ++s)
-      lu->value_[size_t(s)] =
-          slot(position[size_t(pattern.rowind[size_t(s)])], position[size_t(col)]);
-  const int32_t nt = int32_t(n - int64_t(border));  // eliminated with static pivots
   if (border > 0) {
     lu->border_ = std::make_unique<Border>();
     Border& b = *lu->border_;
     b.var.assign(order.end() - long(border), order.end());
     b.slot.assign(border * border, -1);
-    for (int32_t i = 0; i < int32_t(border); ++i)
+    for (int32_t i = 0; i < int32_t(border); ++i) {
+      if (detached[size_t(b.var[size_t(i)])]) b.detached.push_back(i);
       for (int32_t j = 0; j < int32_t(border); ++j) {
         const int32_t row = nt + i, col = nt + j, k = std::min(row, col);
         if (row == col || entry(k, std::max(row, col)) < first[size_t(k) + 1])
           b.slot[size_t(i) * border + size_t(j)] = slot(row, col);
       }
+    }
+    b.spike.resize(b.detached.size());
     b.s.resize(long(border), long(border));
     b.y.resize(long(border));
   }
+  // Each pattern entry's slot; a detached unknown's entries go to the border's lists,
+  // and their slot is the last, which nothing reads.
+  lu->value_.resize(size_t(pattern.nnz()));
+  for (int64_t col = 0; col < n; ++col)
+    for (int64_t s = pattern.colptr[size_t(col)]; s < pattern.colptr[size_t(col) + 1]; ++s) {
+      const int32_t row = pattern.rowind[size_t(s)];
+      const int32_t pr = position[size_t(row)], pc = position[size_t(col)];
+      if (!detached[size_t(row)] && !detached[size_t(col)]) {
+        lu->value_[size_t(s)] = slot(pr, pc);
+        continue;
+      }
+      Border& b = *lu->border_;
+      lu->value_[size_t(s)] = int32_t(n) + 2 * m;
+      if (detached[size_t(row)]) {
+        b.direct.push_back({int32_t(s), pr - nt, pc - nt});
+      } else {
+        const int32_t d = int32_t(std::find(b.detached.begin(), b.detached.end(), pc - nt) -
+                                  b.detached.begin());
+        b.column.push_back({int32_t(s), row, d});
+      }
+    }
   int64_t updates = 0;
   for (int32_t k = 0; k < nt; ++k) updates += int64_t(first[size_t(k) + 1] - first[size_t(k)]) *
                                               (first[size_t(k) + 1] - first[size_t(k)]);
@@ -244,11 +289,15 @@ std::unique_ptr<StaticPivotLu> StaticPivotLu::Plan(const assembly::SparsePattern
   return lu;
 }
 
-void StaticPivotLu::Release() { std::vector<double>().swap(factor_); }
+void StaticPivotLu::Release() {
+  std::vector<double>().swap(factor_);
+  if (border_)
+    for (std::vector<double>& c : border_->spike) std::vector<double>().swap(c);
+}
 
 bool StaticPivotLu::Factor(const double* values, double threshold) {
   const size_t n = var_.size(), m = later_.size(), nt = n - (border_ ? border_->var.size() : 0);
-  factor_.assign(n + 2 * m, 0.0);
+  factor_.assign(n + 2 * m + 1, 0.0);  // the last: the detached entries' (Plan)
   for (size_t s = 0; s < value_.size(); ++s) factor_[size_t(value_[s])] = values[s];
   double* const f = factor_.data();
   double* const inv_d = f;  // holds the pivot d_k while it accumulates, then 1 / d_k
@@ -283,6 +332,21 @@ bool StaticPivotLu::Factor(const double* values, double threshold) {
       const int32_t at = b.slot[i * nb + j];
       b.s(long(i), long(j)) = at >= 0 ? f[at] : 0.0;
     }
+  for (size_t q = 0; q < b.detached.size(); ++q) {  // c̃ = L⁻¹ c: its border entries into S
+    std::vector<double>& c = b.spike[q];
+    c.assign(n, 0.0);
+    for (const Border::Entry& e : b.column)
+      if (size_t(e.j) == q) c[size_t(e.i)] += values[e.value];
+    for (size_t k = 0; k < nt; ++k)
+      if (const double y = c[size_t(var_[k])]; y != 0.0)
+        for (int32_t e = first_[k]; e < first_[k + 1]; ++e) c[size_t(later_[size_t(e)])] -= l[e] * y;
+    for (size_t i = 0; i < nb; ++i) {
+      double& border_entry = c[size_t(b.var[i])];  // then zero: the solve reads the rest
+      b.s(long(i), b.detached[q]) = border_entry;
+      border_entry = 0.0;
+    }
+  }
+  for (const Border::Entry& e : b.direct) b.s(e.i, e.j) += values[e.value];
   b.lu.compute(b.s);
   const Eigen::VectorXd diag = b.lu.matrixLU().diagonal();
   return diag.allFinite() && (diag.array() != 0.0).all();
@@ -297,11 +361,16 @@ void StaticPivotLu::Solve(double* b) const {
     const double y = b[var_[k]];
     for (int32_t e = first_[k]; e < first_[k + 1]; ++e) b[later_[size_t(e)]] -= l[e] * y;
   }
-  if (border_) {  // S x_B = y_B
+  if (border_) {  // S x_B = y_B, then the detached columns out of the rest: y −= c̃ x_d
     Eigen::VectorXd& y = border_->y;
     for (size_t i = 0; i < border_->var.size(); ++i) y[long(i)] = b[border_->var[i]];
     y = border_->lu.solve(y);
     for (size_t i = 0; i < border_->var.size(); ++i) b[border_->var[i]] = y[long(i)];
+    for (size_t q = 0; q < border_->detached.size(); ++q) {
+      const double x = y[border_->detached[q]];
+      const double* c = border_->spike[q].data();
+      for (size_t v = 0; v < n; ++v) b[v] -= c[v] * x;
+    }
   }
   for (size_t k = nt; k-- > 0;) {  // U x = y
     double x = b[var_[k]];
