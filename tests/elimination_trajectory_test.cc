@@ -133,6 +133,37 @@ TEST(Elimination, StaticGivesKlusSteadyStateWithADapiRingOnAMeshedFeeder) {
   ExpectSameSteadyStateWithDapi(Feeder(dir, 2000, 6), dir);
 }
 
+// A run's steady state factored on the integrator's plan (the frequencies appended to
+// it) against the steady-state solver's own: the same Γ, binding line and ω_sync, and
+// the run's first recorded row is the state the solver finds.
+TEST(Elimination, ARunsSteadyStateOnTheIntegratorsPlanIsTheSolversOwn) {
+  test::TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(
+      dir, Feeder(dir, 2000, 0), "rating / 3.7699111843", "0.6 * rating",
+      test::DapiBlocks() + "[solver]\nt_end = 0.01\n[record]\ninterval = 0.01\nbuses = \"all\"\n"
+                               "variables = [\"theta\"]\n"));
+  const SteadyState own = SolveSteadyState(*study);
+  test::Rows rows;
+  const SimulationResult run = Simulate(*study, {&rows});
+  ASSERT_TRUE(run.ok) << run.error;
+  EXPECT_EQ(run.stats.linear_solver, "static");
+  EXPECT_NEAR(run.feasibility.gamma, own.feasibility.gamma, 1e-12);
+  EXPECT_EQ(run.feasibility.binding_line, own.feasibility.binding_line);
+  ASSERT_EQ(run.omega_sync.size(), 1u);
+  EXPECT_NEAR(run.omega_sync[0], own.omega[0], 1e-12);
+  ASSERT_FALSE(rows.rows.empty());
+  ASSERT_EQ(rows.columns.size(), rows.rows[0].size());
+  size_t compared = 0;
+  for (size_t c = 0; c < rows.columns.size(); ++c) {
+    const std::string& name = rows.columns[c];
+    if (name.rfind("theta:", 0) != 0) continue;
+    const size_t bus = study->network().BusIndex(name.substr(6), "test");
+    EXPECT_NEAR(rows.rows[0][c], own.theta[bus], 1e-12) << name;
+    ++compared;
+  }
+  EXPECT_GT(compared, 1000u);
+}
+
 // [solver] threads: IDA's vector operations shared between threads on a feeder of
 // 70 000 unknowns (runs over 65 536 entries are shared) give the same run to the bit.
 TEST(VectorThreads, TwoThreadsGiveTheSameRunAsOne) {

@@ -138,6 +138,52 @@ TEST(StaticPivotLu, SolvesADenseBorderWithoutADiagonal) {
   }
 }
 
+// Unknowns appended to a plan (the steady state's frequencies on the integrator's): the
+// matrix [[A, c], [e_rᵀ, 0]], with c in every 5th row and r in the plan's border, solved
+// by the plan of A with c appended gives x to 1e-11 (KLU, on the whole matrix with its
+// zero diagonal, is off by up to 2e-9 here).
+TEST(StaticPivotLu, SolvesWithAnUnknownAppended) {
+  const size_t n = 3000, r = 1234;
+  const TestMatrix a(n, 3, 0, 13);
+  Elimination e;
+  e.border_unknowns = {int64_t(r)};
+  e.border = 1;
+  SparseLu lu(a.pattern, e);
+  ASSERT_STREQ(lu.method(), "static");
+  ASSERT_EQ(lu.StaticBorder(), std::vector<int64_t>{int64_t(r)});
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> c(n, 0.0);
+  for (size_t i = 2; i < n; i += 5) c[i] = u(rng);
+  StaticPivotLu::Appended appended;
+  appended.count = 1;
+  appended.columns = c.data();
+  appended.rows = {{0, int64_t(r), 1.0}};
+  ASSERT_TRUE(lu.FactorAppended(a.values.data(), SparseLu::kKluThreshold, appended));
+  // The whole matrix, for its product with x.
+  std::vector<int32_t> rows, cols;
+  std::vector<double> v;
+  for (long col = 0; col < a.pattern.n; ++col)
+    for (long q = a.pattern.colptr[size_t(col)]; q < a.pattern.colptr[size_t(col) + 1]; ++q)
+      rows.push_back(a.pattern.rowind[size_t(q)]), cols.push_back(int32_t(col)),
+          v.push_back(a.values[size_t(q)]);
+  for (size_t i = 0; i < n; ++i)
+    if (c[i] != 0.0) rows.push_back(int32_t(i)), cols.push_back(int32_t(n)), v.push_back(c[i]);
+  rows.push_back(int32_t(n)), cols.push_back(int32_t(r)), v.push_back(1.0);
+  const SparsePattern whole = assembly::BuildPattern(long(n + 1), rows, cols);
+  std::vector<double> values(size_t(whole.nnz()), 0.0);
+  for (size_t q = 0; q < v.size(); ++q) values[size_t(whole.slot[q])] += v[q];
+  std::vector<double> x(n + 1);
+  for (double& xi : x) xi = u(rng);
+  std::vector<double> b = test::Times(whole, values, x);
+  lu.Solve(b.data());
+  for (size_t i = 0; i <= n; ++i) EXPECT_NEAR(b[i], x[i], 1e-11) << "unknown " << i;
+  // An appended row with an entry outside the border is refused, and the plan stays.
+  appended.rows = {{0, int64_t(r + 1), 1.0}};
+  EXPECT_FALSE(lu.FactorAppended(a.values.data(), SparseLu::kKluThreshold, appended));
+  EXPECT_STREQ(lu.method(), "static");
+}
+
 // A pivot small against the entry below it, in a row whose entries are all small: the
 // unscaled test refuses it, KLU's row-scaled one takes it (as KLU would). A pivot small
 // in its own row too is refused by both at KLU's threshold and taken at a smaller one.
@@ -205,6 +251,9 @@ TEST(StaticPivotLu, HandsAPivotItCannotTakeToKlu) {
   ASSERT_NE(lu, nullptr);
   EXPECT_FALSE(lu->Factor(values.data(), SparseLu::kKluThreshold));
   SparseLu sparse(p, Elimination{.order = {0, 1, 2}});
+  EXPECT_STREQ(sparse.method(), "static");
+  // Factored with unknowns appended, the refusal is the caller's: the method stays.
+  EXPECT_FALSE(sparse.FactorAppended(values.data(), SparseLu::kKluThreshold, {}));
   EXPECT_STREQ(sparse.method(), "static");
   ASSERT_TRUE(sparse.Factor(values.data()));
   EXPECT_STREQ(sparse.method(), "klu");

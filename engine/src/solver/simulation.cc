@@ -516,7 +516,20 @@ SimulationResult Simulate(const Study& study, Context& context,
   // Refuse an infeasible start (Theorem 3.2) before writing anything; start from the
   // synchronized state, or from θ = 0 (made consistent below).
   std::vector<double> y0 = sys.nominal_state(), yp0(n, 0.0);
-  auto steady_solver = std::make_unique<SteadySolver>(context);
+  // The integrator's LU, planned once per run, first: where it is the static-pivot
+  // elimination (AMD's order), its plan ends with the steady state's border, and the
+  // steady state factors with it (steady_state.cc) instead of holding its own.
+  const double plan_start = elapsed();
+  Integration c{&sys, study.pattern(), {}, {}, sc.solver.rtol, sc.solver.atol,
+                AngleReferences(context)};
+  solver::Elimination elimination = solver::EliminationOrder(study);
+  if (elimination.order.empty()) {
+    for (long v : SteadySolver::Border(context)) elimination.border_unknowns.push_back(v);
+    elimination.border = elimination.border_unknowns.size();
+  }
+  solver::SparseLu lu(c.pattern, elimination, sc.solver.linear_solver);
+  res.stats.setup_s = elapsed() - plan_start;
+  auto steady_solver = std::make_unique<SteadySolver>(context, &lu);
   // Time spent in `f`, added to *acc.
   auto timed = [&elapsed](double* acc, auto&& f) {
     const double t0 = elapsed();
@@ -567,8 +580,6 @@ SimulationResult Simulate(const Study& study, Context& context,
   res.recorded_buses = rec;
 
   // SUNDIALS objects.
-  Integration c{&sys, study.pattern(), {}, {}, sc.solver.rtol, sc.solver.atol,
-                AngleReferences(context)};
   Ida ida;
   if (SUNContext_Create(nullptr, &ida.ctx) != 0) throw Error("SUNContext_Create failed");
   ida.y = N_VNew_Serial(long(n), ida.ctx);
@@ -594,8 +605,6 @@ SimulationResult Simulate(const Study& study, Context& context,
   // serial vector.
   for (N_Vector v : {ida.y, ida.yp, ida.row_y, ida.row_yp}) solver::UseFastVectorOps(v);
   ida.A = solver::MakeNewtonMatrix(size_t(c.pattern.nnz()), ida.ctx);
-  solver::SparseLu lu(c.pattern, solver::EliminationOrder(study),
-                      sc.solver.linear_solver);  // planned once per run
   ida.ls = solver::MakeLinearSolver(&lu, ida.ctx);
   if (!ida.A || !ida.ls) throw Error("could not create the linear solver");
   // A delayed link's value at t must come from accepted steps: steps no longer than the
@@ -622,7 +631,7 @@ SimulationResult Simulate(const Study& study, Context& context,
   };
   start_ida(0.0);
 
-  res.stats.setup_s = elapsed() - setup_start;
+  res.stats.setup_s += elapsed() - setup_start;
   const double t_end = sc.solver.t_end;
   auto consistent_ic = [&](double t) {
     Check(IDACalcIC(ida.mem, IDA_YA_YDP_INIT, t + std::min(1e-3, 1e-4 * t_end)),
@@ -889,7 +898,7 @@ SimulationResult Simulate(const Study& study, Context& context,
           timed(&res.stats.steady_s, [&] {
             // New islands need a new shifted system; the integrator keeps its pattern.
             if (topology_changed) {
-              steady_solver = std::make_unique<SteadySolver>(context);
+              steady_solver = std::make_unique<SteadySolver>(context, &lu);
               c.angle_ref = AngleReferences(context);
             }
             steady_solver->Check(t);

@@ -25,6 +25,15 @@ bool SparseLu::Factor(const double* values) {
   return klu_->Factor(values);
 }
 
+std::vector<int64_t> SparseLu::StaticBorder() const {
+  return static_ ? static_->Border() : std::vector<int64_t>{};
+}
+
+bool SparseLu::FactorAppended(const double* values, double threshold,
+                              const StaticPivotLu::Appended& appended) {
+  return static_ && static_->Factor(values, threshold, appended);
+}
+
 void SparseLu::UseKlu() {
   if (klu_) return;
   klu_ = std::make_unique<KluSolver>(pattern_, tree_ ? tree_->Order() : static_->Order());

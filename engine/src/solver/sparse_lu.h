@@ -20,11 +20,11 @@
 
 #include "../assembly/sparse_pattern.h"
 #include "elimination.h"
+#include "static_pivot_lu.h"
 
 namespace kron::solver {
 
 class KluSolver;
-class StaticPivotLu;
 class TreeElimination;
 
 class SparseLu {
@@ -54,6 +54,14 @@ class SparseLu {
   void Release();
   /// KLU factors from the next Factor on, in the elimination's order.
   void UseKlu();
+  /// The static-pivot elimination's border (empty when another method factors).
+  std::vector<int64_t> StaticBorder() const;
+  /// Factor by the static-pivot elimination at `threshold` with unknowns appended
+  /// (static_pivot_lu.h); Solve then takes n + appended.count values. False, keeping the
+  /// method, when it refuses or another method factors: the caller, sharing the
+  /// integrator's solver for another matrix (the steady state's), falls back on its own.
+  bool FactorAppended(const double* values, double threshold,
+                      const StaticPivotLu::Appended& appended);
   /// "tree", "static" or "klu": which one factors now.
   const char* method() const { return tree_ ? "tree" : static_ ? "static" : "klu"; }
 

@@ -79,9 +79,9 @@ bool Eliminate(const assembly::SparsePattern& pattern, const std::vector<int32_t
 
 // Another order of the same elimination tree, which fills exactly as `order` does: of the
 // unknowns whose children are all eliminated, the one latest in memory goes first; the
-// last `border` stay last, in their order. The
-// variables are laid out bus by bus along the feeder, so this runs through them in
-// reverse, as the tree elimination does, and keeps a solve's accesses near each other
+// last `border` stay last, in their order. The variables are laid out bus by bus along
+// the feeder, so this runs through them in reverse, as the tree elimination does, and
+// keeps a solve's accesses near each other
 // (in AMD's own order, at 10⁶ buses with a DAPI ring, a solve took 17–33 % and a
 // factorization 5–10 % longer: kron_bench_kernels --dapi, alternating runs).
 std::vector<int64_t> FollowLayout(const Fill& fill, const std::vector<int64_t>& order,
@@ -159,7 +159,7 @@ std::vector<double> RowScales(const assembly::SparsePattern& pattern, const doub
 // enters the Schur complement by one pass down L, c̃ = L⁻¹ c, whose border entries are
 // its column of S and whose others the solve subtracts, times the unknown's value, before
 // its pass up U.
-struct StaticPivotLu::Border {
+struct StaticPivotLu::Tail {
   std::vector<int32_t> var;   // the border's unknowns
   std::vector<int32_t> slot;  // S(i, j) at slot[i · b + j] of the factors; −1: no entry
   struct Entry {
@@ -168,7 +168,7 @@ struct StaticPivotLu::Border {
   std::vector<Entry> direct;  // a detached row's entries, into S
   std::vector<Entry> column;  // a detached column's others, into c (i: the row's unknown)
   std::vector<int32_t> detached;          // their border indices
-  std::vector<std::vector<double>> spike;  // per detached unknown: L⁻¹ c, by unknown
+  std::vector<std::vector<double>> spike;  // per detached unknown, then appended: L⁻¹ c
   Eigen::MatrixXd s;          // the Schur complement as the elimination leaves it
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   mutable Eigen::VectorXd y;
@@ -238,8 +238,8 @@ std::unique_ptr<StaticPivotLu> StaticPivotLu::Plan(const assembly::SparsePattern
     return row > col ? int32_t(n) + entry(col, row) : int32_t(n) + m + entry(row, col);
   };
   if (border > 0) {
-    lu->border_ = std::make_unique<Border>();
-    Border& b = *lu->border_;
+    lu->border_ = std::make_unique<Tail>();
+    Tail& b = *lu->border_;
     b.var.assign(order.end() - long(border), order.end());
     b.slot.assign(border * border, -1);
     for (int32_t i = 0; i < int32_t(border); ++i) {
@@ -265,7 +265,7 @@ std::unique_ptr<StaticPivotLu> StaticPivotLu::Plan(const assembly::SparsePattern
         lu->value_[size_t(s)] = slot(pr, pc);
         continue;
       }
-      Border& b = *lu->border_;
+      Tail& b = *lu->border_;
       lu->value_[size_t(s)] = int32_t(n) + 2 * m;
       if (detached[size_t(row)]) {
         b.direct.push_back({int32_t(s), pr - nt, pc - nt});
@@ -296,6 +296,19 @@ void StaticPivotLu::Release() {
 }
 
 bool StaticPivotLu::Factor(const double* values, double threshold) {
+  return FactorWith(values, threshold, nullptr);
+}
+
+bool StaticPivotLu::Factor(const double* values, double threshold, const Appended& appended) {
+  return FactorWith(values, threshold, &appended);
+}
+
+std::vector<int64_t> StaticPivotLu::Border() const {
+  if (!border_) return {};
+  return {border_->var.begin(), border_->var.end()};
+}
+
+bool StaticPivotLu::FactorWith(const double* values, double threshold, const Appended* appended) {
   const size_t n = var_.size(), m = later_.size(), nt = n - (border_ ? border_->var.size() : 0);
   factor_.assign(n + 2 * m + 1, 0.0);  // the last: the detached entries' (Plan)
   for (size_t s = 0; s < value_.size(); ++s) factor_[size_t(value_[s])] = values[s];
@@ -324,29 +337,50 @@ bool StaticPivotLu::Factor(const double* values, double threshold) {
     for (int32_t a = e0; a < e1; ++a)
       for (int32_t b = e0; b < e1; ++b) f[*update++] -= l[a] * u[b];
   }
-  if (!border_) return true;
-  Border& b = *border_;
-  const size_t nb = b.var.size();
+  appended_ = appended ? appended->count : 0;
+  if (!border_) return appended_ == 0;
+  Tail& b = *border_;
+  const size_t nb = b.var.size(), nd = b.detached.size(), ns = nb + appended_;
+  b.s.setZero(long(ns), long(ns));
+  b.y.resize(long(ns));
   for (size_t i = 0; i < nb; ++i)
-    for (size_t j = 0; j < nb; ++j) {
-      const int32_t at = b.slot[i * nb + j];
-      b.s(long(i), long(j)) = at >= 0 ? f[at] : 0.0;
-    }
-  for (size_t q = 0; q < b.detached.size(); ++q) {  // c̃ = L⁻¹ c: its border entries into S
+    for (size_t j = 0; j < nb; ++j)
+      if (const int32_t at = b.slot[i * nb + j]; at >= 0) b.s(long(i), long(j)) = f[at];
+  // c̃ = L⁻¹ c for each detached and appended unknown: its border entries into S.
+  b.spike.resize(nd + appended_);
+  for (size_t q = 0; q < nd + appended_; ++q) {
     std::vector<double>& c = b.spike[q];
-    c.assign(n, 0.0);
-    for (const Border::Entry& e : b.column)
-      if (size_t(e.j) == q) c[size_t(e.i)] += values[e.value];
+    if (q < nd) {
+      c.assign(n, 0.0);
+      for (const Tail::Entry& e : b.column)
+        if (size_t(e.j) == q) c[size_t(e.i)] += values[e.value];
+    } else {
+      const double* column = appended->columns + (q - nd) * n;
+      c.assign(column, column + n);
+    }
     for (size_t k = 0; k < nt; ++k)
       if (const double y = c[size_t(var_[k])]; y != 0.0)
         for (int32_t e = first_[k]; e < first_[k + 1]; ++e) c[size_t(later_[size_t(e)])] -= l[e] * y;
+    const long col = q < nd ? long(b.detached[q]) : long(nb + q - nd);
     for (size_t i = 0; i < nb; ++i) {
       double& border_entry = c[size_t(b.var[i])];  // then zero: the solve reads the rest
-      b.s(long(i), b.detached[q]) = border_entry;
+      b.s(long(i), col) += border_entry;
       border_entry = 0.0;
     }
   }
-  for (const Border::Entry& e : b.direct) b.s(e.i, e.j) += values[e.value];
+  for (const Tail::Entry& e : b.direct) b.s(e.i, e.j) += values[e.value];
+  for (size_t r = 0; appended && r < appended->rows.size(); ++r) {
+    const Appended::Entry& e = appended->rows[r];
+    long col = -1;
+    if (e.col >= int64_t(n)) {
+      col = long(nb) + long(e.col - int64_t(n));
+    } else {
+      const auto at = std::find(b.var.begin(), b.var.end(), int32_t(e.col));
+      if (at == b.var.end()) return false;  // an entry outside the border
+      col = long(at - b.var.begin());
+    }
+    b.s(long(nb + e.row), col) += e.value;
+  }
   b.lu.compute(b.s);
   const Eigen::VectorXd diag = b.lu.matrixLU().diagonal();
   return diag.allFinite() && (diag.array() != 0.0).all();
@@ -362,13 +396,17 @@ void StaticPivotLu::Solve(double* b) const {
     for (int32_t e = first_[k]; e < first_[k + 1]; ++e) b[later_[size_t(e)]] -= l[e] * y;
   }
   if (border_) {  // S x_B = y_B, then the detached columns out of the rest: y −= c̃ x_d
-    Eigen::VectorXd& y = border_->y;
-    for (size_t i = 0; i < border_->var.size(); ++i) y[long(i)] = b[border_->var[i]];
-    y = border_->lu.solve(y);
-    for (size_t i = 0; i < border_->var.size(); ++i) b[border_->var[i]] = y[long(i)];
-    for (size_t q = 0; q < border_->detached.size(); ++q) {
-      const double x = y[border_->detached[q]];
-      const double* c = border_->spike[q].data();
+    const Tail& t = *border_;
+    const size_t nb = t.var.size(), nd = t.detached.size();
+    Eigen::VectorXd& y = t.y;
+    for (size_t i = 0; i < nb; ++i) y[long(i)] = b[t.var[i]];
+    for (size_t j = 0; j < appended_; ++j) y[long(nb + j)] = b[n + j];
+    y = t.lu.solve(y);
+    for (size_t i = 0; i < nb; ++i) b[t.var[i]] = y[long(i)];
+    for (size_t j = 0; j < appended_; ++j) b[n + j] = y[long(nb + j)];
+    for (size_t q = 0; q < nd + appended_; ++q) {
+      const double x = y[q < nd ? long(t.detached[q]) : long(nb + q - nd)];
+      const double* c = t.spike[q].data();
       for (size_t v = 0; v < n; ++v) b[v] -= c[v] * x;
     }
   }

@@ -63,8 +63,28 @@ class StaticPivotLu {
   /// left unusable, on a pivot neither test takes at `threshold` (τ above) or a singular
   /// border.
   bool Factor(const double* values, double threshold);
+
+  /// Unknowns n, n + 1, ... appended to the matrix, each as a detached one is treated
+  /// (above): the steady state's synchronous frequencies on the integrator's plan, whose
+  /// border holds the reference angles. Row j's entries must lie in the border or the
+  /// appended unknowns.
+  struct Appended {
+    size_t count = 0;
+    const double* columns = nullptr;  ///< count × n: column j at columns + j · n
+    struct Entry {
+      size_t row;   ///< the appended unknown's index j
+      int64_t col;  ///< an unknown of the border, or n + i for appended unknown i
+      double value;
+    };
+    std::vector<Entry> rows;
+  };
+  /// Factor with the matrix extended by `appended`: false as Factor, or when an entry of
+  /// an appended row lies outside the border. Solve then takes n + appended.count values.
+  bool Factor(const double* values, double threshold, const Appended& appended);
   /// Overwrite b with A⁻¹ b.
   void Solve(double* b) const;
+  /// The border's unknowns, in order.
+  std::vector<int64_t> Border() const;
   /// Entries of L and U, each with its diagonal, as KLU counts them (fill included).
   long FactorNonzeros() const { return 2 * long(var_.size() + later_.size()); }
   /// Frees the factors' values, keeping the plan (the next Factor allocates them again).
@@ -86,8 +106,10 @@ class StaticPivotLu {
   std::vector<int32_t> update_;  // Σ |R_k|²: the slot each a_ij −= l_ik u_kj updates
   std::vector<double> factor_;
   const assembly::SparsePattern* pattern_ = nullptr;  // its rows, for the scaled test
-  struct Border;  // the last positions' block: its slots and its dense LU
-  std::unique_ptr<Border> border_;
+  struct Tail;  // the border's block: its slots, the detached unknowns, the dense LU
+  std::unique_ptr<Tail> border_;
+  bool FactorWith(const double* values, double threshold, const Appended* appended);
+  size_t appended_ = 0;  // unknowns appended at the last Factor
 };
 
 }  // namespace kron::solver

@@ -26,6 +26,9 @@
 #include "kron/engine/study.h"
 
 namespace kron {
+namespace solver {
+class SparseLu;
+}
 
 /// The shifted system is singular: the synchronized state is not unique (a family of
 /// equilibria, as under decentralized integral control without leak, Lemma 4.1), so
@@ -69,7 +72,15 @@ struct LoadingMargin {
 /// context's parameters as they are at each call (the context must outlive it).
 class SteadySolver {
  public:
-  explicit SteadySolver(Context& context);
+  explicit SteadySolver(Context& context) : SteadySolver(context, nullptr) {}
+  /// Engine use: factoring with `shared`, the simulation's LU, where it is the static-pivot
+  /// elimination planned with this system's border (steady_state.cc); the solver holds
+  /// no pattern or plan of its own then. `shared` must outlive it.
+  SteadySolver(Context& context, solver::SparseLu* shared);
+  /// Engine use: the unknowns a shared LU's plan must end with (its border), besides the
+  /// frequencies: each island's reference angle, one potential per group of each
+  /// communication layer.
+  static std::vector<long> Border(const Context& context);
   ~SteadySolver();
   /// Steps 1 and 2 (the DC network): Γ and its binding line. Throws Error when Γ ≥ 1.
   Feasibility Check(double t = 0.0);
