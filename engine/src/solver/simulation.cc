@@ -516,26 +516,32 @@ SimulationResult Simulate(const Study& study, Context& context,
   // Refuse an infeasible start (Theorem 3.2) before writing anything; start from the
   // synchronized state, or from θ = 0 (made consistent below).
   std::vector<double> y0 = sys.nominal_state(), yp0(n, 0.0);
-  // The integrator's LU, planned once per run, first: where it is the static-pivot
-  // elimination (AMD's order), its plan ends with the steady state's border, and the
-  // steady state factors with it (steady_state.cc) instead of holding its own.
-  const double plan_start = elapsed();
-  Integration c{&sys, study.pattern(), {}, {}, sc.solver.rtol, sc.solver.atol,
-                AngleReferences(context)};
-  solver::Elimination elimination = solver::EliminationOrder(study);
-  if (elimination.order.empty()) {
-    for (long v : SteadySolver::Border(context)) elimination.border_unknowns.push_back(v);
-    elimination.border = elimination.border_unknowns.size();
-  }
-  solver::SparseLu lu(c.pattern, elimination, sc.solver.linear_solver);
-  res.stats.setup_s = elapsed() - plan_start;
-  auto steady_solver = std::make_unique<SteadySolver>(context, &lu);
   // Time spent in `f`, added to *acc.
   auto timed = [&elapsed](double* acc, auto&& f) {
     const double t0 = elapsed();
     f();
     *acc += elapsed() - t0;
   };
+  // The integrator's LU, planned once per run. In AMD's order (the static-pivot
+  // elimination) it is planned first, its plan ending with the steady state's border, and
+  // the steady state factors with it (steady_state.cc) instead of holding its own; else
+  // after the steady state, whose memory is then free (a tree's plan and the steady
+  // state's are small).
+  solver::Elimination elimination = solver::EliminationOrder(study);
+  std::unique_ptr<solver::SparseLu> lu;
+  auto plan = [&] {
+    lu = std::make_unique<solver::SparseLu>(study.pattern(), elimination,
+                                            sc.solver.linear_solver);
+    elimination = {};  // the plan holds its own order
+  };
+  if (elimination.order.empty()) {
+    timed(&res.stats.setup_s, [&] {
+      for (long v : SteadySolver::Border(context)) elimination.border_unknowns.push_back(v);
+      elimination.border = elimination.border_unknowns.size();
+      plan();
+    });
+  }
+  auto steady_solver = std::make_unique<SteadySolver>(context, lu.get());
   if (sc.solver.init == "steady") {
     timed(&res.stats.steady_s, [&] {
       SteadyState steady;
@@ -580,6 +586,8 @@ SimulationResult Simulate(const Study& study, Context& context,
   res.recorded_buses = rec;
 
   // SUNDIALS objects.
+  Integration c{&sys, study.pattern(), {}, {}, sc.solver.rtol, sc.solver.atol,
+                AngleReferences(context)};
   Ida ida;
   if (SUNContext_Create(nullptr, &ida.ctx) != 0) throw Error("SUNContext_Create failed");
   ida.y = N_VNew_Serial(long(n), ida.ctx);
@@ -605,7 +613,8 @@ SimulationResult Simulate(const Study& study, Context& context,
   // serial vector.
   for (N_Vector v : {ida.y, ida.yp, ida.row_y, ida.row_yp}) solver::UseFastVectorOps(v);
   ida.A = solver::MakeNewtonMatrix(size_t(c.pattern.nnz()), ida.ctx);
-  ida.ls = solver::MakeLinearSolver(&lu, ida.ctx);
+  if (!lu) plan();
+  ida.ls = solver::MakeLinearSolver(lu.get(), ida.ctx);
   if (!ida.A || !ida.ls) throw Error("could not create the linear solver");
   // A delayed link's value at t must come from accepted steps: steps no longer than the
   // shortest continuous delay (channel.h).
@@ -713,8 +722,8 @@ SimulationResult Simulate(const Study& study, Context& context,
         res.stats.convergence_failures = carried.convergence_failures + v;
     res.stats.unknowns = long(n);
     res.stats.jacobian_nonzeros = c.pattern.nnz();
-    res.stats.factor_nonzeros = lu.FactorNonzeros();
-    res.stats.linear_solver = lu.method();
+    res.stats.factor_nonzeros = lu->FactorNonzeros();
+    res.stats.linear_solver = lu->method();
   };
 
   // The links' channels from the start (history, what each end has heard).
@@ -735,7 +744,7 @@ SimulationResult Simulate(const Study& study, Context& context,
   auto reinitialize = [&](const std::string& applied) {
     if (!reinit)
       reinit = std::make_unique<solver::ConsistentStart>(
-          sys, study.pattern(), lu, solver::NewtonMatrixValues(ida.A),
+          sys, study.pattern(), *lu, solver::NewtonMatrixValues(ida.A),
           std::array{N_VGetArrayPointer(ida.row_y), N_VGetArrayPointer(ida.row_yp)});
     try {
       reinit->Solve(t, y, yp);
@@ -898,7 +907,7 @@ SimulationResult Simulate(const Study& study, Context& context,
           timed(&res.stats.steady_s, [&] {
             // New islands need a new shifted system; the integrator keeps its pattern.
             if (topology_changed) {
-              steady_solver = std::make_unique<SteadySolver>(context, &lu);
+              steady_solver = std::make_unique<SteadySolver>(context, lu.get());
               c.angle_ref = AngleReferences(context);
             }
             steady_solver->Check(t);
