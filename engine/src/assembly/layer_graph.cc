@@ -1,6 +1,7 @@
 #include "layer_graph.h"
 
 #include <Spectra/SymEigsSolver.h>
+#include <amd.h>
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
@@ -15,6 +16,22 @@
 
 namespace kron::assembly {
 namespace {
+
+// SuiteSparse's AMD as the ordering of Eigen's LDLᵀ, whose own minimum-degree ordering
+// took half of the factorization (a 300 000-node ring: 0.074 s against 0.151, the same
+// fill). Eigen asks for the inverse permutation P⁻¹, and eliminates P A Pᵀ: P⁻¹(k) is the
+// k-th pivot, as AMD numbers them.
+struct SuiteSparseAmd {
+  template <typename Matrix>
+  void operator()(const Matrix& a, Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>&
+                                       inverse) const {
+    const int n = int(a.rows());
+    inverse.resize(n);
+    if (amd_order(n, a.outerIndexPtr(), a.innerIndexPtr(), inverse.indices().data(), nullptr,
+                  nullptr) < AMD_OK)
+      inverse.setIdentity();  // a factorization as valid, with more fill
+  }
+};
 
 // y = L⁺ x for the Laplacian L of a connected graph: x projected onto 1⊥, L y = x solved
 // with the last node grounded (sparse LDLᵀ), y projected onto 1⊥. Its largest eigenvalue
@@ -39,7 +56,7 @@ class LaplacianPseudoInverse {
 
  private:
   Eigen::Index n_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, SuiteSparseAmd> ldlt_;
   mutable Eigen::VectorXd x_;
 };
 

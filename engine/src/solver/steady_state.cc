@@ -254,9 +254,14 @@ int Iterate(ShiftedSystem& s, std::vector<double>& x, int max_iterations, const 
   f.resize(n), dx.resize(n), trial.resize(n), ft.resize(n);
   s.Residual(x.data(), f.data());
   double norm = NormInf(f);
+  // Near the solution (a full step to ‖F‖∞ < 1e-9) the next step reuses the last
+  // factorization, as it would on a linear system: the DC network's second step only
+  // refines the first's round-off (at 10⁶ buses 1.1e-11 after one step, against the
+  // 1e-11 asked), and a factorization there costs five times its solve.
+  bool reuse = false;
   for (int it = 0; it < max_iterations; ++it) {
     if (norm < 1e-11) return it;
-    if (!s.Factor(x.data()))
+    if (!reuse && !s.Factor(x.data()))
       throw NonUniqueSteadyState(std::string(what) +
                                  ": the shifted system is singular, so the synchronized state is "
                                  "not unique (a family of equilibria, as under integral control "
@@ -270,6 +275,7 @@ int Iterate(ShiftedSystem& s, std::vector<double>& x, int max_iterations, const 
       tnorm = NormInf(ft);
       if (tnorm < norm || tnorm < 1e-11) break;
     }
+    reuse = !reuse && lambda == 1.0 && tnorm < norm && tnorm < 1e-9;
     x.swap(trial);
     f.swap(ft);
     norm = tnorm;
