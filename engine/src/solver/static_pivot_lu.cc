@@ -90,19 +90,39 @@ std::vector<int64_t> FollowLayout(const Fill& fill, const std::vector<int64_t>& 
   std::vector<int32_t> waiting(n, 0);  // children not yet eliminated
   for (size_t k = 0; k < n; ++k)
     if (fill.first[k] < fill.first[k + 1]) ++waiting[size_t(fill.later[size_t(fill.first[k])])];
-  std::priority_queue<std::pair<int64_t, int32_t>> ready;  // (variable, old position)
+  std::vector<int32_t> position(n);  // of each variable in `order`
+  for (size_t k = 0; k < n; ++k) position[size_t(order[k])] = int32_t(k);
+  // The ready variables at or below `scan` are flagged, those above it (a parent laid out
+  // after its child) queued; the scan only moves down, so the whole is linear but for them.
+  std::vector<uint8_t> ready(n, 0);
+  std::priority_queue<int64_t> above;
+  int64_t scan = int64_t(n) - 1;
+  auto make_ready = [&](size_t k) {
+    const int64_t var = order[k];
+    if (var > scan)
+      above.push(var);
+    else
+      ready[size_t(var)] = 1;
+  };
   for (size_t k = 0; k < nt; ++k)
-    if (waiting[k] == 0) ready.emplace(order[k], int32_t(k));
+    if (waiting[k] == 0) make_ready(k);
   std::vector<int64_t> out;
   out.reserve(n);
-  while (!ready.empty()) {
-    const auto [var, k] = ready.top();
-    ready.pop();
+  while (out.size() < nt) {
+    while (scan >= 0 && !ready[size_t(scan)]) --scan;
+    int64_t var;
+    if (!above.empty() && (scan < 0 || above.top() > scan)) {
+      var = above.top();
+      above.pop();
+    } else {
+      var = scan;
+      ready[size_t(scan)] = 0;
+    }
     out.push_back(var);
-    if (fill.first[size_t(k)] < fill.first[size_t(k) + 1]) {
-      const int32_t parent = fill.later[size_t(fill.first[size_t(k)])];
-      if (size_t(parent) < nt && --waiting[size_t(parent)] == 0)
-        ready.emplace(order[size_t(parent)], parent);
+    const size_t k = size_t(position[size_t(var)]);
+    if (fill.first[k] < fill.first[k + 1]) {
+      const int32_t parent = fill.later[size_t(fill.first[k])];
+      if (size_t(parent) < nt && --waiting[size_t(parent)] == 0) make_ready(size_t(parent));
     }
   }
   out.insert(out.end(), order.begin() + long(nt), order.end());
