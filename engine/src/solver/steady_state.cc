@@ -50,6 +50,9 @@ class ShiftedSystem {
     const Topology& topo = context.topology();
     n_ = sys_.size();
     k_ = topo.n_islands;
+    const auto& bus = sys_.bus_of_variable();
+    island_of_var_.resize(n_);
+    for (size_t v = 0; v < n_; ++v) island_of_var_[v] = topo.island[bus[v]];
     ref_var_ = solver::IslandReferenceAngles(context);
     RequireDroop();
     if (shared) {  // shared where its border holds this system's
@@ -100,7 +103,7 @@ class ShiftedSystem {
   void RequireDroop() const {
     std::vector<bool> has_droop(k_, false);
     for (size_t v = 0; v < n_; ++v)
-      if (sys_.angle()[v] && sys_.differential()[v]) has_droop[Island(v)] = true;
+      if (sys_.angle()[v] && sys_.differential()[v]) has_droop[island_of_var_[v]] = true;
     for (size_t i = 0; i < k_; ++i) {
       if (has_droop[i]) continue;
       const long b = sys_.bus_of_variable()[ref_var_[i]];
@@ -111,15 +114,11 @@ class ShiftedSystem {
   }
 
   size_t size() const { return n_ + k_; }
-  // The island of variable v (looked up, not held: 4 bytes per unknown through a run).
-  size_t Island(size_t v) const {
-    return size_t(context_.topology().island[size_t(sys_.bus_of_variable()[v])]);
-  }
   void set_time(double t) { t_ = t; }
 
   const std::vector<double>& Derivatives(const double* x) {
     yp_.resize(n_);
-    for (size_t v = 0; v < n_; ++v) yp_[v] = sys_.angle()[v] ? x[n_ + Island(v)] : 0.0;
+    for (size_t v = 0; v < n_; ++v) yp_[v] = sys_.angle()[v] ? x[n_ + island_of_var_[v]] : 0.0;
     return yp_;
   }
 
@@ -181,7 +180,7 @@ class ShiftedSystem {
     for (size_t q = 0; q < mp; ++q) {
       const bool shifted = cols[q] >= 0 && sys_.angle()[size_t(cols[q])];
       r.push_back(shifted ? rows[q] : -1);
-      c.push_back(shifted ? int32_t(n_ + Island(size_t(cols[q]))) : -1);
+      c.push_back(shifted ? int32_t(n_ + size_t(island_of_var_[size_t(cols[q])])) : -1);
     }
     for (size_t i = 0; i < k_; ++i) {
       r.push_back(int32_t(n_ + i));
@@ -214,7 +213,7 @@ class ShiftedSystem {
       if (shared_) {
         for (size_t i = 0; i < n; ++i)
           if (const int32_t col = cols[q0 + i]; col >= 0 && sys_.angle()[size_t(col)])
-            columns_[Island(size_t(col)) * n_ + size_t(rows[q0 + i])] += dyp[i];
+            columns_[size_t(island_of_var_[size_t(col)]) * n_ + size_t(rows[q0 + i])] += dyp[i];
       } else {
         for (size_t i = 0; i < n; ++i)
           if (slot[m + q0 + i] >= 0) values_[slot[m + q0 + i]] += dyp[i];
@@ -236,6 +235,7 @@ class ShiftedSystem {
   assembly::System& sys_;
   double t_ = 0.0;
   size_t n_ = 0, k_ = 0;
+  std::vector<int> island_of_var_;
   std::vector<long> ref_var_;
   solver::SparseLu* shared_ = nullptr;
   solver::StaticPivotLu::Appended appended_;
