@@ -178,10 +178,15 @@ TEST(StaticPivotLu, SolvesWithAnUnknownAppended) {
   std::vector<double> b = test::Times(whole, values, x);
   lu.Solve(b.data());
   for (size_t i = 0; i <= n; ++i) EXPECT_NEAR(b[i], x[i], 1e-11) << "unknown " << i;
-  // An appended row with an entry outside the border is refused, and the plan stays.
-  appended.rows = {{0, int64_t(r + 1), 1.0}};
-  EXPECT_FALSE(lu.FactorAppended(a.values.data(), SparseLu::kKluThreshold, appended));
-  EXPECT_STREQ(lu.method(), "static");
+  // An appended row with an entry outside the border, or a row or column beyond the
+  // appended unknowns, is refused, and the plan stays.
+  for (const StaticPivotLu::Appended::Entry& bad :
+       {StaticPivotLu::Appended::Entry{0, int64_t(r + 1), 1.0}, {1, int64_t(r), 1.0},
+        {0, int64_t(n + 1), 1.0}}) {
+    appended.rows = {bad};
+    EXPECT_FALSE(lu.FactorAppended(a.values.data(), SparseLu::kKluThreshold, appended));
+    EXPECT_STREQ(lu.method(), "static");
+  }
 }
 
 // A pivot small against the entry below it, in a row whose entries are all small: the

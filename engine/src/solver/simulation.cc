@@ -523,10 +523,12 @@ SimulationResult Simulate(const Study& study, Context& context,
     *acc += elapsed() - t0;
   };
   // The integrator's LU, planned once per run. In AMD's order (the static-pivot
-  // elimination) it is planned first, its plan ending with the steady state's border, and
-  // the steady state factors with it (steady_state.cc) instead of holding its own; else
-  // after the steady state, whose memory is then free (a tree's plan and the steady
-  // state's are small).
+  // elimination, unless KLU is asked for) it is planned first, its plan ending with the
+  // steady state's border where that fits, and the steady state factors with it
+  // (steady_state.cc) instead of holding its own; else after the steady state, whose
+  // memory is then free (a tree's plan and the steady state's are small). The steady
+  // state overwrites its factors: the integrator factors anew after each check (IDA's
+  // first step, the consistent start).
   solver::Elimination elimination = solver::EliminationOrder(study);
   std::unique_ptr<solver::SparseLu> lu;
   auto plan = [&] {
@@ -534,10 +536,13 @@ SimulationResult Simulate(const Study& study, Context& context,
                                             sc.solver.linear_solver);
     elimination = {};  // the plan holds its own order
   };
-  if (elimination.order.empty()) {
+  if (elimination.order.empty() && sc.solver.linear_solver != "klu") {
     timed(&res.stats.setup_s, [&] {
-      for (long v : SteadySolver::Border(context)) elimination.border_unknowns.push_back(v);
-      elimination.border = elimination.border_unknowns.size();
+      const std::vector<long> border = SteadySolver::Border(context);
+      if (border.size() <= solver::StaticPivotLu::kMaxBorder) {  // else the steady state's own
+        elimination.border_unknowns.assign(border.begin(), border.end());
+        elimination.border = border.size();
+      }
       plan();
     });
   }
@@ -937,10 +942,12 @@ SimulationResult Simulate(const Study& study, Context& context,
   res.stats.peak_rss_kb = PeakRssKb();
   res.y.assign(y, y + n);
   res.yp.assign(yp, yp + n);
-  // The integrator, the consistent start and the steady state go before the results are
-  // built in their place: they would otherwise be the run's peak memory, at its end.
+  // The integrator, its LU, the consistent start and the steady state go before the
+  // results are built in their place: they would otherwise be the run's peak memory, at
+  // its end.
   reinit.reset();
   steady_solver.reset();
+  lu.reset();
   ida.Release();
   res.theta.resize(net.buses.size());
   res.omega.resize(net.buses.size());

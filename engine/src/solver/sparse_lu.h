@@ -44,7 +44,8 @@ class SparseLu {
 
   /// Factor the matrix with these values (in pattern order). False when singular.
   bool Factor(const double* values);
-  /// Overwrite b with A⁻¹ b, by the last successful Factor.
+  /// Overwrite b with A⁻¹ b, by the last successful Factor (or FactorAppended: then b
+  /// holds the appended unknowns' values too).
   void Solve(double* b);
   /// Entries of L and U, each with its diagonal (KLU's: 0 before its first Factor).
   long FactorNonzeros() const;
@@ -58,8 +59,9 @@ class SparseLu {
   std::vector<int64_t> StaticBorder() const;
   /// Factor by the static-pivot elimination at `threshold` with unknowns appended
   /// (static_pivot_lu.h); Solve then takes n + appended.count values. False, keeping the
-  /// method, when it refuses or another method factors: the caller, sharing the
-  /// integrator's solver for another matrix (the steady state's), falls back on its own.
+  /// method, when it refuses or another method factors (the factors then unusable): the
+  /// caller, sharing the integrator's solver for another matrix (the steady state's),
+  /// falls back on its own, and the integrator factors anew before its next solve.
   bool FactorAppended(const double* values, double threshold,
                       const StaticPivotLu::Appended& appended);
   /// "tree", "static" or "klu": which one factors now.

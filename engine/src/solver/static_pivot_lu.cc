@@ -330,6 +330,7 @@ std::vector<int64_t> StaticPivotLu::Border() const {
 
 bool StaticPivotLu::FactorWith(const double* values, double threshold, const Appended* appended) {
   const size_t n = var_.size(), m = later_.size(), nt = n - (border_ ? border_->var.size() : 0);
+  appended_ = appended ? appended->count : 0;
   factor_.assign(n + 2 * m + 1, 0.0);  // the last: the detached entries' (Plan)
   for (size_t s = 0; s < value_.size(); ++s) factor_[size_t(value_[s])] = values[s];
   double* const f = factor_.data();
@@ -357,7 +358,6 @@ bool StaticPivotLu::FactorWith(const double* values, double threshold, const App
     for (int32_t a = e0; a < e1; ++a)
       for (int32_t b = e0; b < e1; ++b) f[*update++] -= l[a] * u[b];
   }
-  appended_ = appended ? appended->count : 0;
   if (!border_) return appended_ == 0;
   Tail& b = *border_;
   const size_t nb = b.var.size(), nd = b.detached.size(), ns = nb + appended_;
@@ -391,6 +391,7 @@ bool StaticPivotLu::FactorWith(const double* values, double threshold, const App
   for (const Tail::Entry& e : b.direct) b.s(e.i, e.j) += values[e.value];
   for (size_t r = 0; appended && r < appended->rows.size(); ++r) {
     const Appended::Entry& e = appended->rows[r];
+    if (e.row >= appended_ || e.col < 0 || e.col >= int64_t(n + appended_)) return false;
     long col = -1;
     if (e.col >= int64_t(n)) {
       col = long(nb) + long(e.col - int64_t(n));

@@ -21,9 +21,10 @@
 // Like the tree elimination it exchanges no rows. A pivot is taken where KLU, with its
 // default row scaling, would take it too, or where partial pivoting without scaling
 // would: |d_k| ≥ τ times the largest entry below it, in the matrix as it is or with each
-// row divided by its largest entry (τ = 10⁻³, KLU's threshold, unless the caller corrects
-// the solves otherwise: sparse_lu.h). A pivot below both, zero or not finite makes Factor
-// return false, and the caller hands the matrix to KLU from then on.
+// row divided by its largest entry in the pattern (τ = 10⁻³, KLU's threshold, unless the
+// caller corrects the solves otherwise: sparse_lu.h). A pivot below both, zero or not
+// finite makes Factor return false, and the caller hands the matrix to KLU (sparse_lu.h)
+// or, sharing the plan for another matrix, factors that its own way.
 // An order whose fill would cost more than kMaxUpdates updates per unknown (a dense or
 // strongly meshed matrix: the precomputed slots would outweigh the factors) is not
 // planned, and KLU factors it.
@@ -33,7 +34,13 @@
 // factors, and the block, the Schur complement of the rest, is factored at the end. The
 // steady state's shifted system needs one (steady_state.cc): its synchronous frequencies
 // have no diagonal, and a consensus layer's potentials, with ż = 0, form a Laplacian whose
-// last pivot in each component is zero until the frequency's column enters.
+// last pivot in each component is zero until the frequency's column enters. Of the
+// border, a detached unknown, whose row has entries in the border only (a frequency's
+// reference row), is left out of the elimination's graph: its column c, which would join
+// the fill of every unknown it touches, enters S by one pass down L (c̃ = L⁻¹ c, whose
+// border entries are its column of S), and a solve subtracts the rest of c̃ times the
+// unknown's value before its pass up U. Unknowns appended by the caller (Appended) are
+// treated the same way.
 #ifndef KRON_ENGINE_SRC_SOLVER_STATIC_PIVOT_LU_H_
 #define KRON_ENGINE_SRC_SOLVER_STATIC_PIVOT_LU_H_
 
@@ -67,7 +74,8 @@ class StaticPivotLu {
   /// Unknowns n, n + 1, ... appended to the matrix, each as a detached one is treated
   /// (above): the steady state's synchronous frequencies on the integrator's plan, whose
   /// border holds the reference angles. Row j's entries must lie in the border or the
-  /// appended unknowns.
+  /// appended unknowns. (The row scaling of the pivot test reads the pattern's values
+  /// only, not the appended columns.)
   struct Appended {
     size_t count = 0;
     const double* columns = nullptr;  ///< count × n: column j at columns + j · n
@@ -79,7 +87,8 @@ class StaticPivotLu {
     std::vector<Entry> rows;
   };
   /// Factor with the matrix extended by `appended`: false as Factor, or when an entry of
-  /// an appended row lies outside the border. Solve then takes n + appended.count values.
+  /// an appended row lies outside the border and the appended unknowns. Solve then takes
+  /// n + appended.count values; the next Factor without them replaces these factors.
   bool Factor(const double* values, double threshold, const Appended& appended);
   /// Overwrite b with A⁻¹ b.
   void Solve(double* b) const;
@@ -97,13 +106,15 @@ class StaticPivotLu {
 
   // Unknown k's neighbours left at its turn are later_[first_[k], first_[k + 1]) (their
   // variables); the factors are held in one array of slots, factor_ = [1/d (n) | L (m) |
-  // U (m)], m = later_.size(): L(R_k[j], k) and U(k, R_k[j]) at n + first_[k] + j and
-  // n + m + first_[k] + j.
+  // U (m) | one slot nothing reads, for the detached unknowns' entries], m =
+  // later_.size(): L(R_k[j], k) and U(k, R_k[j]) at n + first_[k] + j and
+  // n + m + first_[k] + j. The border's slots hold its block of S before its dense LU.
   std::vector<int32_t> var_;     // var_[k]: the unknown eliminated k-th
   std::vector<int32_t> first_;   // n + 1
   std::vector<int32_t> later_;   // m
   std::vector<int32_t> value_;   // per pattern entry: its slot in factor_
-  std::vector<int32_t> update_;  // Σ |R_k|²: the slot each a_ij −= l_ik u_kj updates
+  // Σ |R_k|² over the unknowns before the border: the slot each a_ij −= l_ik u_kj updates
+  std::vector<int32_t> update_;
   std::vector<double> factor_;
   const assembly::SparsePattern* pattern_ = nullptr;  // its rows, for the scaled test
   struct Tail;  // the border's block: its slots, the detached unknowns, the dense LU

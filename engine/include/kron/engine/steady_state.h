@@ -67,15 +67,17 @@ struct LoadingMargin {
 };
 
 /// The steady-state solver of one context, reusable: the shifted system's sparse pattern
-/// and its LU's plan (an elimination's, or KLU's symbolic analysis) are built once,
-/// so a check after each event costs one numeric factorization. It evaluates the
+/// and its LU's plan (an elimination's, or KLU's symbolic analysis) are built once, or
+/// not at all where it shares the simulation's LU, so a check after each event costs one
+/// numeric factorization. It evaluates the
 /// context's parameters as they are at each call (the context must outlive it).
 class SteadySolver {
  public:
   explicit SteadySolver(Context& context) : SteadySolver(context, nullptr) {}
   /// Engine use: factoring with `shared`, the simulation's LU, where it is the static-pivot
   /// elimination planned with this system's border (steady_state.cc); the solver holds
-  /// no pattern or plan of its own then. `shared` must outlive it.
+  /// no pattern or plan of its own then, and overwrites the shared LU's factors (its
+  /// owner factors anew before its next solve). `shared` must outlive it.
   SteadySolver(Context& context, solver::SparseLu* shared);
   /// Engine use: the unknowns a shared LU's plan must end with (its border), besides the
   /// frequencies: each island's reference angle, one potential per group of each
