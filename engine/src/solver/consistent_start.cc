@@ -10,19 +10,23 @@
 
 namespace kron::solver {
 ConsistentStart::ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern,
-                                 SparseLu& lu, double* values, std::array<double*, 2> work)
-    : sys_(sys), pattern_(pattern), lu_(lu), values_(values), work_(work) {}
+                                 SparseLu& lu, double* values)
+    : sys_(sys), pattern_(pattern), lu_(lu), values_(values) {}
 
 int ConsistentStart::Solve(double t, double* y, double* yp) {
   const size_t n = sys_.size();
   const std::vector<uint8_t>& differential = sys_.differential();
-  // The residuals are held only during the solve (it runs at events, far apart).
+  // The residuals and the step are held only during the solve (it runs at events, far
+  // apart).
   struct Releasing {
-    std::vector<double>& f;
-    std::vector<double>& ft;
-    ~Releasing() { std::vector<double>().swap(f), std::vector<double>().swap(ft); }
-  } releasing{f_, ft_};
+    ConsistentStart& s;
+    ~Releasing() {
+      for (std::vector<double>* v : {&s.f_, &s.ft_, &s.step_, &s.before_})
+        std::vector<double>().swap(*v);
+    }
+  } releasing{*this};
   f_.assign(n, 0.0);
+  step_.resize(n), before_.resize(n);
   auto residual = [&](const double* yy, const double* yyp, std::vector<double>& out) {
     std::fill(out.begin(), out.end(), 0.0);
     if (sys_.Residual(t, yy, yyp, out.data()) != 0) return HUGE_VAL;
@@ -64,11 +68,11 @@ int ConsistentStart::Solve(double t, double* y, double* yp) {
     if (sys_.Jacobian(t, y, yp, add) != 0) break;
     converged = std::max(converged, 64 * DBL_EPSILON * NormInf(ft_));
     if (!lu_.Factor(values_)) break;
-    double* dx = work_[0];
+    double* dx = step_.data();
     std::copy(f_.begin(), f_.end(), dx);
     lu_.Solve(dx);
     // Damped: the step halved until the residual decreases.
-    double* u0 = work_[1];
+    double* u0 = before_.data();
     for (size_t i = 0; i < n; ++i) u0[i] = unknown(i);
     double lambda = 1.0, trial = HUGE_VAL;
     for (int half = 0; half < 30; ++half, lambda *= 0.5) {

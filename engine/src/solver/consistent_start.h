@@ -7,7 +7,6 @@
 #ifndef KRON_ENGINE_SRC_SOLVER_CONSISTENT_START_H_
 #define KRON_ENGINE_SRC_SOLVER_CONSISTENT_START_H_
 
-#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,10 +22,10 @@ class ConsistentStart {
   /// `lu`: a sparse LU planned for `pattern`, and `values`, room for its nonzeros, not
   /// owned. The integrator's own serve: every consistent start is followed by IDAReInit,
   /// whose first step evaluates and factors its Newton matrix anew (72 bytes per unknown
-  /// not held twice). `work`: room for sys.size() values each, not owned, free while Solve
-  /// runs (the integrator's scratch for interpolated rows: 16 bytes per unknown not held).
+  /// not held twice). Its vectors are held only while Solve runs (after an event, while
+  /// IDA's memory is freed).
   ConsistentStart(assembly::System& sys, const assembly::SparsePattern& pattern, SparseLu& lu,
-                  double* values, std::array<double*, 2> work);
+                  double* values);
   /// Updates the algebraic components of y and the differential components of y' in
   /// place. Throws Error naming the worst residual row when Newton does not reach
   /// ‖F‖∞ ≤ 1e-10 (the Jacobian singular, or no convergence in 50 damped steps).
@@ -39,7 +38,7 @@ class ConsistentStart {
   double* values_;
   std::vector<double> f_, ft_;
   // The Newton step, and the unknowns (y algebraic, y' differential) before it.
-  std::array<double*, 2> work_;
+  std::vector<double> step_, before_;
 };
 
 }  // namespace kron::solver

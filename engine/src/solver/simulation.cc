@@ -192,7 +192,6 @@ void ErrorHandler(int, const char*, const char*, char* msg, void* data) {
 struct Ida {
   SUNContext ctx = nullptr;
   N_Vector y = nullptr, yp = nullptr;
-  N_Vector row_y = nullptr, row_yp = nullptr;  // the solution interpolated at a row time
   N_Vector ele = nullptr, ewt = nullptr;       // a step's local errors and weights (steps.csv)
   SUNMatrix A = nullptr;
   SUNLinearSolver ls = nullptr;
@@ -202,7 +201,7 @@ struct Ida {
     if (mem) IDAFree(&mem);
     if (ls) SUNLinSolFree(ls), ls = nullptr;
     if (A) SUNMatDestroy(A), A = nullptr;
-    for (N_Vector* v : {&y, &yp, &row_y, &row_yp, &ele, &ewt})
+    for (N_Vector* v : {&y, &yp, &ele, &ewt})
       if (*v) N_VDestroy(*v), *v = nullptr;
     if (ctx) SUNContext_Free(&ctx);
   }
@@ -597,26 +596,27 @@ SimulationResult Simulate(const Study& study, Context& context,
   if (SUNContext_Create(nullptr, &ida.ctx) != 0) throw Error("SUNContext_Create failed");
   ida.y = N_VNew_Serial(long(n), ida.ctx);
   ida.yp = N_VNew_Serial(long(n), ida.ctx);
-  ida.row_y = N_VNew_Serial(long(n), ida.ctx);
-  ida.row_yp = N_VNew_Serial(long(n), ida.ctx);
   double* y = N_VGetArrayPointer(ida.y);
   double* yp = N_VGetArrayPointer(ida.yp);
   std::copy(y0.begin(), y0.end(), y);
   std::copy(yp0.begin(), yp0.end(), yp);
   std::vector<double>().swap(y0), std::vector<double>().swap(yp0);  // IDA's y, y′ from here
   // IDA's id vector: 1 for differential variables (which change when units switch).
-  // IDASetId keeps a copy of its own: ours is written into the rows' scratch just
-  // before (8 bytes per unknown not held).
+  // IDASetId keeps a copy of its own: ours is made for the call (8 bytes per unknown not
+  // held), while IDA holds fewer vectors than in its steps.
   auto set_id = [&] {
-    double* id = N_VGetArrayPointer(ida.row_y);
-    for (size_t k = 0; k < n; ++k) id[k] = sys.differential()[k] ? 1.0 : 0.0;
-    Check(IDASetId(ida.mem, ida.row_y), "id", c);
+    const N_Vector id = N_VClone(ida.y);
+    if (!id) throw Error("could not allocate IDA's id vector");
+    double* d = N_VGetArrayPointer(id);
+    for (size_t k = 0; k < n; ++k) d[k] = sys.differential()[k] ? 1.0 : 0.0;
+    const int rc = IDASetId(ida.mem, id);
+    N_VDestroy(id);
+    Check(rc, "id", c);
   };
-  // IDA clones its work vectors from y, ops included; y′ and the rows' scratch receive
-  // IDA's interpolations (IDASolve's y′, IDAGetDky's rows), linear combinations that
-  // without the kernels fall back to a scale and linear sums in Debian's unoptimized
-  // serial vector.
-  for (N_Vector v : {ida.y, ida.yp, ida.row_y, ida.row_yp}) solver::UseFastVectorOps(v);
+  // IDA clones its work vectors from y, ops included; y and y′ receive IDA's
+  // interpolations (IDASolve's y′, IDAGetDky's rows), linear combinations that without
+  // the kernels fall back to a scale and linear sums in Debian's unoptimized serial vector.
+  for (N_Vector v : {ida.y, ida.yp}) solver::UseFastVectorOps(v);
   ida.A = solver::MakeNewtonMatrix(size_t(c.pattern.nnz()), ida.ctx);
   if (!lu) plan();
   ida.ls = solver::MakeLinearSolver(lu.get(), ida.ctx);
@@ -748,9 +748,8 @@ SimulationResult Simulate(const Study& study, Context& context,
   // round-off under tight tolerances (atol 1e-14).
   auto reinitialize = [&](const std::string& applied) {
     if (!reinit)
-      reinit = std::make_unique<solver::ConsistentStart>(
-          sys, study.pattern(), *lu, solver::NewtonMatrixValues(ida.A),
-          std::array{N_VGetArrayPointer(ida.row_y), N_VGetArrayPointer(ida.row_yp)});
+      reinit = std::make_unique<solver::ConsistentStart>(sys, study.pattern(), *lu,
+                                                         solver::NewtonMatrixValues(ida.A));
     try {
       reinit->Solve(t, y, yp);
     } catch (const Error& e) {
@@ -813,14 +812,28 @@ SimulationResult Simulate(const Study& study, Context& context,
           }
           t = tret;
           sys.channels().Accept(t, y, yp);  // the delayed links' history
-          // The rows this step crossed, from IDA's interpolating polynomial.
+          // The rows this step crossed, from IDA's interpolating polynomial, into y and y′
+          // (16 bytes per unknown not held for them), which then get the step's end back:
+          // y(t) is the polynomial's first column, as IDASolve returned it.
+          bool interpolated = false;
           for (double t_row = double(next_row) * dt; t >= t_row * (1 - 1e-12);
                t_row = double(++next_row) * dt) {
             if (rec.empty()) continue;
-            const double t_at = std::min(t_row, t);
-            Check(IDAGetDky(ida.mem, t_at, 0, ida.row_y), "interpolation", c);
-            Check(IDAGetDky(ida.mem, t_at, 1, ida.row_yp), "interpolation", c);
-            record(t_row, N_VGetArrayPointer(ida.row_y), N_VGetArrayPointer(ida.row_yp));
+            if (t_row < t) {
+              Check(IDAGetDky(ida.mem, t_row, 0, ida.y), "interpolation", c);
+              Check(IDAGetDky(ida.mem, t_row, 1, ida.yp), "interpolation", c);
+              interpolated = true;
+            } else if (interpolated) {
+              Check(IDAGetDky(ida.mem, t, 0, ida.y), "interpolation", c);
+              Check(IDAGetDky(ida.mem, t, 1, ida.yp), "interpolation", c);
+              interpolated = false;
+            }
+            record(t_row, N_VGetArrayPointer(ida.y), N_VGetArrayPointer(ida.yp));
+          }
+          if (interpolated) {
+            Check(IDAGetDky(ida.mem, t, 0, ida.y), "interpolation", c);
+            Check(IDAGetDky(ida.mem, t, 1, ida.yp), "interpolation", c);
+            solver::FlushVectorOps();
           }
           res.t_reached = t;
           stats();
