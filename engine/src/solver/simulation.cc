@@ -611,6 +611,7 @@ SimulationResult Simulate(const Study& study, Context& context,
     for (size_t k = 0; k < n; ++k) d[k] = sys.differential()[k] ? 1.0 : 0.0;
     const int rc = IDASetId(ida.mem, id);
     N_VDestroy(id);
+    ReleaseFreedHeap();  // its pages, which nothing takes again before the first step's trim
     Check(rc, "id", c);
   };
   // IDA clones its work vectors from y, ops included; y and y′ receive IDA's
@@ -952,15 +953,15 @@ SimulationResult Simulate(const Study& study, Context& context,
 
   stats();
   res.stats.wall_s = elapsed();
-  res.stats.peak_rss_kb = PeakRssKb();
-  res.y.assign(y, y + n);
-  res.yp.assign(yp, yp + n);
   // The integrator, its LU, the consistent start and the steady state go before the
-  // results are built in their place: they would otherwise be the run's peak memory, at
-  // its end.
+  // results are built in their place, IDA's y and y′ last, once copied: they would
+  // otherwise be the run's peak memory, at its end.
+  if (ida.mem) IDAFree(&ida.mem);
   reinit.reset();
   steady_solver.reset();
   lu.reset();
+  res.y.assign(y, y + n);
+  res.yp.assign(yp, yp + n);
   ida.Release();
   res.theta.resize(net.buses.size());
   res.omega.resize(net.buses.size());
@@ -977,6 +978,7 @@ SimulationResult Simulate(const Study& study, Context& context,
   for (std::string& w : study.plugin_log().Warnings(log_mark)) res.warnings.push_back(std::move(w));
   res.island = context.topology().island;
   res.n_islands = context.topology().n_islands;
+  res.stats.peak_rss_kb = PeakRssKb();  // the process's, the results built
   // Every observer finishes; the first that throws is reported after the others.
   std::exception_ptr failed;
   for (Observer* o : observers) {

@@ -34,6 +34,10 @@ bool SparseLu::FactorAppended(const double* values, double threshold,
   return static_ && static_->Factor(values, threshold, appended);
 }
 
+void SparseLu::ReleaseAppended() {
+  if (static_) static_->ReleaseAppended();
+}
+
 void SparseLu::UseKlu() {
   if (klu_) return;
   klu_ = std::make_unique<KluSolver>(pattern_, tree_ ? tree_->Order() : static_->Order());

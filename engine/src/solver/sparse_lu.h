@@ -64,6 +64,8 @@ class SparseLu {
   /// falls back on its own, and the integrator factors anew before its next solve.
   bool FactorAppended(const double* values, double threshold,
                       const StaticPivotLu::Appended& appended);
+  /// Frees what FactorAppended holds for the appended unknowns (their columns through L).
+  void ReleaseAppended();
   /// "tree", "static" or "klu": which one factors now.
   const char* method() const { return tree_ ? "tree" : static_ ? "static" : "klu"; }
 

@@ -315,6 +315,13 @@ void StaticPivotLu::Release() {
     for (std::vector<double>& c : border_->spike) std::vector<double>().swap(c);
 }
 
+void StaticPivotLu::ReleaseAppended() {
+  if (!border_) return;
+  border_->spike.resize(border_->detached.size());
+  border_->spike.shrink_to_fit();
+  appended_ = 0;
+}
+
 bool StaticPivotLu::Factor(const double* values, double threshold) {
   return FactorWith(values, threshold, nullptr);
 }

@@ -98,6 +98,9 @@ class StaticPivotLu {
   long FactorNonzeros() const { return 2 * long(var_.size() + later_.size()); }
   /// Frees the factors' values, keeping the plan (the next Factor allocates them again).
   void Release();
+  /// Frees what the last Factor with unknowns appended holds for them, keeping the
+  /// factors (their solve is then the caller's no more).
+  void ReleaseAppended();
   /// The elimination order (for KLU, should it take over).
   std::vector<int64_t> Order() const { return {var_.begin(), var_.end()}; }
 

@@ -158,6 +158,7 @@ class ShiftedSystem {
          {&values_, &columns_, &yp_, &work_.f, &work_.dx, &work_.trial, &work_.ft})
       std::vector<double>().swap(*v);
     if (own_) own_->Release();
+    if (shared_) shared_->ReleaseAppended();  // before the integrator allocates its own
   }
 
   std::string RowName(size_t r) const {
