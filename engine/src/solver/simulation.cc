@@ -816,24 +816,20 @@ SimulationResult Simulate(const Study& study, Context& context,
           // The rows this step crossed, from IDA's interpolating polynomial, into y and y′
           // (16 bytes per unknown not held for them), which then get the step's end back:
           // y(t) is the polynomial's first column, as IDASolve returned it.
-          bool interpolated = false;
+          bool interpolated = false;  // y and y′ hold a row inside the step
+          auto interpolate = [&](double t_at) {
+            Check(IDAGetDky(ida.mem, t_at, 0, ida.y), "interpolation", c);
+            Check(IDAGetDky(ida.mem, t_at, 1, ida.yp), "interpolation", c);
+            interpolated = t_at < t;
+          };
           for (double t_row = double(next_row) * dt; t >= t_row * (1 - 1e-12);
                t_row = double(++next_row) * dt) {
             if (rec.empty()) continue;
-            if (t_row < t) {
-              Check(IDAGetDky(ida.mem, t_row, 0, ida.y), "interpolation", c);
-              Check(IDAGetDky(ida.mem, t_row, 1, ida.yp), "interpolation", c);
-              interpolated = true;
-            } else if (interpolated) {
-              Check(IDAGetDky(ida.mem, t, 0, ida.y), "interpolation", c);
-              Check(IDAGetDky(ida.mem, t, 1, ida.yp), "interpolation", c);
-              interpolated = false;
-            }
+            if (t_row < t || interpolated) interpolate(std::min(t_row, t));
             record(t_row, N_VGetArrayPointer(ida.y), N_VGetArrayPointer(ida.yp));
           }
           if (interpolated) {
-            Check(IDAGetDky(ida.mem, t, 0, ida.y), "interpolation", c);
-            Check(IDAGetDky(ida.mem, t, 1, ida.yp), "interpolation", c);
+            interpolate(t);
             solver::FlushVectorOps();
           }
           res.t_reached = t;

@@ -338,6 +338,14 @@ std::vector<int64_t> StaticPivotLu::Border() const {
 bool StaticPivotLu::FactorWith(const double* values, double threshold, const Appended* appended) {
   const size_t n = var_.size(), m = later_.size(), nt = n - (border_ ? border_->var.size() : 0);
   appended_ = appended ? appended->count : 0;
+  for (size_t r = 0; appended && r < appended->rows.size(); ++r) {  // the border's, or theirs
+    const Appended::Entry& e = appended->rows[r];
+    if (e.row >= appended_ || e.col < 0 || e.col >= int64_t(n + appended_)) return false;
+    if (e.col < int64_t(n) &&
+        (!border_ || std::find(border_->var.begin(), border_->var.end(), int32_t(e.col)) ==
+                         border_->var.end()))
+      return false;
+  }
   factor_.assign(n + 2 * m + 1, 0.0);  // the last: the detached entries' (Plan)
   for (size_t s = 0; s < value_.size(); ++s) factor_[size_t(value_[s])] = values[s];
   double* const f = factor_.data();
@@ -385,9 +393,7 @@ bool StaticPivotLu::FactorWith(const double* values, double threshold, const App
       const double* column = appended->columns + (q - nd) * n;
       c.assign(column, column + n);
     }
-    for (size_t k = 0; k < nt; ++k)
-      if (const double y = c[size_t(var_[k])]; y != 0.0)
-        for (int32_t e = first_[k]; e < first_[k + 1]; ++e) c[size_t(later_[size_t(e)])] -= l[e] * y;
+    DownL(c.data());
     const long col = q < nd ? long(b.detached[q]) : long(nb + q - nd);
     for (size_t i = 0; i < nb; ++i) {
       double& border_entry = c[size_t(b.var[i])];  // then zero: the solve reads the rest
@@ -396,17 +402,12 @@ bool StaticPivotLu::FactorWith(const double* values, double threshold, const App
     }
   }
   for (const Tail::Entry& e : b.direct) b.s(e.i, e.j) += values[e.value];
-  for (size_t r = 0; appended && r < appended->rows.size(); ++r) {
+  for (size_t r = 0; appended && r < appended->rows.size(); ++r) {  // checked above
     const Appended::Entry& e = appended->rows[r];
-    if (e.row >= appended_ || e.col < 0 || e.col >= int64_t(n + appended_)) return false;
-    long col = -1;
-    if (e.col >= int64_t(n)) {
-      col = long(nb) + long(e.col - int64_t(n));
-    } else {
-      const auto at = std::find(b.var.begin(), b.var.end(), int32_t(e.col));
-      if (at == b.var.end()) return false;  // an entry outside the border
-      col = long(at - b.var.begin());
-    }
+    const long col = e.col >= int64_t(n)
+                         ? long(nb) + long(e.col - int64_t(n))
+                         : long(std::find(b.var.begin(), b.var.end(), int32_t(e.col)) -
+                                b.var.begin());
     b.s(long(nb + e.row), col) += e.value;
   }
   b.lu.compute(b.s);
@@ -414,15 +415,21 @@ bool StaticPivotLu::FactorWith(const double* values, double threshold, const App
   return diag.allFinite() && (diag.array() != 0.0).all();
 }
 
+void StaticPivotLu::DownL(double* b) const {
+  const size_t n = var_.size(), nt = n - (border_ ? border_->var.size() : 0);
+  const double* const l = factor_.data() + n;
+  for (size_t k = 0; k < nt; ++k) {
+    const double y = b[var_[k]];
+    for (int32_t e = first_[k]; e < first_[k + 1]; ++e) b[later_[size_t(e)]] -= l[e] * y;
+  }
+}
+
 void StaticPivotLu::Solve(double* b) const {
   const size_t n = var_.size(), m = later_.size(), nt = n - (border_ ? border_->var.size() : 0);
   const double* const inv_d = factor_.data();
   const double* const l = inv_d + n;
   const double* const u = l + m;
-  for (size_t k = 0; k < nt; ++k) {  // L y = b
-    const double y = b[var_[k]];
-    for (int32_t e = first_[k]; e < first_[k + 1]; ++e) b[later_[size_t(e)]] -= l[e] * y;
-  }
+  DownL(b);
   if (border_) {  // S x_B = y_B, then the detached columns out of the rest: y −= c̃ x_d
     const Tail& t = *border_;
     const size_t nb = t.var.size(), nd = t.detached.size();

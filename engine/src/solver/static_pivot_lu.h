@@ -123,6 +123,8 @@ class StaticPivotLu {
   struct Tail;  // the border's block: its slots, the detached unknowns, the dense LU
   std::unique_ptr<Tail> border_;
   bool FactorWith(const double* values, double threshold, const Appended* appended);
+  // b ← L⁻¹ b over the unknowns before the border (their rows of the border updated).
+  void DownL(double* b) const;
   size_t appended_ = 0;  // unknowns appended at the last Factor
 };
 

@@ -64,7 +64,12 @@ class ShiftedSystem {
                     ? shared
                     : nullptr;
     }
-    if (!shared_) Own(context.scenario().solver.linear_solver);
+    if (shared_) {  // the frequencies' rows, the reference rows: θ_ref of island i = 0
+      appended_.count = k_;
+      for (size_t i = 0; i < k_; ++i) appended_.rows.push_back({i, int64_t(ref_var_[i]), 1.0});
+    } else {
+      Own(context.scenario().solver.linear_solver);
+    }
   }
 
   /// The unknowns an elimination of this system leaves to its dense border besides the
@@ -222,14 +227,10 @@ class ShiftedSystem {
     };
     if (sys_.Jacobian(t_, x, yp_.data(), add) != 0)
       throw Error("a plugin Jacobian failed in the steady-state solve");
-    if (shared_) {
-      appended_.count = k_;
+    if (shared_)
       appended_.columns = columns_.data();
-      appended_.rows.clear();
-      for (size_t i = 0; i < k_; ++i) appended_.rows.push_back({i, int64_t(ref_var_[i]), 1.0});
-    } else {
+    else
       for (size_t i = 0; i < k_; ++i) values_[slot[m + mp + i]] += 1.0;
-    }
   }
 
   Context& context_;
