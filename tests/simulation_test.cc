@@ -38,7 +38,8 @@ TEST(Simulation, WritesTimeseriesAndSummary) {
   EXPECT_NEAR(j["final"]["omega"]["DG799"].get<double>(), r.omega_sync[0], 1e-7);
   EXPECT_NEAR(j["final"]["P_e"]["701"].get<double>(), -0.63, 1e-7);
   EXPECT_TRUE(j["final"]["theta"].contains("701"));
-  for (const char* k : {"steps", "newton_iters", "residual_evals", "jacobian_evals", "wall_s"})
+  for (const char* k : {"steps", "newton_iters", "residual_evals", "jacobian_evals", "wall_s",
+                        "residual_s", "jacobian_s", "factor_s", "solve_s"})
     EXPECT_TRUE(j["solver"].contains(k)) << k;
   EXPECT_GT(j["solver"]["steps"].get<long>(), 0);
 }
@@ -213,6 +214,12 @@ TEST(Simulation, StepLogAndCountersCoverEverySegment) {
   }
   EXPECT_EQ(after_events, 2);  // both events end a step exactly
   EXPECT_DOUBLE_EQ(t_prev, 3.0);
+  // The integration's time in IDA's callbacks and the LU, summed over the segments, is
+  // part of it.
+  const SolverStats& s = r.stats;
+  for (double part : {s.residual_s, s.jacobian_s, s.factor_s, s.solve_s}) EXPECT_GT(part, 0.0);
+  EXPECT_LT(s.residual_s + s.jacobian_s + s.factor_s + s.solve_s,
+            s.wall_s - s.steady_s - s.setup_s);
 }
 
 // From a synchronized droop state every angle turns at ω_sync ≠ 0, a rotation that moves

@@ -24,7 +24,8 @@ strip_text() { grep -v -e '^solver: .* s (steady state' -e '^wrote ' || true; }
 strip_json() {
   python3 -c 'import json, sys
 j = json.load(sys.stdin)
-for k in ("wall_s", "steady_s", "setup_s", "peak_rss_mb"):
+for k in ("wall_s", "steady_s", "setup_s", "residual_s", "jacobian_s", "factor_s", "solve_s",
+          "peak_rss_mb"):
     j.get("solver", {}).pop(k, None)
 print(json.dumps(j, indent=2))'
 }

@@ -4,7 +4,7 @@
     tools/bench/feeders.py [--kron build/bin/kron] [--sizes 1000,10000,100000,1000000]
                            [--dapi [--k 1] [--w 5] [--period T] [--delay TAU]]
                            [--ordering auto|tree|amd] [--linear-solver auto|klu]
-                           [--t-end 10] [--steps] [--threads 1]
+                           [--t-end 10] [--steps] [--threads 1] [--phases] [--idle S]
 
 Per size: `kron generate feeder` (30 % of buses are droop inverters, loads elsewhere),
 then `kron simulate` of 10 s from the synchronized state with a 10 % step of every load
@@ -15,8 +15,15 @@ split into the steady-state solve and feasibility checks, the setup (pattern, KL
 analysis, IDA) and the integration proper; steps, Newton iterations, Jacobian
 evaluations, integration time per step per 1000 buses, the entries of KLU's factors per
 unknown (the Jacobian's own, with the diagonal once more, are the fill-free minimum) and
-peak memory (RSS). Figures go to docs/performance.md by hand, with the command line that
-produced them.
+peak memory (RSS). With --phases, a second line per size splits the integration into
+the time in the residual, the Jacobian, the LU's factorizations and solves (per call in
+ms) and the rest, IDA's own vector operations and norms.
+
+On a virtual machine the first touch of a page can cost far more than its reuse (on the
+project's machine 1.5 ms per MB against 0.06, docs/performance.md), and memory another
+process freed a few seconds before is reused cheaply: --idle S waits S seconds before
+each run, so that every run starts alike, as after a pause (20 s is enough there).
+Figures go to docs/performance.md by hand, with the command line that produced them.
 """
 import argparse
 import json
@@ -124,6 +131,11 @@ def main():
                     help="[solver] threads: threads for IDA's vector operations")
     ap.add_argument("--t-end", type=float, default=10.0,
                     help="stop earlier to see where the steps go (the load step is at 1 s)")
+    ap.add_argument("--phases", action="store_true",
+                    help="a second line per size: the integration's residual, Jacobian, "
+                         "factorizations, solves and the rest")
+    ap.add_argument("--idle", type=float, default=0.0,
+                    help="wait this many seconds before each run (the same memory state for all)")
     args = ap.parse_args()
     print(f"{'buses':>9} {'gen s':>7} {'run s':>7} {'solve s':>8} {'steady s':>9} {'setup s':>8} "
           f"{'ida s':>7} {'steps':>6} {'newton':>7} {'jac':>5} {'ida us/step/kbus':>17} "
@@ -141,6 +153,7 @@ def main():
                 f.write(scenario_text(n, dapi, t_end=args.t_end, ordering=args.ordering,
                                       linear_solver=args.linear_solver, steps=args.steps,
                                       threads=args.threads))
+            time.sleep(args.idle)
             t0 = time.perf_counter()
             r = subprocess.run([args.kron, "simulate", os.path.join(d, "s.toml"), "--out", os.path.join(d, "out"),
                                 "--quiet"])
@@ -160,6 +173,15 @@ def main():
                   f"{s['setup_s']:>8.3f} {ida:>7.3f} {s['steps']:>6} {s['newton_iters']:>7} "
                   f"{s['jacobian_evals']:>5} {per:>17.1f} {lu:>11.2f} {lu_min:>5.2f} {s['peak_rss_mb']:>8.1f}",
                   flush=True)
+            if args.phases:
+                parts = [("residual", s["residual_s"], s["residual_evals"]),
+                         ("jacobian", s["jacobian_s"], s["jacobian_evals"]),
+                         ("factor", s["factor_s"], s["jacobian_evals"]),
+                         ("solve", s["solve_s"], s["newton_iters"])]
+                rest = ida - sum(p[1] for p in parts)
+                print(" " * 10 + "  ".join(f"{name} {t:.3f} s ({1e3 * t / max(1, calls):.2f} ms)"
+                                           for name, t, calls in parts) + f"  rest {rest:.3f} s",
+                      flush=True)
 
 
 if __name__ == "__main__":

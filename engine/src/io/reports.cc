@@ -190,6 +190,10 @@ std::string SummaryJson(const Study& study, const SimulationResult& r) {
                  {"wall_s", r.stats.wall_s},
                  {"steady_s", r.stats.steady_s},
                  {"setup_s", r.stats.setup_s},
+                 {"residual_s", r.stats.residual_s},
+                 {"jacobian_s", r.stats.jacobian_s},
+                 {"factor_s", r.stats.factor_s},
+                 {"solve_s", r.stats.solve_s},
                  {"peak_rss_mb", double(r.stats.peak_rss_kb) / 1024.0}};
   // With sampled links: how many samples changed what a link end holds.
   if (r.stats.channel_updates) j["solver"]["channel_updates"] = r.stats.channel_updates;

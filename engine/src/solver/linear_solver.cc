@@ -9,24 +9,31 @@
 namespace kron::solver {
 namespace {
 
-SparseLu* Lu(SUNLinearSolver s) { return static_cast<SparseLu*>(s->content); }
+struct Content {
+  SparseLu* lu;
+  LuTimes* times;
+};
+Content& Of(SUNLinearSolver s) { return *static_cast<Content*>(s->content); }
 
 SUNLinearSolver_Type GetType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
 SUNLinearSolver_ID GetId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
 
 int Setup(SUNLinearSolver s, SUNMatrix a) {
-  return Lu(s)->Factor(NewtonMatrixValues(a)) ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
+  const ScopedTimer timer(&Of(s).times->factor_s);
+  return Of(s).lu->Factor(NewtonMatrixValues(a)) ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
 }
 
 // x = b, in the pass of IDA's own operations on b (its copy and sign), then solved in place.
 int Solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
   CopyVector(b, x);
   FlushVectorOps();
-  Lu(s)->Solve(N_VGetArrayPointer(x));
+  const ScopedTimer timer(&Of(s).times->solve_s);
+  Of(s).lu->Solve(N_VGetArrayPointer(x));
   return SUNLS_SUCCESS;
 }
 
 int Free(SUNLinearSolver s) {
+  delete &Of(s);
   SUNLinSolFreeEmpty(s);
   return SUNLS_SUCCESS;
 }
@@ -58,10 +65,10 @@ SUNMatrix MakeNewtonMatrix(size_t nnz, SUNContext ctx) {
 
 double* NewtonMatrixValues(SUNMatrix a) { return Values(a)->data(); }
 
-SUNLinearSolver MakeLinearSolver(SparseLu* lu, SUNContext ctx) {
+SUNLinearSolver MakeLinearSolver(SparseLu* lu, LuTimes* times, SUNContext ctx) {
   SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
   if (!s) return nullptr;
-  s->content = lu;
+  s->content = new Content{lu, times};
   s->ops->gettype = &GetType;
   s->ops->getid = &GetId;
   s->ops->setup = &Setup;

@@ -11,6 +11,8 @@
 #ifndef KRON_ENGINE_SRC_SOLVER_LINEAR_SOLVER_H_
 #define KRON_ENGINE_SRC_SOLVER_LINEAR_SOLVER_H_
 
+#include <chrono>
+
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
@@ -19,9 +21,29 @@
 
 namespace kron::solver {
 
+/// Adds the seconds of its lifetime to *acc.
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double* acc) : acc_(acc) {}
+  ~ScopedTimer() { *acc_ += std::chrono::duration<double>(Clock::now() - start_).count(); }
+  ScopedTimer(const ScopedTimer&) = delete;
+  ScopedTimer& operator=(const ScopedTimer&) = delete;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  double* acc_;
+  Clock::time_point start_ = Clock::now();
+};
+
+/// Seconds spent in the LU's factorizations and solves (IDA's copy of the right-hand side
+/// and the vector operations it has waiting are not counted).
+struct LuTimes {
+  double factor_s = 0.0, solve_s = 0.0;
+};
+
 /// A SUNLinearSolver that factors with `lu` (not owned) the values of a matrix made by
-/// MakeNewtonMatrix. Free it with SUNLinSolFree.
-SUNLinearSolver MakeLinearSolver(SparseLu* lu, SUNContext ctx);
+/// MakeNewtonMatrix, adding its time to `times` (not owned). Free it with SUNLinSolFree.
+SUNLinearSolver MakeLinearSolver(SparseLu* lu, LuTimes* times, SUNContext ctx);
 
 /// A SUNMatrix of `nnz` values in pattern order (SUNMATRIX_CUSTOM; its zero operation
 /// does nothing: the Jacobian function writes every value). Free it with SUNMatDestroy.

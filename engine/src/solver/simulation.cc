@@ -47,6 +47,8 @@ struct Integration {
   std::string failure;  // why a residual or Jacobian evaluation stopped the run
   double rtol = 0.0, atol = 0.0;
   std::vector<int32_t> angle_ref;  // per variable: its island's reference angle, or −1
+  double residual_s = 0.0, jacobian_s = 0.0;  // in the callbacks below
+  solver::LuTimes lu_times;                   // in the linear solver's
 };
 
 // The reference angle of each angle variable: its island's (as in the steady state).
@@ -135,6 +137,8 @@ size_t FirstNonFinite(const double* v, size_t n) {
 // converged iterate and step on with it.
 int ResidualFn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
   auto* c = static_cast<Integration*>(data);
+  solver::FlushVectorOps();  // IDA's waiting operations (the predictor's), not timed here
+  const solver::ScopedTimer timer(&c->residual_s);
   double* res = N_VGetArrayPointer(r);
   const int rc = c->sys->Residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), res);
   if (rc < 0) {
@@ -153,6 +157,8 @@ int ResidualFn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
 int JacobianFn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector, SUNMatrix J,
                void* data, N_Vector, N_Vector, N_Vector) {
   auto* c = static_cast<Integration*>(data);
+  solver::FlushVectorOps();
+  const solver::ScopedTimer timer(&c->jacobian_s);
   const auto& p = c->pattern;
   double* v = solver::NewtonMatrixValues(J);
   std::fill(v, v + p.nnz(), 0.0);
@@ -620,7 +626,7 @@ SimulationResult Simulate(const Study& study, Context& context,
   for (N_Vector v : {ida.y, ida.yp}) solver::UseFastVectorOps(v);
   ida.A = solver::MakeNewtonMatrix(size_t(c.pattern.nnz()), ida.ctx);
   if (!lu) plan();
-  ida.ls = solver::MakeLinearSolver(lu.get(), ida.ctx);
+  ida.ls = solver::MakeLinearSolver(lu.get(), &c.lu_times, ida.ctx);
   if (!ida.A || !ida.ls) throw Error("could not create the linear solver");
   // A delayed link's value at t must come from accepted steps: steps no longer than the
   // shortest continuous delay (channel.h).
@@ -716,6 +722,8 @@ SimulationResult Simulate(const Study& study, Context& context,
   // carried here.
   SolverStats carried;
   auto stats = [&]() {
+    res.stats.residual_s = c.residual_s, res.stats.jacobian_s = c.jacobian_s;
+    res.stats.factor_s = c.lu_times.factor_s, res.stats.solve_s = c.lu_times.solve_s;
     if (!ida.mem) return;  // freed for a check after an event, with its counts carried
     long v = 0;
     IDAGetNumSteps(ida.mem, &v), res.stats.steps = carried.steps + v;

@@ -34,6 +34,10 @@ struct SolverStats {
   double wall_s = 0.0;         ///< the whole Simulate call
   double steady_s = 0.0;       ///< of which steady state and feasibility checks
   double setup_s = 0.0;        ///< of which pattern, KLU analysis and IDA setup
+  /// Of the integration (wall_s − steady_s − setup_s), the time in IDA's calls of the
+  /// residual and the Jacobian and in the LU's factorizations and solves; the rest is
+  /// IDA's own work (its vector operations and norms) and the run's recording.
+  double residual_s = 0.0, jacobian_s = 0.0, factor_s = 0.0, solve_s = 0.0;
   long peak_rss_kb = 0;
 };
 
