@@ -10,3 +10,5 @@ target_link_libraries(kron_bench_vector_ops PRIVATE kron::engine ${SUNDIALS_nvec
 add_executable(kron_bench_read read_network.cc)
 target_include_directories(kron_bench_read PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
 target_link_libraries(kron_bench_read PRIVATE kron::engine)
+
+add_executable(kron_bench_first_touch first_touch.cc)
