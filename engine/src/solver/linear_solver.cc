@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "fast_vector_ops.h"
+#include "scoped_timer.h"
 
 namespace kron::solver {
 namespace {

@@ -11,8 +11,6 @@
 #ifndef KRON_ENGINE_SRC_SOLVER_LINEAR_SOLVER_H_
 #define KRON_ENGINE_SRC_SOLVER_LINEAR_SOLVER_H_
 
-#include <chrono>
-
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
@@ -20,20 +18,6 @@
 #include "sparse_lu.h"
 
 namespace kron::solver {
-
-/// Adds the seconds of its lifetime to *acc.
-class ScopedTimer {
- public:
-  explicit ScopedTimer(double* acc) : acc_(acc) {}
-  ~ScopedTimer() { *acc_ += std::chrono::duration<double>(Clock::now() - start_).count(); }
-  ScopedTimer(const ScopedTimer&) = delete;
-  ScopedTimer& operator=(const ScopedTimer&) = delete;
-
- private:
-  using Clock = std::chrono::steady_clock;
-  double* acc_;
-  Clock::time_point start_ = Clock::now();
-};
 
 /// Seconds spent in the LU's factorizations and solves (IDA's copy of the right-hand side
 /// and the vector operations it has waiting are not counted).

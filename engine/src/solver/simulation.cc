@@ -33,6 +33,7 @@
 #include "linear_solver.h"
 #include "recording.h"
 #include "reference_angles.h"
+#include "scoped_timer.h"
 #include "tree_ordering.h"
 
 namespace kron {
@@ -521,12 +522,6 @@ SimulationResult Simulate(const Study& study, Context& context,
   // Refuse an infeasible start (Theorem 3.2) before writing anything; start from the
   // synchronized state, or from θ = 0 (made consistent below).
   std::vector<double> y0 = sys.nominal_state(), yp0(n, 0.0);
-  // Time spent in `f`, added to *acc.
-  auto timed = [&elapsed](double* acc, auto&& f) {
-    const double t0 = elapsed();
-    f();
-    *acc += elapsed() - t0;
-  };
   // The integrator's LU, planned once per run. In AMD's order (the static-pivot
   // elimination, unless KLU is asked for) it is planned first, its plan ending with the
   // steady state's border where that fits, and the steady state factors with it
@@ -542,39 +537,36 @@ SimulationResult Simulate(const Study& study, Context& context,
     elimination = {};  // the plan holds its own order
   };
   if (elimination.order.empty() && sc.solver.linear_solver != "klu") {
-    timed(&res.stats.setup_s, [&] {
-      const std::vector<long> border = SteadySolver::Border(context);
-      if (border.size() <= solver::StaticPivotLu::kMaxBorder) {  // else the steady state's own
-        elimination.border_unknowns.assign(border.begin(), border.end());
-        elimination.border = border.size();
-      }
-      plan();
-    });
+    const solver::ScopedTimer timer(&res.stats.setup_s);
+    const std::vector<long> border = SteadySolver::Border(context);
+    if (border.size() <= solver::StaticPivotLu::kMaxBorder) {  // else the steady state's own
+      elimination.border_unknowns.assign(border.begin(), border.end());
+      elimination.border = border.size();
+    }
+    plan();
   }
   auto steady_solver = std::make_unique<SteadySolver>(context, lu.get());
   if (sc.solver.init == "steady") {
-    timed(&res.stats.steady_s, [&] {
-      SteadyState steady;
-      try {
-        steady = steady_solver->Solve(0.0);
-      } catch (const NonUniqueSteadyState& e) {
-        throw Error(std::string(e.what()) + "; start from θ = 0 with init = \"flat\" instead");
-      }
-      res.feasibility = steady.feasibility;
-      res.omega_sync = steady.omega;
-      y0 = std::move(steady.y);
-      yp0 = std::move(steady.yp);
-    });
+    const solver::ScopedTimer timer(&res.stats.steady_s);
+    SteadyState steady;
+    try {
+      steady = steady_solver->Solve(0.0);
+    } catch (const NonUniqueSteadyState& e) {
+      throw Error(std::string(e.what()) + "; start from θ = 0 with init = \"flat\" instead");
+    }
+    res.feasibility = steady.feasibility;
+    res.omega_sync = steady.omega;
+    y0 = std::move(steady.y);
+    yp0 = std::move(steady.yp);
   } else {
     // A family of equilibria has no single Γ: integrate without the test.
-    timed(&res.stats.steady_s, [&] {
-      try {
-        res.feasibility = steady_solver->Check(0.0);
-      } catch (const NonUniqueSteadyState& e) {
-        res.feasibility.gamma = std::nan("");
-        res.feasibility.undefined = e.what();
-      }
-    });
+    const solver::ScopedTimer timer(&res.stats.steady_s);
+    try {
+      res.feasibility = steady_solver->Check(0.0);
+    } catch (const NonUniqueSteadyState& e) {
+      res.feasibility.gamma = std::nan("");
+      res.feasibility.undefined = e.what();
+    }
   }
   // Initial values for the flat start, per bus.
   for (const InitialSpec& in : sc.initial) {
@@ -927,14 +919,13 @@ SimulationResult Simulate(const Study& study, Context& context,
         carried = res.stats;
         IDAFree(&ida.mem);
         try {
-          timed(&res.stats.steady_s, [&] {
-            // New islands need a new shifted system; the integrator keeps its pattern.
-            if (topology_changed) {
-              steady_solver = std::make_unique<SteadySolver>(context, lu.get());
-              c.angle_ref = AngleReferences(context);
-            }
-            steady_solver->Check(t);
-          });
+          const solver::ScopedTimer timer(&res.stats.steady_s);
+          // New islands need a new shifted system; the integrator keeps its pattern.
+          if (topology_changed) {
+            steady_solver = std::make_unique<SteadySolver>(context, lu.get());
+            c.angle_ref = AngleReferences(context);
+          }
+          steady_solver->Check(t);
         } catch (const NonUniqueSteadyState&) {
           // no single Γ to test (see above)
         } catch (const Error& e) {
