@@ -240,7 +240,8 @@ TEST(StaticPivotLu, RefusesAFillBeyondItsBudget) {
   EXPECT_EQ(StaticPivotLu::Plan(dense), nullptr);
   EXPECT_STREQ(SparseLu(dense, Elimination{}).method(), "klu");
   const TestMatrix ring(1000, 3, 0, 9);
-  EXPECT_EQ(StaticPivotLu::Plan(ring.pattern, Elimination{.order = {0, 1, 2}}), nullptr);  // not a permutation
+  // Not a permutation:
+  EXPECT_EQ(StaticPivotLu::Plan(ring.pattern, Elimination{.order = {0, 1, 2}}), nullptr);
   // 1500 random chords: a random graph, whose fill is far beyond the budget.
   const TestMatrix scattered(3000, 0, 1500, 10);
   EXPECT_EQ(StaticPivotLu::Plan(scattered.pattern), nullptr);

@@ -20,7 +20,7 @@ the time in the residual, the Jacobian, the LU's factorizations and solves (per 
 ms) and the rest, IDA's own vector operations and norms.
 
 On a virtual machine the first touch of a page can cost far more than its reuse (on the
-project's machine 1.5 ms per MB against 0.06, docs/performance.md), and memory another
+project's machine 1.45 ms per MB against 0.05, docs/performance.md), and memory another
 process freed a few seconds before is reused cheaply: --idle S waits S seconds before
 each run, so that every run starts alike, as after a pause (20 s is enough there).
 Figures go to docs/performance.md by hand, with the command line that produced them.

@@ -20,7 +20,8 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Milliseconds per MB to map and write `bytes`, and to write them once more.
+// Milliseconds per MB to map and write `bytes`, and (again_ms not null) to write them once
+// more.
 void Touch(size_t bytes, bool huge, double* first_ms, double* again_ms) {
   const auto t0 = std::chrono::steady_clock::now();
   auto* p = static_cast<char*>(
@@ -33,9 +34,11 @@ void Touch(size_t bytes, bool huge, double* first_ms, double* again_ms) {
   for (size_t i = 0; i < bytes; i += 4096) p[i] = 1;
   const double mb = double(bytes) / 1e6;
   *first_ms = 1e3 * Seconds(t0) / mb;
-  const auto t1 = std::chrono::steady_clock::now();
-  std::memset(p, 2, bytes);
-  *again_ms = 1e3 * Seconds(t1) / mb;
+  if (again_ms) {
+    const auto t1 = std::chrono::steady_clock::now();
+    std::memset(p, 2, bytes);
+    *again_ms = 1e3 * Seconds(t1) / mb;
+  }
   munmap(p, bytes);
 }
 
@@ -47,9 +50,9 @@ int main(int argc, char** argv) {
   std::printf("%-12s %16s %16s %16s   (ms per MB, %zu MiB)\n", "pages", "first touch",
               "freed, touched", "written again", mb);
   for (bool huge : {true, false}) {
-    double first = 0, again = 0, refault = 0, again2 = 0;
+    double first = 0, again = 0, refault = 0;
     Touch(bytes, huge, &first, &again);
-    Touch(bytes, huge, &refault, &again2);
+    Touch(bytes, huge, &refault, nullptr);
     std::printf("%-12s %16.3f %16.3f %16.3f\n", huge ? "huge (2 MB)" : "4 KB", first, refault,
                 again);
   }

@@ -56,7 +56,8 @@ struct SteadyState {
   std::vector<double> y, yp;  ///< full DAE state, consistent
   int newton_iterations = 0;
   double residual_norm = 0.0;  ///< ‖F‖∞ at the solution
-  std::string linear_solver;   ///< which LU factored the last Newton step: "tree", "static" or "klu"
+  /// Which LU factored the last Newton step: "tree", "static" or "klu".
+  std::string linear_solver;
 };
 
 /// The loading margin: the largest factor s by which every load (an electrical node with
