@@ -2,8 +2,8 @@
 // serial ones: a run of them as IDA issues them, to the bit; a masked norm whose mask is
 // changed between norms in each way a mask can be written (the compact copy of the mask
 // must follow it); a caller's kernel that reads its vector at any entry, between writes to
-// that vector; a copy that drops the pending writes to its target that nothing reads, and
-// keeps those read.
+// that vector; a linear solve in place, whose copy and scratch vector are not written; a
+// vector nothing reads, whose writes are dropped and whose reading stops the process.
 #include "solver/fast_vector_ops.h"
 
 #include <gtest/gtest.h>
@@ -97,23 +97,42 @@ TEST_F(FastVectorOps, AMaskedNormFollowsEveryChangeOfItsMask) {
   expect("another vector changed");
 }
 
-TEST_F(FastVectorOps, ACopyDropsThePendingWritesToItsTargetThatNothingReads) {
+TEST_F(FastVectorOps, ASolveInPlaceDropsIdasCopyAndWritesOfItsScratch) {
+  // idaLsSolve's calls around the linear solver: x zeroed, the solve (here b halved, by
+  // pointer, in place), x copied into b, b scaled for a change of cj.
   N_Vector a = Vector(true, 1), b = Vector(true, 2), x = Vector(true, 3), z = Vector(true, 4);
-  const std::vector<double> av = Values(a), bv = Values(b);
-  N_VConst(0.0, x);  // as IDA zeroes its linear solver's x
-  N_VScale(2.0, x, x);
-  solver::CopyVector(b, x);
-  EXPECT_EQ(Values(x), bv);
+  const std::vector<double> av = Values(a);
+  std::vector<double> bv = Values(b);
+  N_VConst(0.0, x);  // written: x is not known yet
+  double* bd = N_VGetArrayPointer(b);
+  for (sunindextype i = 0; i < kN; ++i) bd[i] *= 0.5, bv[size_t(i)] *= 0.5;
+  solver::SolvedInPlace(x, b);
+  N_VScale(1.0, x, b);  // b holds the answer: nothing to do
+  N_VScale(0.25, b, b);
+  N_VLinearSum(1.0, b, 1.0, a, z);
+  N_VConst(7.0, x);  // the next solve's zeros: dropped
+  for (sunindextype i = 0; i < kN; ++i) bv[size_t(i)] *= 0.25;
+  EXPECT_EQ(Values(b), bv);
+  for (sunindextype i = 0; i < kN; ++i) ASSERT_EQ(N_VGetArrayPointer(z)[i], bv[size_t(i)] + av[i]);
+  // x not written since; asked for by pointer (here, by Values), it is written again.
+  EXPECT_EQ(Values(x), std::vector<double>(kN, 0.0));
+  N_VConst(7.0, x);
+  EXPECT_EQ(Values(x), std::vector<double>(kN, 7.0));
+}
 
-  N_VConst(2.0, x);
-  N_VLinearSum(1.0, x, 1.0, a, z);  // reads the constant: it must be written first
-  N_VConst(-1.0, x);
-  solver::CopyVector(b, x);
-  EXPECT_EQ(Values(x), bv);
-  for (sunindextype i = 0; i < kN; ++i) ASSERT_EQ(N_VGetArrayPointer(z)[i], 2.0 + av[i]);
-
-  solver::CopyVector(x, x);  // onto itself: nothing changes
-  EXPECT_EQ(Values(x), bv);
+TEST_F(FastVectorOps, AVectorNothingReadsIsNotWrittenAndReadingItStops) {
+  N_Vector a = Vector(true, 1), r = Vector(true, 2), z = Vector(true, 3);
+  const std::vector<double> rv = Values(r);
+  solver::DiscardWrites(r);
+  N_VScale(1.0, a, r);  // as IDA saves each residual for its difference-quotient Jacobian
+  N_VConst(0.0, r);
+  N_VLinearSum(1.0, a, 2.0, a, z);
+  solver::FlushVectorOps();
+  EXPECT_DEATH(N_VLinearSum(1.0, r, 1.0, a, z), "whose writes were dropped");
+  EXPECT_DEATH(N_VWrmsNorm(r, a), "whose writes were dropped");
+  EXPECT_EQ(Values(r), rv);  // asked for by pointer: forgotten, and written again
+  N_VScale(1.0, a, r);
+  EXPECT_EQ(Values(r), Values(a));
 }
 
 // z_i = x_i − x_r, r at `data`, as the error weights take an angle relative to its

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -234,6 +236,36 @@ struct CompactMask {
 };
 thread_local CompactMask compact_mask;
 
+// Vectors whose values nothing reads (DiscardWrites, SolvedInPlace): the operations that
+// write them are dropped. `solved`: the linear solver's answer is in `b`, and IDA's copy
+// of x into b, which comes next, is nothing to do.
+struct Unread {
+  static constexpr int kMax = 4;
+  const double* v[kMax] = {};
+  int count = 0;
+  const double* solved_x = nullptr;
+  const double* solved_b = nullptr;
+  bool Has(const double* x) const { return x != nullptr && std::find(v, v + count, x) != v + count; }
+  void Add(const double* x) {
+    if (!Has(x) && count < kMax) v[count++] = x;
+  }
+  void Forget(const double* x) {
+    if (const auto at = std::find(v, v + count, x); at != v + count) *at = v[--count];
+    if (solved_x == x || solved_b == x) solved_x = solved_b = nullptr;
+  }
+};
+thread_local Unread unread;
+
+// A vector nothing reads, read: its values are stale. No call sequence of SUNDIALS 6.4's
+// IDA with kron's Jacobian and linear solver does this; should one, it must not go on
+// with the wrong values.
+[[noreturn]] void ReadOfUnread() {
+  std::fputs("kron: internal error: a vector operation read a vector whose writes were "
+             "dropped (fast_vector_ops.h)\n",
+             stderr);
+  std::abort();
+}
+
 // Whether a pending caller's kernel reads z, at entries other chunks may have reached.
 bool GatheredByPending(const Pending& p, const double* z) {
   for (int k = 0; k < p.count; ++k)
@@ -241,7 +273,19 @@ bool GatheredByPending(const Pending& p, const double* z) {
   return false;
 }
 
+// Whether `op` reads z.
+bool Reads(const Op& op, const double* z) {
+  const int xs = std::max(op.terms, 1);
+  return op.y == z || std::find(op.x, op.x + xs, z) != op.x + xs;
+}
+
 void Enqueue(sunindextype n, const Op& op) {
+  if (unread.count > 0) {
+    for (int k = 0; k < unread.count; ++k)
+      if (Reads(op, unread.v[k])) ReadOfUnread();
+    if (unread.Has(op.z)) return;  // written for nothing
+  }
+  if (op.z == unread.solved_b) unread.solved_x = unread.solved_b = nullptr;
   if (op.z == compact_mask.m) compact_mask.Forget();
   Pending& p = pending;
   if (p.count > 0 && (p.n != n || p.count == kMaxPending || GatheredByPending(p, op.z)))
@@ -260,6 +304,10 @@ void LinearSum(sunrealtype a, N_Vector xv, sunrealtype b, N_Vector yv, N_Vector 
 }
 
 void Scale(sunrealtype c, N_Vector xv, N_Vector zv) {
+  if (c == 1.0 && Data(xv) == unread.solved_x && Data(zv) == unread.solved_b) {
+    unread.solved_x = unread.solved_b = nullptr;  // b holds x's values
+    return;
+  }
   Op op;
   op.kind = Op::Kind::kScale;
   op.a = c, op.x[0] = Data(xv), op.z = Data(zv);
@@ -277,6 +325,7 @@ void Const(sunrealtype c, N_Vector zv) {
 // SUNDIALS' fallback (a scale, then linear sums), so the result is the same to the bit.
 // Beyond kMaxTerms vectors the rest are those linear sums. z may be X_0.
 int LinearCombination(int nvec, sunrealtype* c, N_Vector* xv, N_Vector zv) {
+  if (unread.Has(Data(zv))) return 0;  // written for nothing
   Op op;
   op.kind = Op::Kind::kCombination;
   op.terms = std::min(nvec, kMaxTerms);
@@ -300,6 +349,7 @@ int LinearSumVectorArray(int nvec, sunrealtype a, N_Vector* xv, sunrealtype b, N
 double WeightedSquareSum(N_Vector xv, N_Vector wv, N_Vector maskv) {
   SquareSum sum;
   sum.x = Data(xv), sum.w = Data(wv), sum.m = maskv ? Data(maskv) : nullptr;
+  if (unread.Has(sum.x) || unread.Has(sum.w) || unread.Has(sum.m)) ReadOfUnread();
   const sunindextype n = NV_LENGTH_S(xv);
   if (pending.count > 0 && pending.n != n) Run(nullptr);
   if (sum.m != nullptr) {
@@ -349,6 +399,7 @@ template <Touches T, class... A>
 void ForgetMaskFor(A... a) {
   if constexpr (T == Touches::kItsVector) {
     (compact_mask.ForgetIf(a), ...);
+    (unread.Forget(Data(a)), ...);  // freed, or its values read and written by pointer
   } else if constexpr (T == Touches::kAny) {
     compact_mask.Forget();
   }
@@ -399,27 +450,27 @@ void EnqueueKernel(N_Vector x, N_Vector z, ChunkKernel kernel, const void* data)
   Enqueue(NV_LENGTH_S(z), op);
 }
 
-void CopyVector(N_Vector from, N_Vector to) {
-  double* const z = Data(to);
-  if (Data(from) == z) return;
-  // Pending results in `to` that no later pending operation reads are dropped: they are
-  // overwritten unseen (IDA zeroes its linear solver's x before every solve).
+void DiscardWrites(N_Vector v) { unread.Add(Data(v)); }
+
+bool TakeNegation(N_Vector zv) {
+  const double* const z = Data(zv);
   Pending& p = pending;
-  bool read_after = false;
-  int kept = p.count;
   for (int k = p.count - 1; k >= 0; --k) {
     const Op& op = p.ops[k];
-    const int xs = std::max(op.terms, 1);
-    const bool reads = op.y == z || std::find(op.x, op.x + xs, z) != op.x + xs;
-    if (op.z == z && !read_after) {
-      std::copy(p.ops + k + 1, p.ops + kept, p.ops + k);
-      --kept;
-      continue;
+    if (op.z == z) {
+      if (op.kind != Op::Kind::kScale || op.a != -1.0 || op.x[0] != z) return false;
+      std::copy(p.ops + k + 1, p.ops + p.count, p.ops + k);
+      --p.count;
+      return true;
     }
-    read_after = read_after || reads;
+    if (Reads(op, z)) return false;
   }
-  p.count = kept;
-  Scale(1.0, from, to);
+  return false;
+}
+
+void SolvedInPlace(N_Vector x, N_Vector b) {
+  unread.Add(Data(x));
+  unread.solved_x = Data(x), unread.solved_b = Data(b);
 }
 
 void UseFastVectorOps(N_Vector v) {

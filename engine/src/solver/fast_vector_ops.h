@@ -52,10 +52,20 @@ void SetVectorOpsThreads(int threads);
 /// runs: an operation into x runs it first.
 void EnqueueKernel(N_Vector x, N_Vector z, ChunkKernel kernel, const void* data);
 
-/// to ← from, waiting with the others. Operations waiting to write `to` whose results
-/// nothing reads before are dropped (a linear solver's x, which IDA zeroes before each
-/// solve, copied from b).
-void CopyVector(N_Vector from, N_Vector to);
+/// The linear solver's answer left in b rather than in IDA's x: IDA's copy of x into b,
+/// which follows (idaLsSolve, SUNDIALS 6.4), is then dropped, and x's writes are dropped
+/// from here on (IDA zeroes x before each solve and reads it only for that copy).
+void SolvedInPlace(N_Vector x, N_Vector b);
+
+/// Takes z ← −z off the waiting operations when it is the last to write z and none after
+/// it reads z, for the caller to apply (a linear solve of −b, as its answer negated).
+bool TakeNegation(N_Vector z);
+
+/// v's writes are dropped from here on: a vector whose values nothing reads (IDA's saved
+/// residual, read only by its difference-quotient Jacobians, which kron does not use).
+/// An operation that reads such a vector stops the process: its values would be stale.
+/// Forgotten when v is freed or its values are asked for (N_VGetArrayPointer).
+void DiscardWrites(N_Vector v);
 
 }  // namespace kron::solver
 

@@ -24,12 +24,17 @@ int Setup(SUNLinearSolver s, SUNMatrix a) {
   return Of(s).lu->Factor(NewtonMatrixValues(a)) ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
 }
 
-// x = b, in the pass of IDA's own operations on b (its copy and sign), then solved in place.
+// Solved in place in b, where IDA copies x next: neither x's zeros nor the copies into
+// and out of it are written, and the Newton iteration's sign of b (−F) is the solve's
+// (three passes over the unknowns a Newton iteration).
 int Solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
-  CopyVector(b, x);
-  FlushVectorOps();
-  const ScopedTimer timer(&Of(s).times->solve_s);
-  Of(s).lu->Solve(N_VGetArrayPointer(x));
+  const bool negated = TakeNegation(b);
+  double* const values = N_VGetArrayPointer(b);  // IDA's other waiting operations run first
+  {
+    const ScopedTimer timer(&Of(s).times->solve_s);
+    Of(s).lu->Solve(values, negated);
+  }
+  SolvedInPlace(x, b);
   return SUNLS_SUCCESS;
 }
 

@@ -154,10 +154,13 @@ int ResidualFn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
   return -1;
 }
 
-// J = dF/dy + cj dF/dy', from the contributions through the fixed slot map.
-int JacobianFn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector, SUNMatrix J,
+// J = dF/dy + cj dF/dy', from the contributions through the fixed slot map. IDA's saved
+// residual `r`, which this does not read, is not written any more (a pass over the
+// unknowns a Newton iteration).
+int JacobianFn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector r, SUNMatrix J,
                void* data, N_Vector, N_Vector, N_Vector) {
   auto* c = static_cast<Integration*>(data);
+  solver::DiscardWrites(r);
   solver::FlushVectorOps();
   const solver::ScopedTimer timer(&c->jacobian_s);
   const auto& p = c->pattern;

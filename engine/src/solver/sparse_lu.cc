@@ -44,13 +44,16 @@ void SparseLu::UseKlu() {
   tree_.reset(), static_.reset();
 }
 
-void SparseLu::Solve(double* b) {
-  if (tree_)
-    tree_->Solve(b);
-  else if (static_)
-    static_->Solve(b);
-  else
+void SparseLu::Solve(double* b, bool negated) {
+  if (tree_) {
+    tree_->Solve(b, negated);
+  } else if (static_) {
+    static_->Solve(b, negated);
+  } else {
     klu_->Solve(b);
+    if (negated)
+      for (int64_t i = 0; i < pattern_.n; ++i) b[i] = -b[i];
+  }
 }
 
 // KLU's numeric factorization stays: a fresh one (its pivot search and fill) cost 0.6 s

@@ -424,7 +424,18 @@ void StaticPivotLu::DownL(double* b) const {
   }
 }
 
-void StaticPivotLu::Solve(double* b) const {
+void StaticPivotLu::Solve(double* b, bool negated) const {
+  if (negated)
+    SolveAs<true>(b);
+  else
+    SolveAs<false>(b);
+}
+
+// With kNegated, the border's values and the pass up U are written negated, and read so:
+// −(A⁻¹ b), the same values as A⁻¹ (−b) (negation is exact).
+template <bool kNegated>
+void StaticPivotLu::SolveAs(double* b) const {
+  auto as_written = [](double v) { return kNegated ? -v : v; };
   const size_t n = var_.size(), m = later_.size(), nt = n - (border_ ? border_->var.size() : 0);
   const double* const inv_d = factor_.data();
   const double* const l = inv_d + n;
@@ -437,18 +448,19 @@ void StaticPivotLu::Solve(double* b) const {
     for (size_t i = 0; i < nb; ++i) y[long(i)] = b[t.var[i]];
     for (size_t j = 0; j < appended_; ++j) y[long(nb + j)] = b[n + j];
     y = t.lu.solve(y);
-    for (size_t i = 0; i < nb; ++i) b[t.var[i]] = y[long(i)];
-    for (size_t j = 0; j < appended_; ++j) b[n + j] = y[long(nb + j)];
-    for (size_t q = 0; q < nd + appended_; ++q) {
+    for (size_t q = 0; q < nd + appended_; ++q) {  // the border's own entries of c̃ are 0
       const double x = y[q < nd ? long(t.detached[q]) : long(nb + q - nd)];
       const double* c = t.spike[q].data();
       for (size_t v = 0; v < n; ++v) b[v] -= c[v] * x;
     }
+    for (size_t i = 0; i < nb; ++i) b[t.var[i]] = as_written(y[long(i)]);
+    for (size_t j = 0; j < appended_; ++j) b[n + j] = as_written(y[long(nb + j)]);
   }
   for (size_t k = nt; k-- > 0;) {  // U x = y
     double x = b[var_[k]];
-    for (int32_t e = first_[k]; e < first_[k + 1]; ++e) x -= u[e] * b[later_[size_t(e)]];
-    b[var_[k]] = x * inv_d[k];
+    for (int32_t e = first_[k]; e < first_[k + 1]; ++e)
+      x -= u[e] * as_written(b[later_[size_t(e)]]);
+    b[var_[k]] = as_written(x * inv_d[k]);
   }
 }
 

@@ -174,7 +174,18 @@ bool TreeElimination::Factor(const double* values, double threshold) {
   return diag.allFinite() && (diag.array() != 0.0).all();
 }
 
-void TreeElimination::Solve(double* b) const {
+void TreeElimination::Solve(double* b, bool negated) const {
+  if (negated)
+    SolveAs<true>(b);
+  else
+    SolveAs<false>(b);
+}
+
+// With kNegated, the pass up U writes each value negated and reads those it wrote
+// negated again: −(A⁻¹ b), the same values as A⁻¹ (−b) (negation is exact).
+template <bool kNegated>
+void TreeElimination::SolveAs(double* b) const {
+  auto as_written = [](double v) { return kNegated ? -v : v; };
   const size_t nt = slots_.size();
   const double* const l = pivots_.l.data();
   const double* const u = pivots_.u.data();
@@ -192,15 +203,16 @@ void TreeElimination::Solve(double* b) const {
     Eigen::VectorXd& y = border_->y;
     for (size_t i = 0; i < border_->var.size(); ++i) y[long(i)] = b[border_->var[i]];
     y = border_->lu.solve(y);
-    for (size_t i = 0; i < border_->var.size(); ++i) b[border_->var[i]] = y[long(i)];
+    for (size_t i = 0; i < border_->var.size(); ++i) b[border_->var[i]] = as_written(y[long(i)]);
   }
   for (size_t k = nt; k-- > 0;) {  // U x = y, roots to leaves
     double x = b[var[k]];
-    if (parent[k] >= 0) x -= u[k] * b[parent[k]];
+    if (parent[k] >= 0) x -= u[k] * as_written(b[parent[k]]);
     if (border_)
       for (int32_t e = first_[k]; e < first_[k + 1]; ++e)
-        x -= pivots_.border_u[size_t(e)] * b[border_->var[entries_[size_t(e)].index]];
-    b[var[k]] = x * inv_d[k];
+        x -= pivots_.border_u[size_t(e)] *
+             as_written(b[border_->var[entries_[size_t(e)].index]]);
+    b[var[k]] = as_written(x * inv_d[k]);
   }
 }
 
