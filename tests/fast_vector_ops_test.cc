@@ -74,6 +74,32 @@ TEST_F(FastVectorOps, ARunOfOperationsGivesSundialsResultsToTheBit) {
   for (int k = 0; k < 8; ++k) EXPECT_EQ(Values(fast[k]), Values(ref[k])) << "vector " << k;
 }
 
+TEST_F(FastVectorOps, AConstantIsReadForItsEntriesAndWrittenWhereTheyAreNeeded) {
+  // Every operation that can read a vector set to a constant, against SUNDIALS' own.
+  N_Vector fast[8], ref[8];
+  for (int k = 0; k < 8; ++k) fast[k] = Vector(true, 20 + k), ref[k] = Vector(false, 20 + k);
+  std::vector<double> norms[2];
+  for (int f = 0; f < 2; ++f) {
+    N_Vector* v = f == 0 ? fast : ref;
+    N_VConst(-0.5, v[0]);
+    N_VConst(3.0, v[1]);
+    N_VLinearSum(2.0, v[0], 0.3, v[2], v[3]);  // x constant
+    N_VLinearSum(0.7, v[2], -1.5, v[0], v[4]);  // y constant
+    N_VLinearSum(1.0, v[0], 1.0, v[1], v[5]);   // both: a constant
+    N_VScale(0.1, v[5], v[6]);                   // a constant's scale: a constant
+    N_VLinearSum(1.0, v[0], 1.0, v[2], v[0]);   // written over, from its constant
+    double c[3] = {1.0, -2.0, 0.25};
+    N_Vector terms[3] = {v[6], v[2], v[1]};
+    N_VLinearCombination(3, c, terms, v[7]);    // terms constant
+    norms[f].push_back(N_VWrmsNorm(v[1], v[2]));  // a constant's norm
+    norms[f].push_back(N_VMaxNorm(v[6]));         // one of the serial vector's own
+    N_VConst(4.0, v[6]);
+  }
+  for (int k = 0; k < 8; ++k) EXPECT_EQ(Values(fast[k]), Values(ref[k])) << "vector " << k;
+  EXPECT_NEAR(norms[0][0], norms[1][0], 1e-15 * norms[1][0]);
+  EXPECT_EQ(norms[0][1], norms[1][1]);
+}
+
 TEST_F(FastVectorOps, AMaskedNormFollowsEveryChangeOfItsMask) {
   N_Vector x = Vector(true, 1), w = Vector(true, 2), m = Vector(true, 3), other = Vector(true, 4);
   auto norm = [&] { return N_VWrmsNormMask(x, w, m); };
@@ -101,9 +127,9 @@ TEST_F(FastVectorOps, ASolveInPlaceDropsIdasCopyAndWritesOfItsScratch) {
   // idaLsSolve's calls around the linear solver: x zeroed, the solve (here b halved, by
   // pointer, in place), x copied into b, b scaled for a change of cj.
   N_Vector a = Vector(true, 1), b = Vector(true, 2), x = Vector(true, 3), z = Vector(true, 4);
-  const std::vector<double> av = Values(a);
+  const std::vector<double> av = Values(a), xv = Values(x);
   std::vector<double> bv = Values(b);
-  N_VConst(0.0, x);  // written: x is not known yet
+  N_VConst(0.0, x);  // a constant, waiting
   double* bd = N_VGetArrayPointer(b);
   for (sunindextype i = 0; i < kN; ++i) bd[i] *= 0.5, bv[size_t(i)] *= 0.5;
   solver::SolvedInPlace(x, b);
@@ -114,8 +140,9 @@ TEST_F(FastVectorOps, ASolveInPlaceDropsIdasCopyAndWritesOfItsScratch) {
   for (sunindextype i = 0; i < kN; ++i) bv[size_t(i)] *= 0.25;
   EXPECT_EQ(Values(b), bv);
   for (sunindextype i = 0; i < kN; ++i) ASSERT_EQ(N_VGetArrayPointer(z)[i], bv[size_t(i)] + av[i]);
-  // x not written since; asked for by pointer (here, by Values), it is written again.
-  EXPECT_EQ(Values(x), std::vector<double>(kN, 0.0));
+  // Not written (nor its waiting zeros); asked for by pointer (here, by Values), it is
+  // written again.
+  EXPECT_EQ(Values(x), xv);
   N_VConst(7.0, x);
   EXPECT_EQ(Values(x), std::vector<double>(kN, 7.0));
 }
@@ -167,6 +194,10 @@ TEST_F(FastVectorOps, ACallersKernelReadsItsVectorAsTheOperationsAroundItLeaveIt
   solver::EnqueueKernel(x, z, &Relative, &last);
   const double fused = N_VWrmsNorm(z, w);
   EXPECT_EQ(N_VWrmsNorm(z, w), fused);
+  // x set to a constant: the kernel reads its entries, written first.
+  N_VConst(2.0, x);
+  solver::EnqueueKernel(x, z, &Relative, &last);
+  EXPECT_EQ(Values(z), std::vector<double>(kN, 0.0));
 }
 
 // A step's operations and norms over 200 003 entries (beyond the 65 536 shared between

@@ -25,7 +25,9 @@ constexpr int kMaxPending = 32;
 // One elementwise operation, z_i = f(x_i, y_i, ...), waiting for its vectors' values to
 // be asked for.
 struct Op {
-  enum class Kind : uint8_t { kAxpby, kScale, kConst, kCombination, kCaller };
+  // kAxpbyConstX, kAxpbyConstY: kAxpby with every entry of x, or of y, c[0].
+  enum class Kind : uint8_t { kAxpby, kAxpbyConstX, kAxpbyConstY, kScale, kConst, kCombination,
+                              kCaller };
   Kind kind = Kind::kConst;
   int terms = 0;  // kCombination: c[0..terms) and x[0..terms)
   double a = 0, b = 0;
@@ -101,6 +103,16 @@ __attribute__((target_clones("avx2", "default"))) void Apply(const Op& op, sunin
     case Op::Kind::kAxpby:
       for (sunindextype i = i0; i < i1; ++i) z[i] = a * x[i] + b * y[i];
       break;
+    case Op::Kind::kAxpbyConstX: {
+      const double cx = op.c[0];
+      for (sunindextype i = i0; i < i1; ++i) z[i] = a * cx + b * y[i];
+      break;
+    }
+    case Op::Kind::kAxpbyConstY: {
+      const double cy = op.c[0];
+      for (sunindextype i = i0; i < i1; ++i) z[i] = a * x[i] + b * cy;
+      break;
+    }
     case Op::Kind::kScale:
       for (sunindextype i = i0; i < i1; ++i) z[i] = a * x[i];
       break;
@@ -256,6 +268,29 @@ struct Unread {
 };
 thread_local Unread unread;
 
+// Vectors set to one constant (N_VConst) whose entries are not written until an operation
+// or a pointer needs them in memory: IDA's correction of each step, zeroed as the step
+// starts, which the predicted iterate reads (as y + 0) and the first Newton update
+// overwrites (two passes over the unknowns a step). Operations that read one take its
+// constant in place of its entries, the same arithmetic to the bit.
+struct Constants {
+  static constexpr int kMax = 4;
+  double* v[kMax] = {};
+  double c[kMax] = {};
+  sunindextype n[kMax] = {};
+  int count = 0;
+  int Find(const double* x) const {
+    for (int k = 0; k < count; ++k)
+      if (v[k] == x) return k;
+    return -1;
+  }
+  void Drop(int k) {
+    --count;
+    v[k] = v[count], c[k] = c[count], n[k] = n[count];
+  }
+};
+thread_local Constants constants;
+
 // A vector nothing reads, read: its values are stale. No call sequence of SUNDIALS 6.4's
 // IDA with kron's Jacobian and linear solver does this; should one, it must not go on
 // with the wrong values.
@@ -285,6 +320,7 @@ void Enqueue(sunindextype n, const Op& op) {
       if (Reads(op, unread.v[k])) ReadOfUnread();
     if (unread.Has(op.z)) return;  // written for nothing
   }
+  if (const int k = constants.Find(op.z); k >= 0) constants.Drop(k);  // written over
   if (op.z == unread.solved_b) unread.solved_x = unread.solved_b = nullptr;
   if (op.z == compact_mask.m) compact_mask.Forget();
   Pending& p = pending;
@@ -296,10 +332,48 @@ void Enqueue(sunindextype n, const Op& op) {
 
 double* Data(N_Vector v) { return NV_DATA_S(v); }
 
+// The constant's entries written, where they are needed in memory.
+void Materialize(int k) {
+  Op op;
+  op.kind = Op::Kind::kConst;
+  op.a = constants.c[k], op.z = constants.v[k];
+  const sunindextype n = constants.n[k];
+  constants.Drop(k);
+  Enqueue(n, op);
+}
+void MaterializeIf(const double* x) {
+  if (const int k = constants.Find(x); k >= 0) Materialize(k);
+}
+void MaterializeAll() {
+  while (constants.count > 0) Materialize(constants.count - 1);
+}
+
+// z's entries all c, unwritten (Constants).
+void SetConstant(double c, N_Vector zv) {
+  double* const z = Data(zv);
+  if (unread.Has(z)) return;
+  if (z == compact_mask.m) compact_mask.Forget();
+  if (z == unread.solved_b) unread.solved_x = unread.solved_b = nullptr;
+  int k = constants.Find(z);
+  if (k < 0 && constants.count == Constants::kMax) {  // written at once
+    Op op;
+    op.kind = Op::Kind::kConst;
+    op.a = c, op.z = z;
+    Enqueue(NV_LENGTH_S(zv), op);
+    return;
+  }
+  if (k < 0) k = constants.count++;
+  constants.v[k] = z, constants.c[k] = c, constants.n[k] = NV_LENGTH_S(zv);
+}
+
 void LinearSum(sunrealtype a, N_Vector xv, sunrealtype b, N_Vector yv, N_Vector zv) {
+  const int kx = constants.Find(Data(xv)), ky = constants.Find(Data(yv));
+  if (kx >= 0 && ky >= 0) return SetConstant(a * constants.c[kx] + b * constants.c[ky], zv);
   Op op;
   op.kind = Op::Kind::kAxpby;
   op.a = a, op.b = b, op.x[0] = Data(xv), op.y = Data(yv), op.z = Data(zv);
+  if (kx >= 0) op.kind = Op::Kind::kAxpbyConstX, op.c[0] = constants.c[kx], op.x[0] = nullptr;
+  if (ky >= 0) op.kind = Op::Kind::kAxpbyConstY, op.c[0] = constants.c[ky], op.y = nullptr;
   Enqueue(NV_LENGTH_S(zv), op);
 }
 
@@ -308,24 +382,21 @@ void Scale(sunrealtype c, N_Vector xv, N_Vector zv) {
     unread.solved_x = unread.solved_b = nullptr;  // b holds x's values
     return;
   }
+  if (const int k = constants.Find(Data(xv)); k >= 0) return SetConstant(c * constants.c[k], zv);
   Op op;
   op.kind = Op::Kind::kScale;
   op.a = c, op.x[0] = Data(xv), op.z = Data(zv);
   Enqueue(NV_LENGTH_S(zv), op);
 }
 
-void Const(sunrealtype c, N_Vector zv) {
-  Op op;
-  op.kind = Op::Kind::kConst;
-  op.a = c, op.z = Data(zv);
-  Enqueue(NV_LENGTH_S(zv), op);
-}
+void Const(sunrealtype c, N_Vector zv) { SetConstant(c, zv); }
 
 // z = c_0 X_0, then z = c_j X_j + z for j = 1, 2, ...: the very operations and order of
 // SUNDIALS' fallback (a scale, then linear sums), so the result is the same to the bit.
 // Beyond kMaxTerms vectors the rest are those linear sums. z may be X_0.
 int LinearCombination(int nvec, sunrealtype* c, N_Vector* xv, N_Vector zv) {
   if (unread.Has(Data(zv))) return 0;  // written for nothing
+  for (int j = 0; j < nvec; ++j) MaterializeIf(Data(xv[j]));
   Op op;
   op.kind = Op::Kind::kCombination;
   op.terms = std::min(nvec, kMaxTerms);
@@ -350,6 +421,7 @@ double WeightedSquareSum(N_Vector xv, N_Vector wv, N_Vector maskv) {
   SquareSum sum;
   sum.x = Data(xv), sum.w = Data(wv), sum.m = maskv ? Data(maskv) : nullptr;
   if (unread.Has(sum.x) || unread.Has(sum.w) || unread.Has(sum.m)) ReadOfUnread();
+  for (const double* v : {sum.x, sum.w, sum.m}) MaterializeIf(v);
   const sunindextype n = NV_LENGTH_S(xv);
   if (pending.count > 0 && pending.n != n) Run(nullptr);
   if (sum.m != nullptr) {
@@ -410,7 +482,11 @@ struct AfterPending;
 template <auto Field, Touches T, class R, class... A>
 struct AfterPending<Field, T, R (*)(A...)> {
   static R Call(A... a) {
-    FlushVectorOps();
+    if constexpr (T == Touches::kItsVector)
+      (MaterializeIf(Data(a)), ...);
+    else
+      MaterializeAll();
+    if (pending.count > 0) Run(nullptr);
     ForgetMaskFor<T>(a...);
     return (serial_ops.load(std::memory_order_acquire)->*Field)(a...);
   }
@@ -424,6 +500,7 @@ void RunAfterPending(N_Vector_Ops ops) {
 }  // namespace
 
 void FlushVectorOps() {
+  MaterializeAll();
   if (pending.count > 0) Run(nullptr);
 }
 
@@ -438,6 +515,7 @@ void SetVectorOpsThreads(int threads) {
 void EnqueueKernel(N_Vector x, N_Vector z, ChunkKernel kernel, const void* data) {
   Pending& p = pending;
   const double* const xd = Data(x);
+  MaterializeIf(xd);
   // It reads x at any entry: x as every operation before it leaves it.
   for (int k = 0; k < p.count; ++k)
     if (p.ops[k].z == xd) {
@@ -450,7 +528,10 @@ void EnqueueKernel(N_Vector x, N_Vector z, ChunkKernel kernel, const void* data)
   Enqueue(NV_LENGTH_S(z), op);
 }
 
-void DiscardWrites(N_Vector v) { unread.Add(Data(v)); }
+void DiscardWrites(N_Vector v) {
+  unread.Add(Data(v));
+  if (const int k = constants.Find(Data(v)); k >= 0) constants.Drop(k);
+}
 
 bool TakeNegation(N_Vector zv) {
   const double* const z = Data(zv);
@@ -469,7 +550,7 @@ bool TakeNegation(N_Vector zv) {
 }
 
 void SolvedInPlace(N_Vector x, N_Vector b) {
-  unread.Add(Data(x));
+  DiscardWrites(x);
   unread.solved_x = Data(x), unread.solved_b = Data(b);
 }
 

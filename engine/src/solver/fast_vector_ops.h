@@ -21,9 +21,14 @@
 // entry from one norm to the next, while nothing here writes it and its values are not
 // asked for: the masked norms read an eighth of it.
 //
+// A vector set to one constant (N_VConst: IDA's correction, zeroed at each step) is not
+// written until an operation or a pointer needs its entries in memory; the operations
+// that read it meanwhile take the constant for its entries.
+//
 // Whoever reads or writes a vector's values by a pointer held from before must call
 // FlushVectorOps() after each IDA call first: the simulation does so in its checks of
-// IDA's return flags, and IDA's callbacks ask for the values (N_VGetArrayPointer). A mask
+// IDA's return flags, and IDA's callbacks ask for the values (N_VGetArrayPointer, which
+// carries out what waits on the vectors before, and writes the one asked for). A mask
 // is written only through a pointer asked for anew.
 #ifndef KRON_ENGINE_SRC_SOLVER_FAST_VECTOR_OPS_H_
 #define KRON_ENGINE_SRC_SOLVER_FAST_VECTOR_OPS_H_
@@ -39,7 +44,7 @@ using ChunkKernel = void (*)(const void* data, const double* x, sunindextype i0,
 /// Install the kernels into `v` (and so into every vector IDA clones from it).
 void UseFastVectorOps(N_Vector v);
 
-/// Carry out the operations this thread's vectors have waiting.
+/// Carry out the operations this thread's vectors have waiting, and write the constants.
 void FlushVectorOps();
 
 /// Run this thread's vector operations on `threads` threads (1: this one alone), each

@@ -138,10 +138,13 @@ size_t FirstNonFinite(const double* v, size_t n) {
 // converged iterate and step on with it.
 int ResidualFn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
   auto* c = static_cast<Integration*>(data);
-  solver::FlushVectorOps();  // IDA's waiting operations (the predictor's), not timed here
+  // The values asked for before the clock starts: IDA's waiting operations (the
+  // predictor's) run first.
+  const double* const yv = N_VGetArrayPointer(y);
+  const double* const ypv = N_VGetArrayPointer(yp);
+  double* const res = N_VGetArrayPointer(r);
   const solver::ScopedTimer timer(&c->residual_s);
-  double* res = N_VGetArrayPointer(r);
-  const int rc = c->sys->Residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), res);
+  const int rc = c->sys->Residual(t, yv, ypv, res);
   if (rc < 0) {
     c->failure = c->sys->failure();
     return rc;
@@ -161,7 +164,8 @@ int JacobianFn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector 
                void* data, N_Vector, N_Vector, N_Vector) {
   auto* c = static_cast<Integration*>(data);
   solver::DiscardWrites(r);
-  solver::FlushVectorOps();
+  const double* const yv = N_VGetArrayPointer(y);  // IDA's waiting operations run first
+  const double* const ypv = N_VGetArrayPointer(yp);
   const solver::ScopedTimer timer(&c->jacobian_s);
   const auto& p = c->pattern;
   double* v = solver::NewtonMatrixValues(J);
@@ -185,7 +189,7 @@ int JacobianFn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector 
         if (slot[i] >= 0) v[slot[i]] += dy[i];
     }
   };
-  if (int rc = c->sys->Jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), add)) {
+  if (int rc = c->sys->Jacobian(t, yv, ypv, add)) {
     if (rc < 0) c->failure = c->sys->failure();
     return rc;
   }
