@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -23,7 +24,8 @@ inline std::vector<double> Times(const assembly::SparsePattern& p,
 }
 
 /// b = A x for a random x (from `seed`), solved by `lu` and by `klu`, both factored with
-/// `values`: each gives x to 1e-11.
+/// `values`: each gives x to 1e-11; the solve of −b (`negated`) gives −x to the bit; a b
+/// with one entry NaN or infinite is refused (Solve false) by both.
 inline void ExpectSolvesLikeKlu(solver::SparseLu& lu, solver::SparseLu& klu,
                                 const assembly::SparsePattern& p,
                                 const std::vector<double>& values, uint64_t seed) {
@@ -32,12 +34,23 @@ inline void ExpectSolvesLikeKlu(solver::SparseLu& lu, solver::SparseLu& klu,
   std::vector<double> x(size_t(p.n));
   for (double& xi : x) xi = u(rng);
   const std::vector<double> b = Times(p, values, x);
-  std::vector<double> xl = b, xk = b;
-  lu.Solve(xl.data());
-  klu.Solve(xk.data());
+  std::vector<double> xl = b, xk = b, xn = b, xkn = b;
+  EXPECT_TRUE(lu.Solve(xl.data()));
+  EXPECT_TRUE(klu.Solve(xk.data()));
+  EXPECT_TRUE(lu.Solve(xn.data(), true));
+  EXPECT_TRUE(klu.Solve(xkn.data(), true));
   for (size_t i = 0; i < x.size(); ++i) {
     EXPECT_NEAR(xl[i], x[i], 1e-11) << "unknown " << i;
     EXPECT_NEAR(xl[i], xk[i], 1e-11) << "unknown " << i;
+    EXPECT_EQ(xn[i], -xl[i]) << "unknown " << i << ", b negated";
+    EXPECT_EQ(xkn[i], -xk[i]) << "unknown " << i << ", b negated (KLU)";
+  }
+  for (const double bad : {std::nan(""), 1.0 / 0.0}) {
+    std::vector<double> bl = b, bk = b;
+    const size_t at = std::uniform_int_distribution<size_t>(0, b.size() - 1)(rng);
+    bl[at] = bk[at] = bad;
+    EXPECT_FALSE(lu.Solve(bl.data())) << bad << " at unknown " << at;
+    EXPECT_FALSE(klu.Solve(bk.data())) << bad << " at unknown " << at << " (KLU)";
   }
 }
 

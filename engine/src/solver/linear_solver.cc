@@ -2,6 +2,7 @@
 
 #include <nvector/nvector_serial.h>
 
+#include <utility>
 #include <vector>
 
 #include "fast_vector_ops.h"
@@ -13,6 +14,7 @@ namespace {
 struct Content {
   SparseLu* lu;
   LuTimes* times;
+  NotFinite not_finite;
 };
 Content& Of(SUNLinearSolver s) { return *static_cast<Content*>(s->content); }
 
@@ -26,16 +28,21 @@ int Setup(SUNLinearSolver s, SUNMatrix a) {
 
 // Solved in place in b, where IDA copies x next: neither x's zeros nor the copies into
 // and out of it are written, and the Newton iteration's sign of b (−F) is the solve's
-// (three passes over the unknowns a Newton iteration).
+// (three passes over the unknowns a Newton iteration). A right-hand side that is not
+// finite (a model's residual) shows in the answer, which the solve's last pass checks:
+// the residual needs no pass of its own.
 int Solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
   const bool negated = TakeNegation(b);
   double* const values = N_VGetArrayPointer(b);  // IDA's other waiting operations run first
+  bool finite;
   {
     const ScopedTimer timer(&Of(s).times->solve_s);
-    Of(s).lu->Solve(values, negated);
+    finite = Of(s).lu->Solve(values, negated);
   }
   SolvedInPlace(x, b);
-  return SUNLS_SUCCESS;
+  if (finite) return SUNLS_SUCCESS;
+  Of(s).not_finite(values);
+  return SUNLS_PACKAGE_FAIL_UNREC;
 }
 
 int Free(SUNLinearSolver s) {
@@ -71,10 +78,11 @@ SUNMatrix MakeNewtonMatrix(size_t nnz, SUNContext ctx) {
 
 double* NewtonMatrixValues(SUNMatrix a) { return Values(a)->data(); }
 
-SUNLinearSolver MakeLinearSolver(SparseLu* lu, LuTimes* times, SUNContext ctx) {
+SUNLinearSolver MakeLinearSolver(SparseLu* lu, LuTimes* times, SUNContext ctx,
+                                 NotFinite not_finite) {
   SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
   if (!s) return nullptr;
-  s->content = new Content{lu, times};
+  s->content = new Content{lu, times, std::move(not_finite)};
   s->ops->gettype = &GetType;
   s->ops->getid = &GetId;
   s->ops->setup = &Setup;

@@ -12,6 +12,8 @@
 #define KRON_ENGINE_SRC_SOLVER_LINEAR_SOLVER_H_
 
 #include <sundials/sundials_context.h>
+
+#include <functional>
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
 
@@ -25,9 +27,15 @@ struct LuTimes {
   double factor_s = 0.0, solve_s = 0.0;
 };
 
+/// Called with the answer of a solve that is not finite, before the solve fails (IDA then
+/// stops): the caller names the cause (a residual that is not finite, or a singular
+/// matrix).
+using NotFinite = std::function<void(const double* answer)>;
+
 /// A SUNLinearSolver that factors with `lu` (not owned) the values of a matrix made by
 /// MakeNewtonMatrix, adding its time to `times` (not owned). Free it with SUNLinSolFree.
-SUNLinearSolver MakeLinearSolver(SparseLu* lu, LuTimes* times, SUNContext ctx);
+SUNLinearSolver MakeLinearSolver(SparseLu* lu, LuTimes* times, SUNContext ctx,
+                                 NotFinite not_finite);
 
 /// A SUNMatrix of `nnz` values in pattern order (SUNMATRIX_CUSTOM; its zero operation
 /// does nothing: the Jacobian function writes every value). Free it with SUNMatDestroy.

@@ -50,6 +50,10 @@ struct Integration {
   std::vector<int32_t> angle_ref;  // per variable: its island's reference angle, or −1
   double residual_s = 0.0, jacobian_s = 0.0;  // in the callbacks below
   solver::LuTimes lu_times;                   // in the linear solver's
+  // The last residual's arguments: its Newton step, solved next, is checked finite.
+  double residual_t = 0.0;
+  const double* residual_y = nullptr;
+  const double* residual_yp = nullptr;
 };
 
 // The reference angle of each angle variable: its island's (as in the steady state).
@@ -145,16 +149,27 @@ int ResidualFn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
   double* const res = N_VGetArrayPointer(r);
   const solver::ScopedTimer timer(&c->residual_s);
   const int rc = c->sys->Residual(t, yv, ypv, res);
-  if (rc < 0) {
-    c->failure = c->sys->failure();
-    return rc;
+  if (rc < 0) c->failure = c->sys->failure();
+  c->residual_t = t, c->residual_y = yv, c->residual_yp = ypv;
+  return rc;  // > 0: recoverable, IDA retries with a smaller step
+}
+
+// A Newton step that is not finite (the linear solver's check): the residual it was
+// solved from, evaluated again, names the row that is not finite; where every row is,
+// the Newton matrix is singular.
+void NewtonStepNotFinite(Integration& c, const double* step) {
+  const size_t n = c.sys->size();
+  std::vector<double> f(n);
+  const std::string at = " at t = " + Num(c.residual_t) + " s";
+  if (c.sys->Residual(c.residual_t, c.residual_y, c.residual_yp, f.data()) == 0) {
+    if (const size_t k = FirstNonFinite(f.data(), n); k < n) {
+      c.failure = "the residual is " + Num(f[k]) + " in the row of " + c.sys->VariableName(k) + at;
+      return;
+    }
   }
-  if (rc > 0) return rc;  // recoverable: IDA retries with a smaller step
-  const size_t n = c->sys->size(), k = FirstNonFinite(res, n);
-  if (k == n) return 0;
-  c->failure = "the residual is " + Num(res[k]) + " in the row of " + c->sys->VariableName(k) +
-               " at t = " + Num(t) + " s";
-  return -1;
+  const size_t k = FirstNonFinite(step, n);
+  c.failure = "the Newton step is " + Num(step[k < n ? k : 0]) + " in the row of " +
+              c.sys->VariableName(k < n ? k : 0) + at + ": the Newton matrix is singular";
 }
 
 // J = dF/dy + cj dF/dy', from the contributions through the fixed slot map. IDA's saved
@@ -625,7 +640,8 @@ SimulationResult Simulate(const Study& study, Context& context,
   for (N_Vector v : {ida.y, ida.yp}) solver::UseFastVectorOps(v);
   ida.A = solver::MakeNewtonMatrix(size_t(c.pattern.nnz()), ida.ctx);
   if (!lu) plan();
-  ida.ls = solver::MakeLinearSolver(lu.get(), &c.lu_times, ida.ctx);
+  ida.ls = solver::MakeLinearSolver(lu.get(), &c.lu_times, ida.ctx,
+                                    [&c](const double* step) { NewtonStepNotFinite(c, step); });
   if (!ida.A || !ida.ls) throw Error("could not create the linear solver");
   // A delayed link's value at t must come from accepted steps: steps no longer than the
   // shortest continuous delay (channel.h).

@@ -44,16 +44,16 @@ void SparseLu::UseKlu() {
   tree_.reset(), static_.reset();
 }
 
-void SparseLu::Solve(double* b, bool negated) {
-  if (tree_) {
-    tree_->Solve(b, negated);
-  } else if (static_) {
-    static_->Solve(b, negated);
-  } else {
-    klu_->Solve(b);
-    if (negated)
-      for (int64_t i = 0; i < pattern_.n; ++i) b[i] = -b[i];
+bool SparseLu::Solve(double* b, bool negated) {
+  if (tree_) return tree_->Solve(b, negated);
+  if (static_) return static_->Solve(b, negated);
+  klu_->Solve(b);
+  double finite = 0.0;
+  for (int64_t i = 0; i < pattern_.n; ++i) {
+    if (negated) b[i] = -b[i];
+    finite += b[i] - b[i];
   }
+  return finite == 0.0;
 }
 
 // KLU's numeric factorization stays: a fresh one (its pivot search and fill) cost 0.6 s

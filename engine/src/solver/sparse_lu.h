@@ -46,8 +46,9 @@ class SparseLu {
   bool Factor(const double* values);
   /// Overwrite b with A⁻¹ b, by the last successful Factor (or FactorAppended: then b
   /// holds the appended unknowns' values too); with −A⁻¹ b when `negated`, the solve of −b
-  /// without a pass to negate it.
-  void Solve(double* b, bool negated = false);
+  /// without a pass to negate it. False when an entry of the answer is not finite (NaN or
+  /// infinite: from such a b, or a singular matrix), found in the solve's last pass.
+  bool Solve(double* b, bool negated = false);
   /// Entries of L and U, each with its diagonal (KLU's: 0 before its first Factor).
   long FactorNonzeros() const;
   /// Frees the eliminations' factor values, keeping the plan (KLU keeps its numeric

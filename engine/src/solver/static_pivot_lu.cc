@@ -424,18 +424,17 @@ void StaticPivotLu::DownL(double* b) const {
   }
 }
 
-void StaticPivotLu::Solve(double* b, bool negated) const {
-  if (negated)
-    SolveAs<true>(b);
-  else
-    SolveAs<false>(b);
+bool StaticPivotLu::Solve(double* b, bool negated) const {
+  return negated ? SolveAs<true>(b) : SolveAs<false>(b);
 }
 
 // With kNegated, the border's values and the pass up U are written negated, and read so:
-// −(A⁻¹ b), the same values as A⁻¹ (−b) (negation is exact).
+// −(A⁻¹ b), the same values as A⁻¹ (−b) (negation is exact). Each value of the answer
+// enters `finite` as v − v: 0 unless v is NaN or infinite.
 template <bool kNegated>
-void StaticPivotLu::SolveAs(double* b) const {
+bool StaticPivotLu::SolveAs(double* b) const {
   auto as_written = [](double v) { return kNegated ? -v : v; };
+  double finite = 0.0;
   const size_t n = var_.size(), m = later_.size(), nt = n - (border_ ? border_->var.size() : 0);
   const double* const inv_d = factor_.data();
   const double* const l = inv_d + n;
@@ -455,13 +454,17 @@ void StaticPivotLu::SolveAs(double* b) const {
     }
     for (size_t i = 0; i < nb; ++i) b[t.var[i]] = as_written(y[long(i)]);
     for (size_t j = 0; j < appended_; ++j) b[n + j] = as_written(y[long(nb + j)]);
+    finite += (y.array() - y.array()).sum();
   }
   for (size_t k = nt; k-- > 0;) {  // U x = y
     double x = b[var_[k]];
     for (int32_t e = first_[k]; e < first_[k + 1]; ++e)
       x -= u[e] * as_written(b[later_[size_t(e)]]);
-    b[var_[k]] = as_written(x * inv_d[k]);
+    x *= inv_d[k];
+    finite += x - x;
+    b[var_[k]] = as_written(x);
   }
+  return finite == 0.0;
 }
 
 }  // namespace kron::solver

@@ -90,8 +90,9 @@ class StaticPivotLu {
   /// an appended row lies outside the border and the appended unknowns. Solve then takes
   /// n + appended.count values; the next Factor without them replaces these factors.
   bool Factor(const double* values, double threshold, const Appended& appended);
-  /// Overwrite b with A⁻¹ b, or with −A⁻¹ b when `negated` (the solve of −b).
-  void Solve(double* b, bool negated = false) const;
+  /// Overwrite b with A⁻¹ b, or with −A⁻¹ b when `negated` (the solve of −b). False
+  /// when an entry of the answer is not finite (from such a b, or a singular matrix).
+  bool Solve(double* b, bool negated = false) const;
   /// The border's unknowns, in order.
   std::vector<int64_t> Border() const;
   /// Entries of L and U, each with its diagonal, as KLU counts them (fill included).
@@ -127,7 +128,7 @@ class StaticPivotLu {
   void DownL(double* b) const;
   // Solve's, the values it writes into b negated when kNegated (and read so).
   template <bool kNegated>
-  void SolveAs(double* b) const;
+  bool SolveAs(double* b) const;
   size_t appended_ = 0;  // unknowns appended at the last Factor
 };
 

@@ -174,18 +174,17 @@ bool TreeElimination::Factor(const double* values, double threshold) {
   return diag.allFinite() && (diag.array() != 0.0).all();
 }
 
-void TreeElimination::Solve(double* b, bool negated) const {
-  if (negated)
-    SolveAs<true>(b);
-  else
-    SolveAs<false>(b);
+bool TreeElimination::Solve(double* b, bool negated) const {
+  return negated ? SolveAs<true>(b) : SolveAs<false>(b);
 }
 
 // With kNegated, the pass up U writes each value negated and reads those it wrote
-// negated again: −(A⁻¹ b), the same values as A⁻¹ (−b) (negation is exact).
+// negated again: −(A⁻¹ b), the same values as A⁻¹ (−b) (negation is exact). Each value
+// of the answer enters `finite` as v − v: 0 unless v is NaN or infinite.
 template <bool kNegated>
-void TreeElimination::SolveAs(double* b) const {
+bool TreeElimination::SolveAs(double* b) const {
   auto as_written = [](double v) { return kNegated ? -v : v; };
+  double finite = 0.0;
   const size_t nt = slots_.size();
   const double* const l = pivots_.l.data();
   const double* const u = pivots_.u.data();
@@ -204,6 +203,7 @@ void TreeElimination::SolveAs(double* b) const {
     for (size_t i = 0; i < border_->var.size(); ++i) y[long(i)] = b[border_->var[i]];
     y = border_->lu.solve(y);
     for (size_t i = 0; i < border_->var.size(); ++i) b[border_->var[i]] = as_written(y[long(i)]);
+    finite += (y.array() - y.array()).sum();
   }
   for (size_t k = nt; k-- > 0;) {  // U x = y, roots to leaves
     double x = b[var[k]];
@@ -212,8 +212,11 @@ void TreeElimination::SolveAs(double* b) const {
       for (int32_t e = first_[k]; e < first_[k + 1]; ++e)
         x -= pivots_.border_u[size_t(e)] *
              as_written(b[border_->var[entries_[size_t(e)].index]]);
-    b[var[k]] = as_written(x * inv_d[k]);
+    x *= inv_d[k];
+    finite += x - x;
+    b[var[k]] = as_written(x);
   }
+  return finite == 0.0;
 }
 
 }  // namespace kron::solver

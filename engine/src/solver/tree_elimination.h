@@ -53,8 +53,9 @@ class TreeElimination {
   /// Factor the matrix with these values (in pattern order). False, with the factors
   /// left unusable, on a pivot below `threshold` (τ above) or a singular border.
   bool Factor(const double* values, double threshold);
-  /// Overwrite b with A⁻¹ b, or with −A⁻¹ b when `negated` (the solve of −b).
-  void Solve(double* b, bool negated = false) const;
+  /// Overwrite b with A⁻¹ b, or with −A⁻¹ b when `negated` (the solve of −b). False
+  /// when an entry of the answer is not finite (from such a b, or a singular matrix).
+  bool Solve(double* b, bool negated = false) const;
   /// Entries of L and U, each with its diagonal, as KLU counts them (fill included).
   long FactorNonzeros() const { return factor_nonzeros_; }
   /// Frees the factors' values, keeping the plan (the next Factor allocates them again).
@@ -65,7 +66,7 @@ class TreeElimination {
  private:
   // Solve's, the values it writes into b negated when kNegated (and read so).
   template <bool kNegated>
-  void SolveAs(double* b) const;
+  bool SolveAs(double* b) const;
   TreeElimination() = default;
   // What the solve reads, in elimination order, one array each (the pass up the tree
   // reads l and the unknowns, the pass down u, 1/d and the unknowns: 40 bytes per
