@@ -44,12 +44,12 @@ using io::Num;
 struct Integration {
   assembly::System* sys;
   const assembly::SparsePattern& pattern;  // the study's
-  std::string last_ida_message;
-  std::string failure;  // why a residual or Jacobian evaluation stopped the run
+  std::string last_ida_message = {};
+  std::string failure = {};  // why a residual, Jacobian or Newton step stopped the run
   double rtol = 0.0, atol = 0.0;
-  std::vector<int32_t> angle_ref;  // per variable: its island's reference angle, or −1
+  std::vector<int32_t> angle_ref = {};  // per variable: its island's reference angle, or −1
   double residual_s = 0.0, jacobian_s = 0.0;  // in the callbacks below
-  solver::LuTimes lu_times;                   // in the linear solver's
+  solver::LuTimes lu_times = {};              // in the linear solver's
   // The last residual's arguments: its Newton step, solved next, is checked finite.
   double residual_t = 0.0;
   const double* residual_y = nullptr;
@@ -91,8 +91,10 @@ double Weight(const Integration& c, const double* y, size_t i) {
 // Weight's over the entries [i0, i1) of a chunk, in two loops: the relative values (a
 // gather where an angle has a reference), then the division, which vectorizes (one per
 // entry and step: 3 % of a 10⁶-bus run when it did not), over the chunk just written.
-void ErrorWeightsOver(const void* data, const double* v, sunindextype i0, sunindextype i1,
-                      double* w) {
+// Compiled twice, as the vector operations are, for four lanes where AVX2 is (IEEE
+// division, the same to the bit at every width).
+__attribute__((target_clones("avx2", "default"))) void ErrorWeightsOver(
+    const void* data, const double* v, sunindextype i0, sunindextype i1, double* w) {
   const auto* c = static_cast<const Integration*>(data);
   const double rtol = c->rtol, atol = c->atol;
   for (sunindextype i = i0; i < i1; ++i) w[i] = Relative(*c, v, size_t(i));
@@ -610,8 +612,11 @@ SimulationResult Simulate(const Study& study, Context& context,
   res.recorded_buses = rec;
 
   // SUNDIALS objects.
-  Integration c{&sys, study.pattern(), {}, {}, sc.solver.rtol, sc.solver.atol,
-                AngleReferences(context)};
+  Integration c{.sys = &sys,
+                .pattern = study.pattern(),
+                .rtol = sc.solver.rtol,
+                .atol = sc.solver.atol,
+                .angle_ref = AngleReferences(context)};
   Ida ida;
   if (SUNContext_Create(nullptr, &ida.ctx) != 0) throw Error("SUNContext_Create failed");
   ida.y = N_VNew_Serial(long(n), ida.ctx);
