@@ -71,11 +71,15 @@ int ConsistentStart::Solve(double t, double* y, double* yp) {
     double* dx = step_.data();
     std::copy(f_.begin(), f_.end(), dx);
     lu_.Solve(dx);
-    // Damped: the step halved until the residual decreases.
+    // Damped: the step halved until the residual decreases; once converged, the full step
+    // only, for what it still gains: at round-off a shorter one does not do better, and
+    // the 30 halvings cost 31 residuals (0.3 s at 10⁶ buses, each step that gained
+    // nothing: the first event of feeders.py's runs).
     double* u0 = before_.data();
     for (size_t i = 0; i < n; ++i) u0[i] = unknown(i);
     double lambda = 1.0, trial = HUGE_VAL;
-    for (int half = 0; half < 30; ++half, lambda *= 0.5) {
+    const int halvings = norm <= converged ? 1 : 30;
+    for (int half = 0; half < halvings; ++half, lambda *= 0.5) {
       for (size_t i = 0; i < n; ++i) unknown(i) = u0[i] - lambda * dx[i];
       trial = residual(y, yp, ft_);
       if (trial < norm) break;
