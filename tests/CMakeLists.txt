@@ -69,6 +69,7 @@ add_executable(kron_tests
   tree_elimination_test.cc
   static_pivot_lu_test.cc
   fast_vector_ops_test.cc
+  linear_solver_test.cc
   elimination_trajectory_test.cc)
 target_include_directories(kron_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_SOURCE_DIR}/plugins)
 target_link_libraries(kron_tests PRIVATE kron::engine GTest::gtest_main Eigen3::Eigen
