@@ -79,6 +79,51 @@ TEST(TreeElimination, SolvesRandomTreesAsKluDoes) {
   for (uint64_t seed : {1, 2, 3}) ExpectSameSolveAsKlu(TestMatrix(2000, 0, 0, seed), seed);
 }
 
+// The elimination as the header writes it, in the given order (here n − 1 down to 0):
+// each pivot d_j = a_jj − Σ l_c u_c over j's children in the order they are eliminated,
+// and the solve's sums in the same order. The tree elimination takes its unknowns from
+// several stretches of the order at once: it must sum the same terms in the same order,
+// to the bit.
+TEST(TreeElimination, TakesChainsInTurnWithTheSameSumsAsItsOrder) {
+  const size_t n = 5000;
+  const TestMatrix a(n, 0, 0, 7);
+  auto entry = [&](size_t r, size_t c) {
+    for (int32_t s = a.pattern.colptr[c]; s < a.pattern.colptr[c + 1]; ++s)
+      if (size_t(a.pattern.rowind[size_t(s)]) == r) return a.values[size_t(s)];
+    return 0.0;
+  };
+  std::vector<long> parent(n, -1);  // the neighbour below: parent[i] < i
+  for (size_t c = 1; c < n; ++c)
+    for (int32_t s = a.pattern.colptr[c]; s < a.pattern.colptr[c + 1]; ++s)
+      if (size_t(a.pattern.rowind[size_t(s)]) < c) parent[c] = a.pattern.rowind[size_t(s)];
+  std::vector<double> d(n), l(n, 0.0), u(n, 0.0), inv_d(n);
+  for (size_t j = 0; j < n; ++j) d[j] = entry(j, j);
+  for (size_t j = n; j-- > 0;) {
+    inv_d[j] = 1.0 / d[j];
+    if (parent[j] < 0) continue;
+    const size_t p = size_t(parent[j]);
+    l[j] = entry(p, j) / d[j], u[j] = entry(j, p);
+    d[p] -= l[j] * u[j];
+  }
+  std::vector<double> b(n), x(n);
+  for (size_t i = 0; i < n; ++i) b[i] = std::cos(0.1 * double(i));
+  x = b;
+  for (size_t j = n; j-- > 0;)
+    if (parent[j] >= 0) x[size_t(parent[j])] -= l[j] * x[j];
+  for (size_t j = 0; j < n; ++j) {
+    double v = x[j];
+    if (parent[j] >= 0) v -= u[j] * x[size_t(parent[j])];
+    x[j] = v * inv_d[j];
+  }
+  const auto tree = TreeElimination::Plan(a.pattern, a.elimination.order);
+  ASSERT_NE(tree, nullptr);
+  EXPECT_NE(tree->Order(), a.elimination.order);  // taken in another order
+  ASSERT_TRUE(tree->Factor(a.values.data(), 1e-3));
+  std::vector<double> got = b;
+  ASSERT_TRUE(tree->Solve(got.data()));
+  for (size_t i = 0; i < n; ++i) ASSERT_EQ(got[i], x[i]) << "unknown " << i;
+}
+
 TEST(TreeElimination, SolvesTreesWithADenseBorderAsKluDoes) {
   for (uint64_t seed : {4, 5}) ExpectSameSolveAsKlu(TestMatrix(2000, 5, 3, seed), seed);
   // One border unknown coupled to every tree unknown (an island's ω_sync).

@@ -3,7 +3,10 @@
 #include <Eigen/Dense>
 #include <bit>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <numeric>
+#include <queue>
 
 namespace kron::solver {
 
@@ -20,9 +23,104 @@ struct TreeElimination::Border {
 
 TreeElimination::~TreeElimination() = default;
 
+namespace {
+
+// Another order of the same forest (parent[k]: k's parent's position, or −1) that sums as
+// this one does: each unknown after its children, and each parent's children in the order
+// they have here, so that every pivot and every value of a solve is the same sum, term by
+// term. A feeder's unknowns come mostly in chains, each the parent of the one before, and
+// a pass of the solve along a chain waits at every unknown for the one before (a store,
+// then its load: 9.1 ms for a 10⁶-unknown chain against 2.7 for four chains interleaved,
+// on this machine). So `fronts` stretches of the order, each contiguous, are taken one
+// unknown at a time in turn: each front takes its next unknown that is ready, in order, or
+// the first of those it passed before they were.
+std::vector<int32_t> Interleaved(const std::vector<int32_t>& parent, int fronts) {
+  const int32_t n = int32_t(parent.size());
+  std::vector<int32_t> pending(size_t(n), 0);     // children not yet taken
+  std::vector<int32_t> next_sibling(size_t(n), -1), last_child(size_t(n), -1);
+  std::vector<uint8_t> after_sibling(size_t(n), 0);  // its sibling before it not yet taken
+  for (int32_t k = 0; k < n; ++k) {
+    const int32_t p = parent[size_t(k)];
+    if (p < 0) continue;
+    ++pending[size_t(p)];
+    if (last_child[size_t(p)] >= 0)
+      next_sibling[size_t(last_child[size_t(p)])] = k, after_sibling[size_t(k)] = 1;
+    last_child[size_t(p)] = k;
+  }
+  struct Front {
+    int32_t lo = 0, hi = 0, scan = 0;
+    std::priority_queue<int32_t, std::vector<int32_t>, std::greater<>> passed;  // ready since
+  };
+  std::vector<Front> front(static_cast<size_t>(fronts));
+  std::vector<uint8_t> front_of(static_cast<size_t>(n));
+  for (int f = 0; f < fronts; ++f) {
+    Front& fr = front[size_t(f)];
+    fr.lo = fr.scan = int32_t(int64_t(n) * f / fronts);
+    fr.hi = int32_t(int64_t(n) * (f + 1) / fronts);
+    std::fill(front_of.begin() + fr.lo, front_of.begin() + fr.hi, uint8_t(f));
+  }
+  std::vector<uint8_t> ready(size_t(n), 0);  // at or beyond its front's scan
+  auto make_ready = [&](int32_t k) {
+    Front& f = front[front_of[size_t(k)]];
+    if (k < f.scan)
+      f.passed.push(k);
+    else
+      ready[size_t(k)] = 1;
+  };
+  for (int32_t k = 0; k < n; ++k)
+    if (pending[size_t(k)] == 0 && !after_sibling[size_t(k)]) make_ready(k);
+  std::vector<int32_t> out;
+  out.reserve(size_t(n));
+  for (int idle = 0, turn = 0; out.size() < size_t(n); turn = (turn + 1) % fronts) {
+    // Some unknown is always ready (the first of this order not taken): a full round with
+    // none would be a defect here, and the order as it was is as good.
+    if (idle == fronts) {
+      out.resize(size_t(n));
+      std::iota(out.begin(), out.end(), 0);
+      return out;
+    }
+    Front& f = front[size_t(turn)];
+    while (f.scan < f.hi && !ready[size_t(f.scan)]) ++f.scan;
+    int32_t k;
+    if (!f.passed.empty() && (f.scan >= f.hi || f.passed.top() < f.scan)) {
+      k = f.passed.top();
+      f.passed.pop();
+    } else if (f.scan < f.hi) {
+      k = f.scan++;
+    } else {
+      ++idle;  // nothing of this front is ready now
+      continue;
+    }
+    idle = 0;
+    out.push_back(k);
+    if (const int32_t p = parent[size_t(k)];
+        p >= 0 && --pending[size_t(p)] == 0 && !after_sibling[size_t(p)])
+      make_ready(p);
+    if (const int32_t s = next_sibling[size_t(k)]; s >= 0) {
+      after_sibling[size_t(s)] = 0;
+      if (pending[size_t(s)] == 0) make_ready(s);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 std::unique_ptr<TreeElimination> TreeElimination::Plan(const assembly::SparsePattern& pattern,
                                                        const std::vector<int64_t>& order,
                                                        size_t border) {
+  std::unique_ptr<TreeElimination> t = PlanInOrder(pattern, order, border);
+  if (!t || border > 0) return t;  // a border sums all its entries in one order: kept
+  std::vector<int32_t> parent(t->slots_.size());
+  for (size_t k = 0; k < parent.size(); ++k) parent[k] = t->slots_[k].parent;
+  const std::vector<int32_t> taken = Interleaved(parent, kFronts);
+  std::vector<int64_t> interleaved(order.size());
+  for (size_t k = 0; k < taken.size(); ++k) interleaved[k] = order[size_t(taken[k])];
+  return PlanInOrder(pattern, interleaved, border);
+}
+
+std::unique_ptr<TreeElimination> TreeElimination::PlanInOrder(
+    const assembly::SparsePattern& pattern, const std::vector<int64_t>& order, size_t border) {
   const int64_t n = pattern.n;
   constexpr int64_t kMax = std::numeric_limits<int32_t>::max();
   if (order.empty() || int64_t(order.size()) != n || n >= kMax || pattern.nnz() >= kMax ||

@@ -39,12 +39,15 @@ namespace kron::solver {
 class TreeElimination {
  public:
   static constexpr size_t kMaxBorder = 64;
+  static constexpr int kFronts = 4;
 
   /// The elimination of `pattern` in `order` (order[k]: the unknown eliminated k-th),
   /// the last `border` of them (at most kMaxBorder) the dense border; null when a tree
   /// unknown has more than one tree neighbour left at its turn (the pattern is no forest
   /// in this order: a cycle outside the border, an order with a bus before a descendant), the
-  /// border is too large, or the order is empty.
+  /// border is too large, or the order is empty. Without a border the tree unknowns are
+  /// then taken from kFronts stretches of the order at once (Interleaved in the .cc):
+  /// the same factors and solves, to the bit.
   static std::unique_ptr<TreeElimination> Plan(const assembly::SparsePattern& pattern,
                                                const std::vector<int64_t>& order,
                                                size_t border = 0);
@@ -64,6 +67,10 @@ class TreeElimination {
   std::vector<int64_t> Order() const;
 
  private:
+  // Plan's, in `order` as it is.
+  static std::unique_ptr<TreeElimination> PlanInOrder(const assembly::SparsePattern& pattern,
+                                                      const std::vector<int64_t>& order,
+                                                      size_t border);
   // Solve's, the values it writes into b negated when kNegated (and read so).
   template <bool kNegated>
   bool SolveAs(double* b) const;
