@@ -150,6 +150,7 @@ TEST_F(FastVectorOps, ASolveInPlaceDropsIdasCopyAndWritesOfItsScratch) {
 TEST_F(FastVectorOps, AVectorNothingReadsIsNotWrittenAndReadingItStops) {
   N_Vector a = Vector(true, 1), r = Vector(true, 2), z = Vector(true, 3);
   const std::vector<double> rv = Values(r);
+  N_VScale(2.0, a, r);  // waiting when the vector is declared: dropped too
   solver::DiscardWrites(r);
   N_VScale(1.0, a, r);  // as IDA saves each residual for its difference-quotient Jacobian
   N_VConst(0.0, r);

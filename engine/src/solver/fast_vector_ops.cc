@@ -529,8 +529,18 @@ void EnqueueKernel(N_Vector x, N_Vector z, ChunkKernel kernel, const void* data)
 }
 
 void DiscardWrites(N_Vector v) {
-  unread.Add(Data(v));
-  if (const int k = constants.Find(Data(v)); k >= 0) constants.Drop(k);
+  const double* const z = Data(v);
+  unread.Add(z);
+  if (const int k = constants.Find(z); k >= 0) constants.Drop(k);
+  // Its writes waiting are dropped too (IDA's first saved residual, which waits when the
+  // Jacobian declares the vector: the vector is then never written, nor touched).
+  Pending& p = pending;
+  int kept = 0;
+  for (int k = 0; k < p.count; ++k) {
+    if (Reads(p.ops[k], z)) ReadOfUnread();
+    if (p.ops[k].z != z) p.ops[kept++] = p.ops[k];
+  }
+  p.count = kept;
 }
 
 bool TakeNegation(N_Vector zv) {

@@ -50,6 +50,9 @@ struct Integration {
   std::vector<int32_t> angle_ref = {};  // per variable: its island's reference angle, or −1
   double residual_s = 0.0, jacobian_s = 0.0;  // in the callbacks below
   solver::LuTimes lu_times = {};              // in the linear solver's
+  // IDACalcIC runs (the flat start): its Newton keeps the first residual in IDA's saved
+  // one and reads it back to try again, so that vector is declared unread only after.
+  bool calc_ic = false;
   // The last residual's arguments: its Newton step, solved next, is checked finite.
   double residual_t = 0.0;
   const double* residual_y = nullptr;
@@ -176,11 +179,11 @@ void NewtonStepNotFinite(Integration& c, const double* step) {
 
 // J = dF/dy + cj dF/dy', from the contributions through the fixed slot map. IDA's saved
 // residual `r`, which this does not read, is not written any more (a pass over the
-// unknowns a Newton iteration).
+// unknowns a Newton iteration), but while IDACalcIC, which reads it, runs.
 int JacobianFn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector r, SUNMatrix J,
                void* data, N_Vector, N_Vector, N_Vector) {
   auto* c = static_cast<Integration*>(data);
-  solver::DiscardWrites(r);
+  if (!c->calc_ic) solver::DiscardWrites(r);
   const double* const yv = N_VGetArrayPointer(y);  // IDA's waiting operations run first
   const double* const ypv = N_VGetArrayPointer(yp);
   const solver::ScopedTimer timer(&c->jacobian_s);
@@ -675,8 +678,10 @@ SimulationResult Simulate(const Study& study, Context& context,
   res.stats.setup_s += elapsed() - setup_start;
   const double t_end = sc.solver.t_end;
   auto consistent_ic = [&](double t) {
-    Check(IDACalcIC(ida.mem, IDA_YA_YDP_INIT, t + std::min(1e-3, 1e-4 * t_end)),
-          "consistent initialization", c);
+    c.calc_ic = true;
+    const int flag = IDACalcIC(ida.mem, IDA_YA_YDP_INIT, t + std::min(1e-3, 1e-4 * t_end));
+    c.calc_ic = false;
+    Check(flag, "consistent initialization", c);
     Check(IDAGetConsistentIC(ida.mem, ida.y, ida.yp), "consistent initialization", c);
   };
   if (sc.solver.init == "flat") {
