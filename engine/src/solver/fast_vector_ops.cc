@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <thread>
 #include <type_traits>
@@ -257,7 +257,9 @@ struct Unread {
   int count = 0;
   const double* solved_x = nullptr;
   const double* solved_b = nullptr;
-  bool Has(const double* x) const { return x != nullptr && std::find(v, v + count, x) != v + count; }
+  bool Has(const double* x) const {
+    return x != nullptr && std::find(v, v + count, x) != v + count;
+  }
   void Add(const double* x) {
     if (!Has(x) && count < kMax) v[count++] = x;
   }
