@@ -161,6 +161,15 @@ TEST_F(FastVectorOps, AVectorNothingReadsIsNotWrittenAndReadingItStops) {
   EXPECT_EQ(Values(r), rv);  // asked for by pointer: forgotten, and written again
   N_VScale(1.0, a, r);
   EXPECT_EQ(Values(r), Values(a));
+  // A waiting write that a waiting operation reads after it is kept, and so is what that
+  // operation computes.
+  N_Vector s = Vector(true, 4);
+  const std::vector<double> av = Values(a);
+  N_VScale(2.0, a, s);
+  N_VLinearSum(1.0, s, 1.0, a, z);
+  solver::DiscardWrites(s);
+  const std::vector<double> zv = Values(z);
+  for (size_t i = 0; i < size_t(kN); ++i) ASSERT_EQ(zv[i], 2.0 * av[i] + av[i]);
 }
 
 // z_i = x_i − x_r, r at `data`, as the error weights take an angle relative to its

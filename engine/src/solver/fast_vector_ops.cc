@@ -334,14 +334,21 @@ void Enqueue(sunindextype n, const Op& op) {
 
 double* Data(N_Vector v) { return NV_DATA_S(v); }
 
-// The constant's entries written, where they are needed in memory.
-void Materialize(int k) {
+// z ← c over its n entries, waiting with the others.
+void EnqueueConst(double c, double* z, sunindextype n) {
   Op op;
   op.kind = Op::Kind::kConst;
-  op.a = constants.c[k], op.z = constants.v[k];
+  op.a = c, op.z = z;
+  Enqueue(n, op);
+}
+
+// The constant's entries written, where they are needed in memory.
+void Materialize(int k) {
+  const double c = constants.c[k];
+  double* const z = constants.v[k];
   const sunindextype n = constants.n[k];
   constants.Drop(k);
-  Enqueue(n, op);
+  EnqueueConst(c, z, n);
 }
 void MaterializeIf(const double* x) {
   if (const int k = constants.Find(x); k >= 0) Materialize(k);
@@ -357,13 +364,8 @@ void SetConstant(double c, N_Vector zv) {
   if (z == compact_mask.m) compact_mask.Forget();
   if (z == unread.solved_b) unread.solved_x = unread.solved_b = nullptr;
   int k = constants.Find(z);
-  if (k < 0 && constants.count == Constants::kMax) {  // written at once
-    Op op;
-    op.kind = Op::Kind::kConst;
-    op.a = c, op.z = z;
-    Enqueue(NV_LENGTH_S(zv), op);
-    return;
-  }
+  if (k < 0 && constants.count == Constants::kMax)  // written at once
+    return EnqueueConst(c, z, NV_LENGTH_S(zv));
   if (k < 0) k = constants.count++;
   constants.v[k] = z, constants.c[k] = c, constants.n[k] = NV_LENGTH_S(zv);
 }
@@ -534,15 +536,19 @@ void DiscardWrites(N_Vector v) {
   const double* const z = Data(v);
   unread.Add(z);
   if (const int k = constants.Find(z); k >= 0) constants.Drop(k);
-  // Its writes waiting are dropped too (IDA's first saved residual, which waits when the
-  // Jacobian declares the vector: the vector is then never written, nor touched).
+  // Its waiting writes that no waiting operation reads after them are dropped too (IDA's
+  // first saved residual, which waits when the Jacobian declares the vector: the vector
+  // is then never written, nor touched). From the last back, as a read sees them.
   Pending& p = pending;
-  int kept = 0;
-  for (int k = 0; k < p.count; ++k) {
-    if (Reads(p.ops[k], z)) ReadOfUnread();
-    if (p.ops[k].z != z) p.ops[kept++] = p.ops[k];
+  bool read_after = false;
+  for (int k = p.count - 1; k >= 0; --k) {
+    const bool reads = Reads(p.ops[k], z);
+    if (p.ops[k].z == z && !read_after) {
+      std::copy(p.ops + k + 1, p.ops + p.count, p.ops + k);
+      --p.count;
+    }
+    read_after = read_after || reads;
   }
-  p.count = kept;
 }
 
 bool TakeNegation(N_Vector zv) {

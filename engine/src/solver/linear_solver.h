@@ -12,10 +12,10 @@
 #define KRON_ENGINE_SRC_SOLVER_LINEAR_SOLVER_H_
 
 #include <sundials/sundials_context.h>
-
-#include <functional>
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
+
+#include <functional>
 
 #include "sparse_lu.h"
 

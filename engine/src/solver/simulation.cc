@@ -142,9 +142,10 @@ size_t FirstNonFinite(const double* v, size_t n) {
   return n;
 }
 
-// A plugin's error code, or a NaN or infinite row, stops the run (a negative return is
-// fatal for IDA) with the model, bus and variable named: IDA would take a NaN for a
-// converged iterate and step on with it.
+// A plugin's error code stops the run (a negative return is fatal for IDA) with the model
+// named. A NaN or infinite row is found in the Newton step solved from it (the linear
+// solver's check, NewtonStepNotFinite): IDA would take a NaN for a converged iterate and
+// step on with it.
 int ResidualFn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
   auto* c = static_cast<Integration*>(data);
   // The values asked for before the clock starts: IDA's waiting operations (the
