@@ -18,6 +18,34 @@ TEST(Assembly, PatternHasTreeSparsity) {
   EXPECT_EQ(p.nnz(), long(study->network().buses.size() + 2 * study->network().lines.size()));
 }
 
+// The lines are laid out in depth-first order of their later end (on a tree, the bus
+// each leads to), as the nodes are of their bus: the edges' pass reads and writes the
+// buses in the nodes' order. The flows into a bus are then summed from its line toward
+// the root first, then from its other lines in file order.
+TEST(Assembly, LinesLaidOutByTheirLaterEnd) {
+  test::TempDir dir;
+  auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37()));
+  const Network& net = study->network();
+  const Topology topology = AnalyzeTopology(net);
+  ASSERT_TRUE(topology.radial);
+  const assembly::EdgeBlock& e = study->system().edges().at(0);
+  ASSERT_EQ(e.count, net.lines.size());
+  const auto& dfs = topology.dfs_position;
+  auto earlier = [&](size_t k) { return std::min(dfs[e.from_bus[k]], dfs[e.to_bus[k]]); };
+  auto later = [&](size_t k) { return std::max(dfs[e.from_bus[k]], dfs[e.to_bus[k]]); };
+  std::vector<long> last_line(net.buses.size(), -1);  // per bus, of its lines to children
+  std::vector<size_t> bus_at(net.buses.size());
+  for (size_t b = 0; b < net.buses.size(); ++b) bus_at[dfs[b]] = b;
+  for (size_t k = 0; k < e.count; ++k) {
+    if (k > 0) {
+      EXPECT_LT(later(k - 1), later(k)) << "line " << e.line[k];
+    }
+    long& last = last_line[bus_at[earlier(k)]];
+    EXPECT_GT(long(e.line[k]), last) << "line " << e.line[k];
+    last = long(e.line[k]);
+  }
+}
+
 TEST(Assembly, JacobianMatchesFiniteDifferences) {
   test::TempDir dir;
   auto study = test::BuildStudy(test::DroopScenario(dir, test::Ieee37()));

@@ -85,14 +85,12 @@ void Validate(const kron_model& m, const std::vector<double>& params, size_t cou
     throw Error(name(bad) + ": " + m.id + " refused its parameters: " + err);
 }
 
-// The order of `count` instances sorted by `key(instance)`, and rows of `np` values
-// (instance-major) permuted into that order. Distinct keys of a range not much wider
-// than the count (a node block's buses: one device of a model per bus) are placed by
-// one pass through a table, the only order there is; others (lines from one bus share
-// their key) sorted as before, ties as std::sort leaves them. They are sorted as packed
-// (key, instance) pairs compared by key alone: std::sort moves what it sorts by the
-// outcomes of its comparisons only, so the order, ties included, is the one of sorting
-// the instances by key(instance), without a key gathered at every comparison.
+// The order of `count` instances sorted by `key(instance)`, ties in instance (file)
+// order, and rows of `np` values (instance-major) permuted into that order. Distinct keys
+// of a range not much wider than the count (a node block's buses: one device of a model
+// per bus; a tree's lines by their later end) are placed by one pass through a table;
+// others are sorted as packed (key, instance) pairs, without a key gathered at every
+// comparison.
 template <class Key>
 std::vector<size_t> SortedOrder(size_t count, const Key& key) {
   std::vector<size_t> order(count);
@@ -117,7 +115,7 @@ std::vector<size_t> SortedOrder(size_t count, const Key& key) {
     throw Error("more than 2^32 - 1 instances of one model to lay out");
   std::vector<uint64_t> keyed(count);  // key in the high half, instance in the low
   for (size_t k = 0; k < count; ++k) keyed[k] = uint64_t(key(k)) << 32 | k;
-  std::sort(keyed.begin(), keyed.end(), [](uint64_t a, uint64_t b) { return a >> 32 < b >> 32; });
+  std::sort(keyed.begin(), keyed.end());
   for (size_t k = 0; k < count; ++k) order[k] = size_t(keyed[k] & UINT32_MAX);
   return order;
 }
@@ -205,9 +203,14 @@ assembly::EdgeBlock BuildEdges(const PluginRegistry& registry, const std::string
     }
   }
   Validate(m, params, e.count, name_of);
-  // Laid out in depth-first order of their first end, like the nodes.
+  // Laid out in depth-first order of their later end, the nodes' order: on a tree each
+  // line at the bus it leads to, so that the edges' pass reads and writes the buses in
+  // the nodes' order and their parents a little behind (by their earlier end, a bus's
+  // lines to its later children would be read with the bus, far from those children).
+  // On a tree the flows into a bus are summed from its line toward the root first, then
+  // from its other lines in file order (the order the search takes its children in).
   const std::vector<size_t> order = SortedOrder(
-      e.count, [&](size_t l) { return std::min(dfs[lines[l].from], dfs[lines[l].to]); });
+      e.count, [&](size_t l) { return std::max(dfs[lines[l].from], dfs[lines[l].to]); });
   for (size_t k : order) {
     e.line.push_back(k);
     e.from_bus.push_back(lines[k].from);
@@ -249,7 +252,7 @@ assembly::NodeBlock JunctionBlock(const assembly::System& system, const std::vec
   std::vector<double> nominal;
   for (uint32_t q = 0; q < line_port.n_quantities; ++q) {
     names.emplace_back(line_port.quantities[q].potential);
-    flags.push_back(names.back() == "theta" ? KRON_VAR_ANGLE : 0u);
+    flags.push_back(names.back() == "theta" ? uint32_t{KRON_VAR_ANGLE} : 0u);
     nominal.push_back(0.0);
     for (const assembly::NodeBlock& b : system.nodes()) {
       if (b.layer != "electrical" || b.layout.n_ports == 0) continue;
