@@ -1,9 +1,11 @@
 // The assembled Jacobian dF/dy + cj dF/dy' (contributions scattered through the fixed
 // pattern) against central finite differences of the assembled residual.
+#include <algorithm>
 #include <random>
 
 #include "assembly/sparse_pattern.h"
 #include "assembly/system.h"
+#include "kron/engine/generator.h"
 #include "test_util.h"
 
 namespace kron {
@@ -44,6 +46,39 @@ TEST(Assembly, LinesLaidOutByTheirLaterEnd) {
     EXPECT_GT(long(e.line[k]), last) << "line " << e.line[k];
     last = long(e.line[k]);
   }
+}
+
+// On a meshed network lines share their later end; among them, the file's order. Here a
+// generated feeder with 60 more lines into one bus (a sort that left ties in its own order
+// fails this).
+TEST(Assembly, LinesWithTheSameLaterEndKeepTheirFileOrder) {
+  test::TempDir dir;
+  FeederSpec spec;
+  spec.buses = 300;
+  Network net = GenerateFeeder(spec);
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<size_t> bus(1, net.buses.size() - 1);
+  for (int k = 0; k < 60; ++k) {
+    Line l = net.lines.front();
+    l.from = bus(rng), l.to = 0;
+    net.lines.push_back(l);
+  }
+  WriteNetwork(net, dir.Path("meshed.json"));
+  auto study = test::BuildStudy(test::DroopScenario(dir, dir.Path("meshed.json")));
+  const Topology topology = AnalyzeTopology(study->network());
+  ASSERT_FALSE(topology.radial);
+  const assembly::EdgeBlock& e = study->system().edges().at(0);
+  const auto& dfs = topology.dfs_position;
+  auto later = [&](size_t k) { return std::max(dfs[e.from_bus[k]], dfs[e.to_bus[k]]); };
+  size_t ties = 0;
+  for (size_t k = 1; k < e.count; ++k) {
+    ASSERT_LE(later(k - 1), later(k)) << "line " << e.line[k];
+    if (later(k - 1) == later(k)) {
+      ++ties;
+      EXPECT_LT(e.line[k - 1], e.line[k]) << "lines " << e.line[k - 1] << ", " << e.line[k];
+    }
+  }
+  EXPECT_GE(ties, 30u);
 }
 
 TEST(Assembly, JacobianMatchesFiniteDifferences) {

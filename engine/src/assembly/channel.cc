@@ -59,7 +59,7 @@ void Channels::Bind(const std::vector<EdgeBlock>& edges) {
           if (fresh) sources_.push_back(var);
           groups_[g->second].taps.push_back(taps_.size());
           groups_[g->second].bad.push_back(0);
-          taps_.push_back({bi, k, end, j, s->second, g->second, own});
+          taps_.push_back({bi, k, end, j, e.line[k], s->second, g->second, own});
         }
     }
   }

@@ -88,6 +88,7 @@ class Channels {
   // One entry of one end's view that the channel supplies.
   struct Tap {
     size_t block, k, end, j;  // edge block, link, end (0 from, 1 to), potential (0..2nq)
+    size_t link;              // the link's index in its layer (EdgeBlock::line), not its place
     size_t source;            // index into sources_ (the sender's global variable)
     size_t group;             // index into groups_
     bool own;                 // the end's own potential (never lost)
@@ -107,9 +108,10 @@ class Channels {
     bool algebraic = false;    // a tap's end has a flow row of an algebraic variable
   };
   void Deliver(std::vector<EdgeBlock>& edges, Group& g, const Group::Batch& b);
-  // The loss draws of a tap: one stream per link end (its own and received values alike).
+  // The loss draws of a tap: one stream per link end (its own and received values alike),
+  // by the link's index in its layer, so that they do not follow where the link is laid out.
   static uint64_t Stream(const Group& g, const Tap& tp) {
-    return g.channel.seed * 1000003u + (tp.block << 40) + tp.k * 2 + tp.end;
+    return g.channel.seed * 1000003u + (tp.block << 40) + tp.link * 2 + tp.end;
   }
   // The entry of the end's view a tap supplies.
   static double& ViewOf(std::vector<EdgeBlock>& edges, const Tap& tp);

@@ -173,9 +173,13 @@ ResolvedAxis::ResolvedAxis(const Axis& axis, size_t index, uint64_t seed, const 
       } else {
         size_t block = 0, k = 0;
         if (axis_.among_pairs.empty()) {
-          for (const assembly::EdgeBlock& eb : c.system().edges())
-            for (size_t e = 0; eb.layer == axis_.layer && e < eb.count; ++e)
-              ends_.emplace_back(net.buses[eb.from_bus[e]].id, net.buses[eb.to_bus[e]].id);
+          // In the layer's order of its links (its file's, or as generated), not as laid out.
+          for (const assembly::EdgeBlock& eb : c.system().edges()) {
+            if (eb.layer != axis_.layer) continue;
+            ends_.resize(eb.count);
+            for (size_t e = 0; e < eb.count; ++e)
+              ends_[eb.line[e]] = {net.buses[eb.from_bus[e]].id, net.buses[eb.to_bus[e]].id};
+          }
           if (ends_.empty()) throw Error(at + ": layer '" + axis_.layer + "' has no link");
         } else {
           for (const auto& [a, b] : axis_.among_pairs) {
