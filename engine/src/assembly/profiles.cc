@@ -41,10 +41,11 @@ void CheckSamples(const ProfileSpec& p, const TimeSeries& series, size_t c, cons
   for (size_t r = 0; r < series.t.size(); ++r) {
     const double x = series.values[r * series.columns.size() + c];
     CheckParam(spec, p.scale ? base * x : x, [&] {
-      return origin +
-             (series.lines.empty() ? " sample " + std::to_string(r + 1)
-                                   : ":" + std::to_string(series.lines[r])) +
-             ": bus " + bus + " (" + p.where + ", mode = \"" + (p.scale ? "scale" : "set") + "\")";
+      std::string at = origin;  // appended to: GCC 12 warns wrongly of "…" + std::string
+      at += series.lines.empty() ? " sample " : ":";
+      at += std::to_string(series.lines.empty() ? r + 1 : series.lines[r]);
+      return at + ": bus " + bus + " (" + p.where + ", mode = \"" + (p.scale ? "scale" : "set") +
+             "\")";
     });
   }
 }
