@@ -84,6 +84,11 @@ struct Pending {
   sunindextype n = 0;
   int count = 0;
   Op ops[kMaxPending];
+  // Takes operation k off, the others in their order.
+  void Erase(int k) {
+    std::copy(ops + k + 1, ops + count, ops + k);
+    --count;
+  }
 };
 thread_local Pending pending;
 
@@ -543,10 +548,7 @@ void DiscardWrites(N_Vector v) {
   bool read_after = false;
   for (int k = p.count - 1; k >= 0; --k) {
     const bool reads = Reads(p.ops[k], z);
-    if (p.ops[k].z == z && !read_after) {
-      std::copy(p.ops + k + 1, p.ops + p.count, p.ops + k);
-      --p.count;
-    }
+    if (p.ops[k].z == z && !read_after) p.Erase(k);
     read_after = read_after || reads;
   }
 }
@@ -558,8 +560,7 @@ bool TakeNegation(N_Vector zv) {
     const Op& op = p.ops[k];
     if (op.z == z) {
       if (op.kind != Op::Kind::kScale || op.a != -1.0 || op.x[0] != z) return false;
-      std::copy(p.ops + k + 1, p.ops + p.count, p.ops + k);
-      --p.count;
+      p.Erase(k);
       return true;
     }
     if (Reads(op, z)) return false;

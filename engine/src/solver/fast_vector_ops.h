@@ -67,10 +67,10 @@ void SolvedInPlace(N_Vector x, N_Vector b);
 bool TakeNegation(N_Vector z);
 
 /// v's writes are dropped from here on, and those waiting that no waiting operation reads
-/// after them: a vector whose values nothing reads (IDA's saved residual, read only by its difference-quotient Jacobians,
-/// which kron does not use).
-/// An operation that reads such a vector stops the process: its values would be stale.
-/// Forgotten when v is freed or its values are asked for (N_VGetArrayPointer).
+/// after them: a vector whose values nothing reads (IDA's saved residual, read only by its
+/// difference-quotient Jacobians, which kron does not use). An operation that reads such a
+/// vector stops the process: its values would be stale. Forgotten when v is freed or its
+/// values are asked for (N_VGetArrayPointer).
 void DiscardWrites(N_Vector v);
 
 }  // namespace kron::solver
